@@ -1,0 +1,1 @@
+"""Reading and validating user files (airship parameters, scenarios) with clear errors."""

@@ -1,0 +1,1 @@
+"""The airship: parameters, frames, atmosphere, kino-dynamics, aerodynamics, propulsion, actuators."""

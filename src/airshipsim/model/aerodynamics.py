@@ -1,0 +1,90 @@
+"""Aerodynamic wrench ``F_a1(v_a, omega)`` of hull and fins, and the tail-surface terms of ``f``.
+
+The coefficient form of physics.md section 1.4(a) (Jones & DeLaurier lineage), with
+``qbar = 1/2 rho V_t^2`` and the body air velocity ``v_a = V_t [cos a cos b, sin b, sin a cos b]``:
+
+* hull axial drag ``X = qbar V^(2/3) CX1 cos a |cos a| cos^2 b`` with ``CX1 = -C_DV``
+  (Hoerner, computed by :mod:`airshipsim.model.airship`), written ``-1/2 rho C_DV V^(2/3) u|u|``;
+* hull cross-flow force ``Z = qbar V^(2/3) CZ3 sin a |sin a|`` (and ``Y`` with ``b``),
+  ``CZ3 V^(2/3) = -C_dc J1``, ``J1 = int 2r dxi = pi a b``;
+* the destabilising Munk moment, exactly once: ``M = qbar V CM1 sin 2a`` with
+  ``CM1 V = eta_k (m_z' - m_x')`` i.e. ``M = eta_k (m_z' - m_x') u w`` and
+  ``N = -eta_k (m_y' - m_x') u v``; ``Omega6`` of the paper does not produce it;
+* hull rotational damping ``M = -1/2 rho C_dc J3 q|q|``, ``J3 = int 2r |xi|^3 dxi``;
+* four fins in a '+' layout, each at its centre of pressure ``r_f`` with normal ``n_f``, seen
+  with the local air velocity ``v_f = v_a + omega x r_f``: lift ``-1/2 rho S CL_a eta_f u_f (n.v_f)``
+  plus cross-flow drag ``-1/2 rho S C_Df (n.v_f)|n.v_f|``, along ``n_f``.  This is the fin lift
+  (CZ2/CM2) and the fin rate damping in one expression.
+
+The tail-surface deflections give ``1/2 rho u_f |u_f| S CL_delta eta_f delta`` along the fin's
+control direction; they belong to the control input ``f`` (modeling.tex), not to ``F_a1``.
+"""
+
+import math
+
+from airshipsim.jit import kernel
+
+from airshipsim.model.airship import ELEVATOR
+
+
+@kernel
+def air_data(x):
+    """Airspeed ``V_t`` (m/s), angle of attack ``alpha`` and sideslip ``beta`` (rad) of ``x``."""
+    u, v, w = x[0], x[1], x[2]
+    V_t = math.sqrt(u * u + v * v + w * w)
+    alpha = math.atan2(w, u)
+    beta = math.asin(v / V_t) if V_t > 0.0 else 0.0
+    return V_t, alpha, beta
+
+
+@kernel
+def _add_moment(r, F0, F1, F2, out):
+    """Add force ``F`` at ``r`` to the wrench ``out`` (force and moment ``r x F``)."""
+    out[0] += F0
+    out[1] += F1
+    out[2] += F2
+    out[3] += r[1] * F2 - r[2] * F1
+    out[4] += r[2] * F0 - r[0] * F2
+    out[5] += r[0] * F1 - r[1] * F0
+
+
+@kernel
+def _fin_velocity(x, r):
+    """Local air velocity ``v_a + omega x r`` at body point ``r``."""
+    return (x[0] + x[4] * r[2] - x[5] * r[1],
+            x[1] + x[5] * r[0] - x[3] * r[2],
+            x[2] + x[3] * r[1] - x[4] * r[0])
+
+
+@kernel
+def aerodynamic_wrench(P, x, rho, out):
+    """``F_a1(v_a, omega)`` (N, N m) at air density ``rho`` (kg/m^3), written into ``out`` (6,)."""
+    u, v, w, p, q, r = x[0], x[1], x[2], x[3], x[4], x[5]
+    half_rho = 0.5 * rho
+    cross_speed = math.sqrt(v * v + w * w)
+    out[0] = -half_rho * P.drag_area * u * abs(u)
+    out[1] = -half_rho * P.crossflow_area * v * cross_speed
+    out[2] = -half_rho * P.crossflow_area * w * cross_speed
+    out[3] = 0.0
+    out[4] = P.munk_xz * u * w - half_rho * P.crossflow_moment * q * abs(q)
+    out[5] = -P.munk_xy * u * v - half_rho * P.crossflow_moment * r * abs(r)
+    for i in range(4):
+        rf = P.fin_position[i]
+        n = P.fin_normal[i]
+        uf, vf, wf = _fin_velocity(x, rf)
+        vn = n[0] * uf + n[1] * vf + n[2] * wf
+        force = -half_rho * (P.fin_lift * uf * vn + P.fin_crossflow * vn * abs(vn))
+        _add_moment(rf, force * n[0], force * n[1], force * n[2], out)
+
+
+@kernel
+def surface_effectiveness(P, x, rho, out):
+    """Wrench per radian of ``delta_e`` (column 0) and ``delta_r`` (column 1), (6, 2)."""
+    out[:, :] = 0.0
+    for i in range(4):
+        rf = P.fin_position[i]
+        uf = x[0] + x[4] * rf[2] - x[5] * rf[1]
+        k = 0.5 * rho * uf * abs(uf) * P.fin_control
+        d = P.fin_control_direction[i]
+        col = 0 if P.fin_surface[i] == ELEVATOR else 1
+        _add_moment(rf, k * d[0], k * d[1], k * d[2], out[:, col])

@@ -1,0 +1,230 @@
+"""An airship described by a parameter file, with every derived quantity computed.
+
+:func:`load_airship` reads a TOML file (``airships/noamay.toml`` by default), validates it and
+derives the equivalent ellipsoid, mass properties, virtual masses (Lamb), the mass matrix ``M``
+of eq. ``dinamica:airship:reformulada`` and its inverse, drag and fin coefficients.
+:meth:`Airship.plant` packs them into :class:`PlantParams`, the flat record the compiled
+right-hand side reads.
+"""
+
+import math
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+
+from airshipsim.io.errors import InputError, read_toml, validate
+from airshipsim.model.added_mass import VirtualMasses, lamb_factors, virtual_masses
+from airshipsim.model.atmosphere import helium_density, isa_density
+from airshipsim.model.schema import AirshipFile
+
+N_ACTUATORS = 10  # u = [delta_e, delta_r, delta_1..4, delta_v1..4] (modeling.tex)
+ACTUATOR_NAMES = ("delta_e", "delta_r", "delta_1", "delta_2", "delta_3", "delta_4",
+                  "delta_v1", "delta_v2", "delta_v3", "delta_v4")
+WRENCH_NAMES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
+ELEVATOR, RUDDER = 0, 1
+
+
+class PlantParams(NamedTuple):
+    """Everything the compiled plant reads, SI units (see :class:`Airship` for meanings)."""
+
+    M: np.ndarray  # (6, 6) generalised mass matrix M = M_RB + M_A, kg / kg m / kg m^2
+    M_inv: np.ndarray  # (6, 6)
+    mass: float  # m, kg
+    volume: float  # V, m^3
+    cg: np.ndarray  # (3,) c = r_CG - r_CV, m
+    gravity: float  # g, m/s^2
+    temperature_offset: float  # dT of the ISA day, K
+    coupling: float  # 1: rigid-body coupling correction F_c on, 0: paper's Omega6 only
+    munk_xz: float  # eta_k (m_z' - m_x'), kg: Munk pitch moment = munk_xz u w
+    munk_xy: float  # eta_k (m_y' - m_x'), kg: Munk yaw moment = -munk_xy u v
+    drag_area: float  # C_DV V^(2/3), m^2: axial drag = -1/2 rho drag_area u|u|
+    crossflow_area: float  # C_dc J1, m^2: hull cross-flow force
+    crossflow_moment: float  # C_dc J3, m^4: hull rotational damping
+    fin_position: np.ndarray  # (4, 3) fin centres of pressure, m
+    fin_normal: np.ndarray  # (4, 3) fin normals (direction of the fin's lift)
+    fin_lift: float  # S_f CL_alpha eta_f, m^2 (per fin, per rad)
+    fin_crossflow: float  # S_f C_Df, m^2
+    fin_control: float  # S_f CL_delta eta_f, m^2 (per rad)
+    fin_surface: np.ndarray  # (4,) int: ELEVATOR or RUDDER
+    fin_control_direction: np.ndarray  # (4, 3) force direction for a positive deflection
+    thruster_position: np.ndarray  # (4, 3), m
+    u_min: np.ndarray  # (10,) actuator lower limits (rad, N, rad)
+    u_max: np.ndarray  # (10,)
+    actuator_tau: np.ndarray  # (10,) first-order lag time constants, s
+    wrench_tau: np.ndarray  # (6,) lag time constants in wrench mode, s
+    wrench_max: np.ndarray  # (6,) |f| limits in wrench mode, N and N m
+
+
+@dataclass(frozen=True)
+class Airship:
+    """A validated airship with its derived quantities (SI units)."""
+
+    name: str
+    source: str
+    length: float
+    diameter: float
+    volume: float
+    semi_axes: tuple[float, float]  # (a, b) of the equal-volume, equal-length ellipsoid, m
+    reference_altitude: float
+    rho_ref: float  # air density at the reference altitude, kg/m^3
+    mass: float
+    helium_mass: float
+    cg: np.ndarray
+    inertia: np.ndarray  # J_CV (3, 3), kg m^2, about the centre of volume
+    virtual: VirtualMasses
+    M: np.ndarray
+    drag_coefficient: float  # C_DV, volume-referenced (V^(2/3))
+    fin_lift_slope: float  # CL_alpha of one fin on the hull, per rad
+    params: PlantParams
+
+    @property
+    def weighting_mass(self) -> float:
+        """``m_w = m - rho V`` at the reference altitude, kg (modeling.tex)."""
+        return self.mass - self.rho_ref * self.volume
+
+    def plant(self, **changes) -> PlantParams:
+        """The compiled plant's parameters, optionally with fields replaced."""
+        return self.params._replace(**changes)
+
+
+def default_airship_path() -> Path:
+    return Path(str(resources.files("airshipsim") / "airships" / "noamay.toml"))
+
+
+def load_airship(path: str | Path | None = None) -> Airship:
+    """Read, validate and derive an airship from its TOML file (NOAMAY by default)."""
+    path = Path(path) if path is not None else default_airship_path()
+    spec = validate(AirshipFile, read_toml(path), path)
+    try:
+        return _derive(spec, str(path))
+    except ValueError as exc:
+        raise InputError(f"{path}: {exc}") from None
+
+
+def _derive(spec: AirshipFile, source: str) -> Airship:
+    length, diameter, volume = spec.hull.length.value, spec.hull.diameter.value, spec.hull.volume.value
+    a = length / 2.0
+    b = math.sqrt(3.0 * volume / (4.0 * math.pi * a))  # equal-volume, equal-length ellipsoid
+    if b >= a:
+        raise ValueError(f"key 'hull': volume {volume} m^3 too large for a prolate hull of length {length} m")
+    h_ref = spec.environment.reference_altitude.value
+    dT = spec.environment.temperature_offset.value
+    rho = float(isa_density(h_ref, dT))
+    helium = helium_density(h_ref, dT) * volume
+    thrusters = np.array(spec.thrusters.positions.value, dtype=float)
+
+    mass, first_moment, inertia = _mass_properties(spec, a, b, helium, thrusters)
+    cg = first_moment / mass
+    virtual = virtual_masses(rho, volume, length, a / b)
+    M = _mass_matrix(mass, cg, inertia, virtual)
+
+    aero, tail = spec.aerodynamics, spec.tail
+    drag = aero.appendage_drag_factor.value * hoerner_hull_drag(
+        length / diameter, rho * aero.drag_reference_speed.value * volume ** (1 / 3) / aero.air_viscosity.value)
+    cl_alpha = helmbold_lift_slope(2.0 * tail.fin_aspect_ratio.value)  # hull = reflection plane
+    S_f, arm = tail.fin_area.value, tail.fin_arm.value
+    if arm >= a:
+        raise ValueError(f"key 'tail.fin_arm': {arm} m must lie inside the hull half-length {a:.2f} m")
+    span = math.sqrt(tail.fin_aspect_ratio.value * S_f)
+    r_cp = b * math.sqrt(1.0 - (arm / a) ** 2) + 0.45 * span  # centre of pressure near 45 % span
+    fin_position = np.array([[-arm, r_cp, 0.0], [-arm, -r_cp, 0.0], [-arm, 0.0, -r_cp], [-arm, 0.0, r_cp]])
+    fin_normal = np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0]])
+    # positive delta_e (trailing edge down) lifts the tail, positive delta_r pushes it to +y
+    fin_control_direction = np.array([[0.0, 0.0, -1.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0]])
+    eta_f = tail.fin_efficiency.value
+    delta_max = math.radians(tail.max_deflection.value)
+    t_max = spec.thrusters.max_thrust.value
+    tilt = (math.radians(spec.thrusters.tilt_min.value), math.radians(spec.thrusters.tilt_max.value))
+    if tilt[0] >= tilt[1]:
+        raise ValueError("keys 'thrusters.tilt_min/tilt_max': tilt_min must be below tilt_max")
+    u_min = np.array([-delta_max, -delta_max] + [0.0] * 4 + [tilt[0]] * 4)
+    u_max = np.array([delta_max, delta_max] + [t_max] * 4 + [tilt[1]] * 4)
+    tau = spec.actuators.time_constant.value
+    eta_k = aero.munk_efficiency.value
+    params = PlantParams(
+        M=M, M_inv=np.linalg.inv(M), mass=mass, volume=volume, cg=cg,
+        gravity=spec.environment.gravity.value, temperature_offset=dT, coupling=1.0,
+        munk_xz=eta_k * (virtual.m_z - virtual.m_x), munk_xy=eta_k * (virtual.m_y - virtual.m_x),
+        drag_area=drag * volume ** (2 / 3),
+        crossflow_area=aero.crossflow_drag_coefficient.value * math.pi * a * b,
+        crossflow_moment=aero.crossflow_drag_coefficient.value * hull_cubic_moment(a, b),
+        fin_position=fin_position, fin_normal=fin_normal,
+        fin_lift=S_f * cl_alpha * eta_f, fin_crossflow=S_f * tail.fin_crossflow_drag_coefficient.value,
+        fin_control=S_f * tail.flap_effectiveness.value * cl_alpha * eta_f,
+        fin_surface=np.array([ELEVATOR, ELEVATOR, RUDDER, RUDDER]),
+        fin_control_direction=fin_control_direction,
+        thruster_position=thrusters, u_min=u_min, u_max=u_max,
+        actuator_tau=np.full(N_ACTUATORS, tau), wrench_tau=np.full(6, tau),
+        wrench_max=np.array(spec.wrench_limits.value, dtype=float),
+    )
+    return Airship(
+        name=spec.name, source=source, length=length, diameter=diameter, volume=volume,
+        semi_axes=(a, b), reference_altitude=h_ref, rho_ref=rho, mass=mass, helium_mass=helium,
+        cg=cg, inertia=inertia, virtual=virtual, M=M, drag_coefficient=drag,
+        fin_lift_slope=cl_alpha, params=params,
+    )
+
+
+def _mass_properties(spec, a, b, helium_mass, thrusters):
+    """Total mass, first moment and inertia about the CV of the components plus the helium."""
+    mass = helium_mass
+    first = np.zeros(3)
+    inertia = helium_mass * np.diag([2 * b * b, a * a + b * b, a * a + b * b]) / 5.0  # solid ellipsoid
+    for comp in spec.mass.component:
+        m = comp.mass.value
+        if comp.shape == "shell":
+            mass += m
+            inertia += spheroidal_shell_inertia(m, a, b)
+            continue
+        points = thrusters if comp.shape == "thrusters" else np.array([comp.position.value])
+        for r in points:
+            mp = m / len(points)
+            mass += mp
+            first += mp * r
+            inertia += mp * (np.dot(r, r) * np.eye(3) - np.outer(r, r))
+    return mass, first, inertia
+
+
+def _mass_matrix(m, c, J, virtual: VirtualMasses):
+    """``M = M_RB + M_A`` at the centre of volume (physics.md section 1.3)."""
+    C3 = np.array([[0, -c[2], c[1]], [c[2], 0, -c[0]], [-c[1], c[0], 0]])
+    M_RB = np.block([[m * np.eye(3), -m * C3], [m * C3, J]])
+    M_A = np.diag([virtual.m_x, virtual.m_y, virtual.m_z, 0.0, virtual.J_y, virtual.J_z])
+    return M_RB + M_A
+
+
+def spheroidal_shell_inertia(m, a, b, n=64):
+    """Inertia (3, 3) about its centre of a thin uniform prolate-spheroid shell of mass ``m``."""
+    t, w = np.polynomial.legendre.leggauss(n)
+    t = (t + 1) * math.pi / 2
+    w = w * math.pi / 2
+    x, r = a * np.cos(t), b * np.sin(t)
+    dA = 2 * math.pi * r * np.sqrt((a * np.sin(t)) ** 2 + (b * np.cos(t)) ** 2) * w
+    sigma = m / dA.sum()
+    Ixx = sigma * np.sum(r * r * dA)
+    Iyy = sigma * np.sum((r * r / 2 + x * x) * dA)
+    return np.diag([Ixx, Iyy, Iyy])
+
+
+def hull_cubic_moment(a, b, n=64):
+    """``J3 = int 2 r(xi) |xi|^3 dxi`` over the ellipsoid (arm of the rotational cross-flow drag)."""
+    xi, w = np.polynomial.legendre.leggauss(n)
+    xi, w = xi * a, w * a
+    return float(np.sum(2 * b * np.sqrt(1 - (xi / a) ** 2) * np.abs(xi) ** 3 * w))
+
+
+def hoerner_hull_drag(fineness, reynolds_volume):
+    """Volume-referenced zero-lift hull drag ``C_DV`` (Hoerner; physics.md 1.4(c))."""
+    f = fineness
+    return (0.172 * f ** (1 / 3) + 0.252 * f ** -1.2 + 1.032 * f ** -2.7) / reynolds_volume ** (1 / 6)
+
+
+def helmbold_lift_slope(aspect_ratio):
+    """Lift-curve slope per rad of a low-aspect-ratio surface (Helmbold; physics.md 1.4(c))."""
+    return 2 * math.pi * aspect_ratio / (2 + math.sqrt(aspect_ratio**2 + 4))
+
+
+__all__ = ["Airship", "PlantParams", "load_airship", "lamb_factors", "ACTUATOR_NAMES", "WRENCH_NAMES"]

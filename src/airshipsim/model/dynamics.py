@@ -1,0 +1,93 @@
+"""The plant's right-hand side: eq. ``dinamica:airship:reformulada`` and the kinematics.
+
+Full state ``X = [x; eta]`` (13,): ``x = [u_a, v_a, w_a, p, q, r]`` (air velocity in body axes,
+m/s, and body rates, rad/s) and ``eta = [N, E, D, q0, q1, q2, q3]`` (m, unit quaternion).
+
+    M x_dot = -Omega6 M x + E_g S (g - w_dot) + F_a1(x) + F_c(x) + f
+    p_dot   = S^T v_a + v_w,        q_dot = 1/2 Q(q) [0; omega]
+
+Air density ``rho(h)`` (ISA) is evaluated at the current altitude for buoyancy and
+aerodynamics; ``M`` (virtual masses) is frozen at the reference altitude (modeling.tex: "M is
+assumed constant or slowly varying with altitude").
+"""
+
+from typing import NamedTuple
+
+import numpy as np
+from airshipsim.jit import kernel
+
+from airshipsim.model.aerodynamics import aerodynamic_wrench
+from airshipsim.model.atmosphere import isa_density
+from airshipsim.model.frames import earth_to_body, quaternion_rate
+from airshipsim.model.kinodynamics import coupling_correction, gravity_wrench, omega6_M_x, position_rate
+
+STATE_NAMES = ("u_a", "v_a", "w_a", "p", "q", "r", "N", "E", "D", "q0", "q1", "q2", "q3")
+N_STATE = 13
+
+
+class Workspace(NamedTuple):
+    """Scratch arrays of the compiled step, allocated once per simulation."""
+
+    S: np.ndarray  # (3, 3) earth-to-body rotation
+    wrench: np.ndarray  # (6,) sum of the right-hand side terms
+    term: np.ndarray  # (6,) one term
+    g_eff: np.ndarray  # (3,) apparent gravity g - w_dot, NED
+    wind: np.ndarray  # (3,) wind at the stage time, NED
+    wind_rate: np.ndarray  # (3,) wind rate over the step, NED
+    k1: np.ndarray  # (13,) RK4 stages
+    k2: np.ndarray
+    k3: np.ndarray
+    k4: np.ndarray
+    X_stage: np.ndarray  # (13,)
+    B: np.ndarray  # (6, 10) actuator effectiveness
+    nu: np.ndarray  # (10,) virtual actuator inputs
+    f_stage: np.ndarray  # (6,) wrench at a stage
+
+
+def make_workspace() -> Workspace:
+    return Workspace(np.zeros((3, 3)), np.zeros(6), np.zeros(6), np.zeros(3), np.zeros(3), np.zeros(3),
+                     np.zeros(N_STATE), np.zeros(N_STATE), np.zeros(N_STATE), np.zeros(N_STATE),
+                     np.zeros(N_STATE), np.zeros((6, 10)), np.zeros(10), np.zeros(6))
+
+
+@kernel
+def air_density(P, X):
+    """ISA density (kg/m^3) at the altitude ``-D`` of state ``X``."""
+    return isa_density(-X[8], P.temperature_offset)
+
+
+@kernel
+def plant_derivative(P, X, f, wind_ned, wind_rate_ned, Xdot, W):
+    """``Xdot`` (13,) of the state ``X`` under the control wrench ``f`` (6,), in the wind
+    ``wind_ned`` (m/s) changing at ``wind_rate_ned`` (m/s^2)."""
+    x = X[0:6]
+    q = X[9:13]
+    S, total, term, g_eff = W.S, W.wrench, W.term, W.g_eff
+    earth_to_body(q, S)
+    rho = air_density(P, X)
+    omega6_M_x(P.M, x, term)
+    for i in range(6):
+        total[i] = f[i] - term[i]
+    g_eff[0] = -wind_rate_ned[0]
+    g_eff[1] = -wind_rate_ned[1]
+    g_eff[2] = P.gravity - wind_rate_ned[2]
+    gravity_wrench(P.mass, P.volume, P.cg, rho, S, g_eff, term)
+    _accumulate(total, term)
+    aerodynamic_wrench(P, x, rho, term)
+    _accumulate(total, term)
+    coupling_correction(P.mass, P.cg, P.coupling, x, term)
+    _accumulate(total, term)
+    M_inv = P.M_inv
+    for i in range(6):
+        acc = 0.0
+        for j in range(6):
+            acc += M_inv[i, j] * total[j]
+        Xdot[i] = acc
+    position_rate(S, x, wind_ned, Xdot[6:9])
+    quaternion_rate(q, X[3:6], Xdot[9:13])
+
+
+@kernel
+def _accumulate(total, term):
+    for i in range(6):
+        total[i] += term[i]

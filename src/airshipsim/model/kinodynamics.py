@@ -1,0 +1,198 @@
+"""The kino-dynamic matrices of eq. ``final:aceleracao`` and the terms of
+eq. ``dinamica:airship:reformulada``: ``M x_dot = -Omega6 M x + E_g S g + F_a1 + f``.
+
+State ``x = [v_a; omega]`` (air velocity and body rates, body axes), pose
+``eta = [p; q]`` (NED position, unit quaternion).  The controller's feed-forward calls these
+very functions, so plant and model-based control share one definition of each matrix.
+
+Conventions and choices (docs/model.md):
+
+* ``Omega6 = diag(Omega3, Omega3)`` with ``Omega3 = omega x`` (the paper's definition).  The
+  hull's potential-flow (Munk) moment is therefore not produced here; it lives in ``F_a1``.
+* With the origin at the centre of volume and the CG offset by ``c``, the paper's block-diagonal
+  ``Omega6`` misses the rigid-body term ``m v_a x (c x omega)`` of the exact Newton-Euler
+  equations; :func:`coupling_correction` adds it (``PlantParams.coupling = 1``) or leaves it out
+  (``coupling = 0``, the paper literally).
+* A wind that changes in time adds ``-E_g S w_dot``: the plant uses ``E_g S (g - w_dot)``.
+"""
+
+import numpy as np
+from airshipsim.jit import kernel
+
+from airshipsim.model.frames import omega4, quaternion_matrix
+
+
+@kernel
+def omega6_M_x(M, x, out):
+    """``Omega6 M x`` with ``Omega6 = diag(omega x, omega x)`` (eq. ``dinamica:airship:reformulada``)."""
+    p, q, r = x[3], x[4], x[5]
+    for i in range(6):  # out first holds M x
+        acc = 0.0
+        for j in range(6):
+            acc += M[i, j] * x[j]
+        out[i] = acc
+    a0, a1, a2, b0, b1, b2 = out[0], out[1], out[2], out[3], out[4], out[5]
+    out[0] = q * a2 - r * a1
+    out[1] = r * a0 - p * a2
+    out[2] = p * a1 - q * a0
+    out[3] = q * b2 - r * b1
+    out[4] = r * b0 - p * b2
+    out[5] = p * b1 - q * b0
+
+
+def K_matrix(M, omega):
+    """``K = -M^-1 Omega6 M`` (6, 6), linear in ``omega`` (eq. ``final:aceleracao``).
+
+    The compiled core never forms ``K``: it needs ``M K x = -Omega6 M x`` (:func:`omega6_M_x`).
+    """
+    Omega3 = np.array([[0.0, -omega[2], omega[1]], [omega[2], 0.0, -omega[0]], [-omega[1], omega[0], 0.0]])
+    Omega6 = np.kron(np.eye(2), Omega3)
+    return -np.linalg.solve(M, Omega6 @ M)
+
+
+@kernel
+def T_matrix(q, S, out):
+    """``T = diag(S^T, 1/2 Q(q)[:, 1:4])`` (7, 6): ``eta_dot = T x + B v_w``."""
+    out[:, :] = 0.0
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = S[j, i]
+    _tangent_block(q, 0.5, False, out[3:7, 3:6])
+
+
+@kernel
+def T_pinv(q, S, out):
+    """Closed-form pseudo-inverse ``T^+ = diag(S, 2 Q(q)[:, 1:4]^T)`` (6, 7) of :func:`T_matrix`.
+
+    ``S`` is orthogonal and the last three columns of ``Q(q)`` are orthonormal for a unit ``q``,
+    so ``T^+ T = I_6`` and ``T T^+`` projects the quaternion rate onto the tangent space.
+    """
+    out[:, :] = 0.0
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = S[i, j]
+    _tangent_block(q, 2.0, True, out[3:6, 3:7])
+
+
+@kernel
+def _tangent_block(q, scale, transpose, out):
+    """``scale * Q(q)[:, 1:4]`` (4, 3), or its transpose (3, 4), written into ``out``."""
+    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
+    rows = ((-q1, -q2, -q3), (q0, -q3, q2), (q3, q0, -q1), (-q2, q1, q0))
+    for i in range(4):
+        for j in range(3):
+            if transpose:
+                out[j, i] = scale * rows[i][j]
+            else:
+                out[i, j] = scale * rows[i][j]
+
+
+def B_matrix():
+    """``B = [I_3; 0_{4x3}]`` (7, 3): the wind enters the position rate only."""
+    return np.vstack([np.eye(3), np.zeros((4, 3))])
+
+
+def C_matrix():
+    """``C`` (7, 6): ``C x = [v_a; 0; omega]`` matches ``x`` to ``Omega7`` (eq. ``final:aceleracao``)."""
+    C = np.zeros((7, 6))
+    C[0:3, 0:3] = np.eye(3)
+    C[4:7, 3:6] = np.eye(3)
+    return C
+
+
+@kernel
+def D_matrix(q, S, out):
+    """``D = diag(S^T, 1/2 Q(q))`` (7, 7)."""
+    out[:, :] = 0.0
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = S[j, i]
+    block = out[3:7, 3:7]
+    quaternion_matrix(q, block)
+    for i in range(4):
+        for j in range(4):
+            block[i, j] *= 0.5
+
+
+@kernel
+def Omega7_matrix(omega, out):
+    """``Omega7 = diag(Omega3, 1/2 Omega4)`` (7, 7)."""
+    out[:, :] = 0.0
+    out[0, 1] = -omega[2]
+    out[0, 2] = omega[1]
+    out[1, 0] = omega[2]
+    out[1, 2] = -omega[0]
+    out[2, 0] = -omega[1]
+    out[2, 1] = omega[0]
+    block = out[3:7, 3:7]
+    omega4(omega, block)
+    for i in range(4):
+        for j in range(4):
+            block[i, j] *= 0.5
+
+
+@kernel
+def D_Omega7_C_x(q, S, x, out):
+    """``D Omega7 C x = [S^T (omega x v_a); -1/4 |omega|^2 q]`` (7,), the ``T_dot x`` of
+    eq. ``final:aceleracao``, evaluated without forming the matrices."""
+    u, v, w, p, qq, r = x[0], x[1], x[2], x[3], x[4], x[5]
+    c0 = qq * w - r * v
+    c1 = r * u - p * w
+    c2 = p * v - qq * u
+    for i in range(3):
+        out[i] = S[0, i] * c0 + S[1, i] * c1 + S[2, i] * c2
+    k = -0.25 * (p * p + qq * qq + r * r)
+    for i in range(4):
+        out[3 + i] = k * q[i]
+
+
+@kernel
+def gravity_wrench(mass, volume, cg, rho, S, g_ned, out):
+    """``E_g S g`` with ``E_g = [m_w I; m C3]``, ``m_w = m - rho V`` (eq. ``dinamica:airship:reformulada``).
+
+    ``g_ned`` is the apparent gravity ``g - w_dot`` (m/s^2, NED) when the wind changes in time.
+    """
+    gb0 = S[0, 0] * g_ned[0] + S[0, 1] * g_ned[1] + S[0, 2] * g_ned[2]
+    gb1 = S[1, 0] * g_ned[0] + S[1, 1] * g_ned[1] + S[1, 2] * g_ned[2]
+    gb2 = S[2, 0] * g_ned[0] + S[2, 1] * g_ned[1] + S[2, 2] * g_ned[2]
+    m_w = mass - rho * volume
+    out[0] = m_w * gb0
+    out[1] = m_w * gb1
+    out[2] = m_w * gb2
+    out[3] = mass * (cg[1] * gb2 - cg[2] * gb1)
+    out[4] = mass * (cg[2] * gb0 - cg[0] * gb2)
+    out[5] = mass * (cg[0] * gb1 - cg[1] * gb0)
+
+
+@kernel
+def coupling_correction(mass, cg, coupling, x, out):
+    """Rigid-body term ``F_c = [0; m v_a x (c x omega)]`` missing from the block-diagonal Omega6.
+
+    Newton-Euler about the CV gives ``-omega x J omega - m c x (omega x v_a)`` in the moment
+    equation; ``-Omega3 (m c x v_a + J omega)`` differs from it by exactly ``m v_a x (c x omega)``
+    (Jacobi identity).  ``coupling`` scales it (1 exact, 0 the paper's form).
+    """
+    cw0 = cg[1] * x[5] - cg[2] * x[4]
+    cw1 = cg[2] * x[3] - cg[0] * x[5]
+    cw2 = cg[0] * x[4] - cg[1] * x[3]
+    k = coupling * mass
+    out[0] = 0.0
+    out[1] = 0.0
+    out[2] = 0.0
+    out[3] = k * (x[1] * cw2 - x[2] * cw1)
+    out[4] = k * (x[2] * cw0 - x[0] * cw2)
+    out[5] = k * (x[0] * cw1 - x[1] * cw0)
+
+
+@kernel
+def position_rate(S, v_a, w_ned, out):
+    """``p_dot = S^T v_a + v_w`` (eq. ``final:aceleracao``, first three rows of ``T x + B v_w``)."""
+    for i in range(3):
+        out[i] = S[0, i] * v_a[0] + S[1, i] * v_a[1] + S[2, i] * v_a[2] + w_ned[i]
+
+
+def kinetic_energy(M, x):
+    """``1/2 x^T M x`` (J) of the airship and its virtual masses."""
+    return 0.5 * float(x @ M @ x)
+
+

@@ -1,0 +1,1 @@
+"""Simulation: the compiled integrator and the Python facades around it."""

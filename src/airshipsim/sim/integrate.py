@@ -1,0 +1,130 @@
+"""Fixed-step RK4 integration of the plant (compiled), and a ``solve_ivp`` reference.
+
+Inputs are held over a step (zero-order hold).  The wind is given at the step boundaries and
+varies linearly inside a step, so its rate is constant over the step and the wind-rate term of
+the dynamics is consistent with the kinematics.  The quaternion is renormalised after every
+step.  In *wrench mode* the held input is the wrench ``f``; in *actuator mode* it is the
+actuator vector ``u``, and ``f(u, x)`` is re-evaluated at each stage (the tail-surface forces
+depend on the airspeed).
+"""
+
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from airshipsim.jit import entry, kernel
+from airshipsim.model.dynamics import N_STATE, air_density, make_workspace, plant_derivative
+from airshipsim.model.frames import normalize_quaternion
+from airshipsim.model.propulsion import actuator_wrench
+
+WRENCH_MODE, ACTUATOR_MODE = 0, 1
+MODES = {"wrench": WRENCH_MODE, "actuator": ACTUATOR_MODE}
+
+
+@kernel
+def held_input_derivative(P, X, held, mode, wind, wind_rate, Xdot, W):
+    """Plant derivative with the held input: the wrench itself, or ``f(u, x)`` in actuator mode."""
+    if mode == ACTUATOR_MODE:
+        actuator_wrench(P, X[0:6], air_density(P, X), held, W.B, W.nu, W.f_stage)
+        plant_derivative(P, X, W.f_stage, wind, wind_rate, Xdot, W)
+    else:
+        plant_derivative(P, X, held, wind, wind_rate, Xdot, W)
+
+
+@kernel
+def _stage(P, X, held, mode, wind0, wind1, frac, dt, Xdot, W):
+    for i in range(3):
+        W.wind[i] = wind0[i] + frac * (wind1[i] - wind0[i])
+        W.wind_rate[i] = (wind1[i] - wind0[i]) / dt
+    held_input_derivative(P, X, held, mode, W.wind, W.wind_rate, Xdot, W)
+
+
+@kernel
+def rk4_step(P, X, held, mode, wind0, wind1, dt, W):
+    """Advance ``X`` in place by one RK4 step of ``dt`` seconds (wind ``wind0 -> wind1``)."""
+    Xs = W.X_stage
+    _stage(P, X, held, mode, wind0, wind1, 0.0, dt, W.k1, W)
+    for i in range(N_STATE):
+        Xs[i] = X[i] + 0.5 * dt * W.k1[i]
+    _stage(P, Xs, held, mode, wind0, wind1, 0.5, dt, W.k2, W)
+    for i in range(N_STATE):
+        Xs[i] = X[i] + 0.5 * dt * W.k2[i]
+    _stage(P, Xs, held, mode, wind0, wind1, 0.5, dt, W.k3, W)
+    for i in range(N_STATE):
+        Xs[i] = X[i] + dt * W.k3[i]
+    _stage(P, Xs, held, mode, wind0, wind1, 1.0, dt, W.k4, W)
+    for i in range(N_STATE):
+        X[i] += dt / 6.0 * (W.k1[i] + 2.0 * W.k2[i] + 2.0 * W.k3[i] + W.k4[i])
+    normalize_quaternion(X[9:13])
+
+
+@kernel
+def is_diverged(X, max_airspeed, max_rate):
+    """True if ``X`` is not finite or its airspeed or body rate exceeds the given bounds."""
+    for i in range(N_STATE):
+        if not math.isfinite(X[i]):
+            return True
+    V2 = X[0] * X[0] + X[1] * X[1] + X[2] * X[2]
+    w2 = X[3] * X[3] + X[4] * X[4] + X[5] * X[5]
+    return V2 > max_airspeed * max_airspeed or w2 > max_rate * max_rate
+
+
+@kernel
+def copy_into(source, target):
+    """``target[:] = source`` element by element (no temporary)."""
+    for i in range(source.shape[0]):
+        target[i] = source[i]
+
+
+@kernel
+def lag_step(y, command, low, high, tau, dt):
+    """Saturate ``command`` to ``[low, high]`` and advance the first-order lag ``y`` in place,
+    exactly: ``y <- c + exp(-dt/tau) (y - c)`` (physics.md 1.3).  ``tau = 0`` means no lag."""
+    for i in range(y.shape[0]):
+        c = min(max(command[i], low[i]), high[i])
+        if tau[i] > 0.0:
+            y[i] = c + math.exp(-dt / tau[i]) * (y[i] - c)
+        else:
+            y[i] = c
+
+
+@entry
+def fly_open_loop(P, X, commands, mode, lagged, low, high, tau, wind, dt, X_out, applied_out,
+                  max_airspeed, max_rate, W):
+    """Fly ``len(commands)`` steps with the given input history (wrench or actuator).
+
+    Each command passes saturation ``[low, high]`` and the lag ``tau`` (state ``lagged``) and
+    is held over its step.  ``wind`` has one row per step boundary.  ``X_out[k]`` is the state
+    at step ``k``, ``applied_out[k]`` the input applied from step ``k``.  Returns the number of
+    steps completed: fewer than requested if the state diverged.
+    """
+    n = commands.shape[0]
+    copy_into(X, X_out[0])
+    for k in range(n):
+        lag_step(lagged, commands[k], low, high, tau, dt)
+        copy_into(lagged, applied_out[k])
+        rk4_step(P, X, lagged, mode, wind[k], wind[k + 1], dt, W)
+        copy_into(X, X_out[k + 1])
+        if is_diverged(X, max_airspeed, max_rate):
+            return k + 1
+    return n
+
+
+def reference_solution(P, X0, held, mode, wind_ned, t_end, rtol=1e-10, atol=1e-10, t_eval=None):
+    """Integrate the same right-hand side with ``solve_ivp`` (RK45) under a constant input and wind.
+
+    The quaternion is not renormalised (the exact flow keeps its norm).  Returns the
+    ``OdeResult`` of scipy.
+    """
+    W = make_workspace()
+    zero_rate = np.zeros(3)
+    wind = np.asarray(wind_ned, dtype=float)
+
+    def rhs(_t, X):
+        Xdot = np.empty(N_STATE)
+        held_input_derivative(P, X, held, mode, wind, zero_rate, Xdot, W)
+        return Xdot
+
+    return solve_ivp(rhs, (0.0, t_end), np.asarray(X0, dtype=float), method="RK45",
+                     rtol=rtol, atol=atol, t_eval=t_eval)
