@@ -13,7 +13,8 @@ except PackageNotFoundError:  # running from a source tree without installation
     __version__ = "0.0.0+unknown"
 
 from airshipsim.model.airship import Airship, load_airship  # noqa: E402
-# analysis imports added below
+from airshipsim.analysis.trim import trim  # noqa: E402
+from airshipsim.analysis.linearize import linearize  # noqa: E402
 
 
 __all__ = ["Airship", "load_airship", "trim", "linearize", "__version__"]

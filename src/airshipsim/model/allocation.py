@@ -3,7 +3,7 @@
 Thrust-vector decomposition (:mod:`airshipsim.model.propulsion`) makes the wrench linear in the
 virtual inputs ``nu``; a weighted least-squares problem with bounds (Haerkegaard, CDC 2002)
 
-    min ||W_v (B G nu_g - f)||^2 + gamma ||nu_g||^2   s.t.  nu_min <= nu_g <= nu_max
+    min ||W_v (B G nu_g - f)||^2 + gamma ||nu_g / nu_max||^2   s.t.  nu_min <= nu_g <= nu_max
 
 is solved by a compiled active-set method (:func:`bounded_least_squares`), tested against
 ``scipy.optimize.lsq_linear``.  ``G`` expands the grouped inputs of the differential-thrust
@@ -138,7 +138,7 @@ def bounded_least_squares(A, b, lower, upper, x, max_iter=100):
                 grad = -c[i]
                 for j in range(n):
                     grad += H[i, j] * x[j]
-                violation = -grad * state[i]  # at lower (-1) needs grad >= 0, at upper grad <= 0
+                violation = grad * state[i]  # at lower (-1) needs grad >= 0, at upper grad <= 0
                 if violation > worst:
                     worst, worst_i = violation, i
         if worst_i < 0:
@@ -151,7 +151,8 @@ def bounded_least_squares(A, b, lower, upper, x, max_iter=100):
 def allocate(P, x, rho, f_desired, G, weights, gamma, lower, upper, B, u_out):
     """Actuators ``u_out`` (10,) for the desired wrench; returns the allocation error (6,).
 
-    ``weights`` (6,) weigh the wrench axes (W_v), ``gamma`` penalises the grouped inputs;
+    ``weights`` (6,) weigh the wrench axes (W_v), ``gamma`` penalises the grouped inputs
+    relative to their range (a radian of tail surface against a newton of thrust);
     ``B`` (6, 10) is scratch for the effectiveness matrix at the state ``x``.
     """
     effectiveness_matrix(P, x, rho, B)
@@ -165,7 +166,7 @@ def allocate(P, x, rho, f_desired, G, weights, gamma, lower, upper, B, u_out):
         rhs[i] = weights[i] * f_desired[i]
     root_gamma = math.sqrt(gamma)
     for j in range(ng):
-        A[6 + j, j] = root_gamma
+        A[6 + j, j] = root_gamma / upper[j]
     nu_g = np.zeros(ng)
     for j in range(ng):
         nu_g[j] = min(max(0.0, lower[j]), upper[j])

@@ -1,0 +1,97 @@
+"""Linearisation of the plant at a trim point as a python-control ``StateSpace``.
+
+States (12): ``u_a, v_a, w_a`` (m/s), ``p, q, r`` (rad/s), ``N, E, D`` (m) and ``phi, theta,
+psi`` (rad): small rotations about the body axes of the trim attitude, ``q = q_trim (x)
+[1; (phi, theta, psi)/2]`` (to first order the Euler-angle perturbations at level attitude).
+Inputs: the wrench ``Fx..Mz`` (wrench mode) or the ten actuators (actuator mode).  Jacobians
+are central differences of the compiled right-hand side.
+"""
+
+import numpy as np
+import control
+
+from airshipsim.analysis.trim import TrimPoint, trim
+from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES
+from airshipsim.model.dynamics import make_workspace
+from airshipsim.sim.integrate import MODES, held_input_derivative
+
+STATE_NAMES = ("u_a", "v_a", "w_a", "p", "q", "r", "N", "E", "D", "phi", "theta", "psi")
+
+
+def _quat_mul(a, b):
+    a0, av = a[0], a[1:]
+    b0, bv = b[0], b[1:]
+    return np.concatenate([[a0 * b0 - av @ bv], a0 * bv + b0 * av + np.cross(av, bv)])
+
+
+def _conjugate(q):
+    return np.concatenate([[q[0]], -q[1:]])
+
+
+def chart_to_state(point: TrimPoint, z: np.ndarray) -> np.ndarray:
+    """Full state (13,) of the 12 linearisation coordinates ``z`` about the trim point."""
+    X = point.X.copy()
+    X[0:9] += z[0:9]
+    dq = np.concatenate([[1.0], 0.5 * z[9:12]])
+    dq /= np.linalg.norm(dq)
+    X[9:13] = _quat_mul(point.X[9:13], dq)
+    return X
+
+
+def reduced_derivative(point: TrimPoint, z: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``z_dot`` (12,) at coordinates ``z`` and input ``trim input + v``."""
+    mode = MODES[point.mode]
+    held = (point.actuators if point.actuators is not None else point.wrench) + v
+    X = chart_to_state(point, z)
+    Xdot = np.empty(13)
+    held_input_derivative(point.airship.plant(), X, held, mode, point.wind_ned, np.zeros(3), Xdot,
+                          make_workspace())
+    q_delta = _quat_mul(_conjugate(point.X[9:13]), X[9:13])
+    q_delta_dot = _quat_mul(_conjugate(point.X[9:13]), Xdot[9:13])
+    # chart: z_rot = 2 vec(q_delta) / q_delta0  (exact inverse of chart_to_state)
+    s0, sv = q_delta[0], q_delta[1:]
+    rot_dot = 2.0 * (q_delta_dot[1:] * s0 - sv * q_delta_dot[0]) / s0**2
+    return np.concatenate([Xdot[0:9], rot_dot])
+
+
+def jacobians(point: TrimPoint, step: float = 1e-6):
+    """``(A, B)`` of ``z_dot = A z + B v`` by central differences."""
+    n_in = 10 if point.mode == "actuator" else 6
+    z0, v0 = np.zeros(12), np.zeros(n_in)
+    A = np.empty((12, 12))
+    B = np.empty((12, n_in))
+    for j in range(12):
+        dz = np.zeros(12)
+        dz[j] = step
+        A[:, j] = (reduced_derivative(point, z0 + dz, v0) - reduced_derivative(point, z0 - dz, v0)) / (2 * step)
+    for j in range(n_in):
+        dv = np.zeros(n_in)
+        dv[j] = step
+        B[:, j] = (reduced_derivative(point, z0, v0 + dv) - reduced_derivative(point, z0, v0 - dv)) / (2 * step)
+    return A, B
+
+
+def linearize(airspeed: float | None = 5.0, wind_speed: float = 0.0, wind_from_deg: float = 0.0,
+              mode: str = "wrench", altitude: float | None = None, airship=None,
+              configuration: str = "independent", wind: float | None = None) -> control.StateSpace:
+    """Linear model at the trim point of :func:`airshipsim.trim` (same keywords).
+
+    ``wind`` is a synonym of ``wind_speed``; ``airspeed=None`` linearises the hover in that wind.
+    The returned system carries the trim point as ``sys.trim``.
+    """
+    if wind is not None:
+        wind_speed = wind
+    point = trim(airspeed=airspeed, wind_speed=wind_speed, wind_from_deg=wind_from_deg,
+                 altitude=altitude, mode=mode, airship=airship, configuration=configuration)
+    return linearize_at(point)
+
+
+def linearize_at(point: TrimPoint) -> control.StateSpace:
+    """Linear model at a given trim point, states and inputs labelled."""
+    A, B = jacobians(point)
+    inputs = ACTUATOR_NAMES if point.mode == "actuator" else WRENCH_NAMES
+    sys = control.ss(A, B, np.eye(12), np.zeros((12, B.shape[1])), states=list(STATE_NAMES),
+                     inputs=list(inputs), outputs=list(STATE_NAMES),
+                     name=f"{point.airship.name}_{point.airspeed:.2f}mps_{point.mode}".replace(".", "p"))
+    sys.trim = point
+    return sys

@@ -1,0 +1,89 @@
+"""The airship's modes from the eigenvalues of the linearised plant over an airspeed range.
+
+Each eigenvalue is named after the coordinates that dominate its eigenvector, with velocities
+scaled by 1 m/s, rates and angles by 0.1 rad/s and 0.1 rad (positions N, E are neutral and
+left out): ``roll pendulum`` (phi, p), ``pitch pendulum`` (theta, q), ``surge`` (u_a),
+``heave`` (w_a, and the climb rate ``|lambda| D``: this includes the slow buoyancy oscillation
+from the density gradient), ``sway`` (v_a) and ``yaw`` (psi, r).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from airshipsim.analysis.linearize import STATE_NAMES, linearize
+
+_SCALE = dict(u_a=1.0, v_a=1.0, w_a=1.0, p=0.1, q=0.1, r=0.1, N=np.inf, E=np.inf, D=1.0,
+              phi=0.1, theta=0.1, psi=0.1)  # D is weighed by |lambda|: the climb rate it implies
+_GROUPS = {"roll pendulum": ("phi", "p"), "pitch pendulum": ("theta", "q"), "surge": ("u_a",),
+           "heave": ("w_a", "D"), "sway": ("v_a",), "yaw": ("psi", "r")}
+
+
+@dataclass(frozen=True)
+class Mode:
+    airspeed: float  # m/s
+    name: str
+    eigenvalue: complex  # 1/s
+
+    @property
+    def period(self) -> float:
+        """Period (s) of an oscillatory mode, ``inf`` for a real one."""
+        return 2 * np.pi / abs(self.eigenvalue.imag) if self.eigenvalue.imag != 0 else np.inf
+
+    @property
+    def damping(self) -> float:
+        """Damping ratio (negative for an unstable mode)."""
+        return -self.eigenvalue.real / abs(self.eigenvalue) if self.eigenvalue != 0 else 0.0
+
+    @property
+    def time_constant(self) -> float:
+        """``1/|Re(lambda)|`` (s)."""
+        return 1.0 / abs(self.eigenvalue.real) if self.eigenvalue.real != 0 else np.inf
+
+
+def classify(sys, airspeed: float, tolerance: float = 1e-6) -> list[Mode]:
+    """Named modes of a linearised plant (one per eigenvalue pair, neutral ones skipped)."""
+    values, vectors = np.linalg.eig(sys.A)
+    scale = np.array([_SCALE[name] for name in STATE_NAMES])
+    modes = []
+    for value, vector in zip(values, vectors.T):
+        if abs(value) < tolerance or value.imag < 0:
+            continue
+        weight = np.abs(vector) / scale
+        weight[STATE_NAMES.index("D")] *= abs(value)
+        score = {name: sum(weight[STATE_NAMES.index(s)] ** 2 for s in states) for name, states in _GROUPS.items()}
+        modes.append(Mode(airspeed, max(score, key=score.get), complex(value)))
+    return sorted(modes, key=lambda m: (m.name, abs(m.eigenvalue)))
+
+
+def mode_table(airspeeds=np.arange(0.0, 15.01, 1.0), **trim_options) -> list[Mode]:
+    """Modes at each airspeed (m/s) of the given range, in wrench mode unless told otherwise."""
+    table = []
+    for V in airspeeds:
+        table.extend(classify(linearize(airspeed=float(V), **trim_options), float(V)))
+    return table
+
+
+def plot_modes(table: list[Mode], path):
+    """Real part and frequency of every named mode against airspeed, saved to ``path``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (ax_re, ax_im) = plt.subplots(2, 1, figsize=(7.0, 6.0), sharex=True, constrained_layout=True)
+    names = sorted({m.name for m in table})
+    for colour, name in zip(plt.cm.tab10.colors, names):
+        ms = [m for m in table if m.name == name]
+        V = [m.airspeed for m in ms]
+        ax_re.plot(V, [m.eigenvalue.real for m in ms], "o", color=colour, label=name, ms=4)
+        ax_im.plot(V, [abs(m.eigenvalue.imag) for m in ms], "o", color=colour, ms=4)
+    ax_re.axhline(0.0, color="k", lw=0.8)
+    ax_re.set_ylabel("Re(lambda) (1/s)")
+    ax_im.set_ylabel("|Im(lambda)| (rad/s)")
+    ax_im.set_xlabel("airspeed V_t (m/s)")
+    ax_re.legend(ncol=3, fontsize=8)
+    ax_re.set_title("NOAMAY open-loop modes (linearised, level flight into the wind)")
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    return path

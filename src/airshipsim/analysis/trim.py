@@ -1,0 +1,108 @@
+"""Trim: steady level flight at a given airspeed, or hover in a given wind.
+
+The airship flies with its nose into the wind (heading = direction the wind blows from), wings
+level, at constant altitude, with zero body rates.  Ground speed is ``airspeed - wind speed``
+along the heading; ``airspeed=None`` means hover (airspeed = wind speed, ground speed 0).
+
+* wrench mode: the attitude is level and the wrench is ``f = Omega6 M x - E_g S g - F_a1 - F_c``
+  (eq. ``dinamica:airship:reformulada`` with ``x_dot = 0``);
+* actuator mode: the pitch attitude and the actuators are solved together: for a pitch
+  ``theta`` the required wrench is allocated (:mod:`airshipsim.model.allocation`), and
+  ``theta`` minimises the allocation error, then the actuator effort relative to its range.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from airshipsim.model.airship import Airship, load_airship
+from airshipsim.model.allocation import allocate, grouped_bounds, grouping_matrix
+from airshipsim.model.dynamics import air_density, make_workspace, plant_derivative
+from airshipsim.model.frames import quaternion_from_euler
+from airshipsim.model.propulsion import actuator_wrench
+from airshipsim.wind.mean import wind_vector
+
+ALLOCATION_GAMMA = 1e-9  # regularisation of the allocation at trim (keeps the residual < 1e-8 N)
+
+
+@dataclass(frozen=True)
+class TrimPoint:
+    """A trimmed flight condition."""
+
+    airship: Airship
+    mode: str  # "wrench" or "actuator"
+    X: np.ndarray  # (13,) state
+    wrench: np.ndarray  # (6,) f acting at trim, N and N m
+    actuators: np.ndarray | None  # (10,) u in actuator mode
+    wind_ned: np.ndarray  # (3,) m/s
+    residual: float  # max |x_dot| at trim, m/s^2 and rad/s^2
+
+    @property
+    def airspeed(self) -> float:
+        return float(np.linalg.norm(self.X[0:3]))
+
+
+def _state(airspeed, theta, psi, altitude):
+    X = np.zeros(13)
+    X[0] = airspeed * math.cos(theta)
+    X[2] = airspeed * math.sin(theta)  # level flight path: alpha = theta
+    X[8] = -altitude
+    X[9:13] = quaternion_from_euler(0.0, theta, psi)
+    return X
+
+
+def required_wrench(P, X, wind_ned):
+    """Wrench ``f`` that makes ``x_dot = 0`` at state ``X`` in a constant wind."""
+    W = make_workspace()
+    Xdot = np.empty(13)
+    plant_derivative(P, X, np.zeros(6), wind_ned, np.zeros(3), Xdot, W)
+    return -(P.M @ Xdot[0:6])
+
+
+def _residual(P, X, f, wind_ned):
+    Xdot = np.empty(13)
+    plant_derivative(P, X, f, wind_ned, np.zeros(3), Xdot, make_workspace())
+    return float(np.abs(Xdot[0:6]).max())
+
+
+def trim(airspeed: float | None = None, wind_speed: float = 0.0, wind_from_deg: float = 0.0,
+         altitude: float | None = None, mode: str = "wrench", airship: Airship | None = None,
+         configuration: str = "independent") -> TrimPoint:
+    """Trim the airship; see the module docstring for the flight condition."""
+    airship = airship or load_airship()
+    P = airship.plant()
+    altitude = airship.reference_altitude if altitude is None else altitude
+    V = wind_speed if airspeed is None else airspeed
+    if V < 0 or wind_speed < 0:
+        raise ValueError("airspeed and wind speed must be non-negative")
+    wind = wind_vector(wind_speed, wind_from_deg)
+    psi = math.radians(wind_from_deg)
+    if mode == "wrench":
+        X = _state(V, 0.0, psi, altitude)
+        f = required_wrench(P, X, wind)
+        return TrimPoint(airship, mode, X, f, None, wind, _residual(P, X, f, wind))
+    if mode != "actuator":
+        raise ValueError(f"mode must be 'wrench' or 'actuator', got {mode!r}")
+    G = grouping_matrix(configuration)
+    lower, upper = grouped_bounds(P, G)
+    scratch = np.zeros((6, 10))
+
+    def allocated(theta):
+        X = _state(V, theta, psi, altitude)
+        u = np.zeros(10)
+        error = allocate(P, X[0:6], air_density(P, X), required_wrench(P, X, wind), G, np.ones(6),
+                         ALLOCATION_GAMMA, lower, upper, scratch, u)
+        return X, u, error
+
+    def cost(theta):
+        _, u, error = allocated(theta)
+        effort = np.concatenate([u[0:2] / P.u_max[0:2], u[2:6] / P.u_max[2:6]])
+        return float(error @ error) + 1e-6 * float(effort @ effort)
+
+    theta = minimize_scalar(cost, bounds=(-0.3, 0.3), method="bounded", options={"xatol": 1e-10}).x
+    X, u, _ = allocated(theta)
+    f = np.empty(6)
+    actuator_wrench(P, X[0:6], air_density(P, X), u, scratch, np.zeros(10), f)
+    return TrimPoint(airship, mode, X, f, u, wind, _residual(P, X, f, wind))

@@ -1,0 +1,89 @@
+"""Open-loop flight: the compiled plant driven by a given input history (Python facade)."""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from airshipsim.model.airship import Airship, load_airship
+from airshipsim.model.dynamics import STATE_NAMES, make_workspace
+from airshipsim.model.frames import earth_to_body, quaternion_from_euler
+from airshipsim.sim.integrate import MODES, fly_open_loop
+
+MAX_AIRSPEED = 100.0  # m/s: beyond this the state is declared diverged
+MAX_RATE = 20.0  # rad/s
+
+
+def initial_state(N=0.0, E=0.0, altitude=50.0, phi=0.0, theta=0.0, psi=0.0,
+                  ground_velocity_ned=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0), wind_ned=(0.0, 0.0, 0.0)):
+    """State (13,) from position (m), Euler angles (rad), ground velocity and wind (m/s, NED).
+
+    The air velocity is ``v_a = S (v_g - v_w)`` (modeling.tex: ``v = v_a + S v_w``).
+    """
+    X = np.zeros(13)
+    q = quaternion_from_euler(phi, theta, psi)
+    S = np.empty((3, 3))
+    earth_to_body(q, S)
+    X[0:3] = S @ (np.asarray(ground_velocity_ned, float) - np.asarray(wind_ned, float))
+    X[3:6] = omega
+    X[6:9] = (N, E, -altitude)
+    X[9:13] = q
+    return X
+
+
+@dataclass
+class OpenLoopFlight:
+    """What an open-loop flight computed: ``t`` (s), states ``X`` and applied inputs."""
+
+    t: np.ndarray
+    X: np.ndarray
+    applied: np.ndarray
+    completed: bool
+    message: str
+
+    def state(self, name: str) -> np.ndarray:
+        return self.X[:, STATE_NAMES.index(name)]
+
+
+def divergence_message(t: float, X: np.ndarray) -> str:
+    """Human message naming the time and the state at which a flight diverged."""
+    named = ", ".join(f"{n}={v:.4g}" for n, v in zip(STATE_NAMES, X))
+    return f"simulation diverged at t = {t:.2f} s; state: {named}"
+
+
+def fly(X0, commands, dt: float = 0.01, mode: str = "wrench", wind_ned=None, airship: Airship | None = None,
+        lag: bool = True, saturate: bool = True, initial_input=None) -> OpenLoopFlight:
+    """Fly the plant from ``X0`` under ``commands`` (one row per step: wrench (6) or actuators
+    (10)), in the wind ``wind_ned`` (one row per step boundary, or one constant vector).
+
+    Commands pass the saturation (wrench limits or actuator ranges) and the first-order lag
+    unless ``saturate`` / ``lag`` is False; the lag starts at ``initial_input`` (default: the
+    first command, a steady start).  A diverging flight stops early and keeps what it
+    computed; ``completed`` and ``message`` say so.
+    """
+    airship = airship or load_airship()
+    P = airship.plant()
+    commands = np.ascontiguousarray(commands, dtype=float)
+    n = commands.shape[0]
+    wind = np.zeros((n + 1, 3)) if wind_ned is None else np.asarray(wind_ned, dtype=float)
+    if wind.ndim == 1:
+        wind = np.tile(wind, (n + 1, 1))
+    if mode == "wrench":
+        low, high, tau = -P.wrench_max, P.wrench_max, P.wrench_tau
+    else:
+        low, high, tau = P.u_min, P.u_max, P.actuator_tau
+    if not saturate:
+        low, high = np.full_like(low, -math.inf), np.full_like(high, math.inf)
+    if not lag:
+        tau = np.zeros_like(tau)
+    start = commands[0] if initial_input is None else np.asarray(initial_input, dtype=float)
+    lagged = np.clip(start, low, high)
+    X = np.array(X0, dtype=float)
+    X_out = np.zeros((n + 1, 13))
+    applied = np.zeros((n, commands.shape[1]))
+    done = fly_open_loop(P, X, commands, MODES[mode], lagged, low, high, tau, wind, dt, X_out, applied,
+                         MAX_AIRSPEED, MAX_RATE, make_workspace())
+    t = dt * np.arange(done + 1)
+    completed = done == n
+    message = "completed" if completed else divergence_message(t[-1], X_out[done])
+    return OpenLoopFlight(t, X_out[: done + 1], applied[:done], completed, message)

@@ -1,0 +1,99 @@
+"""Parameter file, derived quantities, atmosphere and the user-facing errors."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from airshipsim.io.errors import InputError
+from airshipsim.model.added_mass import lamb_factors
+from airshipsim.model.airship import default_airship_path, load_airship
+from airshipsim.model.atmosphere import isa_density
+
+
+EQUAL_VOLUME_FINENESS = 5.5 / np.sqrt(3 * 40.0 / (4 * np.pi * 5.5))  # 4.17, the bundled hull
+
+
+@pytest.mark.parametrize("f, k1, k2, kr", [(3, 0.1220, 0.8039, 0.4657), (4, 0.0816, 0.8598, 0.6079),
+                                           (EQUAL_VOLUME_FINENESS, 0.0767, 0.8669, 0.6268),
+                                           (11 / 2.55, 0.0732, 0.8723, 0.6410),
+                                           (5, 0.0591, 0.8943, 0.6999), (6, 0.0452, 0.9171, 0.7623)])
+def test_lamb_factors_match_the_table(f, k1, k2, kr):
+    k = lamb_factors(f)
+    assert (round(k.k1, 4), round(k.k2, 4), round(k.k_rot, 4)) == (k1, k2, kr)
+
+
+@pytest.mark.parametrize("h, rho", [(0.0, 1.2250), (100.0, 1.2133), (300.0, 1.1901), (1000.0, 1.1116)])
+def test_isa_density_matches_the_table(h, rho):
+    assert isa_density(h, 0.0) == pytest.approx(rho, abs=6e-5)
+
+
+def test_noamay_is_slightly_heavy_with_cg_below_cv(airship):
+    assert 0.5 < airship.weighting_mass < 2.0
+    assert airship.cg[2] > 0.5 and abs(airship.cg[0]) < 1e-12 and abs(airship.cg[1]) < 1e-12
+    assert airship.semi_axes[0] == pytest.approx(5.5)
+    assert 4 / 3 * np.pi * airship.semi_axes[0] * airship.semi_axes[1] ** 2 == pytest.approx(40.0)
+    M = airship.M
+    np.testing.assert_allclose(M, M.T, atol=1e-12)
+    assert np.linalg.eigvalsh(M).min() > 0
+    assert airship.virtual.m_y / (airship.rho_ref * airship.volume) == pytest.approx(lamb_factors(5.5 / airship.semi_axes[1]).k2)
+
+
+def test_every_number_in_the_bundled_file_has_a_source():
+    import tomllib
+
+    data = tomllib.loads(default_airship_path().read_text())
+
+    def leaves(node, path=""):
+        if isinstance(node, dict):
+            if "value" in node:
+                yield path, node
+            else:
+                for key, child in node.items():
+                    yield from leaves(child, f"{path}.{key}" if path else key)
+        elif isinstance(node, list):
+            for i, child in enumerate(node):
+                yield from leaves(child, f"{path}[{i}]")
+
+    found = list(leaves(data))
+    assert len(found) > 25
+    for path, leaf in found:
+        assert len(leaf.get("source", "")) > 10, path
+        assert "unit" in leaf, path
+
+
+def _write(tmp_path, text):
+    path = tmp_path / "ship.toml"
+    path.write_text(text)
+    return path
+
+
+def test_missing_source_names_the_file_and_the_key(tmp_path):
+    text = default_airship_path().read_text().replace(
+        'volume = { value = 40.0, unit = "m^3", source = "paper, modeling.tex: 40 m^3 volume" }',
+        'volume = { value = 40.0, unit = "m^3" }')
+    path = _write(tmp_path, text)
+    with pytest.raises(InputError) as err:
+        load_airship(path)
+    assert str(path) in str(err.value) and "hull.volume.source" in str(err.value)
+
+
+def test_negative_value_is_refused(tmp_path):
+    text = default_airship_path().read_text().replace("value = 11.0,", "value = -11.0,")
+    with pytest.raises(InputError, match="hull.length.value"):
+        load_airship(_write(tmp_path, text))
+
+
+def test_cli_reports_a_bad_file_without_a_traceback(tmp_path):
+    path = _write(tmp_path, "name = 'broken'\n[hull\n")
+    run = subprocess.run([sys.executable, "-m", "airshipsim.cli", "trim", "--airship", str(path)],
+                         capture_output=True, text=True)
+    assert run.returncode == 2
+    assert str(path) in run.stderr and "Traceback" not in run.stderr
+
+
+def test_another_airship_is_another_file(tmp_path):
+    text = default_airship_path().read_text().replace('value = 22.0, unit = "kg"', 'value = 32.0, unit = "kg"')
+    heavy = load_airship(_write(tmp_path, text))
+    assert heavy.weighting_mass == pytest.approx(load_airship().weighting_mass + 10.0)

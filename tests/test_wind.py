@@ -1,0 +1,61 @@
+"""Mean wind, wind shift and Dryden turbulence (MIL-F-8785C)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from airshipsim.wind import DrydenTurbulence, MeanWind, WindShift, mil_8785c_intensities, mil_8785c_scale_lengths, wind_vector
+
+
+def test_wind_from_the_north_blows_south():
+    np.testing.assert_allclose(wind_vector(2.0, 0.0), [-2.0, 0.0, 0.0], atol=1e-15)
+    np.testing.assert_allclose(wind_vector(2.0, 90.0), [0.0, -2.0, 0.0], atol=1e-15)
+
+
+def test_wind_shift_ramps_speed_and_turns_the_short_way():
+    wind = MeanWind(2.0, 350.0, WindShift(time=10.0, speed=4.0, from_deg=10.0, duration=4.0))
+    before, middle, after = wind.sample(np.array([5.0, 12.0, 20.0]))
+    np.testing.assert_allclose(before, wind_vector(2.0, 350.0))
+    np.testing.assert_allclose(middle, wind_vector(3.0, 0.0), atol=1e-12)
+    np.testing.assert_allclose(after, wind_vector(4.0, 10.0), atol=1e-12)
+    step = MeanWind(1.0, 0.0, WindShift(time=1.0, speed=3.0, from_deg=90.0))
+    np.testing.assert_allclose(step.sample(np.array([0.99, 1.0])), [wind_vector(1, 0), wind_vector(3, 90)], atol=1e-12)
+
+
+def test_scale_lengths_and_intensities_match_the_table():
+    L_u, L_v, L_w = mil_8785c_scale_lengths(100.0)
+    assert (round(L_u), round(L_v), round(L_w)) == (263, 263, 100)
+    assert round(mil_8785c_scale_lengths(50.0)[0]) == 202
+    s_u, _, s_w = mil_8785c_intensities(100.0, 15.4)
+    assert (round(s_u, 2), round(s_w, 2)) == (2.13, 1.54)
+
+
+def _autocorrelation(x, lag):
+    x = x - x.mean()
+    return float(np.mean(x[:-lag] * x[lag:]) / np.mean(x * x))
+
+
+def test_dryden_variance_and_correlation_within_statistical_bounds():
+    """Seeded long run: variance sigma^2 and the Dryden autocorrelations
+    R_u(tau) = exp(-V tau / L), R_v(tau) = (1 - V tau / 2L) exp(-V tau / L)."""
+    V, dt, n = 20.0, 0.05, 400_000
+    turbulence = DrydenTurbulence((1.0, 0.7, 0.5), (200.0, 200.0, 50.0), V)
+    gusts = turbulence.sample(n, dt, np.random.default_rng(7), mean_from_deg=180.0)  # frame = NED
+    u, v, w = gusts[:, 0], gusts[:, 1], gusts[:, 2]
+    T = n * dt
+    for series, sigma, L in ((u, 1.0, 200.0), (v, 0.7, 200.0), (w, 0.5, 50.0)):
+        bound = 4 * math.sqrt(2 * L / V / T)  # four standard errors of the sample variance
+        assert series.var() == pytest.approx(sigma**2, rel=bound)
+    lag = int(round(200.0 / V / dt))
+    assert _autocorrelation(u, lag) == pytest.approx(math.exp(-1.0), abs=0.05)
+    assert _autocorrelation(v, lag) == pytest.approx(0.5 * math.exp(-1.0), abs=0.05)
+
+
+def test_same_seed_gives_identical_gusts_and_a_floor_for_hover():
+    turbulence = DrydenTurbulence.at_altitude(50.0, sigma=1.0, convection_speed=0.0)
+    assert turbulence.speed == 2.0
+    a = turbulence.sample(1000, 0.01, np.random.default_rng(5))
+    b = turbulence.sample(1000, 0.01, np.random.default_rng(5))
+    c = turbulence.sample(1000, 0.01, np.random.default_rng(6))
+    assert np.array_equal(a, b) and not np.array_equal(a, c)
