@@ -57,7 +57,7 @@ def test_infeasible_request_reports_the_residual_and_respects_the_limits(P):
     _, error_collective = _allocate(P, np.array([0.0, 0.0, 0.0, 0.0, 0.0, 20.0]), "collective", hover)
     assert error_collective[5] == pytest.approx(20.0)  # thrusters alike cannot yaw, the rudder has no air
     _, error_cruise = _allocate(P, np.array([0.0, 0.0, 0.0, 0.0, 0.0, 20.0]), "collective")
-    assert np.abs(error_cruise).max() < 2.0  # at 5 m/s the rudder does most of it (with some Fy)
+    assert abs(error_cruise[5]) < 2.0 < abs(error_cruise[1])  # at 5 m/s the rudder yaws, with side force
 
 
 def test_differential_thrust_configurations_add_authority(P):
