@@ -50,6 +50,12 @@ def _trim(args):
             print(f"  {name:8s} {value:10.4f}")
 
 
+def _airship(args):
+    from airshipsim.model.airship import derived_table, load_airship
+
+    print(derived_table(load_airship(args.airship)))
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="airshipsim", description=__doc__.strip() + " " +
                                      "Robotic-airship simulation and unified BS/SMC/BSMC control.")
@@ -63,6 +69,10 @@ def build_parser() -> argparse.ArgumentParser:
     modes.add_argument("--mode", choices=("wrench", "actuator"), default="wrench")
     modes.add_argument("--airship", help="airship parameter file (default: bundled NOAMAY)")
     modes.set_defaults(run=_modes)
+
+    ship = sub.add_parser("airship", help="print the airship's derived quantities (mass, CG, inertia, M, ...)")
+    ship.add_argument("--airship", help="airship parameter file (default: bundled NOAMAY)")
+    ship.set_defaults(run=_airship)
 
     trim = sub.add_parser("trim", help="trim for level flight or hover and print the inputs")
     trim.add_argument("--airspeed", type=float, default=None, help="m/s (default: hover in the wind)")

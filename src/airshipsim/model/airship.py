@@ -90,6 +90,34 @@ class Airship:
         return self.params._replace(**changes)
 
 
+def derived_table(airship: Airship) -> str:
+    """Markdown table of the quantities derived from the parameter file (docs/model.md)."""
+    P, v = airship.params, airship.virtual
+    a, b = airship.semi_axes
+    J = airship.inertia
+    rows = [
+        ("equivalent ellipsoid a, b", f"{a:.3f}, {b:.4f} m", "equal volume and length: b = sqrt(3V / (4 pi a))"),
+        ("fineness a/b", f"{a / b:.3f}", "of the equivalent ellipsoid"),
+        ("air density at reference altitude", f"{airship.rho_ref:.5f} kg/m^3", "ISA (physics.md 6)"),
+        ("helium mass", f"{airship.helium_mass:.3f} kg", "rho_He(h_ref) V, pure helium at ambient p, T"),
+        ("total mass m", f"{airship.mass:.3f} kg", "components + helium"),
+        ("weighting mass m_w = m - rho V", f"{airship.weighting_mass:.3f} kg", "at the reference altitude"),
+        ("CG offset c", f"({airship.cg[0]:.3f}, {airship.cg[1]:.3f}, {airship.cg[2]:.3f}) m", "first moment / m"),
+        ("J_CV diagonal", f"{J[0, 0]:.1f}, {J[1, 1]:.1f}, {J[2, 2]:.1f} kg m^2", "shell + helium ellipsoid + point masses"),
+        ("J_CV xz product", f"{J[0, 2]:.2f} kg m^2", "-sum m x z"),
+        ("virtual masses m_x', m_y' = m_z'", f"{v.m_x:.2f}, {v.m_y:.2f} kg", "Lamb k1, k2 times rho V"),
+        ("virtual inertia J_y' = J_z'", f"{v.J_y:.1f} kg m^2", "Lamb k' times rho V (a^2 + b^2) / 5"),
+        ("hull drag C_DV", f"{airship.drag_coefficient:.4f}", "Hoerner at Re_V(5 m/s) times appendage factor"),
+        ("Munk coefficient eta_k (m_z' - m_x')", f"{P.munk_xz:.2f} kg", "CM1 V of physics.md 1.4(a)"),
+        ("hull cross-flow C_dc J1, C_dc J3", f"{P.crossflow_area:.2f} m^2, {P.crossflow_moment:.1f} m^4", "J1 = pi a b, J3 = int 2r abs(xi)^3"),
+        ("fin lift slope CL_alpha (one fin)", f"{airship.fin_lift_slope:.3f} /rad", "Helmbold, effective AR = 2 x geometric"),
+        ("fin centre of pressure", f"x = {P.fin_position[0, 0]:.2f} m, r = {P.fin_position[0, 1]:.3f} m", "hull radius + 45 % span"),
+    ]
+    lines = ["| quantity | value | how |", "| --- | --- | --- |"]
+    lines += [f"| {name} | {value} | {how} |" for name, value, how in rows]
+    return "\n".join(lines)
+
+
 def default_airship_path() -> Path:
     return Path(str(resources.files("airshipsim") / "airships" / "noamay.toml"))
 
