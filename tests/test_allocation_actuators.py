@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from scipy.optimize import lsq_linear
 
-from airshipsim.model.allocation import (CONFIGURATIONS, allocate, bounded_least_squares, grouped_bounds,
-                                         grouping_matrix)
+from airshipsim.model.allocation import (CONFIGURATIONS, allocate_wrench, bounded_least_squares, grouping_matrix,
+                                         make_allocation_work)
 from airshipsim.model.propulsion import actuator_wrench, effectiveness_matrix
 from airshipsim.sim.open_loop import fly, initial_state
 
@@ -20,17 +20,13 @@ def test_active_set_matches_scipy_bounded_least_squares(rng):
         b = rng.standard_normal(12) * 3
         lower, upper = -rng.uniform(0.1, 1, 6), rng.uniform(0.1, 1, 6)
         x = np.zeros(6)
-        bounded_least_squares(A, b, lower, upper, x)
+        bounded_least_squares(A, b, lower, upper, x, make_allocation_work())
         ref = lsq_linear(A, b, bounds=(lower, upper), method="bvls", tol=1e-14).x
         np.testing.assert_allclose(x, ref, atol=1e-9)
 
 
 def _allocate(P, f, configuration="independent", x=CRUISE):
-    G = grouping_matrix(configuration)
-    lower, upper = grouped_bounds(P, G)
-    u = np.zeros(10)
-    error = allocate(P, x, 1.2, f, G, np.ones(6), 1e-9, lower, upper, np.zeros((6, 10)), u)
-    return u, error
+    return allocate_wrench(P, x, 1.2, f, configuration)
 
 
 def _wrench(P, u, x=CRUISE):

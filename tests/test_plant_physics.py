@@ -93,7 +93,7 @@ def _pitch_moment(P, alpha, V=5.0, q=0.0):
 
 
 def test_munk_moment_destabilises_and_fins_stabilise(P):
-    hull_only = P._replace(fin_lift=0.0, fin_crossflow=0.0)
+    hull_only = P._replace(fin_lift=0.0, fin_crossflow=0.0, crossflow_area=0.0)  # Munk alone
     fins_only = P._replace(munk_xz=0.0, munk_xy=0.0, crossflow_area=0.0, crossflow_moment=0.0, drag_area=0.0)
     alpha = math.radians(10)
     assert _pitch_moment(hull_only, alpha)[4] > 0  # nose-up moment grows with alpha
@@ -106,6 +106,9 @@ def test_munk_moment_destabilises_and_fins_stabilise(P):
         aerodynamic_wrench(params, x, 1.2, out)
         yaw[name] = out[5]
     assert yaw["hull"] < 0 < yaw["fins"]  # Munk turns the nose away from the wind, fins into it
+    crossflow_only = P._replace(fin_lift=0.0, fin_crossflow=0.0, munk_xz=0.0, munk_xy=0.0)
+    assert P.crossflow_arm < 0  # separated cross flow on the aft hull
+    assert _pitch_moment(crossflow_only, math.radians(20))[4] < 0
 
 
 def test_fin_and_hull_damping_oppose_the_rates(P):

@@ -18,7 +18,7 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from airshipsim.model.airship import Airship, load_airship
-from airshipsim.model.allocation import allocate, grouped_bounds, grouping_matrix
+from airshipsim.model.allocation import allocate_wrench
 from airshipsim.model.dynamics import air_density, make_workspace, plant_derivative
 from airshipsim.model.frames import quaternion_from_euler
 from airshipsim.model.propulsion import actuator_wrench
@@ -85,15 +85,11 @@ def trim(airspeed: float | None = None, wind_speed: float = 0.0, wind_from_deg: 
         return TrimPoint(airship, mode, X, f, None, wind, _residual(P, X, f, wind))
     if mode != "actuator":
         raise ValueError(f"mode must be 'wrench' or 'actuator', got {mode!r}")
-    G = grouping_matrix(configuration)
-    lower, upper = grouped_bounds(P, G)
-    scratch = np.zeros((6, 10))
 
     def allocated(theta):
         X = _state(V, theta, psi, altitude)
-        u = np.zeros(10)
-        error = allocate(P, X[0:6], air_density(P, X), required_wrench(P, X, wind), G, np.ones(6),
-                         ALLOCATION_GAMMA, lower, upper, scratch, u)
+        u, error = allocate_wrench(P, X[0:6], air_density(P, X), required_wrench(P, X, wind), configuration,
+                                   ALLOCATION_GAMMA)
         return X, u, error
 
     def cost(theta):
@@ -104,5 +100,5 @@ def trim(airspeed: float | None = None, wind_speed: float = 0.0, wind_from_deg: 
     theta = minimize_scalar(cost, bounds=(-0.3, 0.3), method="bounded", options={"xatol": 1e-10}).x
     X, u, _ = allocated(theta)
     f = np.empty(6)
-    actuator_wrench(P, X[0:6], air_density(P, X), u, scratch, np.zeros(10), f)
+    actuator_wrench(P, X[0:6], air_density(P, X), u, np.zeros((6, 10)), np.zeros(10), f)
     return TrimPoint(airship, mode, X, f, u, wind, _residual(P, X, f, wind))

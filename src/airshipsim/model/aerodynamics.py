@@ -6,7 +6,8 @@ The coefficient form of physics.md section 1.4(a) (Jones & DeLaurier lineage), w
 * hull axial drag ``X = qbar V^(2/3) CX1 cos a |cos a| cos^2 b`` with ``CX1 = -C_DV``
   (Hoerner, computed by :mod:`airshipsim.model.airship`), written ``-1/2 rho C_DV V^(2/3) u|u|``;
 * hull cross-flow force ``Z = qbar V^(2/3) CZ3 sin a |sin a|`` (and ``Y`` with ``b``),
-  ``CZ3 V^(2/3) = -C_dc J1``, ``J1 = int 2r dxi = pi a b``;
+  ``CZ3 V^(2/3) = -C_dc J1``, ``J1 = int 2r dxi`` over the hull aft of the separation station
+  (Jones & DeLaurier), acting at ``x_c = J2 / J1`` (the CM3 term: nose-down for ``alpha > 0``);
 * the destabilising Munk moment, exactly once: ``M = qbar V CM1 sin 2a`` with
   ``CM1 V = eta_k (m_z' - m_x')`` i.e. ``M = eta_k (m_z' - m_x') u w`` and
   ``N = -eta_k (m_y' - m_x') u v``; ``Omega6`` of the paper does not produce it;
@@ -62,12 +63,14 @@ def aerodynamic_wrench(P, x, rho, out):
     u, v, w, p, q, r = x[0], x[1], x[2], x[3], x[4], x[5]
     half_rho = 0.5 * rho
     cross_speed = math.sqrt(v * v + w * w)
+    Y = -half_rho * P.crossflow_area * v * cross_speed
+    Z = -half_rho * P.crossflow_area * w * cross_speed
     out[0] = -half_rho * P.drag_area * u * abs(u)
-    out[1] = -half_rho * P.crossflow_area * v * cross_speed
-    out[2] = -half_rho * P.crossflow_area * w * cross_speed
+    out[1] = Y
+    out[2] = Z
     out[3] = 0.0
-    out[4] = P.munk_xz * u * w - half_rho * P.crossflow_moment * q * abs(q)
-    out[5] = -P.munk_xy * u * v - half_rho * P.crossflow_moment * r * abs(r)
+    out[4] = P.munk_xz * u * w - P.crossflow_arm * Z - half_rho * P.crossflow_moment * q * abs(q)
+    out[5] = -P.munk_xy * u * v + P.crossflow_arm * Y - half_rho * P.crossflow_moment * r * abs(r)
     for i in range(4):
         rf = P.fin_position[i]
         n = P.fin_normal[i]

@@ -41,7 +41,8 @@ class PlantParams(NamedTuple):
     munk_xz: float  # eta_k (m_z' - m_x'), kg: Munk pitch moment = munk_xz u w
     munk_xy: float  # eta_k (m_y' - m_x'), kg: Munk yaw moment = -munk_xy u v
     drag_area: float  # C_DV V^(2/3), m^2: axial drag = -1/2 rho drag_area u|u|
-    crossflow_area: float  # C_dc J1, m^2: hull cross-flow force
+    crossflow_area: float  # C_dc J1, m^2: hull cross-flow force (aft of the separation station)
+    crossflow_arm: float  # J2 / J1, m: body x of the cross-flow force (negative: aft)
     crossflow_moment: float  # C_dc J3, m^4: hull rotational damping
     fin_position: np.ndarray  # (4, 3) fin centres of pressure, m
     fin_normal: np.ndarray  # (4, 3) fin normals (direction of the fin's lift)
@@ -109,8 +110,9 @@ def derived_table(airship: Airship) -> str:
         ("virtual inertia J_y' = J_z'", f"{v.J_y:.1f} kg m^2", "Lamb k' times rho V (a^2 + b^2) / 5"),
         ("hull drag C_DV", f"{airship.drag_coefficient:.4f}", "Hoerner at Re_V(5 m/s) times appendage factor"),
         ("Munk coefficient eta_k (m_z' - m_x')", f"{P.munk_xz:.2f} kg", "CM1 V of physics.md 1.4(a)"),
-        ("hull cross-flow C_dc J1, C_dc J3", f"{P.crossflow_area:.2f} m^2, {P.crossflow_moment:.1f} m^4", "J1 = pi a b, J3 = int 2r abs(xi)^3"),
-        ("fin lift slope CL_alpha (one fin)", f"{airship.fin_lift_slope:.3f} /rad", "Helmbold, effective AR = 2 x geometric"),
+        ("hull cross-flow C_dc J1, arm J2/J1", f"{P.crossflow_area:.2f} m^2, {P.crossflow_arm:.2f} m", "aft of the separation station"),
+        ("hull rotational damping C_dc J3", f"{P.crossflow_moment:.1f} m^4", "J3 = int 2r abs(xi)^3, whole hull"),
+        ("fin lift slope CL_alpha (one fin)", f"{airship.fin_lift_slope:.3f} /rad", "Helmbold at the geometric aspect ratio"),
         ("fin centre of pressure", f"x = {P.fin_position[0, 0]:.2f} m, r = {P.fin_position[0, 1]:.3f} m", "hull radius + 45 % span"),
     ]
     lines = ["| quantity | value | how |", "| --- | --- | --- |"]
@@ -150,9 +152,13 @@ def _derive(spec: AirshipFile, source: str) -> Airship:
     M = _mass_matrix(mass, cg, inertia, virtual)
 
     aero, tail = spec.aerodynamics, spec.tail
+    xi_s = aero.separation_station.value
+    if not -a < xi_s < a:
+        raise ValueError(f"key 'aerodynamics.separation_station': {xi_s} m must lie inside the hull (+-{a:.2f} m)")
+    J1, J2 = hull_moment(a, b, 0, -a, xi_s), hull_moment(a, b, 1, -a, xi_s, signed=True)
     drag = aero.appendage_drag_factor.value * hoerner_hull_drag(
         length / diameter, rho * aero.drag_reference_speed.value * volume ** (1 / 3) / aero.air_viscosity.value)
-    cl_alpha = helmbold_lift_slope(2.0 * tail.fin_aspect_ratio.value)  # hull = reflection plane
+    cl_alpha = helmbold_lift_slope(tail.fin_aspect_ratio.value)
     S_f, arm = tail.fin_area.value, tail.fin_arm.value
     if arm >= a:
         raise ValueError(f"key 'tail.fin_arm': {arm} m must lie inside the hull half-length {a:.2f} m")
@@ -177,8 +183,9 @@ def _derive(spec: AirshipFile, source: str) -> Airship:
         gravity=spec.environment.gravity.value, temperature_offset=dT, coupling=1.0,
         munk_xz=eta_k * (virtual.m_z - virtual.m_x), munk_xy=eta_k * (virtual.m_y - virtual.m_x),
         drag_area=drag * volume ** (2 / 3),
-        crossflow_area=aero.crossflow_drag_coefficient.value * math.pi * a * b,
-        crossflow_moment=aero.crossflow_drag_coefficient.value * hull_cubic_moment(a, b),
+        crossflow_area=aero.crossflow_drag_coefficient.value * J1,
+        crossflow_arm=J2 / J1,
+        crossflow_moment=aero.crossflow_drag_coefficient.value * hull_moment(a, b, 3, -a, a),
         fin_position=fin_position, fin_normal=fin_normal,
         fin_lift=S_f * cl_alpha * eta_f, fin_crossflow=S_f * tail.fin_crossflow_drag_coefficient.value,
         fin_control=S_f * tail.flap_effectiveness.value * cl_alpha * eta_f,
@@ -237,11 +244,14 @@ def spheroidal_shell_inertia(m, a, b, n=64):
     return np.diag([Ixx, Iyy, Iyy])
 
 
-def hull_cubic_moment(a, b, n=64):
-    """``J3 = int 2 r(xi) |xi|^3 dxi`` over the ellipsoid (arm of the rotational cross-flow drag)."""
+def hull_moment(a, b, k, lower, upper, signed=False, n=64):
+    """``int 2 r(xi) |xi|^k dxi`` (or ``xi^k`` if ``signed``) over ``[lower, upper]`` of the ellipsoid:
+    ``k = 0`` the plan area J1, ``k = 1`` its first moment J2, ``k = 3`` the arm of rotational drag J3."""
     xi, w = np.polynomial.legendre.leggauss(n)
-    xi, w = xi * a, w * a
-    return float(np.sum(2 * b * np.sqrt(1 - (xi / a) ** 2) * np.abs(xi) ** 3 * w))
+    half = 0.5 * (upper - lower)
+    xi, w = lower + half * (xi + 1), w * half
+    power = xi**k if signed else np.abs(xi) ** k
+    return float(np.sum(2 * b * np.sqrt(1 - (xi / a) ** 2) * power * w))
 
 
 def hoerner_hull_drag(fineness, reynolds_volume):

@@ -20,10 +20,11 @@ The thrust disc ``X^2 + Z^2 <= delta_max^2`` is replaced by its inscribed square
 """
 
 import math
+from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
+from airshipsim.jit import kernel
 from airshipsim.model.propulsion import actuator_inputs, effectiveness_matrix
 
 CONFIGURATIONS = ("collective", "longitudinal", "lateral", "independent")
@@ -59,9 +60,37 @@ def grouped_bounds(P, G):
     return -upper, upper
 
 
-@njit(cache=True)
+class AllocationWork(NamedTuple):
+    """Scratch of the allocation, sized for up to ``N_MAX`` grouped inputs."""
+
+    Bg: np.ndarray  # (6, N_MAX)
+    A: np.ndarray  # (6 + N_MAX, N_MAX)
+    rhs: np.ndarray  # (6 + N_MAX,)
+    nu_g: np.ndarray  # (N_MAX,)
+    nu: np.ndarray  # (10,)
+    H: np.ndarray  # (N_MAX, N_MAX)
+    c: np.ndarray  # (N_MAX,)
+    state: np.ndarray  # (N_MAX,) int64: 0 free, -1 at lower, +1 at upper
+    free: np.ndarray  # (N_MAX,) int64
+    Hf: np.ndarray  # (N_MAX, N_MAX)
+    gf: np.ndarray  # (N_MAX,)
+    L: np.ndarray  # (N_MAX, N_MAX)
+    y: np.ndarray  # (N_MAX,)
+
+
+N_MAX = 10
+
+
+def make_allocation_work(n_max: int = N_MAX) -> AllocationWork:
+    z = np.zeros
+    return AllocationWork(z((6, n_max)), z((6 + n_max, n_max)), z(6 + n_max), z(n_max), z(10), z((n_max, n_max)),
+                          z(n_max), np.zeros(n_max, dtype=np.int64), np.zeros(n_max, dtype=np.int64),
+                          z((n_max, n_max)), z(n_max), z((n_max, n_max)), z(n_max))
+
+
+@kernel
 def _cholesky_solve(H, g, n, L, y):
-    """Solve ``H[:n,:n] y = g[:n]`` in place (H symmetric positive definite)."""
+    """Solve ``H[:n,:n] y = g[:n]`` (H symmetric positive definite)."""
     for i in range(n):
         for j in range(i + 1):
             s = H[i, j]
@@ -80,22 +109,26 @@ def _cholesky_solve(H, g, n, L, y):
         y[i] = s / L[i, i]
 
 
-@njit(cache=True)
-def bounded_least_squares(A, b, lower, upper, x, max_iter=100):
+@kernel
+def bounded_least_squares(A, b, lower, upper, x, AW, max_iter=100):
     """Active-set solution of ``min ||A x - b||^2, lower <= x <= upper`` (A full column rank).
 
     ``x`` holds a feasible start on entry and the solution on return; returns the number of
     iterations used (``max_iter`` if it did not converge).
     """
-    n = A.shape[1]
-    H = A.T @ A
-    c = A.T @ b
-    state = np.zeros(n, dtype=np.int64)  # 0 free, -1 at lower, +1 at upper
-    free = np.empty(n, dtype=np.int64)
-    Hf = np.empty((n, n))
-    gf = np.empty(n)
-    L = np.empty((n, n))
-    y = np.empty(n)
+    m, n = A.shape
+    H, c, state, free, Hf, gf, L, y = AW.H, AW.c, AW.state, AW.free, AW.Hf, AW.gf, AW.L, AW.y
+    for i in range(n):  # normal equations H = A'A, c = A'b
+        acc = 0.0
+        for r in range(m):
+            acc += A[r, i] * b[r]
+        c[i] = acc
+        for j in range(n):
+            acc = 0.0
+            for r in range(m):
+                acc += A[r, i] * A[r, j]
+            H[i, j] = acc
+        state[i] = 0
     for it in range(max_iter):
         nf = 0
         for i in range(n):
@@ -147,30 +180,52 @@ def bounded_least_squares(A, b, lower, upper, x, max_iter=100):
     return max_iter
 
 
-@njit(cache=True)
-def allocate(P, x, rho, f_desired, G, weights, gamma, lower, upper, B, u_out):
-    """Actuators ``u_out`` (10,) for the desired wrench; returns the allocation error (6,).
+@kernel
+def allocate(P, x, rho, f_desired, G, weights, gamma, lower, upper, B, u_out, error_out, AW):
+    """Actuators ``u_out`` (10,) for the desired wrench, and the allocation error ``f - B nu``
+    (6,) into ``error_out``.
 
     ``weights`` (6,) weigh the wrench axes (W_v), ``gamma`` penalises the grouped inputs
     relative to their range (a radian of tail surface against a newton of thrust);
     ``B`` (6, 10) is scratch for the effectiveness matrix at the state ``x``.
     """
     effectiveness_matrix(P, x, rho, B)
-    Bg = B @ G
     ng = G.shape[1]
-    A = np.zeros((6 + ng, ng))
-    rhs = np.zeros(6 + ng)
+    Bg, A, rhs, nu_g, nu = AW.Bg[:, :ng], AW.A[: 6 + ng, :ng], AW.rhs[: 6 + ng], AW.nu_g[:ng], AW.nu
     for i in range(6):
         for j in range(ng):
-            A[i, j] = weights[i] * Bg[i, j]
+            acc = 0.0
+            for k in range(10):
+                acc += B[i, k] * G[k, j]
+            Bg[i, j] = acc
+            A[i, j] = weights[i] * acc
         rhs[i] = weights[i] * f_desired[i]
     root_gamma = math.sqrt(gamma)
     for j in range(ng):
-        A[6 + j, j] = root_gamma / upper[j]
-    nu_g = np.zeros(ng)
-    for j in range(ng):
+        rhs[6 + j] = 0.0
+        for jj in range(ng):
+            A[6 + j, jj] = root_gamma / upper[j] if j == jj else 0.0
         nu_g[j] = min(max(0.0, lower[j]), upper[j])
-    bounded_least_squares(A, rhs, lower, upper, nu_g)
-    nu = G @ nu_g
+    bounded_least_squares(A, rhs, lower, upper, nu_g, AW)
+    for k in range(10):
+        acc = 0.0
+        for j in range(ng):
+            acc += G[k, j] * nu_g[j]
+        nu[k] = acc
     actuator_inputs(nu, u_out)
-    return f_desired - B @ nu
+    for i in range(6):
+        acc = 0.0
+        for k in range(10):
+            acc += B[i, k] * nu[k]
+        error_out[i] = f_desired[i] - acc
+
+
+def allocate_wrench(P, x, rho, f_desired, configuration="independent", gamma=1e-9, weights=None):
+    """Python convenience: ``(u, error)`` for the desired wrench at state ``x``."""
+    G = grouping_matrix(configuration)
+    lower, upper = grouped_bounds(P, G)
+    u, error = np.zeros(10), np.zeros(6)
+    allocate(P, np.asarray(x, float), rho, np.asarray(f_desired, float), G,
+             np.ones(6) if weights is None else np.asarray(weights, float), gamma, lower, upper,
+             np.zeros((6, 10)), u, error, make_allocation_work())
+    return u, error

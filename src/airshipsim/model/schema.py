@@ -75,6 +75,7 @@ class Aerodynamics(Strict):
     appendage_drag_factor: Positive
     drag_reference_speed: Positive
     crossflow_drag_coefficient: Positive
+    separation_station: Quantity
     munk_efficiency: Fraction
     air_viscosity: Positive
 

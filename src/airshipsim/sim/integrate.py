@@ -33,11 +33,32 @@ def held_input_derivative(P, X, held, mode, wind, wind_rate, Xdot, W):
 
 
 @kernel
-def _stage(P, X, held, mode, wind0, wind1, frac, dt, Xdot, W):
+def stage_wind(wind0, wind1, frac, dt, W):
+    """Wind at fraction ``frac`` of the step (linear inside a step) and its rate, into ``W``."""
     for i in range(3):
         W.wind[i] = wind0[i] + frac * (wind1[i] - wind0[i])
         W.wind_rate[i] = (wind1[i] - wind0[i]) / dt
+
+
+@kernel
+def _stage(P, X, held, mode, wind0, wind1, frac, dt, Xdot, W):
+    stage_wind(wind0, wind1, frac, dt, W)
     held_input_derivative(P, X, held, mode, W.wind, W.wind_rate, Xdot, W)
+
+
+@kernel
+def stage_state(X, k, h, out):
+    """``out = X + h k``: the state at which an RK4 stage is evaluated."""
+    for i in range(N_STATE):
+        out[i] = X[i] + h * k[i]
+
+
+@kernel
+def rk4_combine(X, dt, W):
+    """``X += dt/6 (k1 + 2 k2 + 2 k3 + k4)``, then renormalise the quaternion."""
+    for i in range(N_STATE):
+        X[i] += dt / 6.0 * (W.k1[i] + 2.0 * W.k2[i] + 2.0 * W.k3[i] + W.k4[i])
+    normalize_quaternion(X[9:13])
 
 
 @kernel
@@ -45,18 +66,13 @@ def rk4_step(P, X, held, mode, wind0, wind1, dt, W):
     """Advance ``X`` in place by one RK4 step of ``dt`` seconds (wind ``wind0 -> wind1``)."""
     Xs = W.X_stage
     _stage(P, X, held, mode, wind0, wind1, 0.0, dt, W.k1, W)
-    for i in range(N_STATE):
-        Xs[i] = X[i] + 0.5 * dt * W.k1[i]
+    stage_state(X, W.k1, 0.5 * dt, Xs)
     _stage(P, Xs, held, mode, wind0, wind1, 0.5, dt, W.k2, W)
-    for i in range(N_STATE):
-        Xs[i] = X[i] + 0.5 * dt * W.k2[i]
+    stage_state(X, W.k2, 0.5 * dt, Xs)
     _stage(P, Xs, held, mode, wind0, wind1, 0.5, dt, W.k3, W)
-    for i in range(N_STATE):
-        Xs[i] = X[i] + dt * W.k3[i]
+    stage_state(X, W.k3, dt, Xs)
     _stage(P, Xs, held, mode, wind0, wind1, 1.0, dt, W.k4, W)
-    for i in range(N_STATE):
-        X[i] += dt / 6.0 * (W.k1[i] + 2.0 * W.k2[i] + 2.0 * W.k3[i] + W.k4[i])
-    normalize_quaternion(X[9:13])
+    rk4_combine(X, dt, W)
 
 
 @kernel
@@ -75,6 +91,13 @@ def copy_into(source, target):
     """``target[:] = source`` element by element (no temporary)."""
     for i in range(source.shape[0]):
         target[i] = source[i]
+
+
+@kernel
+def saturate(command, low, high, out):
+    """``out = clip(command, low, high)``."""
+    for i in range(command.shape[0]):
+        out[i] = min(max(command[i], low[i]), high[i])
 
 
 @kernel

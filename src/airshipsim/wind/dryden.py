@@ -79,11 +79,19 @@ class DrydenTurbulence:
     @classmethod
     def at_altitude(cls, altitude_m: float, sigma: float | None = None, w20: float | None = None,
                     convection_speed: float = 0.0):
-        """MIL-F-8785C scale lengths at ``altitude_m``; intensities equal to ``sigma`` on every
-        axis (the paper's "1 m/s of standard deviation") or from ``w20``."""
+        """MIL-F-8785C scale lengths and intensity ratios at ``altitude_m``.
+
+        ``sigma`` is the horizontal intensity ``sigma_u = sigma_v`` (the paper's "1 m/s of
+        standard deviation"), with ``sigma_w = sigma (0.177 + 0.000823 h)^0.4`` (h in ft); or the
+        three intensities follow from the wind ``w20`` at 6 m.
+        """
         if (sigma is None) == (w20 is None):
-            raise ValueError("give exactly one of sigma (m/s, all axes) or w20 (m/s)")
-        sigmas = (sigma, sigma, sigma) if sigma is not None else mil_8785c_intensities(altitude_m, w20)
+            raise ValueError("give exactly one of sigma (m/s, horizontal) or w20 (m/s)")
+        if sigma is not None:
+            s_u, _, s_w = mil_8785c_intensities(altitude_m, 1.0)
+            sigmas = (sigma, sigma, sigma * s_w / s_u)
+        else:
+            sigmas = mil_8785c_intensities(altitude_m, w20)
         return cls(tuple(sigmas), mil_8785c_scale_lengths(altitude_m), convection_speed)
 
     @property

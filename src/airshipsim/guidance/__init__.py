@@ -1,0 +1,1 @@
+"""References: positioning on a virtual circle, sampled paths (3-D mission, straight lines)."""

@@ -1,0 +1,145 @@
+"""The 3-D mission of section IV.C: vertical take-off, an oval at constant altitude with an
+altitude change on a straight leg, vertical landing.
+
+Timeline (defaults): climb from the ground to 50 m at 1 m/s; hover 5 s; accelerate to 5 m/s
+ground speed on an oval (two 250 m legs along North, East constant on each, joined by 50 m
+semicircles); on the second leg (southbound, around t = 150 s) a smooth climb by 10 m, a hold
+and a return to 50 m; decelerate back at the start point; hover 5 s; land vertically at 1 m/s.
+Speeds change along quintic smooth steps, so the reference has continuous first and second
+derivatives.  The yaw reference is tangent to the path in cruise and into the wind in the
+vertical phases, blended during the accelerations.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from airshipsim.guidance.paths import SampledReference, _smooth_step_derivatives, assemble, half_step_times, smooth_step
+
+
+@dataclass(frozen=True)
+class MissionGeometry:
+    altitude: float = 50.0  # m
+    climb_speed: float = 1.0  # m/s
+    cruise_speed: float = 5.0  # m/s, ground speed on the oval
+    leg: float = 250.0  # m
+    radius: float = 50.0  # m
+    altitude_change: float = 10.0  # m, on the second leg
+    ramp_vertical: float = 4.0  # s
+    ramp_cruise: float = 10.0  # s
+    hover: float = 5.0  # s
+
+    @property
+    def oval_length(self) -> float:
+        return 2 * self.leg + 2 * math.pi * self.radius
+
+    def phase_times(self):
+        """Start times of climb, hover, cruise, hover, landing, and the end (s)."""
+        climb = self.altitude / self.climb_speed + self.ramp_vertical
+        cruise = self.oval_length / self.cruise_speed + self.ramp_cruise
+        t = np.cumsum([0.0, climb, self.hover, cruise, self.hover, climb])
+        return t
+
+    @property
+    def duration(self) -> float:
+        return float(self.phase_times()[-1])
+
+
+def _speed_profile(t, start, duration, v_max, ramp):
+    """Speed and acceleration of a move that starts at rest at ``start``, lasts ``duration`` and
+    ramps to ``v_max`` and back in ``ramp`` seconds each (zero outside)."""
+    x_up = (t - start) / ramp
+    x_down = (start + duration - t) / ramp
+    up, down = smooth_step(x_up), smooth_step(x_down)
+    d_up, _ = _smooth_step_derivatives(x_up, ramp)
+    d_down, _ = _smooth_step_derivatives(x_down, ramp)
+    inside = (t >= start) & (t <= start + duration)
+    v = np.where(inside, v_max * np.minimum(up, down), 0.0)
+    a = np.where(inside, v_max * np.where(up < down, d_up, -d_down), 0.0)
+    return v, a
+
+
+def _arc_length(t, v):
+    return np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(t))])
+
+
+def _oval(s, g: MissionGeometry):
+    """Position (N, E), tangent and curvature vector (per unit arc length) on the oval at ``s``."""
+    L, R = g.leg, g.radius
+    s = np.mod(s, g.oval_length)
+    p, d1, d2 = np.zeros((len(s), 2)), np.zeros((len(s), 2)), np.zeros((len(s), 2))
+    seg1, seg2, seg3 = L, L + math.pi * R, 2 * L + math.pi * R
+    leg1, arc1, leg2, arc2 = s < seg1, (s >= seg1) & (s < seg2), (s >= seg2) & (s < seg3), s >= seg3
+    p[leg1] = np.stack([s[leg1], 0 * s[leg1]], 1)
+    d1[leg1] = (1.0, 0.0)
+    th = (s[arc1] - seg1) / R  # turn right around (L, R)
+    p[arc1] = np.stack([L + R * np.sin(th), R - R * np.cos(th)], 1)
+    d1[arc1] = np.stack([np.cos(th), np.sin(th)], 1)
+    d2[arc1] = np.stack([-np.sin(th), np.cos(th)], 1) / R
+    p[leg2] = np.stack([L - (s[leg2] - seg2), 0 * s[leg2] + 2 * R], 1)
+    d1[leg2] = (-1.0, 0.0)
+    th = (s[arc2] - seg3) / R  # turn right around (0, R)
+    p[arc2] = np.stack([-R * np.sin(th), R + R * np.cos(th)], 1)
+    d1[arc2] = np.stack([-np.cos(th), -np.sin(th)], 1)
+    d2[arc2] = np.stack([np.sin(th), -np.cos(th)], 1) / R
+    return p, d1, d2
+
+
+def _altitude_bump(s, g: MissionGeometry):
+    """Extra altitude (m) on the second leg and its first two derivatives in ``s``."""
+    start = g.leg + math.pi * g.radius + 20.0
+    width, hold = 60.0, 60.0
+    x_up, x_down = (s - start) / width, (s - start - width - hold) / width
+    h = g.altitude_change * (smooth_step(x_up) - smooth_step(x_down))
+    u1, u2 = _smooth_step_derivatives(x_up, width)
+    w1, w2 = _smooth_step_derivatives(x_down, width)
+    return h, g.altitude_change * (u1 - w1), g.altitude_change * (u2 - w2)
+
+
+def _wrap(angle):
+    return (angle + math.pi) % (2 * math.pi) - math.pi
+
+
+def mission_3d(dt: float, wind_from_deg: float, geometry: MissionGeometry = MissionGeometry(),
+               t_end: float | None = None) -> SampledReference:
+    """The sampled 3-D mission reference (every ``dt/2`` up to ``t_end``, default its duration)."""
+    g = geometry
+    t_end = g.duration if t_end is None else t_end
+    t = half_step_times(dt, t_end)
+    t_climb, t_hover1, t_cruise, t_hover2, t_land, _ = g.phase_times()
+    climb_dur = t_hover1 - t_climb
+    v_up, a_up = _speed_profile(t, t_climb, climb_dur, g.climb_speed, g.ramp_vertical)
+    v_down, a_down = _speed_profile(t, t_land, climb_dur, g.climb_speed, g.ramp_vertical)
+    v_h, a_h = _speed_profile(t, t_cruise, t_hover2 - t_cruise, g.cruise_speed, g.ramp_cruise)
+    s = _arc_length(t, v_h)
+    horizontal, tangent, curvature = _oval(s, g)
+    bump, bump1, bump2 = _altitude_bump(s, g)
+    climbed = np.clip(_arc_length(t, v_up), 0.0, g.altitude) - np.clip(_arc_length(t, v_down), 0.0, g.altitude)
+    p = np.column_stack([horizontal, -(climbed + bump)])
+    p_dot = np.column_stack([tangent * v_h[:, None], -(v_up - v_down + bump1 * v_h)])
+    p_ddot = np.column_stack([curvature * (v_h**2)[:, None] + tangent * a_h[:, None],
+                              -(a_up - a_down + bump2 * v_h**2 + bump1 * a_h)])
+    psi, psi_dot, psi_ddot = _heading(t, tangent, v_h, (t > t_cruise) & (t < t_hover2), math.radians(wind_from_deg), g)
+    return assemble(t, p, p_dot, p_ddot, psi, psi_dot, psi_ddot)
+
+
+def _heading(t, tangent, v_h, in_cruise, psi_wind, g: MissionGeometry):
+    """Yaw reference: into the wind, blended with the cruise speed towards the path tangent.
+
+    The tangent turns by 2 pi around the oval; half way the heading is moved back by 2 pi (the
+    same attitude, a quaternion of opposite sign), so that the landing faces the wind again
+    after a short turn.  Derivatives come from the continuous heading.
+    """
+    psi_path = np.unwrap(np.arctan2(tangent[:, 1], tangent[:, 0]))
+    cruise = np.nonzero(in_cruise)[0]
+    first, last = cruise[0], cruise[-1]
+    relative = psi_path - psi_path[first] + _wrap(psi_path[first] - psi_wind)
+    turns = relative[last] - _wrap(relative[last])  # whole turns made around the oval
+    blend = np.clip(v_h / g.cruise_speed, 0.0, 1.0)
+    second_half = in_cruise & (t > 0.5 * (t[first] + t[last]))
+    continuous = psi_wind + np.where(in_cruise, blend * (relative - np.where(second_half, turns, 0.0)), 0.0)
+    continuous = np.where(second_half, continuous + turns, continuous)
+    psi_dot = np.gradient(continuous, t)
+    psi_ddot = np.gradient(psi_dot, t)
+    return np.where(second_half, continuous - turns, continuous), psi_dot, psi_ddot

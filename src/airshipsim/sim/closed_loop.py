@@ -1,0 +1,302 @@
+"""The compiled closed loop: sensors -> wind estimator -> reference -> unified law -> saturation
+and lag (or allocation) -> plant (RK4).  See ``sim/simulate.py`` for the Python front door.
+
+Two ways of closing the loop:
+
+* *sampled* (the "actual" configuration): the law runs once per step on the measured state and
+  its wrench is held over the step, after saturation and the first-order lag;
+* *continuous* (the "ideal" configuration): the law is evaluated at every RK4 stage on the true
+  state, like a continuous-time controller, with no saturation or lag.  The ideal-BS oracle
+  (the position error follows ``z'' + (K1 + Lambda2) z' + (Lambda2 K1 + Lambda1) z = 0``) holds
+  to the RK4 truncation error only in this form.
+
+``lyapunov`` and ``lyapunov_dot`` are Table 1's ``V`` on the true state and its true rate along
+the trajectory (from the plant's own acceleration), not the design formula.
+"""
+
+from typing import NamedTuple
+
+import numpy as np
+
+from airshipsim.control.airship_law import airship_law, tracking_errors
+from airshipsim.control.framework import lyapunov_function
+from airshipsim.guidance.positioning import circle_reference
+from airshipsim.jit import entry, kernel
+from airshipsim.model.allocation import allocate
+from airshipsim.model.atmosphere import isa_density
+from airshipsim.model.dynamics import air_density, plant_derivative
+from airshipsim.model.frames import earth_to_body, normalize_quaternion, quaternion_rate
+from airshipsim.model.kinodynamics import D_Omega7_C_x
+from airshipsim.model.propulsion import actuator_wrench
+from airshipsim.sim.integrate import (ACTUATOR_MODE, copy_into, held_input_derivative, is_diverged, lag_step,
+                                      rk4_combine, rk4_step, saturate, stage_state, stage_wind)
+from airshipsim.wind.estimator import wind_predict, wind_update
+
+POSITIONING, SAMPLED_PATH = 0, 1
+
+
+class Mission(NamedTuple):
+    kind: int  # POSITIONING or SAMPLED_PATH
+    target: np.ndarray  # (3,) NED point of interest (positioning)
+    radius: float  # m, virtual circle
+    eta: np.ndarray  # (2n + 1, 7) sampled reference at half steps (path tracking)
+    eta_dot: np.ndarray
+    eta_ddot: np.ndarray
+
+
+class Sensing(NamedTuple):
+    ideal: int  # 1: true state and true wind go to the law
+    gps_every: int  # steps between GPS fixes
+    pitot_every: int  # steps between Pitot samples (and estimator updates)
+    gps_noise: np.ndarray  # (n, 6) position and velocity noise, m and m/s
+    pitot_noise: np.ndarray  # (n,) m/s
+    attitude_noise: np.ndarray  # (n, 3) small rotations, rad
+    gyro_noise: np.ndarray  # (n, 3) rad/s
+    estimator: int  # 1: the law uses the Kalman wind estimate, 0: the true wind
+    wind_filter: object  # WindFilter
+
+
+class Actuation(NamedTuple):
+    mode: int  # WRENCH_MODE or ACTUATOR_MODE
+    continuous: int  # 1: law evaluated at each RK4 stage (no saturation, no lag)
+    low: np.ndarray  # saturation (6 wrench or 10 actuators)
+    high: np.ndarray
+    tau: np.ndarray  # lag time constants, s (0: none)
+    grouping: np.ndarray  # (10, n_g) allocation grouping matrix
+    nu_low: np.ndarray  # (n_g,)
+    nu_high: np.ndarray
+    weights: np.ndarray  # (6,) wrench-axis weights
+    gamma: float
+
+
+class Record(NamedTuple):
+    """Preallocated outputs, one row per step boundary (``n + 1``)."""
+
+    X: np.ndarray  # (n+1, 13)
+    f_cmd: np.ndarray  # (n+1, 6)
+    f: np.ndarray  # (n+1, 6) wrench acting on the airship
+    z1: np.ndarray  # (n+1, 7)
+    z2: np.ndarray
+    sigma: np.ndarray
+    V: np.ndarray  # (n+1,)
+    V_dot: np.ndarray
+    wind_est: np.ndarray  # (n+1, 3)
+    innovation: np.ndarray  # (n+1, 2) Pitot residual and its variance
+    P_diag: np.ndarray  # (n+1, 3)
+    eta_ref: np.ndarray  # (n+1, 7)
+    u_cmd: np.ndarray  # (n+1, 10)
+    u: np.ndarray
+    alloc_error: np.ndarray  # (n+1, 6)
+
+
+class LoopWork(NamedTuple):
+    """Scratch of the loop (allocated once per simulation)."""
+
+    x_hat: np.ndarray  # (6,)
+    eta_hat: np.ndarray  # (7,)
+    wind_hat: np.ndarray  # (3,) what the law uses
+    w_est: np.ndarray  # (3,) Kalman estimate
+    P_cov: np.ndarray  # (3, 3)
+    gps: np.ndarray  # (6,) last fix: position, ground velocity
+    eta_d: np.ndarray  # (7,)
+    eta_d_dot: np.ndarray
+    eta_d_ddot: np.ndarray
+    z1: np.ndarray
+    z1_dot: np.ndarray
+    z2: np.ndarray
+    z2_dot: np.ndarray
+    sigma: np.ndarray
+    f_cmd: np.ndarray  # (6,)
+    lagged: np.ndarray  # (6,) or (10,) lag state
+    command: np.ndarray  # (6,) or (10,) what enters saturation and lag
+    u_cmd: np.ndarray  # (10,)
+    f_acting: np.ndarray  # (6,)
+    alloc_error: np.ndarray  # (6,)
+    S: np.ndarray  # (3, 3)
+    acc: np.ndarray  # (7,) eta_ddot
+    tmp: np.ndarray  # (7,)
+    innovation: np.ndarray  # (2,)
+    B: np.ndarray  # (6, 10)
+
+
+def make_loop_work(n_input: int) -> LoopWork:
+    z = np.zeros
+    return LoopWork(z(6), z(7), z(3), z(3), z((3, 3)), z(6), z(7), z(7), z(7), z(7), z(7), z(7), z(7), z(7),
+                    z(6), z(n_input), z(n_input), z(10), z(6), z(6), z((3, 3)), z(7), z(7), z(2), z((6, 10)))
+
+
+@kernel
+def reference_at(mission, half_index, eta, heading, LWk):
+    """Fill the reference (``LWk.eta_d`` and derivatives) at half-step index; returns the heading."""
+    if mission.kind == POSITIONING:
+        for i in range(7):
+            LWk.eta_d_dot[i] = 0.0
+            LWk.eta_d_ddot[i] = 0.0
+        return circle_reference(mission.target, mission.radius, eta, heading, LWk.eta_d)
+    for i in range(7):
+        LWk.eta_d[i] = mission.eta[half_index, i]
+        LWk.eta_d_dot[i] = mission.eta_dot[half_index, i]
+        LWk.eta_d_ddot[i] = mission.eta_ddot[half_index, i]
+    return heading
+
+
+@kernel
+def law_on_true_state(Pc, G, X, wind, LWk, LW):
+    """The law evaluated on the true state and wind (ideal sensing); wrench into ``LWk.f_cmd``."""
+    airship_law(Pc, G, X[0:6], X[6:13], wind, LWk.eta_d, LWk.eta_d_dot, LWk.eta_d_ddot, air_density(Pc, X),
+                LWk.f_cmd, LWk.z1, LWk.z1_dot, LWk.z2, LWk.sigma, LW)
+
+
+@kernel
+def _continuous_stage(P, Pc, G, mission, X, k, frac, heading, wind0, wind1, dt, Xdot, W, LWk, LW):
+    stage_wind(wind0, wind1, frac, dt, W)
+    reference_at(mission, 2 * k + int(2 * frac), X[6:13], heading, LWk)
+    law_on_true_state(Pc, G, X, W.wind, LWk, LW)
+    plant_derivative(P, X, LWk.f_cmd, W.wind, W.wind_rate, Xdot, W)
+
+
+@kernel
+def rk4_step_continuous(P, Pc, G, mission, X, k, heading, wind0, wind1, dt, W, LWk, LW):
+    """RK4 step with the law re-evaluated at each stage (continuous-time control)."""
+    Xs = W.X_stage
+    _continuous_stage(P, Pc, G, mission, X, k, 0.0, heading, wind0, wind1, dt, W.k1, W, LWk, LW)
+    stage_state(X, W.k1, 0.5 * dt, Xs)
+    _continuous_stage(P, Pc, G, mission, Xs, k, 0.5, heading, wind0, wind1, dt, W.k2, W, LWk, LW)
+    stage_state(X, W.k2, 0.5 * dt, Xs)
+    _continuous_stage(P, Pc, G, mission, Xs, k, 0.5, heading, wind0, wind1, dt, W.k3, W, LWk, LW)
+    stage_state(X, W.k3, dt, Xs)
+    _continuous_stage(P, Pc, G, mission, Xs, k, 1.0, heading, wind0, wind1, dt, W.k4, W, LWk, LW)
+    rk4_combine(X, dt, W)
+
+
+@kernel
+def sense(P, sensing, X, k, dt, wind_true, LWk, FW):
+    """Measurements and wind estimate at step ``k``: fills ``x_hat, eta_hat, wind_hat``."""
+    S = LWk.S
+    earth_to_body(X[9:13], S)
+    if sensing.ideal:
+        for i in range(6):
+            LWk.x_hat[i] = X[i]
+        for i in range(7):
+            LWk.eta_hat[i] = X[6 + i]
+        for i in range(3):
+            LWk.wind_hat[i] = wind_true[i]
+        return
+    gps = LWk.gps
+    since_fix = (k % sensing.gps_every) * dt
+    if k % sensing.gps_every == 0:
+        for i in range(3):
+            gps[i] = X[6 + i] + sensing.gps_noise[k, i]
+            gps[3 + i] = (S[0, i] * X[0] + S[1, i] * X[1] + S[2, i] * X[2] + wind_true[i]
+                          + sensing.gps_noise[k, 3 + i])
+    for i in range(3):  # position dead-reckoned from the last fix
+        LWk.eta_hat[i] = gps[i] + gps[3 + i] * since_fix
+    q_hat = LWk.eta_hat[3:7]
+    dphi = sensing.attitude_noise[k]
+    q = X[9:13]
+    q_hat[0] = q[0] - 0.5 * (q[1] * dphi[0] + q[2] * dphi[1] + q[3] * dphi[2])
+    q_hat[1] = q[1] + 0.5 * (q[0] * dphi[0] + q[2] * dphi[2] - q[3] * dphi[1])
+    q_hat[2] = q[2] + 0.5 * (q[0] * dphi[1] - q[1] * dphi[2] + q[3] * dphi[0])
+    q_hat[3] = q[3] + 0.5 * (q[0] * dphi[2] + q[1] * dphi[1] - q[2] * dphi[0])
+    normalize_quaternion(q_hat)
+    earth_to_body(q_hat, S)
+    if sensing.estimator:
+        wind_predict(LWk.P_cov, sensing.wind_filter, dt)
+        if k % sensing.pitot_every == 0:
+            wind_update(LWk.w_est, LWk.P_cov, sensing.wind_filter, S, gps[3:6], X[0] + sensing.pitot_noise[k],
+                        LWk.innovation, FW)
+        for i in range(3):
+            LWk.wind_hat[i] = LWk.w_est[i]
+    else:
+        for i in range(3):
+            LWk.wind_hat[i] = wind_true[i]
+    for i in range(3):  # v_a = S (v_g - w_hat)
+        LWk.x_hat[i] = (S[i, 0] * (gps[3] - LWk.wind_hat[0]) + S[i, 1] * (gps[4] - LWk.wind_hat[1])
+                        + S[i, 2] * (gps[5] - LWk.wind_hat[2]))
+        LWk.x_hat[3 + i] = X[3 + i] + sensing.gyro_noise[k, i]
+
+
+@kernel
+def actuate(P, act, X, k, dt, LWk, AW):
+    """Saturation and lag (after allocation in actuator mode) of ``LWk.f_cmd`` into
+    ``LWk.lagged``; the lag starts at the first saturated command (a steady start)."""
+    if act.mode == ACTUATOR_MODE:
+        allocate(P, LWk.x_hat, air_density(P, X), LWk.f_cmd, act.grouping, act.weights, act.gamma, act.nu_low,
+                 act.nu_high, LWk.B, LWk.u_cmd, LWk.alloc_error, AW)
+        copy_into(LWk.u_cmd, LWk.command)
+    else:
+        copy_into(LWk.f_cmd, LWk.command)
+    if k == 0:
+        saturate(LWk.command, act.low, act.high, LWk.lagged)
+    lag_step(LWk.lagged, LWk.command, act.low, act.high, act.tau, dt)
+
+
+@kernel
+def true_lyapunov(P, G, X, Xdot, wind, wind_rate, LWk):
+    """Table 1's ``V`` and ``V_dot`` on the true state, with ``eta_ddot = T x_dot + D Omega7 C x + B w_dot``."""
+    S = LWk.S
+    earth_to_body(X[9:13], S)
+    s = tracking_errors(G, X[0:6], X[6:13], wind, LWk.eta_d, LWk.eta_d_dot, S, LWk.z1, LWk.z1_dot, LWk.z2,
+                        LWk.sigma)
+    acc = LWk.acc
+    for i in range(3):
+        acc[i] = S[0, i] * Xdot[0] + S[1, i] * Xdot[1] + S[2, i] * Xdot[2] + wind_rate[i]
+    quaternion_rate(X[9:13], Xdot[3:6], acc[3:7])
+    D_Omega7_C_x(X[9:13], S, X[0:6], LWk.tmp)
+    for i in range(7):  # z2_dot = eta_ddot - alpha1_dot, alpha1_dot = eta_d_ddot - K1 z1_dot
+        ref = LWk.eta_d_ddot[i] * (s if i >= 3 else 1.0)
+        LWk.z2_dot[i] = acc[i] + LWk.tmp[i] - ref + G.K1[i] * LWk.z1_dot[i]
+    return lyapunov_function(G, LWk.z1, LWk.z1_dot, LWk.z2, LWk.z2_dot)
+
+
+@entry
+def fly_closed_loop(P, Pc, G, mission, sensing, act, X, wind, dt, n, rec, W, LWk, LW, FW, AW, max_airspeed, max_rate):
+    """Fly ``n`` steps; fills ``rec``; returns the number of steps completed (fewer on divergence).
+
+    ``P`` is the plant, ``Pc`` the model the law believes (the same, or with model errors)."""
+    heading = 0.0
+    for k in range(n + 1):
+        copy_into(X, rec.X[k])
+        sense(P, sensing, X, k, dt, wind[k], LWk, FW)
+        heading = reference_at(mission, 2 * k, LWk.eta_hat, heading, LWk)
+        airship_law(Pc, G, LWk.x_hat, LWk.eta_hat, LWk.wind_hat, LWk.eta_d, LWk.eta_d_dot, LWk.eta_d_ddot,
+                    isa_density(-LWk.eta_hat[2], Pc.temperature_offset), LWk.f_cmd, LWk.z1, LWk.z1_dot, LWk.z2, LWk.sigma, LW)
+        copy_into(LWk.f_cmd, rec.f_cmd[k])
+        copy_into(LWk.z1, rec.z1[k])
+        copy_into(LWk.z2, rec.z2[k])
+        copy_into(LWk.sigma, rec.sigma[k])
+        copy_into(LWk.eta_d, rec.eta_ref[k])
+        copy_into(LWk.w_est if sensing.estimator else LWk.wind_hat, rec.wind_est[k])
+        copy_into(LWk.innovation, rec.innovation[k])
+        for i in range(3):
+            rec.P_diag[k, i] = LWk.P_cov[i, i]
+        if not act.continuous:
+            actuate(P, act, X, k, dt, LWk, AW)
+        if act.mode == ACTUATOR_MODE:
+            copy_into(LWk.u_cmd, rec.u_cmd[k])
+            copy_into(LWk.lagged, rec.u[k])
+            copy_into(LWk.alloc_error, rec.alloc_error[k])
+            actuator_wrench(P, X[0:6], air_density(P, X), LWk.lagged, W.B, W.nu, LWk.f_acting)
+        elif act.continuous:
+            copy_into(LWk.f_cmd, LWk.f_acting)
+        else:
+            copy_into(LWk.lagged, LWk.f_acting)
+        copy_into(LWk.f_acting, rec.f[k])
+        held = LWk.lagged if act.mode == ACTUATOR_MODE else LWk.f_acting
+        if k == n:  # no step left: the derivative for V_dot is computed on its own
+            stage_wind(wind[k], wind[k], 0.0, dt, W)
+            held_input_derivative(P, X, held, act.mode, W.wind, W.wind_rate, W.k1, W)
+        elif act.continuous:
+            rk4_step_continuous(P, Pc, G, mission, X, k, heading, wind[k], wind[k + 1], dt, W, LWk, LW)
+            reference_at(mission, 2 * k, rec.X[k, 6:13], heading, LWk)  # the stages moved it
+        else:
+            rk4_step(P, X, held, act.mode, wind[k], wind[k + 1], dt, W)
+        # W.k1 is the plant derivative at the step's start: V_dot along the true trajectory
+        stage_wind(wind[k], wind[min(k + 1, n)], 0.0, dt, W)
+        V, V_dot = true_lyapunov(P, G, rec.X[k], W.k1, W.wind, W.wind_rate, LWk)
+        rec.V[k] = V
+        rec.V_dot[k] = V_dot
+        if k < n and is_diverged(X, max_airspeed, max_rate):
+            copy_into(X, rec.X[k + 1])
+            return k + 1
+    return n

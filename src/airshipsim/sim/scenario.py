@@ -1,0 +1,237 @@
+"""Scenario files: what to fly, in which wind, with which controller and configuration.
+
+A scenario is a TOML file (or the name of a bundled one, ``airshipsim scenarios``) validated
+here; every key can be overridden by its dotted path (``--set wind.speed=3``).  The two
+configurations of the paper are presets of the ``[configuration]`` table:
+
+* ``ideal``: pure sign switching, no saturation, no lag, true state and wind, the law evaluated
+  in continuous time;
+* ``actual``: ``sat`` smoothing, the force limits, the 0.5 s lag, sensors and the Kalman wind
+  estimator, the law sampled at the step rate.
+
+Keys given in the scenario's own ``[configuration]`` table win over the preset.
+"""
+
+import tomllib
+from importlib import resources
+from pathlib import Path
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator
+
+from airshipsim.io.errors import InputError, read_toml, validate
+
+CONFIG_PRESETS = {
+    "ideal": dict(control="continuous", sensing="ideal", saturation=False, lag=False, switching="sign",
+                  estimator=False),
+    "actual": dict(control="sampled", sensing="measured", saturation=True, lag=True, switching="sat",
+                   estimator=True),
+}
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+def _seven(value):
+    """A scalar gain becomes seven equal diagonal entries."""
+    if isinstance(value, (int, float)):
+        return [float(value)] * 7
+    return value
+
+
+class ModelError(Strict):
+    """What the law's model gets wrong (0 and 1: the exact model)."""
+
+    weighting_mass: float = Field(default=0.0, description="kg the law adds to m_w (buoyancy error)")
+    aerodynamics_scale: float = Field(default=1.0, gt=0, description="factor on the law's F_a1")
+
+
+class Controller(Strict):
+    K1: list[float] = Field(default_factory=lambda: [0.2] * 7, min_length=7, max_length=7)
+    Lambda1: list[float] = Field(default_factory=lambda: [0.05] * 3 + [0.2] * 4, min_length=7, max_length=7)
+    Lambda2: list[float] = Field(default_factory=lambda: [0.5] * 7, min_length=7, max_length=7)
+    Lambda_s: list[float] = Field(default_factory=lambda: [0.1] * 3 + [0.2] * 4, min_length=7, max_length=7)
+    epsilon: float = Field(default=0.1, gt=0)
+    variable_gain: bool = False
+    rho0: float = Field(default=0.1, ge=0)
+    reference_acceleration: bool = True
+    model_error: ModelError = ModelError()
+
+    _broadcast = field_validator("K1", "Lambda1", "Lambda2", "Lambda_s", mode="before")(_seven)
+
+    @field_validator("K1", "Lambda1", "Lambda2", "Lambda_s")
+    @classmethod
+    def _non_negative(cls, value):
+        if any(v < 0 for v in value):
+            raise ValueError("gains must be non-negative")
+        return value
+
+
+class Configuration(Strict):
+    control: Literal["continuous", "sampled"] | None = None
+    sensing: Literal["ideal", "measured"] | None = None
+    saturation: bool | None = None
+    lag: bool | None = None
+    switching: Literal["sign", "sat", "none"] | None = None
+    estimator: bool | None = None
+
+
+class Simulation(Strict):
+    duration: float = Field(gt=0)
+    dt: float = Field(default=0.01, gt=0, le=0.1)
+    seed: int = 1
+
+
+class Initial(Strict):
+    north: float = 0.0
+    east: float = 0.0
+    altitude: float = 50.0
+    roll_deg: float = 0.0
+    pitch_deg: float = 0.0
+    yaw_deg: float = 0.0
+    ground_velocity: list[float] = Field(default_factory=lambda: [0.0, 0.0, 0.0], min_length=3, max_length=3)
+
+
+class Mission(Strict):
+    kind: Literal["positioning", "mission-3d", "velocity", "hold"]
+    target: list[float] = Field(default_factory=lambda: [0.0, 0.0, 50.0], min_length=3, max_length=3,
+                                description="north, east (m), altitude (m)")
+    radius: float = Field(default=2.5, ge=0)
+    velocity: list[float] = Field(default_factory=lambda: [5.0, 0.0, 0.0], min_length=3, max_length=3)
+    heading_deg: float = 0.0
+
+
+class Shift(Strict):
+    time: float = Field(ge=0)
+    speed: float = Field(ge=0)
+    from_deg: float
+    duration: float = Field(default=0.0, ge=0)
+
+
+class Turbulence(Strict):
+    sigma: float = Field(ge=0, description="m/s, horizontal intensity (the paper's standard deviation); "
+                         "vertical from the MIL-F-8785C ratio")
+    altitude: float = Field(default=50.0, gt=0, description="m, for the MIL-F-8785C scale lengths")
+    convection_speed: float = Field(default=0.0, ge=0)
+
+
+class Wind(Strict):
+    speed: float = Field(default=0.0, ge=0)
+    from_deg: float = 0.0
+    shift: Shift | None = None
+    turbulence: Turbulence | None = None
+
+
+class Sensors(Strict):
+    gps_rate: float = Field(default=4.0, gt=0, description="Hz (physics.md 4)")
+    gps_position_noise: float = Field(default=0.3, ge=0, description="m")
+    gps_velocity_noise: float = Field(default=0.1, ge=0, description="m/s")
+    pitot_rate: float = Field(default=18.0, gt=0, description="Hz")
+    pitot_noise: float = Field(default=0.1, ge=0, description="m/s")
+    attitude_noise_deg: float = Field(default=0.2, ge=0)
+    gyro_noise: float = Field(default=0.005, ge=0, description="rad/s")
+
+
+class Estimator(Strict):
+    q_horizontal: float = Field(default=0.04, gt=0, description="(m/s)^2/s random walk")
+    q_vertical: float = Field(default=0.01, gt=0)
+    r_sideslip: float = Field(default=1.0, gt=0, description="(m/s)^2")
+    r_vertical: float = Field(default=0.25, gt=0, description="(m/s)^2")
+    initial_sigma: float = Field(default=2.0, gt=0, description="m/s")
+
+
+class Actuation(Strict):
+    mode: Literal["wrench", "actuator"] = "wrench"
+    thrust_configuration: Literal["collective", "longitudinal", "lateral", "independent"] = "independent"
+
+
+class Scenario(Strict):
+    name: str
+    description: str = ""
+    config: Literal["ideal", "actual"] = "actual"
+    simulation: Simulation
+    initial: Initial = Initial()
+    mission: Mission
+    wind: Wind = Wind()
+    controller: Controller = Controller()
+    configuration: Configuration = Configuration()
+    sensors: Sensors = Sensors()
+    estimator: Estimator = Estimator()
+    actuation: Actuation = Actuation()
+    airship: str | None = Field(default=None, description="airship parameter file (default NOAMAY)")
+
+    def resolved_configuration(self) -> dict:
+        """The preset of ``config`` with the scenario's own ``[configuration]`` keys on top."""
+        resolved = dict(CONFIG_PRESETS[self.config])
+        resolved.update({k: v for k, v in self.configuration.model_dump().items() if v is not None})
+        return resolved
+
+
+def bundled_scenarios() -> dict[str, Path]:
+    folder = resources.files("airshipsim") / "scenarios"
+    return {Path(str(p)).stem: Path(str(p)) for p in folder.iterdir() if str(p).endswith(".toml")}
+
+
+def parse_value(text: str):
+    """A ``--set`` value: TOML syntax (numbers, booleans, arrays, quoted strings), else a string."""
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def apply_overrides(data: dict, overrides: dict, source) -> dict:
+    """Set each dotted key of ``overrides`` in the nested ``data`` (tables created as needed)."""
+    for key, value in overrides.items():
+        node = data
+        parts = key.split(".")
+        for part in parts[:-1]:
+            child = node.setdefault(part, {})
+            if not isinstance(child, dict):
+                raise InputError(f"{source}: key '{key}': '{part}' is a value, not a table")
+            node = child
+        node[parts[-1]] = value
+    return data
+
+
+def load_scenario(name_or_path, overrides: dict | None = None) -> Scenario:
+    """The validated scenario of a bundled name or a TOML path, with dotted-key overrides."""
+    bundled = bundled_scenarios()
+    path = bundled.get(str(name_or_path), Path(name_or_path))
+    if str(name_or_path) not in bundled and not path.exists():
+        raise InputError(f"{name_or_path}: no such scenario file, and not a bundled scenario "
+                         f"(bundled: {', '.join(sorted(bundled))})")
+    data = apply_overrides(read_toml(path), overrides or {}, path)
+    return validate(Scenario, data, path)
+
+
+def scenario_toml(scenario: Scenario) -> str:
+    """The fully resolved scenario as TOML text (enough to rerun it)."""
+    data = scenario.model_dump(exclude_none=True)
+    data["configuration"] = scenario.resolved_configuration()
+    return _dump_toml(data)
+
+
+def _dump_toml(data: dict, prefix: str = "") -> str:
+    scalars, tables = [], []
+    for key, value in data.items():
+        if isinstance(value, dict):
+            tables.append((key, value))
+        else:
+            scalars.append(f"{key} = {_toml_value(value)}")
+    text = "\n".join(scalars)
+    for key, value in tables:
+        name = f"{prefix}{key}"
+        text += f"\n\n[{name}]\n" + _dump_toml(value, name + ".")
+    return text.strip() + "\n" if not prefix else text.strip()
+
+
+def _toml_value(value):
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float)):
+        return repr(value)
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    return '"' + str(value).replace("\\", "\\\\").replace('"', '\\"') + '"'

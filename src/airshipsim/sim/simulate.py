@@ -1,0 +1,246 @@
+"""The front door: ``simulate(scenario, controller=...)`` returns a labelled ``xarray.Dataset``.
+
+Everything that does not depend on the state (wind, turbulence, sensor noise, sampled
+references) is drawn here, before the compiled loop, from one seeded generator split into
+independent streams; the loop itself (``sim/closed_loop.py``) allocates nothing.
+"""
+
+import math
+
+import numpy as np
+import xarray as xr
+
+from airshipsim import __version__
+from airshipsim.control.framework import Gains, SwitchingLaw, law_gains
+from airshipsim.control.airship_law import make_law_work
+from airshipsim.guidance.mission import mission_3d
+from airshipsim.guidance.paths import hold_point, straight_line
+from airshipsim.io.errors import InputError
+from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES, load_airship
+from airshipsim.model.allocation import grouped_bounds, grouping_matrix, make_allocation_work
+from airshipsim.model.dynamics import make_workspace
+from airshipsim.model.frames import earth_to_body, euler_angles
+from airshipsim.sim import closed_loop as cl
+from airshipsim.sim.integrate import MODES
+from airshipsim.sim.open_loop import MAX_AIRSPEED, MAX_RATE, divergence_message, initial_state
+from airshipsim.sim.scenario import Scenario, load_scenario, scenario_toml
+from airshipsim.wind import DrydenTurbulence, MeanWind, WindShift
+from airshipsim.wind.estimator import WindFilter, make_filter_work
+
+ALLOCATION_GAMMA = 1e-6
+ETA_NAMES = ("N", "E", "D", "q0", "q1", "q2", "q3")
+
+
+def simulate(scenario, controller: str = "bsmc", config: str | None = None, seed: int | None = None,
+             **overrides) -> xr.Dataset:
+    """Fly a scenario (bundled name, TOML path or :class:`Scenario`) with a controller of the
+    unified framework (``bs``, ``smc``, ``bsmc``, ``bsmc1``).
+
+    ``config`` (``ideal`` or ``actual``) and ``seed`` override the scenario's; further keyword
+    overrides use ``__`` for the dots of a key path: ``wind__speed=3.0``.
+    """
+    dotted = {key.replace("__", "."): value for key, value in overrides.items()}
+    if config is not None:
+        dotted["config"] = config
+    if seed is not None:
+        dotted["simulation.seed"] = seed
+    if isinstance(scenario, Scenario):
+        scenario = Scenario.model_validate({**scenario.model_dump(), **_nest(dotted)}) if dotted else scenario
+    else:
+        scenario = load_scenario(scenario, dotted)
+    return run(scenario, controller)
+
+
+def _nest(dotted):
+    from airshipsim.sim.scenario import apply_overrides
+
+    return apply_overrides({}, dotted, "overrides")
+
+
+def run(scenario: Scenario, controller: str) -> xr.Dataset:
+    """Build the compiled loop's inputs from a validated scenario, fly, label the result."""
+    airship = load_airship(scenario.airship)
+    P = airship.plant()
+    cfg = scenario.resolved_configuration()
+    if cfg["control"] == "continuous" and cfg["sensing"] != "ideal":
+        raise InputError(f"scenario {scenario.name}: key 'configuration.control': continuous control needs "
+                         "sensing = 'ideal' (the law sees the true state at every RK4 stage)")
+    dt = scenario.simulation.dt
+    n = int(round(scenario.simulation.duration / dt))
+    t = dt * np.arange(n + 1)
+    streams = np.random.default_rng(scenario.simulation.seed).spawn(2)
+    wind = _wind(scenario, t, dt, streams[0])
+    gains = _gains(scenario, cfg)
+    G = law_gains(gains, controller, scenario.controller.reference_acceleration)
+    mission = _mission(scenario, dt, n)
+    sensing = _sensing(scenario, cfg, dt, n, streams[1])
+    act = _actuation(P, scenario, cfg)
+    ini = scenario.initial
+    X0 = initial_state(ini.north, ini.east, ini.altitude, math.radians(ini.roll_deg), math.radians(ini.pitch_deg),
+                       math.radians(ini.yaw_deg), ini.ground_velocity, wind_ned=wind[0])
+    rec = cl.Record(*[np.full(shape, np.nan) for shape in _record_shapes(n)])
+    LWk = cl.make_loop_work(10 if act.mode == 1 else 6)
+    LWk.P_cov[:, :] = np.eye(3) * scenario.estimator.initial_sigma**2
+    done = cl.fly_closed_loop(P, _law_model(P, airship, scenario), G, mission, sensing, act, X0.copy(), wind, dt, n, rec, make_workspace(), LWk,
+                              make_law_work(), make_filter_work(), make_allocation_work(), MAX_AIRSPEED, MAX_RATE)
+    message = "completed" if done == n else divergence_message(t[done], rec.X[done])
+    return _dataset(scenario, controller, cfg, airship, t[: done + 1], wind[: done + 1], rec, done, act.mode, message)
+
+
+def _law_model(P, airship, scenario):
+    """The plant parameters as the law believes them (``controller.model_error``)."""
+    err = scenario.controller.model_error
+    k = err.aerodynamics_scale
+    return P._replace(volume=P.volume - err.weighting_mass / airship.rho_ref, drag_area=k * P.drag_area,
+                      crossflow_area=k * P.crossflow_area, crossflow_moment=k * P.crossflow_moment,
+                      munk_xz=k * P.munk_xz, munk_xy=k * P.munk_xy, fin_lift=k * P.fin_lift,
+                      fin_crossflow=k * P.fin_crossflow)
+
+
+def _record_shapes(n):
+    m = n + 1
+    return [(m, 13), (m, 6), (m, 6), (m, 7), (m, 7), (m, 7), (m,), (m,), (m, 3), (m, 2), (m, 3), (m, 7),
+            (m, 10), (m, 10), (m, 6)]
+
+
+def _wind(scenario, t, dt, rng):
+    w = scenario.wind
+    shift = WindShift(w.shift.time, w.shift.speed, w.shift.from_deg, w.shift.duration) if w.shift else None
+    wind = MeanWind(w.speed, w.from_deg, shift).sample(t)
+    if w.turbulence is not None and w.turbulence.sigma > 0:
+        tb = w.turbulence
+        dryden = DrydenTurbulence.at_altitude(tb.altitude, sigma=tb.sigma,
+                                              convection_speed=tb.convection_speed or w.speed)
+        wind = wind + dryden.sample(len(t), dt, rng, mean_from_deg=w.from_deg)
+    return np.ascontiguousarray(wind)
+
+
+def _gains(scenario, cfg):
+    c = scenario.controller
+    switching = {"sign": SwitchingLaw.SIGN, "sat": SwitchingLaw.SAT, "none": SwitchingLaw.NONE}[cfg["switching"]]
+    return Gains(K1=np.array(c.K1), Lambda1=np.array(c.Lambda1), Lambda2=np.array(c.Lambda2),
+                 Lambda_s=np.array(c.Lambda_s), switching=switching, epsilon=c.epsilon,
+                 variable_gain=c.variable_gain, rho0=c.rho0)
+
+
+def _mission(scenario, dt, n):
+    m = scenario.mission
+    target = np.array([m.target[0], m.target[1], -m.target[2]])
+    duration = n * dt
+    if m.kind == "positioning":
+        empty = np.zeros((1, 7))
+        return cl.Mission(cl.POSITIONING, target, m.radius, empty, empty, empty)
+    if m.kind == "mission-3d":
+        ref = mission_3d(dt, scenario.wind.from_deg, t_end=duration)
+    elif m.kind == "velocity":
+        ref = straight_line(dt, duration, target, m.velocity)
+    else:
+        ref = hold_point(dt, duration, target, math.radians(m.heading_deg))
+    return cl.Mission(cl.SAMPLED_PATH, target, m.radius, np.ascontiguousarray(ref.eta),
+                      np.ascontiguousarray(ref.eta_dot), np.ascontiguousarray(ref.eta_ddot))
+
+
+def _every(rate_hz, dt):
+    return max(1, int(round(1.0 / (rate_hz * dt))))
+
+
+def _sensing(scenario, cfg, dt, n, rng):
+    s, e = scenario.sensors, scenario.estimator
+    filt = WindFilter(e.q_horizontal, e.q_vertical, s.pitot_noise**2 + s.gps_velocity_noise**2, e.r_sideslip,
+                      e.r_vertical)
+    if cfg["sensing"] == "ideal":
+        z1, z3, z6 = np.zeros(1), np.zeros((1, 3)), np.zeros((1, 6))
+        return cl.Sensing(1, 1, 1, z6, z1, z3, z3, 0, filt)
+    m = n + 1
+    gps = rng.standard_normal((m, 6)) * np.array([s.gps_position_noise] * 3 + [s.gps_velocity_noise] * 3)
+    return cl.Sensing(0, _every(s.gps_rate, dt), _every(s.pitot_rate, dt), gps, rng.standard_normal(m) * s.pitot_noise,
+                      rng.standard_normal((m, 3)) * math.radians(s.attitude_noise_deg),
+                      rng.standard_normal((m, 3)) * s.gyro_noise, int(cfg["estimator"]), filt)
+
+
+def _actuation(P, scenario, cfg):
+    mode = MODES[scenario.actuation.mode]
+    if mode == MODES["wrench"]:
+        low, high, tau = -P.wrench_max, P.wrench_max.copy(), P.wrench_tau.copy()
+    else:
+        low, high, tau = P.u_min.copy(), P.u_max.copy(), P.actuator_tau.copy()
+    if not cfg["saturation"] and mode == MODES["wrench"]:
+        low, high = np.full(6, -np.inf), np.full(6, np.inf)
+    if not cfg["lag"]:
+        tau = np.zeros_like(tau)
+    G = grouping_matrix(scenario.actuation.thrust_configuration)
+    nu_low, nu_high = grouped_bounds(P, G)
+    continuous = int(cfg["control"] == "continuous")
+    if continuous and mode != MODES["wrench"]:
+        raise InputError(f"scenario {scenario.name}: continuous control is only available in wrench mode")
+    return cl.Actuation(mode, continuous, np.ascontiguousarray(low), high, tau, G, nu_low, nu_high, np.ones(6),
+                        ALLOCATION_GAMMA)
+
+
+def _air_data(X):
+    u, v, w = X[:, 0], X[:, 1], X[:, 2]
+    V_t = np.sqrt(u**2 + v**2 + w**2)
+    return V_t, np.arctan2(w, u), np.arcsin(np.divide(v, V_t, out=np.zeros_like(v), where=V_t > 0))
+
+
+def _dataset(scenario, controller, cfg, airship, t, wind, rec, done, mode, message):
+    k = done + 1
+    X = rec.X[:k]
+    phi, theta, psi = euler_angles(X[:, 9:13])
+    S = np.empty((k, 3, 3))
+    for i in range(k):
+        earth_to_body(X[i, 9:13], S[i])
+    ground_body = X[:, 0:3] + np.einsum("kij,kj->ki", S, wind)
+    V_t, alpha, beta = _air_data(X)
+    ref = rec.eta_ref[:k]
+    _, _, psi_ref = euler_angles(ref[:, 3:7])
+    T, AX, ETA, NED = ("time",), ("time", "axis"), ("time", "eta"), ("time", "ned")
+
+    def var(dims, data, units, long_name):
+        return xr.Variable(dims, np.asarray(data), {"units": units, "long_name": long_name})
+
+    data = {
+        "N": var(T, X[:, 6], "m", "North position"),
+        "E": var(T, X[:, 7], "m", "East position"),
+        "D": var(T, X[:, 8], "m", "Down position (altitude is -D)"),
+        "phi": var(T, phi, "rad", "roll angle"),
+        "theta": var(T, theta, "rad", "pitch angle"),
+        "psi": var(T, psi, "rad", "yaw angle"),
+        "u": var(T, ground_body[:, 0], "m/s", "ground velocity, body x"),
+        "v": var(T, ground_body[:, 1], "m/s", "ground velocity, body y"),
+        "w": var(T, ground_body[:, 2], "m/s", "ground velocity, body z"),
+        "p": var(T, X[:, 3], "rad/s", "roll rate"),
+        "q": var(T, X[:, 4], "rad/s", "pitch rate"),
+        "r": var(T, X[:, 5], "rad/s", "yaw rate"),
+        "airspeed": var(T, V_t, "m/s", "true airspeed V_t"),
+        "alpha": var(T, alpha, "rad", "angle of attack"),
+        "beta": var(T, beta, "rad", "sideslip angle"),
+        "N_ref": var(T, ref[:, 0], "m", "reference North position"),
+        "E_ref": var(T, ref[:, 1], "m", "reference East position"),
+        "D_ref": var(T, ref[:, 2], "m", "reference Down position"),
+        "psi_ref": var(T, psi_ref, "rad", "reference yaw angle"),
+        "force_cmd": var(AX, rec.f_cmd[:k], "N or N m", "control wrench commanded by the law"),
+        "force": var(AX, rec.f[:k], "N or N m", "wrench acting on the airship (after saturation and lag)"),
+        "z1": var(ETA, rec.z1[:k], "m or 1", "backstepping error z1 = eta - eta_d"),
+        "z2": var(ETA, rec.z2[:k], "m/s or 1/s", "backstepping error z2 = z1_dot + K1 z1"),
+        "sigma": var(ETA, rec.sigma[:k], "m/s or 1/s", "sliding variable of the controller"),
+        "lyapunov": var(T, rec.V[:k], "1", "Lyapunov function of Table 1 (true state)"),
+        "lyapunov_dot": var(T, rec.V_dot[:k], "1/s", "time derivative of the Lyapunov function along the flight"),
+        "wind": var(NED, wind, "m/s", "wind velocity (NED)"),
+        "wind_est": var(NED, rec.wind_est[:k], "m/s", "wind used by the controller (Kalman estimate or true)"),
+        "wind_est_var": var(NED, rec.P_diag[:k], "m2/s2", "Kalman covariance diagonal of the wind estimate"),
+        "innovation": var(T, rec.innovation[:k, 0], "m/s", "Pitot innovation of the wind estimator (NaN: no update)"),
+        "innovation_var": var(T, rec.innovation[:k, 1], "m2/s2", "innovation variance"),
+    }
+    if mode == MODES["actuator"]:
+        A = ("time", "actuator")
+        data["actuator_cmd"] = var(A, rec.u_cmd[:k], "rad or N", "actuator commands from the allocation")
+        data["actuator"] = var(A, rec.u[:k], "rad or N", "actuators after saturation and lag")
+        data["allocation_error"] = var(AX, rec.alloc_error[:k], "N or N m", "desired minus allocated wrench")
+    coords = {"time": ("time", t, {"units": "s", "long_name": "time"}), "axis": list(WRENCH_NAMES),
+              "eta": list(ETA_NAMES), "ned": ["N", "E", "D"], "actuator": list(ACTUATOR_NAMES)}
+    attrs = {"controller": controller, "config": scenario.config, "seed": scenario.simulation.seed,
+             "airshipsim_version": __version__, "scenario": scenario_toml(scenario), "scenario_name": scenario.name,
+             "status": "completed" if message == "completed" else "diverged", "message": message,
+             "airship": airship.name}
+    return xr.Dataset(data, coords=coords, attrs=attrs)
