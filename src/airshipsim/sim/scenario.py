@@ -134,11 +134,12 @@ class Sensors(Strict):
 
 
 class Estimator(Strict):
-    q_horizontal: float = Field(default=0.04, gt=0, description="(m/s)^2/s random walk")
+    q_horizontal: float = Field(default=0.01, gt=0, description="(m/s)^2/s random walk")
     q_vertical: float = Field(default=0.01, gt=0)
-    r_sideslip: float = Field(default=1.0, gt=0, description="(m/s)^2")
     r_vertical: float = Field(default=0.25, gt=0, description="(m/s)^2")
-    initial_sigma: float = Field(default=2.0, gt=0, description="m/s")
+    initial_sigma: float = Field(default=0.5, gt=0, description="m/s")
+    initial: Literal["mean-wind", "zero"] = Field(
+        default="mean-wind", description="start from the mean wind (converged during a pre-flight hover) or from 0")
 
 
 class Actuation(Strict):

@@ -81,6 +81,8 @@ def run(scenario: Scenario, controller: str) -> xr.Dataset:
     rec = cl.Record(*[np.full(shape, np.nan) for shape in _record_shapes(n)])
     LWk = cl.make_loop_work(10 if act.mode == 1 else 6)
     LWk.P_cov[:, :] = np.eye(3) * scenario.estimator.initial_sigma**2
+    if scenario.estimator.initial == "mean-wind":
+        LWk.w_est[:] = MeanWind(scenario.wind.speed, scenario.wind.from_deg).sample(t[:1])[0]
     done = cl.fly_closed_loop(P, _law_model(P, airship, scenario), G, mission, sensing, act, X0.copy(), wind, dt, n, rec, make_workspace(), LWk,
                               make_law_work(), make_filter_work(), make_allocation_work(), MAX_AIRSPEED, MAX_RATE)
     message = "completed" if done == n else divergence_message(t[done], rec.X[done])
@@ -146,8 +148,7 @@ def _every(rate_hz, dt):
 
 def _sensing(scenario, cfg, dt, n, rng):
     s, e = scenario.sensors, scenario.estimator
-    filt = WindFilter(e.q_horizontal, e.q_vertical, s.pitot_noise**2 + s.gps_velocity_noise**2, e.r_sideslip,
-                      e.r_vertical)
+    filt = WindFilter(e.q_horizontal, e.q_vertical, s.pitot_noise**2 + s.gps_velocity_noise**2, e.r_vertical)
     if cfg["sensing"] == "ideal":
         z1, z3, z6 = np.zeros(1), np.zeros((1, 3)), np.zeros((1, 6))
         return cl.Sensing(1, 1, 1, z6, z1, z3, z3, 0, filt)

@@ -5,8 +5,11 @@ ground velocity ``v_g`` taken as known inputs, the Pitot's body-x airspeed is li
 
     u_pitot = e1' S(q) (v_g - w) + n      ->      H = -e1' S(q)
 
-A weak pseudo-measurement of zero sideslip (``e2' S (v_g - w) = 0``, large variance; Cho et al.
-2011) and one of zero vertical wind help observability while the heading does not change.
+A pseudo-measurement of zero vertical wind keeps the unobservable vertical component at zero.
+The wind across the heading is observable only through heading changes; in straight flight it
+keeps its last estimate (a zero-sideslip pseudo-measurement, Cho et al. 2011, is not used: an
+airship tracking a path in a crosswind flies with sideslip, and the pseudo-measurement then
+biases the estimate).
 The Pitot is not used below ``PITOT_MIN_AIRSPEED`` (its dynamic pressure is too small).
 Updates use the Joseph form; innovations and the covariance go into the results.
 """
@@ -26,7 +29,6 @@ class WindFilter(NamedTuple):
     q_horizontal: float  # random-walk rate of the horizontal wind
     q_vertical: float
     r_pitot: float  # Pitot plus GPS-velocity noise along body x
-    r_sideslip: float  # zero-sideslip pseudo-measurement
     r_vertical: float  # zero vertical wind pseudo-measurement
 
 
@@ -89,20 +91,13 @@ def wind_update(w, P_cov, filt, S, v_ground, u_pitot, innovation, FW):
     innovation[0] = np.nan
     innovation[1] = np.nan
     H = FW.H
-    for row in range(2):  # 0: Pitot (body x), 1: zero sideslip (body y)
-        if row == 0 and u_pitot < PITOT_MIN_AIRSPEED:
-            continue
+    if u_pitot >= PITOT_MIN_AIRSPEED:
         predicted = 0.0
         for j in range(3):
-            predicted += S[row, j] * (v_ground[j] - w[j])
-            H[j] = -S[row, j]
-        measured = u_pitot if row == 0 else 0.0
-        R = filt.r_pitot if row == 0 else filt.r_sideslip
-        residual = measured - predicted
-        s = joseph_update(w, P_cov, residual, R, FW)
-        if row == 0:
-            innovation[0] = residual
-            innovation[1] = s
+            predicted += S[0, j] * (v_ground[j] - w[j])
+            H[j] = -S[0, j]
+        innovation[0] = u_pitot - predicted
+        innovation[1] = joseph_update(w, P_cov, innovation[0], filt.r_pitot, FW)
     H[0] = 0.0
     H[1] = 0.0
     H[2] = 1.0
