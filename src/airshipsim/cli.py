@@ -56,6 +56,52 @@ def _airship(args):
     print(derived_table(load_airship(args.airship)))
 
 
+def _scenarios(args):
+    from airshipsim.sim.scenario import bundled_scenarios, load_scenario
+
+    for name, path in sorted(bundled_scenarios().items()):
+        scenario = load_scenario(path)
+        summary = " ".join(scenario.description.split())
+        print(f"{name:20s} {scenario.config:6s} {summary[:100]}")
+
+
+def _parse_sets(pairs):
+    from airshipsim.sim.scenario import parse_value
+
+    overrides = {}
+    for pair in pairs or []:
+        key, sep, value = pair.partition("=")
+        if not sep or not key:
+            raise InputError(f"--set {pair!r}: expected KEY=VALUE, for example wind.speed=3.0")
+        overrides[key.strip()] = parse_value(value.strip())
+    return overrides
+
+
+def _simulate(args):
+    import numpy as np
+
+    from airshipsim.sim.scenario import load_scenario
+    from airshipsim.sim.simulate import run
+
+    overrides = _parse_sets(args.set)
+    if args.config:
+        overrides["config"] = args.config
+    if args.seed is not None:
+        overrides["simulation.seed"] = args.seed
+    scenario = load_scenario(args.scenario, overrides)
+    result = run(scenario, args.controller)
+    out = Path(args.out) if args.out else Path(f"{scenario.name}-{args.controller}.nc")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    result.to_netcdf(out, engine="scipy")
+    distance = np.hypot(result.N - result.N_ref, result.E - result.E_ref)
+    print(f"{scenario.name} / {args.controller} / {scenario.config}: {result.attrs['message']}")
+    print(f"  final position N {float(result.N[-1]):.2f} m, E {float(result.E[-1]):.2f} m, "
+          f"altitude {-float(result.D[-1]):.2f} m; horizontal distance to reference: "
+          f"RMS {float(np.sqrt((distance**2).mean())):.2f} m, final {float(distance[-1]):.2f} m")
+    print(f"wrote {out}")
+    return 0 if result.attrs["status"] == "completed" else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="airshipsim", description=__doc__.strip() + " " +
                                      "Robotic-airship simulation and unified BS/SMC/BSMC control.")
@@ -69,6 +115,19 @@ def build_parser() -> argparse.ArgumentParser:
     modes.add_argument("--mode", choices=("wrench", "actuator"), default="wrench")
     modes.add_argument("--airship", help="airship parameter file (default: bundled NOAMAY)")
     modes.set_defaults(run=_modes)
+
+    scen = sub.add_parser("scenarios", help="list the bundled scenarios")
+    scen.set_defaults(run=_scenarios)
+
+    simulate = sub.add_parser("simulate", help="fly a scenario with a controller and write the result (NetCDF)")
+    simulate.add_argument("scenario", help="a bundled scenario name (see 'airshipsim scenarios') or a TOML file")
+    simulate.add_argument("--controller", choices=("bs", "smc", "bsmc", "bsmc1"), default="bsmc")
+    simulate.add_argument("--config", choices=("ideal", "actual"), help="override the scenario's configuration")
+    simulate.add_argument("--seed", type=int, help="override the scenario's seed")
+    simulate.add_argument("--set", action="append", metavar="KEY=VALUE",
+                          help="override a scenario key by its dotted path (repeatable), e.g. wind.speed=3")
+    simulate.add_argument("--out", help="output NetCDF file (default SCENARIO-CONTROLLER.nc)")
+    simulate.set_defaults(run=_simulate)
 
     ship = sub.add_parser("airship", help="print the airship's derived quantities (mass, CG, inertia, M, ...)")
     ship.add_argument("--airship", help="airship parameter file (default: bundled NOAMAY)")
@@ -89,11 +148,10 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        args.run(args)
+        return args.run(args) or 0
     except InputError as exc:
         print(f"airshipsim: error: {exc}", file=sys.stderr)
         return 2
-    return 0
 
 
 if __name__ == "__main__":

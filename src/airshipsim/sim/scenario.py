@@ -12,6 +12,7 @@ configurations of the paper are presets of the ``[configuration]`` table:
 Keys given in the scenario's own ``[configuration]`` table win over the preset.
 """
 
+import json
 import tomllib
 from importlib import resources
 from pathlib import Path
@@ -235,4 +236,4 @@ def _toml_value(value):
         return repr(value)
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    return '"' + str(value).replace("\\", "\\\\").replace('"', '\\"') + '"'
+    return json.dumps(str(value))  # a JSON string is a valid TOML basic string

@@ -234,12 +234,12 @@ def _dataset(scenario, controller, cfg, airship, t, wind, rec, done, mode, messa
         "innovation_var": var(T, rec.innovation[:k, 1], "m2/s2", "innovation variance"),
     }
     if mode == MODES["actuator"]:
-        A = ("time", "actuator")
+        A = ("time", "actuators")  # xarray: a variable cannot share its name with its dimension
         data["actuator_cmd"] = var(A, rec.u_cmd[:k], "rad or N", "actuator commands from the allocation")
         data["actuator"] = var(A, rec.u[:k], "rad or N", "actuators after saturation and lag")
         data["allocation_error"] = var(AX, rec.alloc_error[:k], "N or N m", "desired minus allocated wrench")
     coords = {"time": ("time", t, {"units": "s", "long_name": "time"}), "axis": list(WRENCH_NAMES),
-              "eta": list(ETA_NAMES), "ned": ["N", "E", "D"], "actuator": list(ACTUATOR_NAMES)}
+              "eta": list(ETA_NAMES), "ned": ["N", "E", "D"], "actuators": list(ACTUATOR_NAMES)}
     attrs = {"controller": controller, "config": scenario.config, "seed": scenario.simulation.seed,
              "airshipsim_version": __version__, "scenario": scenario_toml(scenario), "scenario_name": scenario.name,
              "status": "completed" if message == "completed" else "diverged", "message": message,

@@ -1,0 +1,1 @@
+"""Worked examples; each is a function ``run(plot=False)`` that the tests call."""

@@ -1,0 +1,177 @@
+"""Closed-loop oracles on the airship: the ideal-BS linear error law, Lyapunov, sliding, dual
+behaviour, the wind estimator, saturation, determinism, and the result's contents."""
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+import airshipsim
+from airshipsim.model.airship import load_airship
+
+HOLD = dict(mission__kind="hold", controller__model_error__weighting_mass=0.0, simulation__duration=40.0)
+
+
+@pytest.fixture(scope="module")
+def ideal_runs():
+    return {c: airshipsim.simulate("positioning-ideal", controller=c, **HOLD) for c in ("bs", "smc", "bsmc")}
+
+
+def test_ideal_bs_position_error_follows_the_linear_law(ideal_runs):
+    """Exact model, known wind, reference independent of the state: z'' + (K1 + Lambda2) z' +
+    (Lambda2 K1 + Lambda1) z = 0 on every position axis (to the RK4 error, 1e-6)."""
+    ds = ideal_runs["bs"]
+    K1, L1, L2 = 0.2, 0.05, 0.5
+    A = np.array([[0.0, 1.0], [-(L2 * K1 + L1), -(K1 + L2)]])
+    t = ds.time.values
+    for axis, rate in (("N", "N"), ("E", "E"), ("D", "D")):
+        z = ds.z1.sel(eta=axis).values
+        z0 = np.array([z[0], 0.0])  # starts hovering: zero ground velocity
+        predicted = np.array([(expm(A * ti) @ z0)[0] for ti in t[::100]])
+        assert np.abs(z[::100] - predicted).max() < 1e-6
+    assert abs(ds.z1.sel(eta="N").values[0]) == pytest.approx(15.0)
+
+
+@pytest.mark.parametrize("controller", ["bs", "bsmc"])
+def test_lyapunov_derivative_is_negative_along_ideal_runs(ideal_runs, controller):
+    ds = ideal_runs[controller]
+    assert ds.lyapunov.values[0] > 1.0
+    assert ds.lyapunov_dot.values.max() <= 1e-9
+    assert ds.lyapunov.values[-1] < 1e-2 * ds.lyapunov.values[0]
+
+
+def _held_from(ds, band):
+    s = np.abs(ds.sigma.sel(eta="N").values)
+    outside = np.nonzero(s >= band)[0]
+    return outside[-1] + 1 if len(outside) else 0
+
+
+def test_ideal_smc_reaches_the_surface_in_finite_time_and_stays_in_a_band(ideal_runs):
+    ds = ideal_runs["smc"]
+    band = 5 * 0.1 * 0.01  # a few switching-gain steps: Lambda_s dt
+    k = _held_from(ds, band)
+    assert 1.0 < ds.time.values[k] < 10.0
+    assert abs(ds.z1.sel(eta="N").values[k]) > 5.0  # reached far from the target, then slides
+
+
+def test_bsmc_dual_behaviour_and_the_variable_gain(ideal_runs):
+    """Fixed gain: BSMC holds the surface only once the critical gain Lambda1 |z1| falls below
+    Lambda_s (|z1_N| < 0.1 / 0.05 = 2 m); with rho(z) = max|Lambda1 z1| + rho0 it slides early."""
+    band = 1e-2
+    fixed = ideal_runs["bsmc"]
+    k = _held_from(fixed, band)
+    z_at = abs(fixed.z1.sel(eta="N").values[k])
+    assert 0.2 < z_at < 2.0
+    s = fixed.sigma.sel(eta="N").values
+    assert np.abs(s[: k - 10]).min() < band  # it crossed the surface before, without staying
+    variable = airshipsim.simulate("positioning-ideal", controller="bsmc", controller__variable_gain=True, **HOLD)
+    k_var = _held_from(variable, band)
+    assert abs(variable.z1.sel(eta="N").values[k_var]) > 10.0
+    assert variable.time.values[k_var] < 0.3 * fixed.time.values[k]
+
+
+def test_estimator_converges_to_a_constant_wind_when_the_heading_changes(rng):
+    """The Kalman filter alone, fed with noisy Pitot and GPS data of an airship turning at 5 m/s
+    airspeed in a 2 m/s wind: the wind is observable through the heading change."""
+    from airshipsim.model.frames import earth_to_body, quaternion_from_euler
+    from airshipsim.wind.estimator import WindFilter, make_filter_work, wind_predict, wind_update
+
+    wind = np.array([1.2, -1.6, 0.0])
+    filt = WindFilter(q_horizontal=0.01, q_vertical=0.01, r_pitot=0.1**2 + 0.1**2, r_vertical=0.25)
+    w, P_cov, S, innovation, work = np.zeros(3), 4.0 * np.eye(3), np.empty((3, 3)), np.empty(2), make_filter_work()
+    errors = []
+    for k in range(1200):  # 60 s at 20 Hz, turning at 6 deg/s
+        earth_to_body(quaternion_from_euler(0.0, 0.0, np.radians(6.0 * k / 20)), S)
+        v_ground = S.T @ np.array([5.0, 0.0, 0.0]) + wind
+        wind_predict(P_cov, filt, 0.05)
+        wind_update(w, P_cov, filt, S, v_ground + rng.normal(0, 0.1, 3), 5.0 + rng.normal(0, 0.1), innovation, work)
+        errors.append(np.linalg.norm(w - wind))
+    assert errors[0] > 0.5 and np.median(errors[-400:]) < 0.08 and max(errors[-400:]) < 0.25
+    assert np.isfinite(innovation).all() and innovation[1] > 0
+
+
+def test_closed_loop_estimate_improves_on_a_wrong_start():
+    ds = airshipsim.simulate("positioning-actual", controller="bsmc", wind__turbulence__sigma=0.0,
+                             estimator__initial="zero", estimator__initial_sigma=2.0)
+    error = np.linalg.norm((ds.wind_est - ds.wind).sel(ned=["N", "E"]).values, axis=1)
+    assert error[0] > 1.0 and error[-1] < 0.3
+    assert np.isfinite(ds.innovation.values).any()
+
+
+def test_actual_configuration_never_exceeds_the_limits():
+    P = load_airship().plant()
+    ds = airshipsim.simulate("positioning-actual", controller="bsmc")
+    assert np.all(np.abs(ds.force.values) <= P.wrench_max + 1e-9)
+    assert np.abs(ds.force_cmd.values).max(axis=0)[1] > P.wrench_max[1]  # Fy asked for more
+
+
+def test_actuator_mode_keeps_actuator_ranges_and_reports_allocation():
+    P = load_airship().plant()
+    ds = airshipsim.simulate("velocity-tracking", controller="bsmc", actuation__mode="actuator",
+                             simulation__duration=10.0)
+    assert ds.attrs["status"] == "completed"
+    u = ds.actuator.values
+    assert np.all(u >= P.u_min - 1e-9) and np.all(u <= P.u_max + 1e-9)
+    assert "allocation_error" in ds and np.isfinite(ds.allocation_error.values).all()
+
+
+def test_same_seed_bit_identical_and_seed_matters():
+    a = airshipsim.simulate("windshift", controller="smc", simulation__duration=20.0)
+    b = airshipsim.simulate("windshift", controller="smc", simulation__duration=20.0)
+    c = airshipsim.simulate("windshift", controller="smc", simulation__duration=20.0, seed=7)
+    assert a.equals(b) and a.attrs == b.attrs
+    assert not np.array_equal(a.N.values, c.N.values)
+
+
+def test_result_has_every_documented_variable_with_units(ideal_runs):
+    ds = ideal_runs["bsmc"]
+    for name in ("N", "E", "D", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "airspeed", "alpha", "beta",
+                 "N_ref", "E_ref", "D_ref", "psi_ref", "force_cmd", "force", "z1", "z2", "sigma", "lyapunov",
+                 "lyapunov_dot", "wind", "wind_est"):
+        assert name in ds, name
+        assert ds[name].attrs["units"] and ds[name].attrs["long_name"]
+    assert list(ds.force.axis.values) == ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
+    assert ds.z1.sizes["eta"] == 7
+    for key in ("controller", "config", "seed", "airshipsim_version", "scenario"):
+        assert key in ds.attrs
+    rerun = airshipsim.simulate(_scenario_from_text(ds.attrs["scenario"]), controller="bsmc")
+    assert np.array_equal(rerun.N.values, ds.N.values)
+
+
+def _scenario_from_text(text):
+    import tomllib
+
+    from airshipsim.sim.scenario import Scenario
+
+    return Scenario.model_validate(tomllib.loads(text))
+
+
+def test_ground_velocity_and_airspeed_are_consistent(ideal_runs):
+    ds = ideal_runs["bs"]
+    assert ds.airspeed.values[0] == pytest.approx(1.0)  # hovering in 1 m/s
+    assert np.abs(np.hypot(ds.u, np.hypot(ds.v, ds.w)).values[0]) < 1e-12
+
+
+def test_simulate_command_writes_netcdf_and_reports_bad_keys(tmp_path):
+    import subprocess
+    import sys
+
+    import xarray as xr
+
+    out = tmp_path / "run.nc"
+    run = subprocess.run([sys.executable, "-m", "airshipsim.cli", "simulate", "positioning-ideal", "--controller",
+                          "bs", "--set", "simulation.duration=5", "--out", str(out)], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    ds = xr.open_dataset(out)
+    assert ds.attrs["controller"] == "bs" and float(ds.time[-1]) == pytest.approx(5.0)
+    bad = subprocess.run([sys.executable, "-m", "airshipsim.cli", "simulate", "positioning-ideal", "--set",
+                          "controller.epsilon=-1"], capture_output=True, text=True)
+    assert bad.returncode == 2 and "controller.epsilon" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_scenarios_lists_the_bundled_ones():
+    import subprocess
+    import sys
+
+    run = subprocess.run([sys.executable, "-m", "airshipsim.cli", "scenarios"], capture_output=True, text=True)
+    for name in ("positioning-ideal", "positioning-actual", "windshift", "mission-3d", "velocity-tracking"):
+        assert name in run.stdout
