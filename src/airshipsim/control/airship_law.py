@@ -8,8 +8,8 @@ the paper uses it), ``z2 = z1_dot + K1 z1`` and ``sigma = C z1 + z2``.  For ``bs
 this is exactly Table 2: ``a = eta_d_ddot - (Lambda1 + Lambda2 K1) z1 - (K1 + Lambda2) z1_dot - phi``;
 ``smc`` has ``Lambda1 = 0``.  The paper omits ``eta_d_ddot`` (zero for positioning and constant
 velocity); ``reference_acceleration = 0`` drops it to reproduce the paper literally.  The
-quaternion error takes the sign of ``q_d`` nearest ``q``.  ``T^+`` is the closed form of
-:func:`airshipsim.model.kinodynamics.T_pinv`; every model term is the plant's own function.
+quaternion error takes the sign of ``q_d`` nearest ``q``.  ``T^+`` is applied in closed form
+(:func:`airshipsim.model.kinodynamics.T_pinv_times`, the product with ``T_pinv``); every model term is the plant's own function.
 """
 
 from typing import NamedTuple
@@ -20,14 +20,13 @@ from airshipsim.control.framework import unified_acceleration
 from airshipsim.jit import kernel
 from airshipsim.model.aerodynamics import aerodynamic_wrench
 from airshipsim.model.frames import earth_to_body, quaternion_rate
-from airshipsim.model.kinodynamics import (D_Omega7_C_x, T_pinv, coupling_correction, gravity_wrench,
+from airshipsim.model.kinodynamics import (D_Omega7_C_x, T_pinv_times, coupling_correction, gravity_wrench,
                                            omega6_M_x, position_rate)
 
 class LawWork(NamedTuple):
     """Scratch arrays of the law, allocated once per simulation."""
 
     S: np.ndarray  # (3, 3)
-    T_plus: np.ndarray  # (6, 7)
     a: np.ndarray  # (7,)
     d: np.ndarray  # (7,) D Omega7 C x
     six: np.ndarray  # (6,)
@@ -36,8 +35,7 @@ class LawWork(NamedTuple):
 
 
 def make_law_work() -> LawWork:
-    return LawWork(np.zeros((3, 3)), np.zeros((6, 7)), np.zeros(7), np.zeros(7), np.zeros(6), np.zeros(6),
-                   np.zeros(3))
+    return LawWork(np.zeros((3, 3)), np.zeros(7), np.zeros(7), np.zeros(6), np.zeros(6), np.zeros(3))
 
 
 @kernel
@@ -71,14 +69,8 @@ def airship_law(P, G, x, eta, wind, eta_d, eta_d_dot, eta_d_ddot, rho, f, z1, z1
     D_Omega7_C_x(eta[3:7], S, x, d)
     for i in range(7):
         a[i] -= d[i]
-    Tp = LW.T_plus
-    T_pinv(eta[3:7], S, Tp)
     xdot = LW.six
-    for i in range(6):
-        acc = 0.0
-        for j in range(7):
-            acc += Tp[i, j] * a[j]
-        xdot[i] = acc
+    T_pinv_times(eta[3:7], S, a, xdot)
     for i in range(6):  # f = M x_dot_cmd + Omega6 M x - E_g S g - F_a1 - F_c
         acc = 0.0
         for j in range(6):

@@ -87,6 +87,18 @@ def _tangent_block(q, scale, transpose, out):
                 out[i, j] = scale * rows[i][j]
 
 
+@kernel
+def T_pinv_times(q, S, a, out):
+    """``out = T^+ a`` (6,) for ``a`` (7,) without forming ``T^+``: ``[S a_p; 2 Q(q)[:, 1:4]^T a_q]``."""
+    for i in range(3):
+        out[i] = S[i, 0] * a[0] + S[i, 1] * a[1] + S[i, 2] * a[2]
+    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
+    a0, a1, a2, a3 = a[3], a[4], a[5], a[6]
+    out[3] = 2.0 * (-q1 * a0 + q0 * a1 + q3 * a2 - q2 * a3)
+    out[4] = 2.0 * (-q2 * a0 - q3 * a1 + q0 * a2 + q1 * a3)
+    out[5] = 2.0 * (-q3 * a0 + q2 * a1 - q1 * a2 + q0 * a3)
+
+
 def B_matrix():
     """``B = [I_3; 0_{4x3}]`` (7, 3): the wind enters the position rate only."""
     return np.vstack([np.eye(3), np.zeros((4, 3))])

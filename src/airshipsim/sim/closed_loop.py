@@ -61,7 +61,7 @@ class Actuation(NamedTuple):
     continuous: int  # 1: law evaluated at each RK4 stage (no saturation, no lag)
     low: np.ndarray  # saturation (6 wrench or 10 actuators)
     high: np.ndarray
-    tau: np.ndarray  # lag time constants, s (0: none)
+    decay: np.ndarray  # exp(-dt / tau) of the lag (0: none)
     grouping: np.ndarray  # (10, n_g) allocation grouping matrix
     nu_low: np.ndarray  # (n_g,)
     nu_high: np.ndarray
@@ -228,7 +228,7 @@ def actuate(P, act, X, k, dt, LWk, AW):
         copy_into(LWk.f_cmd, LWk.command)
     if k == 0:
         saturate(LWk.command, act.low, act.high, LWk.lagged)
-    lag_step(LWk.lagged, LWk.command, act.low, act.high, act.tau, dt)
+    lag_step(LWk.lagged, LWk.command, act.low, act.high, act.decay)
 
 
 @kernel
@@ -249,54 +249,67 @@ def true_lyapunov(P, G, X, Xdot, wind, wind_rate, LWk):
     return lyapunov_function(G, LWk.z1, LWk.z1_dot, LWk.z2, LWk.z2_dot)
 
 
+@kernel
+def closed_loop_step(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading, rec, W, LWk, LW, FW, AW,
+                     max_airspeed, max_rate):
+    """Step ``k`` of the loop: record, sense, reference, law, actuation, plant.  Returns the
+    reference heading and whether the state diverged."""
+    copy_into(X, rec.X[k])
+    sense(P, sensing, X, k, dt, wind[k], LWk, FW)
+    heading = reference_at(mission, 2 * k, LWk.eta_hat, heading, LWk)
+    airship_law(Pc, G, LWk.x_hat, LWk.eta_hat, LWk.wind_hat, LWk.eta_d, LWk.eta_d_dot, LWk.eta_d_ddot,
+                isa_density(-LWk.eta_hat[2], Pc.temperature_offset), LWk.f_cmd, LWk.z1, LWk.z1_dot, LWk.z2,
+                LWk.sigma, LW)
+    copy_into(LWk.f_cmd, rec.f_cmd[k])
+    copy_into(LWk.z1, rec.z1[k])
+    copy_into(LWk.z2, rec.z2[k])
+    copy_into(LWk.sigma, rec.sigma[k])
+    copy_into(LWk.eta_d, rec.eta_ref[k])
+    copy_into(LWk.w_est if sensing.estimator else LWk.wind_hat, rec.wind_est[k])
+    copy_into(LWk.innovation, rec.innovation[k])
+    for i in range(3):
+        rec.P_diag[k, i] = LWk.P_cov[i, i]
+    if not act.continuous:
+        actuate(P, act, X, k, dt, LWk, AW)
+    if act.mode == ACTUATOR_MODE:
+        copy_into(LWk.u_cmd, rec.u_cmd[k])
+        copy_into(LWk.lagged, rec.u[k])
+        copy_into(LWk.alloc_error, rec.alloc_error[k])
+        actuator_wrench(P, X[0:6], air_density(P, X), LWk.lagged, W.B, W.nu, LWk.f_acting)
+    elif act.continuous:
+        copy_into(LWk.f_cmd, LWk.f_acting)
+    else:
+        copy_into(LWk.lagged, LWk.f_acting)
+    copy_into(LWk.f_acting, rec.f[k])
+    held = LWk.lagged if act.mode == ACTUATOR_MODE else LWk.f_acting
+    if k == n:  # no step left: the derivative for V_dot is computed on its own
+        stage_wind(wind[k], wind[k], 0.0, dt, W)
+        held_input_derivative(P, X, held, act.mode, W.wind, W.wind_rate, W.k1, W)
+    elif act.continuous:
+        rk4_step_continuous(P, Pc, G, mission, X, k, heading, wind[k], wind[k + 1], dt, W, LWk, LW)
+        reference_at(mission, 2 * k, rec.X[k, 6:13], heading, LWk)  # the stages moved it
+    else:
+        rk4_step(P, X, held, act.mode, wind[k], wind[k + 1], dt, W)
+    # W.k1 is the plant derivative at the step's start: V_dot along the true trajectory
+    stage_wind(wind[k], wind[min(k + 1, n)], 0.0, dt, W)
+    V, V_dot = true_lyapunov(P, G, rec.X[k], W.k1, W.wind, W.wind_rate, LWk)
+    rec.V[k] = V
+    rec.V_dot[k] = V_dot
+    return heading, k < n and is_diverged(X, max_airspeed, max_rate)
+
+
 @entry
 def fly_closed_loop(P, Pc, G, mission, sensing, act, X, wind, dt, n, rec, W, LWk, LW, FW, AW, max_airspeed, max_rate):
     """Fly ``n`` steps; fills ``rec``; returns the number of steps completed (fewer on divergence).
 
-    ``P`` is the plant, ``Pc`` the model the law believes (the same, or with model errors)."""
+    ``P`` is the plant, ``Pc`` the model the law believes (the same, or with model errors).  The
+    body of the loop is a kernel: attribute access to the NamedTuples costs nothing there.
+    """
     heading = 0.0
     for k in range(n + 1):
-        copy_into(X, rec.X[k])
-        sense(P, sensing, X, k, dt, wind[k], LWk, FW)
-        heading = reference_at(mission, 2 * k, LWk.eta_hat, heading, LWk)
-        airship_law(Pc, G, LWk.x_hat, LWk.eta_hat, LWk.wind_hat, LWk.eta_d, LWk.eta_d_dot, LWk.eta_d_ddot,
-                    isa_density(-LWk.eta_hat[2], Pc.temperature_offset), LWk.f_cmd, LWk.z1, LWk.z1_dot, LWk.z2, LWk.sigma, LW)
-        copy_into(LWk.f_cmd, rec.f_cmd[k])
-        copy_into(LWk.z1, rec.z1[k])
-        copy_into(LWk.z2, rec.z2[k])
-        copy_into(LWk.sigma, rec.sigma[k])
-        copy_into(LWk.eta_d, rec.eta_ref[k])
-        copy_into(LWk.w_est if sensing.estimator else LWk.wind_hat, rec.wind_est[k])
-        copy_into(LWk.innovation, rec.innovation[k])
-        for i in range(3):
-            rec.P_diag[k, i] = LWk.P_cov[i, i]
-        if not act.continuous:
-            actuate(P, act, X, k, dt, LWk, AW)
-        if act.mode == ACTUATOR_MODE:
-            copy_into(LWk.u_cmd, rec.u_cmd[k])
-            copy_into(LWk.lagged, rec.u[k])
-            copy_into(LWk.alloc_error, rec.alloc_error[k])
-            actuator_wrench(P, X[0:6], air_density(P, X), LWk.lagged, W.B, W.nu, LWk.f_acting)
-        elif act.continuous:
-            copy_into(LWk.f_cmd, LWk.f_acting)
-        else:
-            copy_into(LWk.lagged, LWk.f_acting)
-        copy_into(LWk.f_acting, rec.f[k])
-        held = LWk.lagged if act.mode == ACTUATOR_MODE else LWk.f_acting
-        if k == n:  # no step left: the derivative for V_dot is computed on its own
-            stage_wind(wind[k], wind[k], 0.0, dt, W)
-            held_input_derivative(P, X, held, act.mode, W.wind, W.wind_rate, W.k1, W)
-        elif act.continuous:
-            rk4_step_continuous(P, Pc, G, mission, X, k, heading, wind[k], wind[k + 1], dt, W, LWk, LW)
-            reference_at(mission, 2 * k, rec.X[k, 6:13], heading, LWk)  # the stages moved it
-        else:
-            rk4_step(P, X, held, act.mode, wind[k], wind[k + 1], dt, W)
-        # W.k1 is the plant derivative at the step's start: V_dot along the true trajectory
-        stage_wind(wind[k], wind[min(k + 1, n)], 0.0, dt, W)
-        V, V_dot = true_lyapunov(P, G, rec.X[k], W.k1, W.wind, W.wind_rate, LWk)
-        rec.V[k] = V
-        rec.V_dot[k] = V_dot
-        if k < n and is_diverged(X, max_airspeed, max_rate):
+        heading, diverged = closed_loop_step(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading, rec, W,
+                                             LWk, LW, FW, AW, max_airspeed, max_rate)
+        if diverged:
             copy_into(X, rec.X[k + 1])
             return k + 1
     return n

@@ -100,24 +100,31 @@ def saturate(command, low, high, out):
         out[i] = min(max(command[i], low[i]), high[i])
 
 
+def lag_decay(tau, dt):
+    """``exp(-dt / tau)`` per channel (0 where ``tau = 0``: no lag)."""
+    tau = np.asarray(tau, dtype=float)
+    return np.where(tau > 0, np.exp(-dt / np.where(tau > 0, tau, 1.0)), 0.0)
+
+
 @kernel
-def lag_step(y, command, low, high, tau, dt):
+def lag_step(y, command, low, high, decay):
     """Saturate ``command`` to ``[low, high]`` and advance the first-order lag ``y`` in place,
-    exactly: ``y <- c + exp(-dt/tau) (y - c)`` (physics.md 1.3).  ``tau = 0`` means no lag."""
+    exactly: ``y <- c + exp(-dt/tau) (y - c)`` (physics.md 1.3), ``decay = exp(-dt/tau)``.
+
+    A gap below 1e-200 is closed: held commands would otherwise decay it into subnormal numbers,
+    which cost the CPU a hundred times more per operation."""
     for i in range(y.shape[0]):
         c = min(max(command[i], low[i]), high[i])
-        if tau[i] > 0.0:
-            y[i] = c + math.exp(-dt / tau[i]) * (y[i] - c)
-        else:
-            y[i] = c
+        gap = decay[i] * (y[i] - c)
+        y[i] = c + (gap if abs(gap) > 1e-200 else 0.0)
 
 
 @entry
-def fly_open_loop(P, X, commands, mode, lagged, low, high, tau, wind, dt, X_out, applied_out,
+def fly_open_loop(P, X, commands, mode, lagged, low, high, decay, wind, dt, X_out, applied_out,
                   max_airspeed, max_rate, W):
     """Fly ``len(commands)`` steps with the given input history (wrench or actuator).
 
-    Each command passes saturation ``[low, high]`` and the lag ``tau`` (state ``lagged``) and
+    Each command passes saturation ``[low, high]`` and the lag (``decay = exp(-dt/tau)``, state ``lagged``) and
     is held over its step.  ``wind`` has one row per step boundary.  ``X_out[k]`` is the state
     at step ``k``, ``applied_out[k]`` the input applied from step ``k``.  Returns the number of
     steps completed: fewer than requested if the state diverged.
@@ -125,7 +132,7 @@ def fly_open_loop(P, X, commands, mode, lagged, low, high, tau, wind, dt, X_out,
     n = commands.shape[0]
     copy_into(X, X_out[0])
     for k in range(n):
-        lag_step(lagged, commands[k], low, high, tau, dt)
+        lag_step(lagged, commands[k], low, high, decay)
         copy_into(lagged, applied_out[k])
         rk4_step(P, X, lagged, mode, wind[k], wind[k + 1], dt, W)
         copy_into(X, X_out[k + 1])

@@ -8,7 +8,7 @@ import numpy as np
 from airshipsim.model.airship import Airship, load_airship
 from airshipsim.model.dynamics import STATE_NAMES, make_workspace
 from airshipsim.model.frames import earth_to_body, quaternion_from_euler
-from airshipsim.sim.integrate import MODES, fly_open_loop
+from airshipsim.sim.integrate import MODES, fly_open_loop, lag_decay
 
 MAX_AIRSPEED = 100.0  # m/s: beyond this the state is declared diverged
 MAX_RATE = 20.0  # rad/s
@@ -81,7 +81,7 @@ def fly(X0, commands, dt: float = 0.01, mode: str = "wrench", wind_ned=None, air
     X = np.array(X0, dtype=float)
     X_out = np.zeros((n + 1, 13))
     applied = np.zeros((n, commands.shape[1]))
-    done = fly_open_loop(P, X, commands, MODES[mode], lagged, low, high, tau, wind, dt, X_out, applied,
+    done = fly_open_loop(P, X, commands, MODES[mode], lagged, low, high, lag_decay(tau, dt), wind, dt, X_out, applied,
                          MAX_AIRSPEED, MAX_RATE, make_workspace())
     t = dt * np.arange(done + 1)
     completed = done == n

@@ -6,6 +6,7 @@ independent streams; the loop itself (``sim/closed_loop.py``) allocates nothing.
 """
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
@@ -21,7 +22,7 @@ from airshipsim.model.allocation import grouped_bounds, grouping_matrix, make_al
 from airshipsim.model.dynamics import make_workspace
 from airshipsim.model.frames import earth_to_body, euler_angles
 from airshipsim.sim import closed_loop as cl
-from airshipsim.sim.integrate import MODES
+from airshipsim.sim.integrate import MODES, lag_decay
 from airshipsim.sim.open_loop import MAX_AIRSPEED, MAX_RATE, divergence_message, initial_state
 from airshipsim.sim.scenario import Scenario, load_scenario, scenario_toml
 from airshipsim.wind import DrydenTurbulence, MeanWind, WindShift
@@ -57,8 +58,30 @@ def _nest(dotted):
     return apply_overrides({}, dotted, "overrides")
 
 
-def run(scenario: Scenario, controller: str) -> xr.Dataset:
-    """Build the compiled loop's inputs from a validated scenario, fly, label the result."""
+@dataclass
+class Loop:
+    """Everything the compiled loop needs, built from a scenario (see :func:`build_loop`)."""
+
+    scenario: Scenario
+    controller: str
+    config: dict
+    airship: object
+    t: np.ndarray
+    wind: np.ndarray
+    args: tuple  # the arguments of closed_loop.fly_closed_loop after X
+    X0: np.ndarray
+    record: cl.Record
+    mode: int
+
+    def fly(self) -> int:
+        """Run the compiled loop from ``X0`` (fills ``record``); returns the steps completed."""
+        P, Pc, G, mission, sensing, act = self.args[:6]
+        rest = self.args[6:]
+        return cl.fly_closed_loop(P, Pc, G, mission, sensing, act, self.X0.copy(), *rest)
+
+
+def build_loop(scenario: Scenario, controller: str) -> Loop:
+    """Draw the state-independent inputs (wind, noise, references) and allocate the loop's arrays."""
     airship = load_airship(scenario.airship)
     P = airship.plant()
     cfg = scenario.resolved_configuration()
@@ -70,23 +93,30 @@ def run(scenario: Scenario, controller: str) -> xr.Dataset:
     t = dt * np.arange(n + 1)
     streams = np.random.default_rng(scenario.simulation.seed).spawn(2)
     wind = _wind(scenario, t, dt, streams[0])
-    gains = _gains(scenario, cfg)
-    G = law_gains(gains, controller, scenario.controller.reference_acceleration)
-    mission = _mission(scenario, dt, n)
-    sensing = _sensing(scenario, cfg, dt, n, streams[1])
-    act = _actuation(P, scenario, cfg)
+    G = law_gains(_gains(scenario, cfg), controller, scenario.controller.reference_acceleration)
+    act = _actuation(P, scenario, cfg, dt)
     ini = scenario.initial
     X0 = initial_state(ini.north, ini.east, ini.altitude, math.radians(ini.roll_deg), math.radians(ini.pitch_deg),
                        math.radians(ini.yaw_deg), ini.ground_velocity, wind_ned=wind[0])
     rec = cl.Record(*[np.full(shape, np.nan) for shape in _record_shapes(n)])
-    LWk = cl.make_loop_work(10 if act.mode == 1 else 6)
+    LWk = cl.make_loop_work(10 if act.mode == MODES["actuator"] else 6)
     LWk.P_cov[:, :] = np.eye(3) * scenario.estimator.initial_sigma**2
     if scenario.estimator.initial == "mean-wind":
         LWk.w_est[:] = MeanWind(scenario.wind.speed, scenario.wind.from_deg).sample(t[:1])[0]
-    done = cl.fly_closed_loop(P, _law_model(P, airship, scenario), G, mission, sensing, act, X0.copy(), wind, dt, n, rec, make_workspace(), LWk,
-                              make_law_work(), make_filter_work(), make_allocation_work(), MAX_AIRSPEED, MAX_RATE)
-    message = "completed" if done == n else divergence_message(t[done], rec.X[done])
-    return _dataset(scenario, controller, cfg, airship, t[: done + 1], wind[: done + 1], rec, done, act.mode, message)
+    args = (P, _law_model(P, airship, scenario), G, _mission(scenario, dt, n), _sensing(scenario, cfg, dt, n, streams[1]),
+            act, wind, dt, n, rec, make_workspace(), LWk, make_law_work(), make_filter_work(), make_allocation_work(),
+            MAX_AIRSPEED, MAX_RATE)
+    return Loop(scenario, controller, cfg, airship, t, wind, args, X0, rec, act.mode)
+
+
+def run(scenario: Scenario, controller: str) -> xr.Dataset:
+    """Fly a validated scenario with a controller and label the result."""
+    loop = build_loop(scenario, controller)
+    done = loop.fly()
+    n = len(loop.t) - 1
+    message = "completed" if done == n else divergence_message(loop.t[done], loop.record.X[done])
+    return _dataset(scenario, controller, loop.airship, loop.t[: done + 1], loop.wind[: done + 1], loop.record, done,
+                    loop.mode, message)
 
 
 def _law_model(P, airship, scenario):
@@ -159,7 +189,7 @@ def _sensing(scenario, cfg, dt, n, rng):
                       rng.standard_normal((m, 3)) * s.gyro_noise, int(cfg["estimator"]), filt)
 
 
-def _actuation(P, scenario, cfg):
+def _actuation(P, scenario, cfg, dt):
     mode = MODES[scenario.actuation.mode]
     if mode == MODES["wrench"]:
         low, high, tau = -P.wrench_max, P.wrench_max.copy(), P.wrench_tau.copy()
@@ -174,7 +204,7 @@ def _actuation(P, scenario, cfg):
     continuous = int(cfg["control"] == "continuous")
     if continuous and mode != MODES["wrench"]:
         raise InputError(f"scenario {scenario.name}: continuous control is only available in wrench mode")
-    return cl.Actuation(mode, continuous, np.ascontiguousarray(low), high, tau, G, nu_low, nu_high, np.ones(6),
+    return cl.Actuation(mode, continuous, np.ascontiguousarray(low), high, lag_decay(tau, dt), G, nu_low, nu_high, np.ones(6),
                         ALLOCATION_GAMMA)
 
 
@@ -184,7 +214,7 @@ def _air_data(X):
     return V_t, np.arctan2(w, u), np.arcsin(np.divide(v, V_t, out=np.zeros_like(v), where=V_t > 0))
 
 
-def _dataset(scenario, controller, cfg, airship, t, wind, rec, done, mode, message):
+def _dataset(scenario, controller, airship, t, wind, rec, done, mode, message):
     k = done + 1
     X = rec.X[:k]
     phi, theta, psi = euler_angles(X[:, 9:13])

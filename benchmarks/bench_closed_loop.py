@@ -1,0 +1,46 @@
+"""Closed-loop speed: the whole loop (sensors, estimator, law, lag, plant RK4) on mission-3d in the
+actual configuration, beside the open-loop plant and JSBSim's ZLT-NT stepped in the same run.
+
+Target: at most 3 us per closed-loop step, i.e. a 350 s mission in about 0.1 s once compiled.
+
+    pip install ".[bench]" && python benchmarks/bench_closed_loop.py
+"""
+
+import time
+
+from bench_plant import airshipsim_seconds, best_of, jsbsim_seconds
+
+from airshipsim.sim.scenario import load_scenario
+from airshipsim.sim.simulate import build_loop
+
+
+def main():
+    scenario = load_scenario("mission-3d")
+    start = time.perf_counter()
+    loop = build_loop(scenario, "bsmc")
+    build = time.perf_counter() - start
+    start = time.perf_counter()
+    loop.fly()
+    first = time.perf_counter() - start
+    steps = len(loop.t) - 1
+    seconds = best_of(5, loop.fly)
+    simulated = scenario.simulation.duration
+    print(f"mission-3d ({simulated:.0f} s, actual, bsmc): inputs built in {build:.3f} s; first flight "
+          f"(compile or cache load) {first:.2f} s")
+    print(f"closed loop: {steps} steps in {seconds:.4f} s = {seconds / steps * 1e6:.2f} us/step, "
+          f"{seconds / simulated * 350:.3f} s per 350 s of mission")
+    open_loop, n_open, _ = airshipsim_seconds()
+    print(f"open-loop plant: {open_loop / n_open * 1e6:.2f} us/step; closed loop / open loop: "
+          f"{seconds / steps / (open_loop / n_open):.2f}")
+    try:
+        jsb, m = jsbsim_seconds()
+    except ImportError:
+        print("JSBSim not installed: pip install '.[bench]'")
+        return
+    per_sim_s = jsb / 300.0
+    print(f"JSBSim ZLT-NT open loop: {jsb / m * 1e6:.2f} us/step; JSBSim / airshipsim closed loop per simulated "
+          f"second: {per_sim_s / (seconds / simulated):.1f}x")
+
+
+if __name__ == "__main__":
+    main()
