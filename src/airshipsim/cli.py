@@ -102,6 +102,17 @@ def _simulate(args):
     return 0 if result.attrs["status"] == "completed" else 1
 
 
+def _reproduce(args):
+    from airshipsim.reproduce.main import reproduce
+
+    result = reproduce(Path(args.out), quick=args.quick, workers=args.workers)
+    for verdict in result["verdicts"]:
+        mark = "holds" if verdict.holds else "does not hold"
+        print(f"  claim {verdict.id:2d} ({verdict.section}): {mark:13s} {verdict.claim}")
+    print(result["summary"])
+    print(f"{result['claims_hold']} of {result['claims']} claims hold; report: {Path(args.out) / 'report.html'}")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="airshipsim", description=__doc__.strip() + " " +
                                      "Robotic-airship simulation and unified BS/SMC/BSMC control.")
@@ -115,6 +126,12 @@ def build_parser() -> argparse.ArgumentParser:
     modes.add_argument("--mode", choices=("wrench", "actuator"), default="wrench")
     modes.add_argument("--airship", help="airship parameter file (default: bundled NOAMAY)")
     modes.set_defaults(run=_modes)
+
+    rep = sub.add_parser("reproduce", help="every figure, metric and claim of the paper's section IV")
+    rep.add_argument("--out", default="results", help="output folder (default: results)")
+    rep.add_argument("--quick", action="store_true", help="shortened runs (for CI); every output is still written")
+    rep.add_argument("--workers", type=int, default=None, help="parallel processes (default: every core)")
+    rep.set_defaults(run=_reproduce)
 
     scen = sub.add_parser("scenarios", help="list the bundled scenarios")
     scen.set_defaults(run=_scenarios)

@@ -84,6 +84,7 @@ class Record(NamedTuple):
     innovation: np.ndarray  # (n+1, 2) Pitot residual and its variance
     P_diag: np.ndarray  # (n+1, 3)
     eta_ref: np.ndarray  # (n+1, 7)
+    v_ref: np.ndarray  # (n+1, 3) reference ground velocity (eta_d_dot, position part)
     u_cmd: np.ndarray  # (n+1, 10)
     u: np.ndarray
     alloc_error: np.ndarray  # (n+1, 6)
@@ -265,6 +266,7 @@ def closed_loop_step(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading
     copy_into(LWk.z2, rec.z2[k])
     copy_into(LWk.sigma, rec.sigma[k])
     copy_into(LWk.eta_d, rec.eta_ref[k])
+    copy_into(LWk.eta_d_dot[0:3], rec.v_ref[k])
     copy_into(LWk.w_est if sensing.estimator else LWk.wind_hat, rec.wind_est[k])
     copy_into(LWk.innovation, rec.innovation[k])
     for i in range(3):

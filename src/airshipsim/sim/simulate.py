@@ -131,7 +131,7 @@ def _law_model(P, airship, scenario):
 
 def _record_shapes(n):
     m = n + 1
-    return [(m, 13), (m, 6), (m, 6), (m, 7), (m, 7), (m, 7), (m,), (m,), (m, 3), (m, 2), (m, 3), (m, 7),
+    return [(m, 13), (m, 6), (m, 6), (m, 7), (m, 7), (m, 7), (m,), (m,), (m, 3), (m, 2), (m, 3), (m, 7), (m, 3),
             (m, 10), (m, 10), (m, 6)]
 
 
@@ -250,6 +250,8 @@ def _dataset(scenario, controller, airship, t, wind, rec, done, mode, message):
         "E_ref": var(T, ref[:, 1], "m", "reference East position"),
         "D_ref": var(T, ref[:, 2], "m", "reference Down position"),
         "psi_ref": var(T, psi_ref, "rad", "reference yaw angle"),
+        "v_ref": var(NED, rec.v_ref[:k], "m/s", "reference ground velocity (NED)"),
+        "v_ground": var(NED, np.einsum("kji,kj->ki", S, ground_body), "m/s", "ground velocity (NED)"),
         "force_cmd": var(AX, rec.f_cmd[:k], "N or N m", "control wrench commanded by the law"),
         "force": var(AX, rec.f[:k], "N or N m", "wrench acting on the airship (after saturation and lag)"),
         "z1": var(ETA, rec.z1[:k], "m or 1", "backstepping error z1 = eta - eta_d"),

@@ -1,0 +1,265 @@
+"""The figures of section IV, drawn from the runs (``{case name: Dataset}``).
+
+Every function returns a :class:`matplotlib.figure.Figure` whose lines carry the data they show
+(the tests read them back); :data:`FIGURES` maps each figure's name to its function, the
+paper's label and caption.
+"""
+
+import numpy as np
+
+from airshipsim.model.airship import WRENCH_NAMES, load_airship
+from airshipsim.plots.style import COLORS, LABELS, LIMIT_STYLE, figure, trace
+from airshipsim.reproduce.cases import CONTROLLERS, EPSILONS
+
+K1_DEFAULT = 0.2
+K1_INCREASED = 2.0
+
+
+def _limits():
+    return load_airship().plant().wrench_max
+
+
+def _time(ds):
+    return ds.time.values
+
+
+def _phase_plane(ax, runs, group, k1, zoom=False):
+    """North error z1 against z1_dot for the three controllers, with the line z1_dot + K1 z1 = 0."""
+    for c in CONTROLLERS:
+        ds = runs[f"{group}-{c}"]
+        z1 = ds.z1.sel(eta="N").values
+        z1_dot = ds.z2.sel(eta="N").values - k1 * z1
+        trace(ax, z1, z1_dot, c)
+    lim = np.array(ax.get_xlim())
+    ax.plot(lim, -k1 * lim, "k:", lw=0.8, label="z2 = 0")
+    ax.set_xlabel("z1 = N error (m)")
+    ax.set_ylabel("dz1/dt (m/s)")
+    if zoom:
+        inset = ax.inset_axes([0.55, 0.08, 0.4, 0.35])
+        for line in ax.lines[:3]:
+            inset.plot(line.get_xdata(), line.get_ydata(), color=line.get_color(), lw=0.6)
+        inset.plot(lim, -k1 * lim, "k:", lw=0.6)
+        inset.set_xlim(-0.6, 0.1)
+        inset.set_ylim(-0.1, 0.25)
+        inset.tick_params(labelsize=5)
+        inset.set_title("zoom", fontsize=5)
+
+
+def ideal_trajectory(runs):
+    fig, (path, phase) = figure(1, 2, 2.0)
+    ds = runs["ideal-bsmc"]
+    trace(path, ds.E.values, ds.N.values, "bsmc")
+    path.add_patch(_circle(runs["ideal-bsmc"]))
+    path.set_xlabel("East (m)")
+    path.set_ylabel("North (m)")
+    path.set_aspect("equal", adjustable="datalim")
+    _phase_plane(phase, runs, "ideal", K1_DEFAULT, zoom=True)
+    phase.legend(loc="upper left")
+    return fig
+
+
+def _circle(ds):
+    import tomllib
+
+    import matplotlib.patches as patches
+
+    m = tomllib.loads(ds.attrs["scenario"])["mission"]
+    return patches.Circle((m["target"][1], m["target"][0]), m["radius"], fill=False, ls="--", color="0.5")
+
+
+def ideal_responses(runs):
+    fig, axes = figure(3, 1, 3.6, sharex=True)
+    for c in CONTROLLERS:
+        ds = runs[f"ideal-{c}"]
+        trace(axes[0], _time(ds), ds.N.values, c)
+        trace(axes[1], _time(ds), -ds.D.values, c)
+        trace(axes[2], _time(ds), ds.airspeed.values, c)
+    for ax, label in zip(axes, ("N (m)", "-D (m)", "V_t (m/s)")):
+        ax.set_ylabel(label)
+    axes[-1].set_xlabel("time (s)")
+    axes[0].legend()
+    return fig
+
+
+def ideal_epsilon(runs):
+    fig, axes = figure(2, 1, 3.0, sharex=True)
+    styles = dict(zip(EPSILONS, ("-", "--", ":")))
+    for ax, c in zip(axes, ("smc", "bsmc")):
+        bs = runs["ideal-bs"]
+        trace(ax, _time(bs), -bs.D.values, "bs", lw=0.8)
+        for eps in EPSILONS:
+            ds = runs[f"epsilon-{c}-{eps:g}"]
+            line = trace(ax, _time(ds), -ds.D.values, c, ls=styles[eps])
+            line.set_label(f"{LABELS[c]}, epsilon = {eps:g}")
+        ax.set_ylabel("-D (m)")
+        ax.legend(ncol=2)
+    axes[-1].set_xlabel("time (s)")
+    return fig
+
+
+def _force_panels(runs, group, channels, height, limits=False, controllers=CONTROLLERS):
+    fig, axes = figure(len(channels), 1, height, sharex=True)
+    wrench_max = _limits()
+    for ax, name in zip(np.atleast_1d(axes), channels):
+        i = WRENCH_NAMES.index(name)
+        for c in controllers:
+            ds = runs[f"{group}-{c}"]
+            trace(ax, _time(ds), ds.force.sel(axis=name).values, c, lw=0.7)
+        if limits:
+            ax.axhline(wrench_max[i], **LIMIT_STYLE)
+            ax.axhline(-wrench_max[i], **LIMIT_STYLE)
+        ax.set_ylabel(f"{name} ({'N' if name.startswith('F') else 'N m'})")
+    np.atleast_1d(axes)[-1].set_xlabel("time (s)")
+    np.atleast_1d(axes)[0].legend(ncol=3)
+    return fig
+
+
+def ideal_forces(runs):
+    return _force_panels(runs, "ideal", ("Fx", "My", "Fz"), 3.4)
+
+
+def ideal_gains(runs):
+    fig, axes = figure(1, 2, 2.0)
+    for ax, group, title in zip(axes, ("gains-a", "gains-b"), ("(a) default Lambda1", "(b) Lambda1 = 0.25 (position)")):
+        _phase_plane(ax, runs, group, K1_INCREASED)
+        ax.set_title(f"K1 = 2.0 I, {title}")
+    axes[0].legend(loc="upper left")
+    return fig
+
+
+def actual_path(runs):
+    fig, ax = figure(1, 1, 3.0)
+    for c in CONTROLLERS:
+        ds = runs[f"actual-{c}"]
+        trace(ax, ds.E.values, ds.N.values, c)
+    ax.add_patch(_circle(runs["actual-bsmc"]))
+    ax.set_xlabel("East (m)")
+    ax.set_ylabel("North (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend()
+    return fig
+
+
+def actual_responses(runs):
+    fig, axes = figure(4, 1, 4.4, sharex=True)
+    for c in CONTROLLERS:
+        ds = runs[f"actual-{c}"]
+        for ax, values in zip(axes, (ds.r.values, ds.airspeed.values, ds.N.values, -ds.D.values)):
+            trace(ax, _time(ds), values, c)
+    for ax, label in zip(axes, ("r (rad/s)", "V_t (m/s)", "N (m)", "-D (m)")):
+        ax.set_ylabel(label)
+    axes[-1].set_xlabel("time (s)")
+    axes[0].legend(ncol=3)
+    return fig
+
+
+def actual_forces(runs):
+    return _force_panels(runs, "actual", WRENCH_NAMES, 6.0, limits=True)
+
+
+def windshift(runs):
+    fig, (path, phase) = figure(1, 2, 2.2)
+    for c in CONTROLLERS:
+        ds = runs[f"windshift-{c}"]
+        trace(path, ds.E.values, ds.N.values, c, lw=0.7)
+    path.add_patch(_circle(runs["windshift-bsmc"]))
+    path.set_xlabel("East (m)")
+    path.set_ylabel("North (m)")
+    path.set_aspect("equal", adjustable="datalim")
+    _phase_plane(phase, runs, "windshift", K1_DEFAULT)
+    path.legend()
+    return fig
+
+
+def mission_3d(runs):
+    fig = figure(1, 1, 4.6)[0]
+    fig.clear()
+    ax3 = fig.add_subplot(2, 1, 1, projection="3d")
+    ds = runs["mission-bsmc"]
+    ax3.plot(ds.E.values, ds.N.values, -ds.D.values, color=COLORS["bsmc"], label=LABELS["bsmc"])
+    ax3.plot(ds.E_ref.values, ds.N_ref.values, -ds.D_ref.values, "k:", lw=0.7, label="reference")
+    ax3.set_xlabel("E (m)")
+    ax3.set_ylabel("N (m)")
+    ax3.set_zlabel("-D (m)")
+    for row, axis in enumerate(("N", "E", "D")):
+        ax = fig.add_subplot(6, 1, 4 + row)
+        for c in CONTROLLERS:
+            d = runs[f"mission-{c}"]
+            trace(ax, _time(d), d[axis].values, c, lw=0.7)
+        ax.plot(_time(ds), ds[f"{axis}_ref"].values, "k:", lw=0.7, label="reference")
+        ax.set_ylabel(f"{axis} (m)")
+    fig.axes[-1].set_xlabel("time (s)")
+    fig.axes[1].legend(ncol=4)
+    return fig
+
+
+def _mission_states(runs, names, labels, height):
+    fig, axes = figure(len(names), 1, height, sharex=True)
+    for c in CONTROLLERS:
+        ds = runs[f"mission-{c}"]
+        for ax, name in zip(axes, names):
+            trace(ax, _time(ds), ds[name].values, c, lw=0.7)
+    for ax, label in zip(axes, labels):
+        ax.set_ylabel(label)
+    axes[-1].set_xlabel("time (s)")
+    axes[0].legend(ncol=3)
+    return fig
+
+
+def mission_velocities(runs):
+    return _mission_states(runs, ("u", "v", "w"), ("u (m/s)", "v (m/s)", "w (m/s)"), 3.4)
+
+
+def mission_euler(runs):
+    return _mission_states(runs, ("phi", "theta", "psi"), ("phi (rad)", "theta (rad)", "psi (rad)"), 3.4)
+
+
+def mission_air(runs):
+    return _mission_states(runs, ("airspeed", "alpha", "beta"), ("V_t (m/s)", "alpha (rad)", "beta (rad)"), 3.4)
+
+
+def mission_forces(runs):
+    return _force_panels(runs, "mission", ("Fx", "Fy", "Fz"), 3.4, limits=True)
+
+
+def mission_moments(runs):
+    return _force_panels(runs, "mission", ("Mx", "My", "Mz"), 3.4, limits=True)
+
+
+FIGURES = {
+    "ideal-trajectory": (ideal_trajectory, "fig:ideal:trajetoria",
+                         "Left: positioning with BSMC. Right: phase plane for z1 x dz1/dt, z1 = North error. Ideal controllers case."),
+    "ideal-responses": (ideal_responses, "fig:ideal:u", "Left: N, -D, V_t. Ideal controllers."),
+    "ideal-epsilon": (ideal_epsilon, "fig:ideal:u", "Right: Altitude for different epsilon. Ideal controllers."),
+    "ideal-forces": (ideal_forces, "fig:ideal:forca", "Longitudinal actuators signals (Fx, My and Fz). Ideal controllers."),
+    "ideal-gains": (ideal_gains, "fig:increased",
+                    "Phase planes for North errors (Position x Velocity), with K1 = 2.0 I, Lambda2 = 0.5 I, "
+                    "Lambda_s = diag(0.1 0.1 0.1 0.2 0.2 0.2 0.2), and (a) Lambda1 = diag(0.05 0.05 0.05 0.2 0.2 0.2 0.2); "
+                    "(b) Lambda1 = diag(0.25 0.25 0.25 0.2 0.2 0.2 0.2)."),
+    "actual-path": (actual_path, "fig:pairado:pos:ned1", "Hovering flight path in East x North. Actual controllers."),
+    "actual-responses": (actual_responses, "fig:pairado:pos:ned2", "Hovering flight: yaw rate r, airspeed V_t, positions N, -D."),
+    "actual-forces": (actual_forces, "fig:pairado:FM:bs", "Control force/moment signals for hovering flight. Actual controllers."),
+    "windshift": (windshift, "fig:pairado:real:traj",
+                  "Left: hovering with windshift disturbance. Right: phase plot for North errors. Actual controllers case."),
+    "mission-3d": (mission_3d, "fig:per:ned1", "Airship 3D trajectory and position errors for complete flight mission."),
+    "mission-velocities": (mission_velocities, "fig:per:velocidade1", "Linear velocities for the controllers in 3D mission."),
+    "mission-euler": (mission_euler, "fig:per:angulo:velocidade1", "Euler angles for 3D mission flight."),
+    "mission-air": (mission_air, "fig:per:angulo:velocidade2", "Airspeed V_t and aerodynamic angles for 3D mission flight."),
+    "mission-forces": (mission_forces, "fig:per:forca1", "Forces for the controllers in 3D mission flight."),
+    "mission-moments": (mission_moments, "fig:per:forca2", "Moments for the controllers in 3D mission flight."),
+}
+
+
+def save_all(runs, folder):
+    """Draw every figure and write it as PNG and PDF; returns ``{name: png path}``."""
+    import matplotlib.pyplot as plt
+
+    folder.mkdir(parents=True, exist_ok=True)
+    written = {}
+    for name, (function, _label, _caption) in FIGURES.items():
+        fig = function(runs)
+        fig.savefig(folder / f"{name}.png")
+        fig.savefig(folder / f"{name}.pdf")
+        plt.close(fig)
+        written[name] = folder / f"{name}.png"
+    return written

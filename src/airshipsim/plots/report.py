@@ -1,0 +1,58 @@
+"""``report.html``: one self-contained page (figures embedded) with the paper's captions, the
+metrics table and the claims table."""
+
+import base64
+import html
+from pathlib import Path
+
+from airshipsim.plots.figures import FIGURES
+
+STYLE = """
+body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; color: #222; line-height: 1.4 }
+h1 { font-size: 1.6em } h2 { margin-top: 2em; border-bottom: 1px solid #ccc }
+figure { display: inline-block; width: 48%; margin: 0.5% ; vertical-align: top }
+figure img { width: 100% } figcaption { font-size: 0.85em; color: #444 }
+table { border-collapse: collapse; font-size: 0.78em; margin: 1em 0 } td, th { border: 1px solid #ddd; padding: 3px 6px }
+th { background: #f3f3f3 } .holds { color: #176b2c; font-weight: bold } .fails { color: #a31515; font-weight: bold }
+.scroll { overflow-x: auto }
+"""
+
+
+def _image(path: Path) -> str:
+    return "data:image/png;base64," + base64.b64encode(path.read_bytes()).decode("ascii")
+
+
+def _table(rows: list[dict], columns: list[str]) -> str:
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in columns)
+    body = []
+    for row in rows:
+        cells = []
+        for c in columns:
+            value = row.get(c, "")
+            text = f"{value:.3g}" if isinstance(value, float) else str(value)
+            css = ' class="holds"' if text == "holds" else (' class="fails"' if text == "does not hold" else "")
+            cells.append(f"<td{css}>{html.escape(text)}</td>")
+        body.append("<tr>" + "".join(cells) + "</tr>")
+    return f'<div class="scroll"><table><tr>{head}</tr>{"".join(body)}</table></div>'
+
+
+def write_report(path: Path, figures: dict, metrics_rows: list[dict], claim_rows: list[dict], summary: str):
+    holds = sum(r["verdict"] == "holds" for r in claim_rows)
+    parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>airshipsim: reproduction</title>"
+             f"<style>{STYLE}</style></head><body>",
+             "<h1>Unified Backstepping Sliding Mode Framework for Airship Control Design: reproduction</h1>",
+             f"<p>{html.escape(summary)}</p>",
+             f"<p><b>{holds} of {len(claim_rows)} claims hold</b> in this model (table below).</p>",
+             "<h2>Figures</h2>"]
+    for name, png in figures.items():
+        _, label, caption = FIGURES[name]
+        parts.append(f"<figure><img src='{_image(png)}' alt='{name}'><figcaption><b>{name}</b> "
+                     f"({html.escape(label)}): {html.escape(caption)}</figcaption></figure>")
+    parts.append("<h2>Claims</h2>")
+    parts.append(_table(claim_rows, ["id", "section", "claim", "metric", "values", "verdict", "note"]))
+    parts.append("<h2>Metrics</h2>")
+    columns = list(metrics_rows[0].keys()) if metrics_rows else []
+    parts.append(_table(metrics_rows, columns))
+    parts.append("</body></html>")
+    path.write_text("\n".join(parts), encoding="utf-8")
+    return path

@@ -1,0 +1,1 @@
+"""Reproduce section IV of the paper: cases, metrics, claims, figures and the report."""
