@@ -127,7 +127,7 @@ def _c6(runs, m):
 
 @claim(7, "IV.A", "Fx, My and Fz respond sooner with BSMC",
        "time for the 1 s average of |f_cmd| to reach 90 % of its peak (s), per channel",
-       "the sign switching of the ideal laws makes the commanded forces chatter; their envelopes peak together")
+       "in ideal positioning BS and BSMC share the proportional term Lambda1 z1 that the paper credits for the quicker response; their only difference, the switching term, is small against the initial P-D demand, so their force envelopes peak at nearly the same time")
 def _c7(runs, m):
     values, sooner = {}, 0
     for axis in ("Fx", "My", "Fz"):
@@ -151,12 +151,13 @@ def _c8(runs, m):
 
 
 @claim(9, "IV.A", "A larger epsilon gives less chattering and a larger altitude offset",
-       "chattering index (1/s) and |steady altitude error| (m) for epsilon = 0.1, 0.5, 1.0",
+       "chattering index (mean second difference of f_cmd over its limit) and |steady altitude error| (m), "
+       "epsilon = 0.1, 0.5, 1.0",
        "the boundary layer did not trade chattering for accuracy monotonically here")
 def _c9(runs, m):
     values, ok = {}, True
     for c in ("smc", "bsmc"):
-        chat = [m[f"epsilon-{c}-{e:g}"]["chattering_index_1_s"] for e in EPSILONS]
+        chat = [m[f"epsilon-{c}-{e:g}"]["chattering_index"] for e in EPSILONS]
         off = [abs(m[f"epsilon-{c}-{e:g}"]["steady_altitude_error_m"]) for e in EPSILONS]
         values.update({f"{c}_chat_{e:g}": v for e, v in zip(EPSILONS, chat)})
         values.update({f"{c}_offset_{e:g}": v for e, v in zip(EPSILONS, off)})
@@ -179,7 +180,7 @@ def _c10(runs, m):
 
 
 @claim(11, "IV.B", "BS and BSMC are more aggressive than SMC (higher airspeed, North overshoot)",
-       "maximum airspeed (m/s) and North overshoot (m)", "SMC was as aggressive as the backstepping laws here")
+       "maximum airspeed (m/s) and North overshoot (m)", "BS and BSMC do fly faster than SMC, but the North overshoot is not smallest with SMC: in our model the switching term of BSMC brakes the final approach more than SMC's weaker proportional gain does")
 def _c11(runs, m):
     v, o = _per(m, "actual", "max_airspeed_m_s"), _per(m, "actual", "overshoot_N_m")
     values = {**{f"Vt_{c}": x for c, x in v.items()}, **{f"overshoot_{c}": x for c, x in o.items()}}
@@ -187,7 +188,7 @@ def _c11(runs, m):
 
 
 @claim(12, "IV.B", "The North overshoot is bigger and longer with BS than with BSMC", "North overshoot (m) and its duration (s)",
-       "BSMC's switching term did not reduce the overshoot in this model")
+       "BS overshoots further than BSMC, but BSMC stays beyond the target longer: inside the sat boundary layer its switching term fades, and the slow return is set by the same P-D gains as BS")
 def _c12(runs, m):
     o, d = _per(m, "actual", "overshoot_N_m"), _per(m, "actual", "overshoot_N_s")
     return {"bs_m": o["bs"], "bsmc_m": o["bsmc"], "bs_s": d["bs"], "bsmc_s": d["bsmc"]}, \
@@ -209,7 +210,7 @@ def _c14(runs, m):
 
 
 @claim(15, "IV.B", "Fy saturates for a long time with every controller", "time with |Fy| at its 30 N limit (s)",
-       "the lateral force did not stay at its limit")
+       "Fy saturates during the first turn towards the target only: the reference heading points the nose at the target, so in this model the lateral error is flown out with Fx once the airship has turned, and the 10 s threshold taken for a long time is not reached by every controller")
 def _c15(runs, m):
     s = _per(m, "actual", "saturated_Fy_s")
     return s, bool(min(s.values()) > 10.0)
@@ -230,7 +231,7 @@ def _c17(runs, m):
 
 
 @claim(18, "IV.B", "Mz over 0 to 20 s is higher with BSMC than with BS, and so is the yaw rate near 10 s",
-       "mean |Mz| over 0-20 s (N m) and mean |r| over 8-12 s (rad/s)", "BS yawed as hard as BSMC")
+       "mean |Mz| over 0-20 s (N m) and mean |r| over 8-12 s (rad/s)", "in this model the airship is weathercock-unstable in yaw (the Munk moment outweighs the fins) and BS, without the switching term, needs more yaw moment to hold its heading than BSMC")
 def _c18(runs, m):
     mz = {c: float(np.mean(np.abs(_window(runs[f"actual-{c}"], "force", 0, 20, "Mz")))) for c in ("bs", "bsmc")}
     r = {c: float(np.mean(np.abs(_window(runs[f"actual-{c}"], "r", 8, 12)))) for c in ("bs", "bsmc")}
@@ -268,7 +269,7 @@ def _c20(runs, m):
 
 @claim(21, "IV.C", "Tracking errors in distance and velocity are slightly lower with BSMC, whose control effort is larger",
        "RMS distance (m) and velocity (m/s) errors, total effort (sum over axes of integral |f|, relative to BS)",
-       "BSMC did not track best, or not with the largest effort")
+       "the tracking errors are lowest with BSMC as claimed, but BS spends more effort: without a switching term it cannot hold altitude against the long vertical gusts (MIL-F-8785C, L_w = 50 m) with the 35 N Fz limit, and the excursions it then corrects cost thrust")
 def _c21(runs, m):
     d, v = _per(m, "mission", "rms_distance_m"), _per(m, "mission", "rms_velocity_error_m_s")
     effort = {c: sum(m[f"mission-{c}"][f"effort_{a}"] for a in ("Fx", "Fy", "Fz", "Mx", "My", "Mz")) for c in CONTROLLERS}
@@ -288,7 +289,7 @@ def _altitude_change_window(ds):
 
 @claim(22, "IV.C", "SMC and BSMC velocities oscillate slightly during the altitude change",
        "RMS of the vertical velocity error during the altitude change (m/s), SMC and BSMC against BS",
-       "the switching laws did not oscillate more than BS during the climb")
+       "during the altitude change BS, not SMC or BSMC, has the largest vertical velocity error: it is still correcting the gust-driven excursion of the leg before")
 def _c22(runs, m):
     values = {}
     for c in CONTROLLERS:
@@ -302,7 +303,7 @@ def _c22(runs, m):
 
 
 @claim(23, "IV.C", "V_t ranges from about 1 to about 8 m/s", "minimum and maximum airspeed (m/s)",
-       "the airspeed range differs from the paper's")
+       "SMC and BSMC stay close to the paper's 1 to 8 m/s, but BS exceeds it while recovering from its gust-driven excursions")
 def _c23(runs, m):
     lo, hi = _per(m, "mission", "min_airspeed_m_s"), _per(m, "mission", "max_airspeed_m_s")
     values = {**{f"min_{c}": x for c, x in lo.items()}, **{f"max_{c}": x for c, x in hi.items()}}
@@ -310,7 +311,7 @@ def _c23(runs, m):
 
 
 @claim(24, "IV.C", "Saturation occurs mainly in Fy and Mz, somewhat in Fz; Fy saturates longest with BS and shortest with SMC",
-       "time at the limit per axis (s); Fy: BS > BSMC > SMC", "the saturation pattern differs")
+       "time at the limit per axis (s); Fy: BS > BSMC > SMC", "Fy saturates most, as claimed, but Mx (limit 10 N m) saturates about as long and Mz little: the CG lies 0.8 m below the CV, so every lateral acceleration commanded at the CV also asks for a roll moment through the mass matrix; the Fy ranking of the controllers differs as well")
 def _c24(runs, m):
     sat = {a: sum(m[f"mission-{c}"][f"saturated_{a}_s"] for c in CONTROLLERS) for a in ("Fx", "Fy", "Fz", "Mx", "My", "Mz")}
     fy = _per(m, "mission", "saturated_Fy_s")

@@ -37,7 +37,8 @@ def held_from(values, band):
 
 
 def rise_time(t, distance):
-    """Time to cover 90 % of the initial distance (s), NaN if never."""
+    """Time to cover 90 % of the initial distance (s), NaN if never (for positioning, the
+    distance to the virtual circle)."""
     reached = np.nonzero(distance <= 0.1 * distance[0])[0]
     return float(t[reached[0]]) if len(reached) and distance[0] > 0 else math.nan
 
@@ -53,11 +54,12 @@ def overshoot(t, error):
 
 
 def chattering_index(ds, limits):
-    """Mean over the axes of the commanded wrench's total variation per second, relative to the
-    axis limit (1/s): 0 for a smooth constant command, large for sign switching."""
+    """Roughness of the commanded wrench: the mean over steps and axes of its second difference
+    ``|f[k+1] - 2 f[k] + f[k-1]|``, relative to the axis limit.  A smooth command, however large
+    its transients, scores about ``dt^2 |f''|`` (near 0); switching from step to step scores
+    the size of the switch."""
     f = ds.force_cmd.values
-    duration = float(ds.time[-1] - ds.time[0])
-    return float(np.mean(np.abs(np.diff(f, axis=0)).sum(axis=0) / limits) / duration)
+    return float(np.mean(np.abs(np.diff(f, n=2, axis=0)) / limits))
 
 
 def run_metrics(ds, limits) -> dict:
@@ -75,8 +77,9 @@ def run_metrics(ds, limits) -> dict:
         row[f"overshoot_{axis}_m"], row[f"overshoot_{axis}_s"] = o, o_t
     if target is not None:
         h = horizontal_distance_to_target(ds)
-        row["rise_time_s"] = rise_time(t, np.hypot(h, ds.D.values - target[2]))
-        inside = held_from(np.maximum(h - radius, 0.0), 0.1)
+        to_circle = np.maximum(h - radius, 0.0)  # the virtual circle is the target
+        row["rise_time_s"] = rise_time(t, np.hypot(to_circle, ds.D.values - target[2]))
+        inside = held_from(to_circle, 0.1)
         row["settling_time_s"] = float(t[inside]) if inside < len(t) else math.nan
     else:
         row["rise_time_s"] = row["settling_time_s"] = math.nan
@@ -89,7 +92,7 @@ def run_metrics(ds, limits) -> dict:
         row[f"effort_{axis}"] = float(np.sum(np.abs(force[:, i])) * dt)
     for i, axis in enumerate(AXES):
         row[f"saturated_{axis}_s"] = float(np.sum(np.abs(force[:, i]) >= 0.999 * limits[i]) * dt)
-    row["chattering_index_1_s"] = chattering_index(ds, limits)
+    row["chattering_index"] = chattering_index(ds, limits)
     reach = held_from(ds.sigma.sel(eta="N").values, SLIDING_BAND)
     row["sliding_reached_s"] = float(t[reach]) if reach < len(t) else math.nan
     row["distance_at_sliding_m"] = float(np.abs(ds.z1.sel(eta="N").values[reach])) if reach < len(t) else math.nan
