@@ -76,14 +76,15 @@ def test_estimator_converges_to_a_constant_wind_when_the_heading_changes(rng):
     from airshipsim.wind.estimator import WindFilter, make_filter_work, wind_predict, wind_update
 
     wind = np.array([1.2, -1.6, 0.0])
-    filt = WindFilter(q_horizontal=0.01, q_vertical=0.01, r_pitot=0.1**2 + 0.1**2, r_vertical=0.25)
+    filt = WindFilter(q_horizontal=0.01, q_vertical=0.01, r_pitot=0.1**2 + 0.1**2, r_vertical=0.25, air_data=0)
     w, P_cov, S, innovation, work = np.zeros(3), 4.0 * np.eye(3), np.empty((3, 3)), np.empty(2), make_filter_work()
     errors = []
     for k in range(1200):  # 60 s at 20 Hz, turning at 6 deg/s
         earth_to_body(quaternion_from_euler(0.0, 0.0, np.radians(6.0 * k / 20)), S)
         v_ground = S.T @ np.array([5.0, 0.0, 0.0]) + wind
         wind_predict(P_cov, filt, 0.05)
-        wind_update(w, P_cov, filt, S, v_ground + rng.normal(0, 0.1, 3), 5.0 + rng.normal(0, 0.1), innovation, work)
+        air = np.array([5.0 + rng.normal(0, 0.1), 0.0, 0.0])  # a Pitot: only the body-x airspeed
+        wind_update(w, P_cov, filt, S, v_ground + rng.normal(0, 0.1, 3), air, innovation, work)
         errors.append(np.linalg.norm(w - wind))
     assert errors[0] > 0.5 and np.median(errors[-400:]) < 0.08 and max(errors[-400:]) < 0.25
     assert np.isfinite(innovation).all() and innovation[1] > 0
@@ -91,7 +92,7 @@ def test_estimator_converges_to_a_constant_wind_when_the_heading_changes(rng):
 
 def test_closed_loop_estimate_improves_on_a_wrong_start():
     ds = airshipsim.simulate("positioning-actual", controller="bsmc", wind__turbulence__sigma=0.0,
-                             estimator__initial="zero", estimator__initial_sigma=2.0)
+                             estimator__initial="zero", estimator__initial_sigma=2.0, sensors__air_data=False)
     error = np.linalg.norm((ds.wind_est - ds.wind).sel(ned=["N", "E"]).values, axis=1)
     assert error[0] > 1.0 and error[-1] < 0.3
     assert np.isfinite(ds.innovation.values).any()

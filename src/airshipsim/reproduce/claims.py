@@ -180,7 +180,7 @@ def _c10(runs, m):
 
 
 @claim(11, "IV.B", "BS and BSMC are more aggressive than SMC (higher airspeed, North overshoot)",
-       "maximum airspeed (m/s) and North overshoot (m)", "BS and BSMC do fly faster than SMC, but the North overshoot is not smallest with SMC: in our model the switching term of BSMC brakes the final approach more than SMC's weaker proportional gain does")
+       "maximum airspeed (m/s) and North overshoot (m)", "BS and BSMC do fly faster than SMC, but only BS overshoots North: in our model the switching term of BSMC brakes the final approach enough to stop on the circle, as SMC does")
 def _c11(runs, m):
     v, o = _per(m, "actual", "max_airspeed_m_s"), _per(m, "actual", "overshoot_N_m")
     values = {**{f"Vt_{c}": x for c, x in v.items()}, **{f"overshoot_{c}": x for c, x in o.items()}}
@@ -269,7 +269,7 @@ def _c20(runs, m):
 
 @claim(21, "IV.C", "Tracking errors in distance and velocity are slightly lower with BSMC, whose control effort is larger",
        "RMS distance (m) and velocity (m/s) errors, total effort (sum over axes of integral |f|, relative to BS)",
-       "the tracking errors are lowest with BSMC as claimed, but BS spends more effort: without a switching term it cannot hold altitude against the long vertical gusts (MIL-F-8785C, L_w = 50 m) with the 35 N Fz limit, and the excursions it then corrects cost thrust")
+       "BSMC tracks the path best, but its velocity error is not below SMC's (they are within a few per cent) and BS, not BSMC, spends the most effort: BS corrects larger deviations in the turns, where Fy saturates longest for it")
 def _c21(runs, m):
     d, v = _per(m, "mission", "rms_distance_m"), _per(m, "mission", "rms_velocity_error_m_s")
     effort = {c: sum(m[f"mission-{c}"][f"effort_{a}"] for a in ("Fx", "Fy", "Fz", "Mx", "My", "Mz")) for c in CONTROLLERS}
@@ -289,7 +289,7 @@ def _altitude_change_window(ds):
 
 @claim(22, "IV.C", "SMC and BSMC velocities oscillate slightly during the altitude change",
        "RMS of the vertical velocity error during the altitude change (m/s), SMC and BSMC against BS",
-       "during the altitude change BS, not SMC or BSMC, has the largest vertical velocity error: it is still correcting the gust-driven excursion of the leg before")
+       "during the altitude change the three laws have similar vertical velocity errors, BS's the largest: with the sat boundary layer the switching terms smooth the response rather than excite it, and the turbulence dominates what oscillation there is")
 def _c22(runs, m):
     values = {}
     for c in CONTROLLERS:
@@ -311,7 +311,7 @@ def _c23(runs, m):
 
 
 @claim(24, "IV.C", "Saturation occurs mainly in Fy and Mz, somewhat in Fz; Fy saturates longest with BS and shortest with SMC",
-       "time at the limit per axis (s); Fy: BS > BSMC > SMC", "Fy saturates most, as claimed, but Mx (limit 10 N m) saturates about as long and Mz little: the CG lies 0.8 m below the CV, so every lateral acceleration commanded at the CV also asks for a roll moment through the mass matrix; the Fy ranking of the controllers differs as well")
+       "time at the limit per axis (s); Fy: BS > BSMC > SMC", "Fy saturates most, longest with BS and shortest with SMC, as claimed; but Mz hardly saturates (the 100 m turns need less yaw moment than the paper's oval) while Fz and Mx (10 N m) do: the CG 0.8 m below the CV makes every lateral acceleration commanded at the CV ask for a roll moment through the mass matrix")
 def _c24(runs, m):
     sat = {a: sum(m[f"mission-{c}"][f"saturated_{a}_s"] for c in CONTROLLERS) for a in ("Fx", "Fy", "Fz", "Mx", "My", "Mz")}
     fy = _per(m, "mission", "saturated_Fy_s")

@@ -49,11 +49,12 @@ class Sensing(NamedTuple):
     gps_every: int  # steps between GPS fixes
     pitot_every: int  # steps between Pitot samples (and estimator updates)
     gps_noise: np.ndarray  # (n, 6) position and velocity noise, m and m/s
-    pitot_noise: np.ndarray  # (n,) m/s
+    air_noise: np.ndarray  # (n, 3) m/s, air-data probe (its x component is the Pitot's)
     attitude_noise: np.ndarray  # (n, 3) small rotations, rad
     gyro_noise: np.ndarray  # (n, 3) rad/s
     estimator: int  # 1: the law uses the Kalman wind estimate, 0: the true wind
     wind_filter: object  # WindFilter
+    air_data: int  # 1: an air-data probe measures v_a (noise pitot_noise); 0: v_a = S (v_g - w_hat)
 
 
 class Actuation(NamedTuple):
@@ -204,16 +205,21 @@ def sense(P, sensing, X, k, dt, wind_true, LWk, FW):
     if sensing.estimator:
         wind_predict(LWk.P_cov, sensing.wind_filter, dt)
         if k % sensing.pitot_every == 0:
-            wind_update(LWk.w_est, LWk.P_cov, sensing.wind_filter, S, gps[3:6], X[0] + sensing.pitot_noise[k],
-                        LWk.innovation, FW)
+            air = LWk.tmp[0:3]
+            for i in range(3):
+                air[i] = X[i] + sensing.air_noise[k, i]
+            wind_update(LWk.w_est, LWk.P_cov, sensing.wind_filter, S, gps[3:6], air, LWk.innovation, FW)
         for i in range(3):
             LWk.wind_hat[i] = LWk.w_est[i]
     else:
         for i in range(3):
             LWk.wind_hat[i] = wind_true[i]
-    for i in range(3):  # v_a = S (v_g - w_hat)
-        LWk.x_hat[i] = (S[i, 0] * (gps[3] - LWk.wind_hat[0]) + S[i, 1] * (gps[4] - LWk.wind_hat[1])
-                        + S[i, 2] * (gps[5] - LWk.wind_hat[2]))
+    for i in range(3):
+        if sensing.air_data:  # the paper's x: measured air velocity
+            LWk.x_hat[i] = X[i] + sensing.air_noise[k, i]
+        else:  # v_a = S (v_g - w_hat)
+            LWk.x_hat[i] = (S[i, 0] * (gps[3] - LWk.wind_hat[0]) + S[i, 1] * (gps[4] - LWk.wind_hat[1])
+                            + S[i, 2] * (gps[5] - LWk.wind_hat[2]))
         LWk.x_hat[3 + i] = X[3 + i] + sensing.gyro_noise[k, i]
 
 

@@ -129,7 +129,10 @@ class Sensors(Strict):
     gps_position_noise: float = Field(default=0.3, ge=0, description="m")
     gps_velocity_noise: float = Field(default=0.1, ge=0, description="m/s")
     pitot_rate: float = Field(default=18.0, gt=0, description="Hz")
-    pitot_noise: float = Field(default=0.1, ge=0, description="m/s")
+    pitot_noise: float = Field(default=0.1, ge=0, description="m/s (also the air-data probe's, per axis)")
+    air_data: bool = Field(default=True, description="a three-axis air-data probe gives the law v_a (the paper's "
+                                                     "x) and the estimator every wind component; false: Pitot only, "
+                                                     "v_a = S (v_g - w_hat)")
     attitude_noise_deg: float = Field(default=0.2, ge=0)
     gyro_noise: float = Field(default=0.005, ge=0, description="rad/s")
 
@@ -137,6 +140,8 @@ class Sensors(Strict):
 class Estimator(Strict):
     q_horizontal: float = Field(default=0.01, gt=0, description="(m/s)^2/s random walk")
     q_vertical: float = Field(default=0.01, gt=0)
+    q_air_data: float = Field(default=0.5, gt=0, description="(m/s)^2/s on every axis with an air-data probe: "
+                                                             "the filter then follows the turbulence")
     r_vertical: float = Field(default=0.25, gt=0, description="(m/s)^2")
     initial_sigma: float = Field(default=0.5, gt=0, description="m/s")
     initial: Literal["mean-wind", "zero"] = Field(

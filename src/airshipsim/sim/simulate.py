@@ -178,15 +178,16 @@ def _every(rate_hz, dt):
 
 def _sensing(scenario, cfg, dt, n, rng):
     s, e = scenario.sensors, scenario.estimator
-    filt = WindFilter(e.q_horizontal, e.q_vertical, s.pitot_noise**2 + s.gps_velocity_noise**2, e.r_vertical)
+    q_h, q_v = (e.q_air_data, e.q_air_data) if s.air_data else (e.q_horizontal, e.q_vertical)
+    filt = WindFilter(q_h, q_v, s.pitot_noise**2 + s.gps_velocity_noise**2, e.r_vertical, int(s.air_data))
     if cfg["sensing"] == "ideal":
-        z1, z3, z6 = np.zeros(1), np.zeros((1, 3)), np.zeros((1, 6))
-        return cl.Sensing(1, 1, 1, z6, z1, z3, z3, 0, filt)
+        z3, z6 = np.zeros((1, 3)), np.zeros((1, 6))
+        return cl.Sensing(1, 1, 1, z6, z3, z3, z3, 0, filt, 0)
     m = n + 1
     gps = rng.standard_normal((m, 6)) * np.array([s.gps_position_noise] * 3 + [s.gps_velocity_noise] * 3)
-    return cl.Sensing(0, _every(s.gps_rate, dt), _every(s.pitot_rate, dt), gps, rng.standard_normal(m) * s.pitot_noise,
+    return cl.Sensing(0, _every(s.gps_rate, dt), _every(s.pitot_rate, dt), gps, rng.standard_normal((m, 3)) * s.pitot_noise,
                       rng.standard_normal((m, 3)) * math.radians(s.attitude_noise_deg),
-                      rng.standard_normal((m, 3)) * s.gyro_noise, int(cfg["estimator"]), filt)
+                      rng.standard_normal((m, 3)) * s.gyro_noise, int(cfg["estimator"]), filt, int(s.air_data))
 
 
 def _actuation(P, scenario, cfg, dt):

@@ -11,6 +11,8 @@ keeps its last estimate (a zero-sideslip pseudo-measurement, Cho et al. 2011, is
 airship tracking a path in a crosswind flies with sideslip, and the pseudo-measurement then
 biases the estimate).
 The Pitot is not used below ``PITOT_MIN_AIRSPEED`` (its dynamic pressure is too small).
+With a three-axis air-data probe (Pitot and vanes: ``sensors.air_data``) the wind is measured
+directly, ``w = v_g - S^T v_a``, on every axis, gusts included, and the filter smooths it.
 Updates use the Joseph form; innovations and the covariance go into the results.
 """
 
@@ -28,8 +30,9 @@ class WindFilter(NamedTuple):
 
     q_horizontal: float  # random-walk rate of the horizontal wind
     q_vertical: float
-    r_pitot: float  # Pitot plus GPS-velocity noise along body x
-    r_vertical: float  # zero vertical wind pseudo-measurement
+    r_pitot: float  # Pitot (or air-data) plus GPS-velocity noise, per axis
+    r_vertical: float  # zero vertical wind pseudo-measurement (Pitot only)
+    air_data: int  # 1: a three-axis air-data probe: every wind component is measured
 
 
 @kernel
@@ -85,12 +88,25 @@ def joseph_update(w, P_cov, residual, R, FW):
 
 
 @kernel
-def wind_update(w, P_cov, filt, S, v_ground, u_pitot, innovation, FW):
-    """The measurement updates at a Pitot sample; ``innovation`` receives ``(residual, variance)``
-    of the Pitot update (NaN when the Pitot was not used)."""
+def wind_update(w, P_cov, filt, S, v_ground, air, innovation, FW):
+    """The measurement updates at a Pitot (or air-data) sample, ``air`` the measured body air
+    velocity (only its x component, the Pitot's, without an air-data probe); ``innovation``
+    receives ``(residual, variance)`` of the first update (NaN when the Pitot was not used)."""
     innovation[0] = np.nan
     innovation[1] = np.nan
     H = FW.H
+    if filt.air_data:  # w = v_g - S^T v_a, one scalar update per NED axis
+        for axis in range(3):
+            measured = v_ground[axis] - (S[0, axis] * air[0] + S[1, axis] * air[1] + S[2, axis] * air[2])
+            for j in range(3):
+                H[j] = 1.0 if j == axis else 0.0
+            residual = measured - w[axis]
+            variance = joseph_update(w, P_cov, residual, filt.r_pitot, FW)
+            if axis == 0:
+                innovation[0] = residual
+                innovation[1] = variance
+        return
+    u_pitot = air[0]
     if u_pitot >= PITOT_MIN_AIRSPEED:
         predicted = 0.0
         for j in range(3):
