@@ -169,6 +169,16 @@ def test_simulate_command_writes_netcdf_and_reports_bad_keys(tmp_path):
     assert bad.returncode == 2 and "controller.epsilon" in bad.stderr and "Traceback" not in bad.stderr
 
 
+def test_overrides_of_a_scenario_object_keep_the_other_keys():
+    scenario = airshipsim.load_scenario("windshift")
+    ds = airshipsim.simulate(scenario, controller="bs", wind__speed=3.0, simulation__duration=2.0)
+    import tomllib
+
+    resolved = tomllib.loads(ds.attrs["scenario"])
+    assert resolved["wind"]["speed"] == 3.0 and resolved["wind"]["shift"]["speed"] == 3.0
+    assert resolved["wind"]["turbulence"]["sigma"] == 1.0
+
+
 def test_scenarios_lists_the_bundled_ones():
     import subprocess
     import sys

@@ -1,7 +1,6 @@
 """RK4 against solve_ivp, quaternion norm, divergence handling, determinism."""
 
 import numpy as np
-import pytest
 
 from airshipsim.sim.integrate import ACTUATOR_MODE, WRENCH_MODE, reference_solution
 from airshipsim.sim.open_loop import fly, initial_state

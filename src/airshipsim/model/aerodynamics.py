@@ -60,7 +60,7 @@ def _fin_velocity(x, r):
 @kernel
 def aerodynamic_wrench(P, x, rho, out):
     """``F_a1(v_a, omega)`` (N, N m) at air density ``rho`` (kg/m^3), written into ``out`` (6,)."""
-    u, v, w, p, q, r = x[0], x[1], x[2], x[3], x[4], x[5]
+    u, v, w, q, r = x[0], x[1], x[2], x[4], x[5]  # roll damping comes from the fins alone
     half_rho = 0.5 * rho
     cross_speed = math.sqrt(v * v + w * w)
     Y = -half_rho * P.crossflow_area * v * cross_speed

@@ -16,7 +16,7 @@ from airshipsim.control.framework import Gains, SwitchingLaw, law_gains
 from airshipsim.control.airship_law import make_law_work
 from airshipsim.guidance.mission import mission_3d
 from airshipsim.guidance.paths import hold_point, straight_line
-from airshipsim.io.errors import InputError
+from airshipsim.io.errors import InputError, validate
 from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES, load_airship
 from airshipsim.model.allocation import grouped_bounds, grouping_matrix, make_allocation_work
 from airshipsim.model.dynamics import make_workspace
@@ -24,7 +24,7 @@ from airshipsim.model.frames import earth_to_body, euler_angles
 from airshipsim.sim import closed_loop as cl
 from airshipsim.sim.integrate import MODES, lag_decay
 from airshipsim.sim.open_loop import MAX_AIRSPEED, MAX_RATE, divergence_message, initial_state
-from airshipsim.sim.scenario import Scenario, load_scenario, scenario_toml
+from airshipsim.sim.scenario import Scenario, apply_overrides, load_scenario, scenario_toml
 from airshipsim.wind import DrydenTurbulence, MeanWind, WindShift
 from airshipsim.wind.estimator import WindFilter, make_filter_work
 
@@ -46,16 +46,11 @@ def simulate(scenario, controller: str = "bsmc", config: str | None = None, seed
     if seed is not None:
         dotted["simulation.seed"] = seed
     if isinstance(scenario, Scenario):
-        scenario = Scenario.model_validate({**scenario.model_dump(), **_nest(dotted)}) if dotted else scenario
+        data = apply_overrides(scenario.model_dump(exclude_none=True), dotted, scenario.name)
+        scenario = validate(Scenario, data, scenario.name)
     else:
         scenario = load_scenario(scenario, dotted)
     return run(scenario, controller)
-
-
-def _nest(dotted):
-    from airshipsim.sim.scenario import apply_overrides
-
-    return apply_overrides({}, dotted, "overrides")
 
 
 @dataclass
