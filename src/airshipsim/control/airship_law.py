@@ -21,7 +21,7 @@ from airshipsim.jit import kernel
 from airshipsim.model.aerodynamics import aerodynamic_wrench
 from airshipsim.model.frames import earth_to_body, quaternion_rate
 from airshipsim.model.kinodynamics import (D_Omega7_C_x, T_pinv_times, coupling_correction, gravity_wrench,
-                                           omega6_M_x, position_rate)
+                                           matvec6, omega6_M_x, position_rate)
 
 class LawWork(NamedTuple):
     """Scratch arrays of the law, allocated once per simulation."""
@@ -71,11 +71,7 @@ def airship_law(P, G, x, eta, wind, eta_d, eta_d_dot, eta_d_ddot, rho, f, z1, z1
         a[i] -= d[i]
     xdot = LW.six
     T_pinv_times(eta[3:7], S, a, xdot)
-    for i in range(6):  # f = M x_dot_cmd + Omega6 M x - E_g S g - F_a1 - F_c
-        acc = 0.0
-        for j in range(6):
-            acc += P.M[i, j] * xdot[j]
-        f[i] = acc
+    matvec6(P.M, xdot, f)  # f = M x_dot_cmd + Omega6 M x - E_g S g - F_a1 - F_c
     term = LW.term
     omega6_M_x(P.M, x, term)
     for i in range(6):

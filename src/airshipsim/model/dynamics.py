@@ -19,7 +19,7 @@ from airshipsim.jit import kernel
 from airshipsim.model.aerodynamics import aerodynamic_wrench
 from airshipsim.model.atmosphere import isa_density
 from airshipsim.model.frames import earth_to_body, quaternion_rate
-from airshipsim.model.kinodynamics import coupling_correction, gravity_wrench, omega6_M_x, position_rate
+from airshipsim.model.kinodynamics import coupling_correction, gravity_wrench, matvec6, omega6_M_x, position_rate
 
 STATE_NAMES = ("u_a", "v_a", "w_a", "p", "q", "r", "N", "E", "D", "q0", "q1", "q2", "q3")
 N_STATE = 13
@@ -77,12 +77,7 @@ def plant_derivative(P, X, f, wind_ned, wind_rate_ned, Xdot, W):
     _accumulate(total, term)
     coupling_correction(P.mass, P.cg, P.coupling, x, term)
     _accumulate(total, term)
-    M_inv = P.M_inv
-    for i in range(6):
-        acc = 0.0
-        for j in range(6):
-            acc += M_inv[i, j] * total[j]
-        Xdot[i] = acc
+    matvec6(P.M_inv, total, Xdot[0:6])
     position_rate(S, x, wind_ned, Xdot[6:9])
     quaternion_rate(q, X[3:6], Xdot[9:13])
 

@@ -23,15 +23,29 @@ from airshipsim.model.frames import omega4, quaternion_matrix
 
 
 @kernel
+def mat6_vec(M, x0, x1, x2, x3, x4, x5, i):
+    """Row ``i`` of ``M x`` for a 6-vector given by its components (kept in registers)."""
+    return M[i, 0] * x0 + M[i, 1] * x1 + M[i, 2] * x2 + M[i, 3] * x3 + M[i, 4] * x4 + M[i, 5] * x5
+
+
+@kernel
+def matvec6(M, v, out):
+    """``out = M v`` for a (6, 6) matrix; ``out`` must not alias ``v``."""
+    v0, v1, v2, v3, v4, v5 = v[0], v[1], v[2], v[3], v[4], v[5]
+    for i in range(6):
+        out[i] = mat6_vec(M, v0, v1, v2, v3, v4, v5, i)
+
+
+@kernel
 def omega6_M_x(M, x, out):
     """``Omega6 M x`` with ``Omega6 = diag(omega x, omega x)`` (eq. ``dinamica:airship:reformulada``)."""
-    p, q, r = x[3], x[4], x[5]
-    for i in range(6):  # out first holds M x
-        acc = 0.0
-        for j in range(6):
-            acc += M[i, j] * x[j]
-        out[i] = acc
-    a0, a1, a2, b0, b1, b2 = out[0], out[1], out[2], out[3], out[4], out[5]
+    x0, x1, x2, p, q, r = x[0], x[1], x[2], x[3], x[4], x[5]
+    a0 = mat6_vec(M, x0, x1, x2, p, q, r, 0)
+    a1 = mat6_vec(M, x0, x1, x2, p, q, r, 1)
+    a2 = mat6_vec(M, x0, x1, x2, p, q, r, 2)
+    b0 = mat6_vec(M, x0, x1, x2, p, q, r, 3)
+    b1 = mat6_vec(M, x0, x1, x2, p, q, r, 4)
+    b2 = mat6_vec(M, x0, x1, x2, p, q, r, 5)
     out[0] = q * a2 - r * a1
     out[1] = r * a0 - p * a2
     out[2] = p * a1 - q * a0
