@@ -120,9 +120,10 @@ def ideal_forces(runs):
 
 def ideal_gains(runs):
     fig, axes = figure(1, 2, 2.0)
-    for ax, group, title in zip(axes, ("gains-a", "gains-b"), ("(a) default Lambda1", "(b) Lambda1 = 0.25 (position)")):
+    for ax, group, title in zip(axes, ("gains-a", "gains-b"), ("(a) Lambda1 default", "(b) Lambda1 = 0.25 (N, E, D)")):
         _phase_plane(ax, runs, group, K1_INCREASED)
-        ax.set_title(f"K1 = 2.0 I, {title}")
+        ax.set_title(title)
+    fig.suptitle("K1 = 2.0 I", fontsize=7)
     axes[0].legend(loc="upper left")
     return fig
 
