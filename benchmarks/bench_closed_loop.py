@@ -15,6 +15,9 @@ from airshipsim.sim.simulate import build_loop
 
 
 def main():
+    lean = build_loop(load_scenario("mission-3d", {"simulation.diagnostics": False}), "bsmc")
+    lean.fly()
+    lean_s = best_of(5, lean.fly)
     scenario = load_scenario("mission-3d")
     start = time.perf_counter()
     loop = build_loop(scenario, "bsmc")
@@ -27,8 +30,9 @@ def main():
     simulated = scenario.simulation.duration
     print(f"mission-3d ({simulated:.0f} s, actual, bsmc): inputs built in {build:.3f} s; first flight "
           f"(compile or cache load) {first:.2f} s")
-    print(f"closed loop: {steps} steps in {seconds:.4f} s = {seconds / steps * 1e6:.2f} us/step, "
-          f"{seconds / simulated * 350:.3f} s per 350 s of mission")
+    print(f"closed loop (sensors, estimator, law, lag, plant): {steps} steps in {lean_s:.4f} s = "
+          f"{lean_s / steps * 1e6:.2f} us/step, {lean_s / simulated * 350:.3f} s per 350 s of mission")
+    print(f"with the Lyapunov diagnostics (the default): {seconds / steps * 1e6:.2f} us/step")
     open_loop, n_open, _ = airshipsim_seconds()
     print(f"open-loop plant: {open_loop / n_open * 1e6:.2f} us/step; closed loop / open loop: "
           f"{seconds / steps / (open_loop / n_open):.2f}")

@@ -179,6 +179,13 @@ def test_overrides_of_a_scenario_object_keep_the_other_keys():
     assert resolved["wind"]["turbulence"]["sigma"] == 1.0
 
 
+def test_diagnostics_off_drops_only_the_lyapunov_outputs():
+    full = airshipsim.simulate("windshift", controller="bsmc", simulation__duration=5.0)
+    lean = airshipsim.simulate("windshift", controller="bsmc", simulation__duration=5.0, simulation__diagnostics=False)
+    assert "lyapunov" in full and "lyapunov" not in lean and "lyapunov_dot" not in lean
+    assert np.array_equal(full.N.values, lean.N.values) and np.array_equal(full.force.values, lean.force.values)
+
+
 def test_scenarios_lists_the_bundled_ones():
     import subprocess
     import sys

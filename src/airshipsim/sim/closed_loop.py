@@ -79,7 +79,7 @@ class Record(NamedTuple):
     z1: np.ndarray  # (n+1, 7)
     z2: np.ndarray
     sigma: np.ndarray
-    V: np.ndarray  # (n+1,)
+    V: np.ndarray  # (n+1,), or (0,): no Lyapunov diagnostics (faster, e.g. for Monte Carlo)
     V_dot: np.ndarray
     wind_est: np.ndarray  # (n+1, 3)
     innovation: np.ndarray  # (n+1, 2) Pitot residual and its variance
@@ -298,11 +298,11 @@ def closed_loop_step(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading
         reference_at(mission, 2 * k, rec.X[k, 6:13], heading, LWk)  # the stages moved it
     else:
         rk4_step(P, X, held, act.mode, wind[k], wind[k + 1], dt, W)
-    # W.k1 is the plant derivative at the step's start: V_dot along the true trajectory
-    stage_wind(wind[k], wind[min(k + 1, n)], 0.0, dt, W)
-    V, V_dot = true_lyapunov(P, G, rec.X[k], W.k1, W.wind, W.wind_rate, LWk)
-    rec.V[k] = V
-    rec.V_dot[k] = V_dot
+    if rec.V.shape[0] > 0:  # W.k1 is the plant derivative at the step's start: V_dot along the true trajectory
+        stage_wind(wind[k], wind[min(k + 1, n)], 0.0, dt, W)
+        V, V_dot = true_lyapunov(P, G, rec.X[k], W.k1, W.wind, W.wind_rate, LWk)
+        rec.V[k] = V
+        rec.V_dot[k] = V_dot
     return heading, k < n and is_diverged(X, max_airspeed, max_rate)
 
 

@@ -82,6 +82,7 @@ class Simulation(Strict):
     duration: float = Field(gt=0)
     dt: float = Field(default=0.01, gt=0, le=0.1)
     seed: int = 1
+    diagnostics: bool = Field(default=True, description="compute lyapunov and lyapunov_dot (about 0.25 us a step)")
 
 
 class Initial(Strict):

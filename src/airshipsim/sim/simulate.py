@@ -93,7 +93,7 @@ def build_loop(scenario: Scenario, controller: str) -> Loop:
     ini = scenario.initial
     X0 = initial_state(ini.north, ini.east, ini.altitude, math.radians(ini.roll_deg), math.radians(ini.pitch_deg),
                        math.radians(ini.yaw_deg), ini.ground_velocity, wind_ned=wind[0])
-    rec = cl.Record(*[np.full(shape, np.nan) for shape in _record_shapes(n)])
+    rec = cl.Record(*[np.full(shape, np.nan) for shape in _record_shapes(n, scenario.simulation.diagnostics)])
     LWk = cl.make_loop_work(10 if act.mode == MODES["actuator"] else 6)
     LWk.P_cov[:, :] = np.eye(3) * scenario.estimator.initial_sigma**2
     if scenario.estimator.initial == "mean-wind":
@@ -124,9 +124,10 @@ def _law_model(P, airship, scenario):
                       fin_crossflow=k * P.fin_crossflow)
 
 
-def _record_shapes(n):
+def _record_shapes(n, diagnostics=True):
     m = n + 1
-    return [(m, 13), (m, 6), (m, 6), (m, 7), (m, 7), (m, 7), (m,), (m,), (m, 3), (m, 2), (m, 3), (m, 7), (m, 3),
+    v = m if diagnostics else 0
+    return [(m, 13), (m, 6), (m, 6), (m, 7), (m, 7), (m, 7), (v,), (v,), (m, 3), (m, 2), (m, 3), (m, 7), (m, 3),
             (m, 10), (m, 10), (m, 6)]
 
 
@@ -253,14 +254,15 @@ def _dataset(scenario, controller, airship, t, wind, rec, done, mode, message):
         "z1": var(ETA, rec.z1[:k], "m or 1", "backstepping error z1 = eta - eta_d"),
         "z2": var(ETA, rec.z2[:k], "m/s or 1/s", "backstepping error z2 = z1_dot + K1 z1"),
         "sigma": var(ETA, rec.sigma[:k], "m/s or 1/s", "sliding variable of the controller"),
-        "lyapunov": var(T, rec.V[:k], "1", "Lyapunov function of Table 1 (true state)"),
-        "lyapunov_dot": var(T, rec.V_dot[:k], "1/s", "time derivative of the Lyapunov function along the flight"),
         "wind": var(NED, wind, "m/s", "wind velocity (NED)"),
         "wind_est": var(NED, rec.wind_est[:k], "m/s", "wind used by the controller (Kalman estimate or true)"),
         "wind_est_var": var(NED, rec.P_diag[:k], "m2/s2", "Kalman covariance diagonal of the wind estimate"),
         "innovation": var(T, rec.innovation[:k, 0], "m/s", "Pitot innovation of the wind estimator (NaN: no update)"),
         "innovation_var": var(T, rec.innovation[:k, 1], "m2/s2", "innovation variance"),
     }
+    if len(rec.V):
+        data["lyapunov"] = var(T, rec.V[:k], "1", "Lyapunov function of Table 1 (true state)")
+        data["lyapunov_dot"] = var(T, rec.V_dot[:k], "1/s", "time derivative of the Lyapunov function along the flight")
     if mode == MODES["actuator"]:
         A = ("time", "actuators")  # xarray: a variable cannot share its name with its dimension
         data["actuator_cmd"] = var(A, rec.u_cmd[:k], "rad or N", "actuator commands from the allocation")
