@@ -193,3 +193,19 @@ def test_scenarios_lists_the_bundled_ones():
     run = subprocess.run([sys.executable, "-m", "airshipsim.cli", "scenarios"], capture_output=True, text=True)
     for name in ("positioning-ideal", "positioning-actual", "windshift", "mission-3d", "velocity-tracking"):
         assert name in run.stdout
+
+
+def test_uncompiled_run_gives_the_same_flight():
+    """NUMBA_DISABLE_JIT=1 runs the very same functions as plain Python (debugging, coverage)."""
+    import os
+    import subprocess
+    import sys
+
+    code = ("import airshipsim; ds = airshipsim.simulate('positioning-actual', controller='bsmc', "
+            "simulation__duration=0.3); print(repr(float(ds.N[-1])), repr(float(ds.force[-1, 1])))")
+    env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
+    plain = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    assert plain.returncode == 0, plain.stderr[-2000:]
+    ds = airshipsim.simulate("positioning-actual", controller="bsmc", simulation__duration=0.3)
+    N, Fy = (float(v) for v in plain.stdout.split())
+    assert N == pytest.approx(float(ds.N[-1]), abs=1e-9) and Fy == pytest.approx(float(ds.force[-1, 1]), abs=1e-7)
