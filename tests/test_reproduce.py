@@ -86,8 +86,8 @@ def test_figures_carry_the_traces_they_promise(quick):
         assert np.isclose(np.max(np.abs(data[3])), limit)
     fig = F.ideal_trajectory(runs)
     phase = fig.axes[1]
-    z1 = runs["ideal-smc"].z1.sel(eta="N").values
-    np.testing.assert_allclose(phase.get_lines()[1].get_xdata(), z1)
+    z1 = runs["ideal-smc"].z1.sel(eta="N").values  # ideal sensing: the law's z1 is the true error
+    np.testing.assert_allclose(phase.get_lines()[1].get_xdata(), z1, atol=1e-12)
     fig = F.ideal_epsilon(runs)
     assert sum(1 for line in _lines(fig) if "epsilon" in line.get_label()) == 6
     fig = F.mission_3d(runs)

@@ -24,11 +24,12 @@ def _time(ds):
 
 
 def _phase_plane(ax, runs, group, k1, zoom=False):
-    """North error z1 against z1_dot for the three controllers, with the line z1_dot + K1 z1 = 0."""
+    """True North error z1 = N - N_ref against its rate for the three controllers, with the
+    sliding line z1_dot + K1 z1 = 0 (the law's own z1 carries the sensor noise in the actual runs)."""
     for c in CONTROLLERS:
         ds = runs[f"{group}-{c}"]
-        z1 = ds.z1.sel(eta="N").values
-        z1_dot = ds.z2.sel(eta="N").values - k1 * z1
+        z1 = ds.N.values - ds.N_ref.values
+        z1_dot = (ds.v_ground - ds.v_ref).sel(ned="N").values
         trace(ax, z1, z1_dot, c)
     lim = np.array(ax.get_xlim())
     ax.plot(lim, -k1 * lim, "k:", lw=0.8, label="z2 = 0")
