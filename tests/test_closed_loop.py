@@ -209,3 +209,21 @@ def test_uncompiled_run_gives_the_same_flight():
     ds = airshipsim.simulate("positioning-actual", controller="bsmc", simulation__duration=0.3)
     N, Fy = (float(v) for v in plain.stdout.split())
     assert N == pytest.approx(float(ds.N[-1]), abs=1e-9) and Fy == pytest.approx(float(ds.force[-1, 1]), abs=1e-7)
+
+
+def test_a_diverging_flight_stops_with_time_and_state_and_keeps_its_data(tmp_path):
+    """Gains far beyond what a 0.01 s step can integrate: the run stops, says when and where,
+    the command exits 1 and the file holds what was computed."""
+    import subprocess
+    import sys
+
+    import xarray as xr
+
+    out = tmp_path / "diverged.nc"
+    run = subprocess.run([sys.executable, "-m", "airshipsim.cli", "simulate", "positioning-ideal", "--controller", "bs",
+                          "--set", "controller.K1=40.0", "--set", "controller.Lambda2=40.0", "--out", str(out)],
+                         capture_output=True, text=True)
+    assert run.returncode == 1 and "Traceback" not in run.stderr
+    assert "diverged at t =" in run.stdout and "u_a=" in run.stdout
+    ds = xr.open_dataset(out)
+    assert ds.attrs["status"] == "diverged" and 1 <= ds.sizes["time"] < 8001
