@@ -94,6 +94,13 @@ def test_figures_carry_the_traces_they_promise(quick):
     assert len(_lines(fig)) >= 2 + 3 * 4
 
 
+def test_cases_take_one_seed_and_the_quick_durations():
+    cases = all_cases(quick=True, seed=5)
+    assert all(c.overrides["simulation.seed"] == 5 for c in cases)
+    assert all("simulation.duration" in c.overrides for c in cases)
+    assert all("simulation.seed" not in c.overrides for c in all_cases())
+
+
 @pytest.mark.slow
 def test_full_reproduction(tmp_path):
     run = subprocess.run([sys.executable, "-m", "airshipsim.cli", "reproduce", "--out", str(tmp_path)],

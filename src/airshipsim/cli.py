@@ -105,7 +105,7 @@ def _simulate(args):
 def _reproduce(args):
     from airshipsim.reproduce.main import reproduce
 
-    result = reproduce(Path(args.out), quick=args.quick, workers=args.workers)
+    result = reproduce(Path(args.out), quick=args.quick, workers=args.workers, seed=args.seed)
     for verdict in result["verdicts"]:
         mark = "holds" if verdict.holds else "does not hold"
         print(f"  claim {verdict.id:2d} ({verdict.section}): {mark:13s} {verdict.claim}")
@@ -131,6 +131,7 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--out", default="results", help="output folder (default: results)")
     rep.add_argument("--quick", action="store_true", help="shortened runs (for CI); every output is still written")
     rep.add_argument("--workers", type=int, default=None, help="parallel processes (default: every core)")
+    rep.add_argument("--seed", type=int, default=None, help="one seed for every scenario (default: the scenarios' own)")
     rep.set_defaults(run=_reproduce)
 
     scen = sub.add_parser("scenarios", help="list the bundled scenarios")

@@ -24,14 +24,12 @@ class Case:
     overrides: dict = field(default_factory=dict)
     label: str = ""  # what distinguishes it inside its group (epsilon = 0.5, ...)
 
-    def with_quick(self, quick: bool) -> "Case":
-        if not quick:
-            return self
-        return Case(self.name, self.group, self.scenario, self.controller,
-                    {**self.overrides, "simulation.duration": QUICK_DURATION[self.scenario]}, self.label)
+    def with_overrides(self, extra: dict) -> "Case":
+        return Case(self.name, self.group, self.scenario, self.controller, {**self.overrides, **extra}, self.label)
 
 
-def all_cases(quick: bool = False) -> list[Case]:
+def all_cases(quick: bool = False, seed: int | None = None) -> list[Case]:
+    """Every case; ``quick`` shortens the runs, ``seed`` replaces the scenarios' seeds."""
     cases = []
     for c in CONTROLLERS + (EXTRA,):
         cases.append(Case(f"ideal-{c}", "ideal", "positioning-ideal", c))
@@ -49,4 +47,6 @@ def all_cases(quick: bool = False) -> list[Case]:
         cases.append(Case(f"gains-b-{c}", "gains-b", "positioning-ideal", c,
                           {"controller.K1": 2.0, "controller.Lambda1": INCREASED_LAMBDA1},
                           "K1 = 2.0 I, Lambda1 = diag(0.25 x3, 0.2 x4)"))
-    return [case.with_quick(quick) for case in cases]
+    extra = {"simulation.seed": seed} if seed is not None else {}
+    return [case.with_overrides({**extra, **({"simulation.duration": QUICK_DURATION[case.scenario]} if quick else {})})
+            for case in cases]

@@ -20,13 +20,14 @@ def _write_csv(path: Path, rows: list[dict]):
         writer.writerows(rows)
 
 
-def reproduce(out: Path, quick: bool = False, workers: int | None = None, progress: bool = True) -> dict:
+def reproduce(out: Path, quick: bool = False, workers: int | None = None, progress: bool = True,
+              seed: int | None = None) -> dict:
     """Run every case, then write figures, metrics.csv, claims.csv and report.html into ``out``."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     compile_s = compile_once()
     start = time.perf_counter()
-    cases = all_cases(quick)
+    cases = all_cases(quick, seed)
     runs = run_all(cases, out, workers, progress)
     simulate_s = time.perf_counter() - start
     limits = load_airship().plant().wrench_max
@@ -40,7 +41,8 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
     _write_csv(out / "claims.csv", claim_rows)
     figures = save_all(runs, out / "figures")
     total_s = time.perf_counter() - start
-    summary = (f"{len(cases)} simulations{' (quick: shortened runs)' if quick else ''}; compilation or cache load "
+    seeds = f", seed {seed} for every scenario" if seed is not None else ""
+    summary = (f"{len(cases)} simulations{' (quick: shortened runs)' if quick else ''}{seeds}; compilation or cache load "
                f"{compile_s:.1f} s, simulations {simulate_s:.1f} s, everything after compilation {total_s:.1f} s.")
     write_report(out / "report.html", figures, metric_rows, claim_rows, summary)
     holds = sum(v.holds for v in verdicts)
