@@ -11,25 +11,23 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from airshipsim import __version__
 from airshipsim.control.framework import Gains, SwitchingLaw, law_gains
 from airshipsim.control.airship_law import make_law_work
 from airshipsim.guidance.mission import mission_3d
 from airshipsim.guidance.paths import hold_point, straight_line
 from airshipsim.io.errors import InputError, validate
-from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES, load_airship
+from airshipsim.model.airship import load_airship
 from airshipsim.model.allocation import grouped_bounds, grouping_matrix, make_allocation_work
 from airshipsim.model.dynamics import make_workspace
-from airshipsim.model.frames import earth_to_body, euler_angles
 from airshipsim.sim import closed_loop as cl
 from airshipsim.sim.integrate import MODES, lag_decay
 from airshipsim.sim.open_loop import MAX_AIRSPEED, MAX_RATE, divergence_message, initial_state
-from airshipsim.sim.scenario import Scenario, apply_overrides, load_scenario, scenario_toml
+from airshipsim.sim.result import labelled_result
+from airshipsim.sim.scenario import Scenario, apply_overrides, load_scenario
 from airshipsim.wind import DrydenTurbulence, MeanWind, WindShift
 from airshipsim.wind.estimator import WindFilter, make_filter_work
 
 ALLOCATION_GAMMA = 1e-6
-ETA_NAMES = ("N", "E", "D", "q0", "q1", "q2", "q3")
 
 
 def simulate(scenario, controller: str = "bsmc", config: str | None = None, seed: int | None = None,
@@ -110,8 +108,8 @@ def run(scenario: Scenario, controller: str) -> xr.Dataset:
     done = loop.fly()
     n = len(loop.t) - 1
     message = "completed" if done == n else divergence_message(loop.t[done], loop.record.X[done])
-    return _dataset(scenario, controller, loop.airship, loop.t[: done + 1], loop.wind[: done + 1], loop.record, done,
-                    loop.mode, message)
+    return labelled_result(scenario, controller, loop.airship, loop.t[: done + 1], loop.wind[: done + 1], loop.record,
+                           done, loop.mode, message)
 
 
 def _law_model(P, airship, scenario):
@@ -203,75 +201,3 @@ def _actuation(P, scenario, cfg, dt):
         raise InputError(f"scenario {scenario.name}: continuous control is only available in wrench mode")
     return cl.Actuation(mode, continuous, np.ascontiguousarray(low), high, lag_decay(tau, dt), G, nu_low, nu_high, np.ones(6),
                         ALLOCATION_GAMMA)
-
-
-def _air_data(X):
-    u, v, w = X[:, 0], X[:, 1], X[:, 2]
-    V_t = np.sqrt(u**2 + v**2 + w**2)
-    return V_t, np.arctan2(w, u), np.arcsin(np.divide(v, V_t, out=np.zeros_like(v), where=V_t > 0))
-
-
-def _dataset(scenario, controller, airship, t, wind, rec, done, mode, message):
-    k = done + 1
-    X = rec.X[:k]
-    phi, theta, psi = euler_angles(X[:, 9:13])
-    S = np.empty((k, 3, 3))
-    for i in range(k):
-        earth_to_body(X[i, 9:13], S[i])
-    ground_body = X[:, 0:3] + np.einsum("kij,kj->ki", S, wind)
-    V_t, alpha, beta = _air_data(X)
-    ref = rec.eta_ref[:k]
-    _, _, psi_ref = euler_angles(ref[:, 3:7])
-    T, AX, ETA, NED = ("time",), ("time", "axis"), ("time", "eta"), ("time", "ned")
-
-    def var(dims, data, units, long_name):
-        return xr.Variable(dims, np.asarray(data), {"units": units, "long_name": long_name})
-
-    data = {
-        "N": var(T, X[:, 6], "m", "North position"),
-        "E": var(T, X[:, 7], "m", "East position"),
-        "D": var(T, X[:, 8], "m", "Down position (altitude is -D)"),
-        "phi": var(T, phi, "rad", "roll angle"),
-        "theta": var(T, theta, "rad", "pitch angle"),
-        "psi": var(T, psi, "rad", "yaw angle"),
-        "u": var(T, ground_body[:, 0], "m/s", "ground velocity, body x"),
-        "v": var(T, ground_body[:, 1], "m/s", "ground velocity, body y"),
-        "w": var(T, ground_body[:, 2], "m/s", "ground velocity, body z"),
-        "p": var(T, X[:, 3], "rad/s", "roll rate"),
-        "q": var(T, X[:, 4], "rad/s", "pitch rate"),
-        "r": var(T, X[:, 5], "rad/s", "yaw rate"),
-        "airspeed": var(T, V_t, "m/s", "true airspeed V_t"),
-        "alpha": var(T, alpha, "rad", "angle of attack"),
-        "beta": var(T, beta, "rad", "sideslip angle"),
-        "N_ref": var(T, ref[:, 0], "m", "reference North position"),
-        "E_ref": var(T, ref[:, 1], "m", "reference East position"),
-        "D_ref": var(T, ref[:, 2], "m", "reference Down position"),
-        "psi_ref": var(T, psi_ref, "rad", "reference yaw angle"),
-        "v_ref": var(NED, rec.v_ref[:k], "m/s", "reference ground velocity (NED)"),
-        "v_ground": var(NED, np.einsum("kji,kj->ki", S, ground_body), "m/s", "ground velocity (NED)"),
-        "force_cmd": var(AX, rec.f_cmd[:k], "N or N m", "control wrench commanded by the law"),
-        "force": var(AX, rec.f[:k], "N or N m", "wrench acting on the airship (after saturation and lag)"),
-        "z1": var(ETA, rec.z1[:k], "m or 1", "backstepping error z1 = eta - eta_d"),
-        "z2": var(ETA, rec.z2[:k], "m/s or 1/s", "backstepping error z2 = z1_dot + K1 z1"),
-        "sigma": var(ETA, rec.sigma[:k], "m/s or 1/s", "sliding variable of the controller"),
-        "wind": var(NED, wind, "m/s", "wind velocity (NED)"),
-        "wind_est": var(NED, rec.wind_est[:k], "m/s", "wind used by the controller (Kalman estimate or true)"),
-        "wind_est_var": var(NED, rec.P_diag[:k], "m2/s2", "Kalman covariance diagonal of the wind estimate"),
-        "innovation": var(T, rec.innovation[:k, 0], "m/s", "Pitot innovation of the wind estimator (NaN: no update)"),
-        "innovation_var": var(T, rec.innovation[:k, 1], "m2/s2", "innovation variance"),
-    }
-    if len(rec.V):
-        data["lyapunov"] = var(T, rec.V[:k], "1", "Lyapunov function of Table 1 (true state)")
-        data["lyapunov_dot"] = var(T, rec.V_dot[:k], "1/s", "time derivative of the Lyapunov function along the flight")
-    if mode == MODES["actuator"]:
-        A = ("time", "actuators")  # xarray: a variable cannot share its name with its dimension
-        data["actuator_cmd"] = var(A, rec.u_cmd[:k], "rad or N", "actuator commands from the allocation")
-        data["actuator"] = var(A, rec.u[:k], "rad or N", "actuators after saturation and lag")
-        data["allocation_error"] = var(AX, rec.alloc_error[:k], "N or N m", "desired minus allocated wrench")
-    coords = {"time": ("time", t, {"units": "s", "long_name": "time"}), "axis": list(WRENCH_NAMES),
-              "eta": list(ETA_NAMES), "ned": ["N", "E", "D"], "actuators": list(ACTUATOR_NAMES)}
-    attrs = {"controller": controller, "config": scenario.config, "seed": scenario.simulation.seed,
-             "airshipsim_version": __version__, "scenario": scenario_toml(scenario), "scenario_name": scenario.name,
-             "status": "completed" if message == "completed" else "diverged", "message": message,
-             "airship": airship.name}
-    return xr.Dataset(data, coords=coords, attrs=attrs)
