@@ -52,6 +52,12 @@ def test_dryden_variance_and_correlation_within_statistical_bounds():
     assert _autocorrelation(v, lag) == pytest.approx(0.5 * math.exp(-1.0), abs=0.05)
 
 
+def test_paper_intensity_is_horizontal_with_the_mil_vertical_ratio():
+    turbulence = DrydenTurbulence.at_altitude(50.0, sigma=1.0)
+    assert turbulence.sigma[:2] == (1.0, 1.0)
+    assert turbulence.sigma[2] == pytest.approx(0.63, abs=0.005)
+
+
 def test_same_seed_gives_identical_gusts_and_a_floor_for_hover():
     turbulence = DrydenTurbulence.at_altitude(50.0, sigma=1.0, convection_speed=0.0)
     assert turbulence.speed == 2.0
