@@ -2,10 +2,12 @@
 altitude change on a straight leg, vertical landing.
 
 Timeline (defaults): climb from the ground to 50 m at 1 m/s; hover 5 s; accelerate to 5 m/s
-ground speed on an oval (two 500 m legs along North, East constant on each, joined by 100 m
+ground speed on an oval (two 600 m legs along North, East constant on each, joined by 100 m
 semicircles: 0.25 m/s^2 of centripetal acceleration, which the 30 N side-force limit can give);
-on the first leg, around t = 150 s, a smooth climb by 10 m, a hold and a return to 50 m; the
-rest of the oval; decelerate back at the start point; hover 5 s; land vertically at 1 m/s.
+on the first leg, between about t = 90 and 180 s, a smooth climb by 10 m over 200 m of path
+(at most 5 deg: with a level attitude reference a steeper climb puts the fins at a negative angle
+of attack that the 35 N Fz limit cannot overcome), a hold and a return to 50 m; the rest of the
+oval; decelerate back at the start point; hover 5 s; land vertically at 1 m/s.
 Speeds change along quintic smooth steps, so the reference has continuous first and second
 derivatives.  The yaw reference is tangent to the path in cruise and into the wind in the
 vertical phases, blended during the accelerations.
@@ -24,10 +26,12 @@ class MissionGeometry:
     altitude: float = 50.0  # m
     climb_speed: float = 1.0  # m/s
     cruise_speed: float = 5.0  # m/s, ground speed on the oval
-    leg: float = 500.0  # m
+    leg: float = 600.0  # m
     radius: float = 100.0  # m
     altitude_change: float = 10.0  # m, on the first leg
-    altitude_change_start: float = 280.0  # m of arc length from the start of the oval
+    altitude_change_start: float = 100.0  # m of arc length from the start of the oval
+    altitude_change_length: float = 200.0  # m of path for the climb, and again for the descent
+    altitude_change_hold: float = 40.0  # m of path at the new altitude
     ramp_vertical: float = 4.0  # s
     ramp_cruise: float = 10.0  # s
     hover: float = 5.0  # s
@@ -91,7 +95,7 @@ def _oval(s, g: MissionGeometry):
 def _altitude_bump(s, g: MissionGeometry):
     """Extra altitude (m) on the first leg and its first two derivatives in ``s``."""
     start = g.altitude_change_start
-    width, hold = 60.0, 60.0
+    width, hold = g.altitude_change_length, g.altitude_change_hold
     x_up, x_down = (s - start) / width, (s - start - width - hold) / width
     h = g.altitude_change * (smooth_step(x_up) - smooth_step(x_down))
     u1, u2 = _smooth_step_derivatives(x_up, width)
