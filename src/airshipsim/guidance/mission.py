@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from airshipsim.guidance.paths import SampledReference, _smooth_step_derivatives, assemble, half_step_times, smooth_step
+from airshipsim.guidance.paths import SampledReference, smooth_step_derivatives, assemble, half_step_times, smooth_step
 
 
 @dataclass(frozen=True)
@@ -58,8 +58,8 @@ def _speed_profile(t, start, duration, v_max, ramp):
     x_up = (t - start) / ramp
     x_down = (start + duration - t) / ramp
     up, down = smooth_step(x_up), smooth_step(x_down)
-    d_up, _ = _smooth_step_derivatives(x_up, ramp)
-    d_down, _ = _smooth_step_derivatives(x_down, ramp)
+    d_up, _ = smooth_step_derivatives(x_up, ramp)
+    d_down, _ = smooth_step_derivatives(x_down, ramp)
     inside = (t >= start) & (t <= start + duration)
     v = np.where(inside, v_max * np.minimum(up, down), 0.0)
     a = np.where(inside, v_max * np.where(up < down, d_up, -d_down), 0.0)
@@ -98,8 +98,8 @@ def _altitude_bump(s, g: MissionGeometry):
     width, hold = g.altitude_change_length, g.altitude_change_hold
     x_up, x_down = (s - start) / width, (s - start - width - hold) / width
     h = g.altitude_change * (smooth_step(x_up) - smooth_step(x_down))
-    u1, u2 = _smooth_step_derivatives(x_up, width)
-    w1, w2 = _smooth_step_derivatives(x_down, width)
+    u1, u2 = smooth_step_derivatives(x_up, width)
+    w1, w2 = smooth_step_derivatives(x_down, width)
     return h, g.altitude_change * (u1 - w1), g.altitude_change * (u2 - w2)
 
 

@@ -67,7 +67,7 @@ def smooth_step(x):
     return x**3 * (10 - 15 * x + 6 * x**2)
 
 
-def _smooth_step_derivatives(x, width):
+def smooth_step_derivatives(x, width):
     inside = (x > 0) & (x < 1)
     d1 = np.where(inside, 30 * x**2 * (1 - x) ** 2, 0.0) / width
     d2 = np.where(inside, 60 * x * (1 - x) * (1 - 2 * x), 0.0) / width**2
