@@ -1,0 +1,69 @@
+"""References: the 3-D mission's derivatives, its phases, the virtual circle of positioning."""
+
+import math
+
+import numpy as np
+import pytest
+
+from airshipsim.guidance.mission import MissionGeometry, mission_3d
+from airshipsim.guidance.paths import straight_line
+from airshipsim.guidance.positioning import circle_reference
+
+
+@pytest.fixture(scope="module")
+def mission():
+    return mission_3d(0.01, wind_from_deg=30.0)
+
+
+def test_mission_derivatives_match_finite_differences(mission):
+    t = mission.t
+    p_dot_fd = np.gradient(mission.eta[:, :3], t, axis=0)
+    assert np.abs(p_dot_fd - mission.eta_dot[:, :3])[2:-2].max() < 1e-3
+    p_ddot_fd = np.gradient(mission.eta_dot[:, :3], t, axis=0)
+    jumps = np.abs(p_ddot_fd - mission.eta_ddot[:, :3]).max(axis=1) > 1e-2
+    assert jumps.mean() < 1e-3  # only where a leg meets a turn (curvature steps)
+    q_dot_fd = np.gradient(mission.eta[:, 3:], t, axis=0)
+    flips = np.abs(q_dot_fd - mission.eta_dot[:, 3:]).max(axis=1) > 1e-3
+    assert flips.sum() <= 4  # the quaternion sign flip half way round the oval
+
+
+def test_mission_phases_take_off_oval_altitude_change_landing(mission):
+    g = MissionGeometry()
+    t, N, E, D = mission.t, mission.eta[:, 0], mission.eta[:, 1], mission.eta[:, 2]
+    assert D[0] == 0.0 and D[np.searchsorted(t, 56.0)] == pytest.approx(-50.0)
+    climb_rate = -mission.eta_dot[(t > 10) & (t < 45), 2]
+    assert climb_rate == pytest.approx(np.full_like(climb_rate, g.climb_speed), abs=1e-9)
+    cruise = (t > 80) & (t < 420)
+    speed = np.hypot(*mission.eta_dot[cruise, :2].T)
+    assert np.median(speed) == pytest.approx(5.0, abs=1e-6)
+    changing = np.abs(mission.eta_dot[:, 2]) > 1e-3
+    window = t[changing & cruise]
+    assert 80.0 < window[0] < window[-1] < 200.0 and 80.0 < window.mean() < 160.0
+    assert np.ptp(E[(t >= window[0]) & (t <= window[-1])]) < 1e-9  # East constant during the change
+    assert D.min() == pytest.approx(-60.0)
+    assert N[-1] == pytest.approx(0.0, abs=1e-6) and D[-1] == pytest.approx(0.0, abs=1e-6)
+    psi = 2 * np.arctan2(mission.eta[:, 6], mission.eta[:, 3])
+    assert math.degrees(psi[0]) == pytest.approx(30.0)  # into the wind at take-off
+    assert math.degrees(psi[np.searchsorted(t, 100.0)]) == pytest.approx(0.0, abs=1e-6)  # along the northbound leg
+
+
+def test_straight_line_is_constant_velocity_along_its_heading():
+    ref = straight_line(0.01, 10.0, [0.0, 0.0, -50.0], [3.0, 4.0, 0.0])
+    np.testing.assert_allclose(ref.eta[-1, :3], [30.0, 40.0, -50.0])
+    assert 2 * math.atan2(ref.eta[0, 6], ref.eta[0, 3]) == pytest.approx(math.atan2(4.0, 3.0))
+    assert not ref.eta_ddot.any()
+
+
+def test_virtual_circle_reference():
+    target = np.array([0.0, 0.0, -50.0])
+    eta = np.array([-10.0, 0.0, -48.0, 1.0, 0.0, 0.0, 0.0])
+    eta_d = np.empty(7)
+    psi = circle_reference(target, 2.5, eta, 0.3, eta_d)
+    np.testing.assert_allclose(eta_d[:3], [-2.5, 0.0, -50.0])  # nearest point of the circle
+    assert psi == pytest.approx(0.0)  # nose towards the point of interest (North)
+    inside = np.array([1.0, 1.0, -50.0, 1.0, 0.0, 0.0, 0.0])
+    psi = circle_reference(target, 2.5, inside, 0.3, eta_d)
+    np.testing.assert_allclose(eta_d[:2], inside[:2])  # no horizontal error inside the circle
+    assert psi == pytest.approx(math.atan2(-1.0, -1.0))
+    at_point = np.array([0.1, 0.0, -50.0, 1.0, 0.0, 0.0, 0.0])
+    assert circle_reference(target, 2.5, at_point, 0.3, eta_d) == 0.3  # heading held at the point
