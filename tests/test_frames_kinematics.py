@@ -8,7 +8,7 @@ import pytest
 from airshipsim.model.frames import (earth_to_body, euler_from_quaternion, quaternion_from_euler,
                                      quaternion_matrix, quaternion_rate)
 from airshipsim.model.kinodynamics import (B_matrix, C_matrix, D_matrix, D_Omega7_C_x, K_matrix,
-                                           Omega7_matrix, T_matrix, T_pinv, omega6_M_x)
+                                           Omega7_matrix, T_matrix, T_pinv, T_pinv_times, omega6_M_x)
 
 
 def _S(q):
@@ -88,6 +88,9 @@ def test_T_pinv_is_a_left_inverse_and_T_Tpinv_a_projection(rng):
     T_pinv(q, S, Tp)
     np.testing.assert_allclose(Tp @ T, np.eye(6), atol=1e-14)
     np.testing.assert_allclose(Tp, np.linalg.pinv(T), atol=1e-12)
+    a, product = rng.standard_normal(7), np.empty(6)
+    T_pinv_times(q, S, a, product)  # what the law applies, without forming T^+
+    np.testing.assert_allclose(product, Tp @ a, atol=1e-14)
 
 
 def test_D_Omega7_C_x_equals_the_matrix_product_and_T_dot_x(rng):

@@ -65,12 +65,18 @@ def K_matrix(M, omega):
 
 
 @kernel
+def _rotation_block(S, transpose, out):
+    """``S`` (or ``S^T``) written into the (3, 3) block ``out``."""
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = S[j, i] if transpose else S[i, j]
+
+
+@kernel
 def T_matrix(q, S, out):
     """``T = diag(S^T, 1/2 Q(q)[:, 1:4])`` (7, 6): ``eta_dot = T x + B v_w``."""
     out[:, :] = 0.0
-    for i in range(3):
-        for j in range(3):
-            out[i, j] = S[j, i]
+    _rotation_block(S, True, out[0:3, 0:3])
     _tangent_block(q, 0.5, False, out[3:7, 3:6])
 
 
@@ -82,9 +88,7 @@ def T_pinv(q, S, out):
     so ``T^+ T = I_6`` and ``T T^+`` projects the quaternion rate onto the tangent space.
     """
     out[:, :] = 0.0
-    for i in range(3):
-        for j in range(3):
-            out[i, j] = S[i, j]
+    _rotation_block(S, False, out[0:3, 0:3])
     _tangent_block(q, 2.0, True, out[3:6, 3:7])
 
 
@@ -130,9 +134,7 @@ def C_matrix():
 def D_matrix(q, S, out):
     """``D = diag(S^T, 1/2 Q(q))`` (7, 7)."""
     out[:, :] = 0.0
-    for i in range(3):
-        for j in range(3):
-            out[i, j] = S[j, i]
+    _rotation_block(S, True, out[0:3, 0:3])
     block = out[3:7, 3:7]
     quaternion_matrix(q, block)
     for i in range(4):

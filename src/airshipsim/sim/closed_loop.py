@@ -114,7 +114,8 @@ class LoopWork(NamedTuple):
     u_cmd: np.ndarray  # (10,)
     f_acting: np.ndarray  # (6,)
     alloc_error: np.ndarray  # (6,)
-    S: np.ndarray  # (3, 3)
+    S: np.ndarray  # (3, 3) rotation of the measured attitude
+    S_true: np.ndarray  # (3, 3) rotation of the true attitude at the step's start
     acc: np.ndarray  # (7,) eta_ddot
     tmp: np.ndarray  # (7,)
     innovation: np.ndarray  # (2,)
@@ -124,7 +125,7 @@ class LoopWork(NamedTuple):
 def make_loop_work(n_input: int) -> LoopWork:
     z = np.zeros
     return LoopWork(z(6), z(7), z(3), z(3), z((3, 3)), z(6), z(7), z(7), z(7), z(7), z(7), z(7), z(7), z(7),
-                    z(6), z(n_input), z(n_input), z(10), z(6), z(6), z((3, 3)), z(7), z(7), z(2), z((6, 10)))
+                    z(6), z(n_input), z(n_input), z(10), z(6), z(6), z((3, 3)), z((3, 3)), z(7), z(7), z(2), z((6, 10)))
 
 
 @kernel
@@ -173,9 +174,10 @@ def rk4_step_continuous(P, Pc, G, mission, X, k, heading, wind0, wind1, dt, W, L
 
 @kernel
 def sense(P, sensing, X, k, dt, wind_true, LWk, FW):
-    """Measurements and wind estimate at step ``k``: fills ``x_hat, eta_hat, wind_hat``."""
-    S = LWk.S
-    earth_to_body(X[9:13], S)
+    """Measurements and wind estimate at step ``k``: fills ``x_hat, eta_hat, wind_hat``, the true
+    rotation ``S_true`` and (measured sensing) the measured one ``S``."""
+    S_true = LWk.S_true
+    earth_to_body(X[9:13], S_true)
     if sensing.ideal:
         for i in range(6):
             LWk.x_hat[i] = X[i]
@@ -189,7 +191,7 @@ def sense(P, sensing, X, k, dt, wind_true, LWk, FW):
     if k % sensing.gps_every == 0:
         for i in range(3):
             gps[i] = X[6 + i] + sensing.gps_noise[k, i]
-            gps[3 + i] = (S[0, i] * X[0] + S[1, i] * X[1] + S[2, i] * X[2] + wind_true[i]
+            gps[3 + i] = (S_true[0, i] * X[0] + S_true[1, i] * X[1] + S_true[2, i] * X[2] + wind_true[i]
                           + sensing.gps_noise[k, 3 + i])
     for i in range(3):  # position dead-reckoned from the last fix
         LWk.eta_hat[i] = gps[i] + gps[3 + i] * since_fix
@@ -201,6 +203,7 @@ def sense(P, sensing, X, k, dt, wind_true, LWk, FW):
     q_hat[2] = q[2] + 0.5 * (q[0] * dphi[1] - q[1] * dphi[2] + q[3] * dphi[0])
     q_hat[3] = q[3] + 0.5 * (q[0] * dphi[2] + q[1] * dphi[1] - q[2] * dphi[0])
     normalize_quaternion(q_hat)
+    S = LWk.S
     earth_to_body(q_hat, S)
     if sensing.estimator:
         wind_predict(LWk.P_cov, sensing.wind_filter, dt)
@@ -240,9 +243,9 @@ def actuate(P, act, X, k, dt, LWk, AW):
 
 @kernel
 def true_lyapunov(P, G, X, Xdot, wind, wind_rate, LWk):
-    """Table 1's ``V`` and ``V_dot`` on the true state, with ``eta_ddot = T x_dot + D Omega7 C x + B w_dot``."""
-    S = LWk.S
-    earth_to_body(X[9:13], S)
+    """Table 1's ``V`` and ``V_dot`` on the true state ``X`` (the one :func:`sense` read, whose
+    rotation is ``S_true``), with ``eta_ddot = T x_dot + D Omega7 C x + B w_dot``."""
+    S = LWk.S_true
     s = tracking_errors(G, X[0:6], X[6:13], wind, LWk.eta_d, LWk.eta_d_dot, S, LWk.z1, LWk.z1_dot, LWk.z2,
                         LWk.sigma)
     acc = LWk.acc
