@@ -30,7 +30,7 @@ from airshipsim.model.frames import earth_to_body, normalize_quaternion, quatern
 from airshipsim.model.kinodynamics import D_Omega7_C_x
 from airshipsim.model.propulsion import actuator_wrench
 from airshipsim.sim.integrate import (ACTUATOR_MODE, copy_into, held_input_derivative, is_diverged, lag_step,
-                                      rk4_combine, rk4_step, saturate, stage_state, stage_wind)
+                                      rk4_combine, rk4_step, saturate, stage_state, stage_wind, wrap_angle)
 from airshipsim.wind.estimator import wind_predict, wind_update
 
 POSITIONING, SAMPLED_PATH = 0, 1
@@ -43,9 +43,10 @@ class Mission(NamedTuple):
     eta: np.ndarray  # (2n + 1, 7) sampled reference at half steps (path tracking)
     eta_dot: np.ndarray
     eta_ddot: np.ndarray
-    crab: int  # 1: the heading of a sampled path follows the air velocity v_d - w_hat (crab_heading)
+    crab: int  # HEADING_PATH, HEADING_CRAB or HEADING_LEAST_CRAB of a sampled path (crab_heading)
     crab_decay: float  # exp(-dt / tau) of the low-pass filter on the wind the crab heading uses
     turn_gain: float  # M_yy / (1/2 rho dY/dbeta), m: turn sideslip = turn_gain a_lat / |v_a|^2 (rad)
+    sideslip_gain: float  # share Fy_max / (1/2 rho dY/dbeta), m^2/s^2: least-crab sideslip limit |v_a|^-2 (rad)
 
 
 class Sensing(NamedTuple):
@@ -73,6 +74,7 @@ class Actuation(NamedTuple):
     nu_high: np.ndarray
     weights: np.ndarray  # (6,) wrench-axis weights
     gamma: float
+    priority: np.ndarray  # (3, 3) M_rt M_tt^-1 of the attitude priority (zeros: per-axis clipping)
 
 
 class Record(NamedTuple):
@@ -152,6 +154,7 @@ def reference_at(mission, half_index, eta, heading, LWk):
 
 
 MAX_TURN_SIDESLIP = 0.26  # rad (15 deg): the turn sideslip of the crab heading is clipped here
+HEADING_PATH, HEADING_CRAB, HEADING_LEAST_CRAB = 0, 1, 2  # Mission.crab (scenario key mission.heading)
 
 
 @kernel
@@ -161,17 +164,29 @@ def crab_heading(mission, LWk):
     wind met, mean and slow gusts, needs no side force, turned into the turn by the sideslip
     ``delta = turn_gain a_lat / |v_a|^2`` whose hull and fin side force gives the reference's
     lateral acceleration ``a_lat`` (a coordinated turn; clipped at :data:`MAX_TURN_SIDESLIP`).
-    The reference attitude is then a slowly moving set point (its rates are left at 0).  Below
-    1 m/s of reference air velocity the sampled heading is kept."""
+
+    Least crab: the nose stays on the path (the paper's reference, the turns flown on Fy) unless
+    its sideslip from ``v_a``, ``psi_path - psi_a``, exceeds ``beta_max = sideslip_gain / |v_a|^2``,
+    the sideslip whose linear hull and fin side force is the stated share of the Fy limit; beyond,
+    the nose turns into the wind just enough to keep ``beta_max``.
+
+    Off the path heading the reference attitude is a slowly moving set point (its rates are left
+    at 0).  Below 1 m/s of reference air velocity the sampled heading is kept."""
     va_n = LWk.eta_d_dot[0] - LWk.crab_wind[0]
     va_e = LWk.eta_d_dot[1] - LWk.crab_wind[1]
     speed2 = va_n * va_n + va_e * va_e
     if speed2 < 1.0:
         return
     psi_a = math.atan2(va_e, va_n)
-    a_lat = -math.sin(psi_a) * LWk.eta_d_ddot[0] + math.cos(psi_a) * LWk.eta_d_ddot[1]
-    delta = min(max(mission.turn_gain * a_lat / speed2, -MAX_TURN_SIDESLIP), MAX_TURN_SIDESLIP)
-    psi = psi_a + delta
+    if mission.crab == HEADING_LEAST_CRAB:
+        beta = wrap_angle(2.0 * math.atan2(LWk.eta_d[6], LWk.eta_d[3]) - psi_a)
+        beta_max = mission.sideslip_gain / speed2
+        if abs(beta) <= beta_max:
+            return
+        psi = psi_a + math.copysign(beta_max, beta)
+    else:
+        a_lat = -math.sin(psi_a) * LWk.eta_d_ddot[0] + math.cos(psi_a) * LWk.eta_d_ddot[1]
+        psi = psi_a + min(max(mission.turn_gain * a_lat / speed2, -MAX_TURN_SIDESLIP), MAX_TURN_SIDESLIP)
     LWk.eta_d[3] = math.cos(0.5 * psi)
     LWk.eta_d[4] = 0.0
     LWk.eta_d[5] = 0.0
@@ -283,6 +298,24 @@ def hold_idle_tilts(P, u_cmd, lagged):
 
 
 @kernel
+def attitude_priority(priority, low, high, f):
+    """Give the attitude priority over a saturated force, in place on the wrench ``f`` (6,).
+
+    The law asks ``f = M a + h`` for the accelerations ``a`` (eq. ``imple:13``).  When clipping
+    takes ``Delta`` off the forces, a rigid body with mass matrix ``M`` gets the translational
+    acceleration ``a_t + M_tt^-1 Delta``, and its angular acceleration changes too unless the
+    moments change by ``M_rt M_tt^-1 Delta`` (``priority``): the coupling through the CG offset
+    (``m z_g``) would otherwise apply the moment that goes with an acceleration the forces no longer
+    deliver, and tip the airship (with the CG 0.8 m below the CV a lateral command beyond the 30 N
+    Fy limit fills the 10 N m Mx limit by itself).  Clipping of the moments follows as usual."""
+    d0 = min(max(f[0], low[0]), high[0]) - f[0]
+    d1 = min(max(f[1], low[1]), high[1]) - f[1]
+    d2 = min(max(f[2], low[2]), high[2]) - f[2]
+    for i in range(3):
+        f[3 + i] += priority[i, 0] * d0 + priority[i, 1] * d1 + priority[i, 2] * d2
+
+
+@kernel
 def actuate(P, act, X, k, dt, LWk, AW):
     """Saturation and lag (after allocation in actuator mode) of ``LWk.f_cmd`` into
     ``LWk.lagged``; the lag starts at the first saturated command (a steady start)."""
@@ -294,6 +327,7 @@ def actuate(P, act, X, k, dt, LWk, AW):
         copy_into(LWk.u_cmd, LWk.command)
     else:
         copy_into(LWk.f_cmd, LWk.command)
+        attitude_priority(act.priority, act.low, act.high, LWk.command)
     if k == 0:
         saturate(LWk.command, act.low, act.high, LWk.lagged)
     lag_step(LWk.lagged, LWk.command, act.low, act.high, act.decay, act.periodic)

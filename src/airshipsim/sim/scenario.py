@@ -102,9 +102,14 @@ class Mission(Strict):
     radius: float = Field(default=2.5, ge=0)
     velocity: list[float] = Field(default_factory=lambda: [5.0, 0.0, 0.0], min_length=3, max_length=3)
     heading_deg: float = 0.0
-    heading: Literal["path", "crab"] = Field(
+    heading: Literal["path", "crab", "least-crab"] = Field(
         default="path", description="3-D mission heading in cruise: 'path', the nose on the path (the paper's); "
-        "'crab', the nose along the reference air velocity in the mean wind (zero sideslip in a steady wind)")
+        "'crab', the nose along the reference air velocity in the mean wind (zero sideslip in a steady wind); "
+        "'least-crab', the nose on the path unless the sideslip's side force would pass sideslip_force_share "
+        "of the Fy limit, then turned into the wind just enough")
+    sideslip_force_share: float = Field(
+        default=0.5, gt=0, le=1, description="least-crab: the share of the Fy limit the steady sideslip may "
+        "take (assumption: the other half is left to the gusts and the turns)")
 
 
 class Shift(Strict):
@@ -161,6 +166,10 @@ class Estimator(Strict):
 class Actuation(Strict):
     mode: Literal["wrench", "actuator"] = "wrench"
     thrust_configuration: Literal["collective", "longitudinal", "lateral", "independent"] = "independent"
+    saturation: Literal["attitude-priority", "per-axis"] = Field(
+        default="attitude-priority", description="wrench mode: 'per-axis' clips each axis (the paper); "
+        "'attitude-priority' also takes off the moments the part the mass matrix couples to the force "
+        "lost, so that a saturated force does not tip the airship (closed_loop.attitude_priority)")
 
 
 class Scenario(Strict):

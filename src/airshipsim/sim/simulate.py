@@ -28,6 +28,7 @@ from airshipsim.wind import DrydenTurbulence, MeanWind, WindShift
 from airshipsim.wind.estimator import WindFilter, make_filter_work
 
 ALLOCATION_GAMMA = 1e-6
+HEADINGS = {"path": cl.HEADING_PATH, "crab": cl.HEADING_CRAB, "least-crab": cl.HEADING_LEAST_CRAB}
 CRAB_WIND_TIME_CONSTANT = 5.0  # s: the crab heading follows the wind estimate low-passed over this time
 
 
@@ -164,19 +165,31 @@ def _gains(scenario, cfg):
                  variable_gain=c.variable_gain, rho0=c.rho0)
 
 
-def turn_gain(airship) -> float:
-    """``M_yy / (1/2 rho dY/dbeta)`` (m) of the crab heading's turn sideslip: the side force per
-    radian of sideslip and unit ``qbar`` is ``2 (potential_area + fin_lift)`` (hull potential flow
-    and the two vertical fins, linear terms of :func:`airshipsim.model.aerodynamics.aerodynamic_wrench`)."""
+def side_force_slope(airship) -> float:
+    """``1/2 rho dY/dbeta`` (N per rad per (m/s)^2): the side force per radian of sideslip and unit
+    ``qbar`` is ``2 (potential_area + fin_lift)`` (hull potential flow and the two vertical fins,
+    linear terms of :func:`airshipsim.model.aerodynamics.aerodynamic_wrench`)."""
     P = airship.params
-    return float(P.M[1, 1] / (0.5 * airship.rho_ref * 2.0 * (P.potential_area + P.fin_lift)))
+    return float(0.5 * airship.rho_ref * 2.0 * (P.potential_area + P.fin_lift))
+
+
+def turn_gain(airship) -> float:
+    """``M_yy / (1/2 rho dY/dbeta)`` (m) of the crab heading's turn sideslip."""
+    return float(airship.params.M[1, 1] / side_force_slope(airship))
+
+
+def sideslip_gain(airship, share) -> float:
+    """``share Fy_max / (1/2 rho dY/dbeta)`` (m^2/s^2): the least-crab heading's largest sideslip
+    times ``|v_a|^2``, where the linear side force is ``share`` of the Fy limit."""
+    return float(share * airship.params.wrench_max[1] / side_force_slope(airship))
 
 
 def _mission(scenario, dt, n, airship):
     m = scenario.mission
     target = np.array([m.target[0], m.target[1], -m.target[2]])
     duration = n * dt
-    crab = (int(m.heading == "crab"), math.exp(-dt / CRAB_WIND_TIME_CONSTANT), turn_gain(airship))
+    crab = (HEADINGS[m.heading], math.exp(-dt / CRAB_WIND_TIME_CONSTANT), turn_gain(airship),
+            sideslip_gain(airship, m.sideslip_force_share))
     if m.kind == "positioning":
         empty = np.zeros((1, 7))
         return cl.Mission(cl.POSITIONING, target, m.radius, empty, empty, empty, 0, *crab[1:])
@@ -224,4 +237,12 @@ def _actuation(P, scenario, cfg, dt):
     if continuous and mode != MODES["wrench"]:
         raise InputError(f"scenario {scenario.name}: continuous control is only available in wrench mode")
     return cl.Actuation(mode, continuous, np.ascontiguousarray(low), high, lag_decay(tau, dt),
-                        periodic_channels(P, mode), G, nu_low, nu_high, np.ones(6), ALLOCATION_GAMMA)
+                        periodic_channels(P, mode), G, nu_low, nu_high, np.ones(6), ALLOCATION_GAMMA,
+                        _priority(P.M, scenario.actuation.saturation == "attitude-priority"))
+
+
+def _priority(M, on):
+    """``M_rt M_tt^-1`` (3, 3) of :func:`airshipsim.sim.closed_loop.attitude_priority`, or zeros."""
+    if not on:
+        return np.zeros((3, 3))
+    return np.ascontiguousarray(np.linalg.solve(M[0:3, 0:3].T, M[3:6, 0:3].T).T)
