@@ -1,6 +1,7 @@
 """The 3-D mission over many turbulence seeds: median and worst RMS distance to the path.
 
-    python benchmarks/bench_mission_seeds.py [--seeds 40] [--heading path|crab|least-crab] [--workers N]
+    python benchmarks/bench_mission_seeds.py [--seeds 40] [--heading path|crab|least-crab]
+        [--saturation attitude-priority|per-axis] [--workers N]
 
 For each controller (BS, SMC, BSMC) it flies ``mission-3d`` in the actual configuration once per
 seed (the same realisation for every controller within a seed) and prints the median, the 90th
@@ -24,8 +25,9 @@ def fly(job):
     import airshipsim
     from airshipsim.model.airship import load_airship
 
-    controller, seed, heading = job
+    controller, seed, heading, saturation = job
     overrides = {"mission__heading": heading} if heading else {}
+    overrides["actuation__saturation"] = saturation
     ds = airshipsim.simulate("mission-3d", controller=controller, config="actual", seed=seed, **overrides)
     path = np.column_stack([ds.N_ref.values, ds.E_ref.values, ds.D_ref.values])
     flown = np.column_stack([ds.N.values, ds.E.values, ds.D.values])
@@ -41,13 +43,14 @@ def main():
     parser.add_argument("--seeds", type=int, default=40)
     parser.add_argument("--heading", choices=("path", "crab", "least-crab"), default=None,
                         help="default: the scenario's own (least-crab)")
+    parser.add_argument("--saturation", choices=("attitude-priority", "per-axis"), default="attitude-priority")
     parser.add_argument("--workers", type=int, default=os.cpu_count())
     args = parser.parse_args()
-    jobs = [(c, seed, args.heading) for c in CONTROLLERS for seed in range(1, args.seeds + 1)]
+    jobs = [(c, seed, args.heading, args.saturation) for c in CONTROLLERS for seed in range(1, args.seeds + 1)]
     with ProcessPoolExecutor(args.workers) as pool:
         results = list(pool.map(fly, jobs))
     print(f"mission-3d, actual configuration, heading '{args.heading or 'least-crab (scenario)'}', "
-          f"seeds 1..{args.seeds}")
+          f"saturation '{args.saturation}', seeds 1..{args.seeds}")
     print(f"{'controller':10s} {'median':>8s} {'p90':>8s} {'worst':>8s} {'>20 m':>6s} {'Fy sat s':>9s} {'Mx sat s':>9s}"
           " diverged")
     for i, controller in enumerate(CONTROLLERS):
