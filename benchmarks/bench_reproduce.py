@@ -1,25 +1,32 @@
-"""Time of the whole reproduction (``airshipsim reproduce``) once the compiled code is cached.
+"""The cost of the full reproduction and its split: compilation, flights, statistics, figures.
 
-The first call compiles (or loads the disk cache) and reports that time separately; the target
-for the full run on a 2-core machine is at most 60 s after compilation.
+    python benchmarks/bench_reproduce.py [--seeds 40] [--workers N] [--out DIR]
 
-    python benchmarks/bench_reproduce.py [OUT_DIR]
+Runs ``airshipsim reproduce`` in-process (once compiled, the target is at most 4 minutes on 2
+cores with 40 seeds) and prints each phase's seconds and its share of the total.
 """
 
-import sys
+import argparse
 import tempfile
 from pathlib import Path
 
-from airshipsim.reproduce.main import reproduce
+from airshipsim.reproduce.main import DEFAULT_SEEDS, reproduce
 
 
 def main():
-    out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(tempfile.mkdtemp(prefix="airshipsim-bench-"))
-    result = reproduce(out, progress=False)
-    print(f"compilation or cache load: {result['compile_s']:.1f} s")
-    print(f"simulations: {result['simulate_s']:.1f} s; everything after compilation: {result['total_s']:.1f} s "
-          f"(target 60 s, ratio {result['total_s'] / 60.0:.2f})")
-    print(f"{result['claims_hold']} of {result['claims']} claims hold; outputs in {out}")
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, default=DEFAULT_SEEDS)
+    parser.add_argument("--workers", type=int, default=None)
+    parser.add_argument("--out", default=None, help="output folder (default: a temporary one)")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        result = reproduce(Path(args.out or tmp), workers=args.workers, seeds=args.seeds, progress=False)
+    phases = {name: result[f"{name}_s"] for name in ("compile", "flights", "statistics", "figures")}
+    total = sum(phases.values())
+    print(f"airshipsim reproduce, {args.seeds} seeds")
+    for name, seconds in phases.items():
+        print(f"{name:11s} {seconds:7.1f} s  {seconds / total:5.1%}")
+    print(f"{'total':11s} {total:7.1f} s  (target after compilation: 240 s; ratio {total / 240:.2f})")
 
 
 if __name__ == "__main__":

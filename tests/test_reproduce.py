@@ -11,9 +11,11 @@ import xarray as xr
 
 from airshipsim.model.airship import load_airship
 from airshipsim.plots import figures as F
-from airshipsim.reproduce.cases import all_cases
-from airshipsim.reproduce.claims import evaluate
+from airshipsim.reproduce.cases import CONTROLLERS, Draw, all_cases, draw_cases, turbulent_groups
+from airshipsim.reproduce.claims import evaluate_group
+from airshipsim.reproduce.main import DEFAULT_SEEDS, QUICK_SEEDS, median_seed
 from airshipsim.reproduce.metrics import run_metrics
+from airshipsim.reproduce.statistics import VERDICTS
 
 
 @pytest.fixture(scope="module")
@@ -29,42 +31,55 @@ def quick(tmp_path_factory):
 def test_every_output_is_written(quick):
     out, stdout, runs = quick
     cases = all_cases(quick=True)
-    assert set(runs) == {c.name for c in cases}
+    assert set(runs) == {c.name for c in cases}  # the deterministic cases and every median-seed run
     for name in F.FIGURES:
         assert (out / "figures" / f"{name}.png").stat().st_size > 5_000
         assert (out / "figures" / f"{name}.pdf").stat().st_size > 5_000
     metrics = list(csv.DictReader(open(out / "metrics.csv")))
-    assert len(metrics) == len(cases)
+    groups = turbulent_groups(cases)
+    deterministic = [c for c in cases if c.group not in groups]
+    assert len(metrics) == len(deterministic) + len(groups) * ((QUICK_SEEDS + 1) * len(CONTROLLERS) + 1)
+    assert {r["draw"] for r in metrics} == {"deterministic", "calm"} | {f"seed {s}" for s in range(1, QUICK_SEEDS + 1)}
     for column in ("rms_distance_m", "max_distance_m", "final_distance_m", "overshoot_N_m", "overshoot_N_s",
                    "rise_time_s", "settling_time_s", "steady_altitude_error_m", "rms_velocity_error_m_s",
                    "effort_Fx", "saturated_Fy_s", "chattering_index", "sliding_reached_s"):
         assert column in metrics[0]
     claims = list(csv.DictReader(open(out / "claims.csv")))
     assert [int(r["id"]) for r in claims] == list(range(1, 25))
-    assert set(claims[0]) == {"id", "section", "claim", "metric", "values", "verdict", "note"}
-    assert {r["verdict"] for r in claims} <= {"holds", "does not hold"}
-    assert all(r["note"] for r in claims if r["verdict"] == "does not hold")
+    assert list(claims[0]) == ["id", "section", "claim", "metric", "seeds", "share_holds", "effect", "ci_low",
+                               "ci_high", "verdict", "verdict_calm", "note"]
+    for row in claims:
+        assert row["verdict"] in VERDICTS and row["verdict_calm"] in VERDICTS and row["note"]
+        assert int(row["seeds"]) == (1 if row["section"] == "IV.A" else QUICK_SEEDS)
+        assert 0.0 <= float(row["share_holds"]) <= 1.0
+        assert float(row["ci_low"]) <= float(row["effect"]) <= float(row["ci_high"])
     html = (out / "report.html").read_text()
     assert html.count("data:image/png;base64,") == len(F.FIGURES)
     assert "http" not in html.replace("http-equiv", "")  # self-contained: nothing to fetch
-    holds = sum(r["verdict"] == "holds" for r in claims)
-    assert f"{holds} of 24 claims hold" in stdout
+    counts = {v: sum(r["verdict"] == v for r in claims) for v in VERDICTS}
+    assert (f"{counts['holds']} of 24 claims hold, {counts['indeterminate']} indeterminate, "
+            f"{counts['contradicted']} contradicted (over {QUICK_SEEDS} seeds)") in stdout
+    assert "compiling" in stdout
 
 
 def test_claims_follow_the_data(quick):
-    """Perturb one run: the verdict it feeds changes (claim 6, BS's altitude offset)."""
+    """Perturb one run: the margins it feeds change sign (claim 6, BS's altitude offset); only the
+    claims that read BS's altitude (4 through the 3-D distance, 6 and 10) move."""
     _, _, runs = quick
     limits = load_airship().plant().wrench_max
-    metrics = {name: run_metrics(ds, limits) for name, ds in runs.items()}
-    before = {v.id: v.holds for v in evaluate(runs, metrics)}
-    perturbed = dict(runs)
-    bs = copy.deepcopy(runs["ideal-bs"])
+    ideal = {name: ds for name, ds in runs.items() if ds.attrs["draw"] == "deterministic"}
+    metrics = {name: run_metrics(ds, limits) for name, ds in ideal.items()}
+    before = evaluate_group("ideal", ideal, metrics)
+    perturbed = dict(ideal)
+    bs = copy.deepcopy(ideal["ideal-bs"])
     bs["D"] = bs.D_ref.copy()  # no altitude offset left
     perturbed["ideal-bs"] = bs
     metrics["ideal-bs"] = run_metrics(bs, limits)
-    after = {v.id: v.holds for v in evaluate(perturbed, metrics)}
-    assert before[6] and not after[6]
-    assert {k: v for k, v in before.items() if k != 6} == {k: v for k, v in after.items() if k != 6}
+    after = evaluate_group("ideal", perturbed, metrics)
+    assert all(v > 0 for v in before[6][1].values()) and all(v < 0 for v in after[6][1].values())
+    assert after[10][1]["smc_worse_0.5"] > before[10][1]["smc_worse_0.5"]
+    assert {k: v[1] for k, v in before.items() if k not in (4, 6, 10)} == \
+        {k: v[1] for k, v in after.items() if k not in (4, 6, 10)}
 
 
 def _lines(fig):
@@ -87,18 +102,31 @@ def test_figures_carry_the_traces_they_promise(quick):
     fig = F.ideal_trajectory(runs)
     phase = fig.axes[1]
     z1 = runs["ideal-smc"].z1.sel(eta="N").values  # ideal sensing: the law's z1 is the true error
-    np.testing.assert_allclose(phase.get_lines()[1].get_xdata(), z1, atol=1e-12)
+    np.testing.assert_allclose(phase.get_lines()[1].get_xdata(), z1, atol=1e-5)  # float32 run files
     fig = F.ideal_epsilon(runs)
     assert sum(1 for line in _lines(fig) if "epsilon" in line.get_label()) == 6
     fig = F.mission_3d(runs)
     assert len(_lines(fig)) >= 2 + 3 * 4
 
 
-def test_cases_take_one_seed_and_the_quick_durations():
-    cases = all_cases(quick=True, seed=5)
-    assert all(c.overrides["simulation.seed"] == 5 for c in cases)
+def test_a_draw_flies_every_controller_in_the_same_seed_and_calm_turns_turbulence_off():
+    cases = all_cases(quick=True)
     assert all("simulation.duration" in c.overrides for c in cases)
-    assert all("simulation.seed" not in c.overrides for c in all_cases())
+    seeded = draw_cases(cases, Draw("actual", 5))
+    assert sorted(c.controller for c in seeded) == sorted(CONTROLLERS)
+    assert all(c.overrides["simulation.seed"] == 5 and c.scenario == "positioning-actual" for c in seeded)
+    calm = draw_cases(cases, Draw("mission", calm=True))
+    assert all(c.overrides["wind.turbulence.sigma"] == 0.0 for c in calm)
+    assert "bsmc1" in {c.controller for c in draw_cases(cases, Draw("mission", 2, figure=True))}
+    assert set(turbulent_groups(cases)) == {"actual", "windshift", "mission", "velocity"}
+
+
+def test_the_figures_draw_the_median_seed():
+    scores = {1: 5.0, 2: 1.0, 3: 9.0, 4: 3.0, 5: 7.0}  # sorted: 2, 4, 1, 5, 3
+    results = {Draw("g", s): {"metrics": {f"g-{c}": {"rms_distance_m": v} for c in CONTROLLERS}}
+               for s, v in scores.items()}
+    assert median_seed(results, "g", list(scores)) == 1
+    assert median_seed(results, "g", [1, 2, 3, 4]) == 4  # the lower median of an even count
 
 
 @pytest.mark.slow
@@ -107,4 +135,4 @@ def test_full_reproduction(tmp_path):
                          capture_output=True, text=True)
     assert run.returncode == 0, run.stderr[-3000:]
     assert len(list((tmp_path / "runs").glob("*.nc"))) == len(all_cases())
-    assert "claims hold" in run.stdout
+    assert f"over {DEFAULT_SEEDS} seeds" in run.stdout

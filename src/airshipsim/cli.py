@@ -126,12 +126,14 @@ def _simulate(args):
 def _reproduce(args):
     from airshipsim.reproduce.main import reproduce
 
-    result = reproduce(Path(args.out), quick=args.quick, workers=args.workers, seed=args.seed)
-    for verdict in result["verdicts"]:
-        mark = "holds" if verdict.holds else "does not hold"
-        print(f"  claim {verdict.id:2d} ({verdict.section}): {mark:13s} {verdict.claim}")
+    result = reproduce(Path(args.out), quick=args.quick, workers=args.workers, seeds=args.seeds)
+    for row in result["claims"]:
+        print(f"  claim {row['id']:2d} ({row['section']}): {row['verdict']:13s} holds in {row['share_holds']:4.0%} "
+              f"of {row['seeds']:2d} seed(s), calm: {row['verdict_calm']:13s} {row['claim']}")
     print(result["summary"])
-    print(f"{result['claims_hold']} of {result['claims']} claims hold; report: {Path(args.out) / 'report.html'}")
+    c = result["counts"]
+    print(f"{c['holds']} of {len(result['claims'])} claims hold, {c['indeterminate']} indeterminate, "
+          f"{c['contradicted']} contradicted (over {result['seeds']} seeds); report: {Path(args.out) / 'report.html'}")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -152,7 +154,8 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--out", default="results", help="output folder (default: results)")
     rep.add_argument("--quick", action="store_true", help="shortened runs (for CI); every output is still written")
     rep.add_argument("--workers", type=int, default=None, help="parallel processes (default: every core)")
-    rep.add_argument("--seed", type=int, default=None, help="one seed for every scenario (default: the scenarios' own)")
+    rep.add_argument("--seeds", type=int, default=None,
+                     help="turbulence seeds per turbulent case, 1..N (default 40; --quick: 3)")
     rep.set_defaults(run=_reproduce)
 
     scen = sub.add_parser("scenarios", help="list the bundled scenarios")

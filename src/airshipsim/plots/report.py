@@ -30,26 +30,35 @@ def _table(rows: list[dict], columns: list[str]) -> str:
         for c in columns:
             value = row.get(c, "")
             text = f"{value:.3g}" if isinstance(value, float) else str(value)
-            css = ' class="holds"' if text == "holds" else (' class="fails"' if text == "does not hold" else "")
+            css = ' class="holds"' if text == "holds" else (' class="fails"' if text == "contradicted" else "")
             cells.append(f"<td{css}>{html.escape(text)}</td>")
         body.append("<tr>" + "".join(cells) + "</tr>")
     return f'<div class="scroll"><table><tr>{head}</tr>{"".join(body)}</table></div>'
 
 
-def write_report(path: Path, figures: dict, metrics_rows: list[dict], claim_rows: list[dict], summary: str):
-    holds = sum(r["verdict"] == "holds" for r in claim_rows)
+CLAIM_COLUMNS = ["id", "section", "claim", "metric", "seeds", "share_holds", "effect", "ci_low", "ci_high", "verdict",
+                 "verdict_calm", "note"]
+
+
+def write_report(path: Path, figures: dict, metrics_rows: list[dict], claim_rows: list[dict], summary: str,
+                 figure_notes: dict | None = None):
+    """The page; ``figure_notes`` adds a sentence to a figure's caption (which seed it draws)."""
+    counts = {v: sum(r["verdict"] == v for r in claim_rows) for v in ("holds", "indeterminate", "contradicted")}
     parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>airshipsim: reproduction</title>"
              f"<style>{STYLE}</style></head><body>",
              "<h1>Unified Backstepping Sliding Mode Framework for Airship Control Design: reproduction</h1>",
              f"<p>{html.escape(summary)}</p>",
-             f"<p><b>{holds} of {len(claim_rows)} claims hold</b> in this model (table below).</p>",
+             f"<p><b>{counts['holds']} of {len(claim_rows)} claims hold</b> in this model, "
+             f"{counts['indeterminate']} are indeterminate and {counts['contradicted']} contradicted (table below; "
+             "a verdict is decided by the 95 % interval of the paired margins over the seeds, docs/results.md).</p>",
              "<h2>Figures</h2>"]
     for name, png in figures.items():
         _, label, caption = FIGURES[name]
+        caption = f"{caption} {(figure_notes or {}).get(name, '')}".strip()
         parts.append(f"<figure><img src='{_image(png)}' alt='{name}'><figcaption><b>{name}</b> "
                      f"({html.escape(label)}): {html.escape(caption)}</figcaption></figure>")
     parts.append("<h2>Claims</h2>")
-    parts.append(_table(claim_rows, ["id", "section", "claim", "metric", "values", "verdict", "note"]))
+    parts.append(_table(claim_rows, CLAIM_COLUMNS))
     parts.append("<h2>Metrics</h2>")
     columns = list(metrics_rows[0].keys()) if metrics_rows else []
     parts.append(_table(metrics_rows, columns))

@@ -1,10 +1,13 @@
 """The simulations behind every figure and claim of section IV (results.tex).
 
 A case is a bundled scenario, a controller and overrides; ``quick`` shortens the runs (for CI)
-without dropping any of them.
+without dropping any of them.  A *draw* is what is flown together: the deterministic cases (no
+turbulence) once, and each turbulent group (every controller of one scenario) once per seed, the
+same seed for every controller so that their comparison is paired, and once calm (no turbulence).
 """
 
 from dataclasses import dataclass, field
+from functools import cache
 
 CONTROLLERS = ("bs", "smc", "bsmc")
 EXTRA = "bsmc1"  # BSMC type 1, an extra column where cheap
@@ -28,8 +31,8 @@ class Case:
         return Case(self.name, self.group, self.scenario, self.controller, {**self.overrides, **extra}, self.label)
 
 
-def all_cases(quick: bool = False, seed: int | None = None) -> list[Case]:
-    """Every case; ``quick`` shortens the runs, ``seed`` replaces the scenarios' seeds."""
+def all_cases(quick: bool = False) -> list[Case]:
+    """Every case; ``quick`` shortens the runs."""
     cases = []
     for c in CONTROLLERS + (EXTRA,):
         cases.append(Case(f"ideal-{c}", "ideal", "positioning-ideal", c))
@@ -47,6 +50,48 @@ def all_cases(quick: bool = False, seed: int | None = None) -> list[Case]:
         cases.append(Case(f"gains-b-{c}", "gains-b", "positioning-ideal", c,
                           {"controller.K1": 2.0, "controller.Lambda1": INCREASED_LAMBDA1},
                           "K1 = 2.0 I, Lambda1 = diag(0.25 x3, 0.2 x4)"))
-    extra = {"simulation.seed": seed} if seed is not None else {}
-    return [case.with_overrides({**extra, **({"simulation.duration": QUICK_DURATION[case.scenario]} if quick else {})})
+    return [case.with_overrides({"simulation.duration": QUICK_DURATION[case.scenario]} if quick else {})
             for case in cases]
+
+
+DETERMINISTIC = "ideal"  # the draw of every case without turbulence
+
+
+@dataclass(frozen=True)
+class Draw:
+    group: str  # DETERMINISTIC or the group of a turbulent scenario
+    seed: int | None = None  # the turbulence and noise seed (None: deterministic or calm)
+    calm: bool = False  # turbulence off
+    figure: bool = False  # also the extra controller, and keep the run files
+
+    @property
+    def label(self) -> str:
+        return "calm" if self.calm else ("deterministic" if self.seed is None else f"seed {self.seed}")
+
+
+@cache
+def is_turbulent(scenario: str) -> bool:
+    from airshipsim.sim.scenario import load_scenario
+
+    turbulence = load_scenario(scenario).wind.turbulence
+    return turbulence is not None and turbulence.sigma > 0
+
+
+def draw_group(case: Case) -> str:
+    return case.group if is_turbulent(case.scenario) else DETERMINISTIC
+
+
+def turbulent_groups(cases: list[Case]) -> list[str]:
+    return sorted({draw_group(c) for c in cases} - {DETERMINISTIC})
+
+
+def draw_cases(cases: list[Case], draw: Draw, overrides: dict | None = None) -> list[Case]:
+    """The cases of ``draw`` with its seed or calm wind (and ``overrides``, a sensitivity's)."""
+    chosen = [c for c in cases if draw_group(c) == draw.group and (draw.figure or c.controller != EXTRA
+                                                                   or draw.group == DETERMINISTIC)]
+    extra = dict(overrides or {})
+    if draw.seed is not None:
+        extra["simulation.seed"] = draw.seed
+    if draw.calm:
+        extra["wind.turbulence.sigma"] = 0.0
+    return [c.with_overrides(extra) for c in chosen]

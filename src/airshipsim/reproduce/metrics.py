@@ -90,6 +90,7 @@ def run_metrics(ds, limits) -> dict:
     force = ds.force.values
     for i, axis in enumerate(AXES):
         row[f"effort_{axis}"] = float(np.sum(np.abs(force[:, i])) * dt)
+    row["effort_over_limits_s"] = float(np.sum(np.abs(force) / limits) * dt)
     for i, axis in enumerate(AXES):
         row[f"saturated_{axis}_s"] = float(np.sum(np.abs(force[:, i]) >= 0.999 * limits[i]) * dt)
     row["chattering_index"] = chattering_index(ds, limits)

@@ -1,4 +1,9 @@
-"""Run the cases in parallel over the cores, with a progress bar; results go to ``DIR/runs``."""
+"""Fly the draws in parallel over the cores, with a progress bar.
+
+A worker flies one draw (every case of a group with one seed), computes its metrics and the
+margins of the claims that read the group, and returns only those: a draw's runs stay in the
+worker unless the draw is kept for the figures, whose runs go to ``DIR/runs``.
+"""
 
 import os
 import time
@@ -9,21 +14,36 @@ from pathlib import Path
 import xarray as xr
 from tqdm import tqdm
 
-from airshipsim.reproduce.cases import Case
+from airshipsim.reproduce.cases import Case, Draw
+
+FIGURE_PRECISION = "float32"  # run files: every figure and metric is reported to far fewer digits
 
 
-def run_case(case: Case, runs_dir: str) -> str:
-    """Fly one case and write its NetCDF file; returns the file's path."""
+def _write_run(result: xr.Dataset, path: Path):
+    """Write a run file in float32 through a temporary name (no half-written file)."""
+    encoding = {name: {"dtype": FIGURE_PRECISION} for name, var in result.data_vars.items() if var.dtype.kind == "f"}
+    partial = path.with_suffix(".partial")
+    result.to_netcdf(partial, engine="scipy", encoding=encoding)
+    os.replace(partial, path)
+
+
+def fly_draw(draw: Draw, cases: list[Case], runs_dir: str | None) -> dict:
+    """Fly the cases of one draw; returns ``{"metrics": {case: row}, "claims": {id: (values, margins)}}``."""
+    from airshipsim.model.airship import load_airship
+    from airshipsim.reproduce.claims import evaluate_group
+    from airshipsim.reproduce.metrics import run_metrics
     from airshipsim.sim.scenario import load_scenario
     from airshipsim.sim.simulate import run
 
-    result = run(load_scenario(case.scenario, case.overrides), case.controller)
-    result.attrs["case"] = case.name
-    result.attrs["group"] = case.group
-    result.attrs["label"] = case.label
-    path = Path(runs_dir) / f"{case.name}.nc"
-    result.to_netcdf(path, engine="scipy")
-    return str(path)
+    limits = load_airship().plant().wrench_max
+    runs, metrics = {}, {}
+    for case in cases:
+        result = run(load_scenario(case.scenario, case.overrides), case.controller)
+        result.attrs.update(case=case.name, group=case.group, label=case.label, draw=draw.label)
+        runs[case.name], metrics[case.name] = result, run_metrics(result, limits)
+        if runs_dir is not None:
+            _write_run(result, Path(runs_dir) / f"{case.name}.nc")
+    return {"metrics": metrics, "claims": evaluate_group(draw.group, runs, metrics)}
 
 
 def compile_once() -> float:
@@ -38,22 +58,28 @@ def compile_once() -> float:
     return time.perf_counter() - start
 
 
-def run_all(cases: list[Case], out_dir: Path, workers: int | None = None, progress: bool = True) -> dict:
-    """Fly every case (``workers`` processes, default: every core); returns ``{name: Dataset}``."""
-    runs_dir = Path(out_dir) / "runs"
-    runs_dir.mkdir(parents=True, exist_ok=True)
+def fly_draws(jobs: list[tuple[Draw, list[Case], str | None]], workers: int | None = None, progress: bool = True,
+              description: str = "flights") -> dict:
+    """Fly every ``(draw, cases, runs_dir)`` job (``workers`` processes, default every core);
+    returns ``{draw: fly_draw's result}``."""
     workers = workers or os.cpu_count() or 1
-    paths = {}
-    bar = tqdm(total=len(cases), desc="simulations", unit="run", disable=not progress)
+    results = {}
+    bar = tqdm(total=sum(len(cases) for _, cases, _ in jobs), desc=description, unit="run", disable=not progress)
     if workers == 1:
-        for case in cases:
-            paths[case.name] = run_case(case, str(runs_dir))
-            bar.update()
+        for draw, cases, runs_dir in jobs:
+            results[draw] = fly_draw(draw, cases, runs_dir)
+            bar.update(len(cases))
     else:
         with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
-            futures = {pool.submit(run_case, case, str(runs_dir)): case for case in cases}
+            futures = {pool.submit(fly_draw, draw, cases, runs_dir): (draw, len(cases)) for draw, cases, runs_dir in jobs}
             for future in as_completed(futures):
-                paths[futures[future].name] = future.result()
-                bar.update()
+                draw, count = futures[future]
+                results[draw] = future.result()
+                bar.update(count)
     bar.close()
-    return {name: xr.load_dataset(path) for name, path in sorted(paths.items())}
+    return results
+
+
+def load_runs(runs_dir: Path) -> dict:
+    """``{case: Dataset}`` of the run files kept for the figures."""
+    return {path.stem: xr.load_dataset(path, engine="scipy") for path in sorted(Path(runs_dir).glob("*.nc"))}
