@@ -81,8 +81,8 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
     jobs += [(d, draw_cases(cases, d), None) for g in groups for d in [Draw(g, calm=True)] + [Draw(g, s) for s in seed_list]]
     results = fly_draws(jobs, workers, progress)
     figure_draws = [Draw(g, median_seed(results, g, seed_list), figure=True) for g in groups]
-    results.update(fly_draws([(d, draw_cases(cases, d), str(runs_dir)) for d in figure_draws], workers, progress,
-                             "median-seed runs for the figures"))
+    figure_jobs = [(d, draw_cases(cases, d), str(runs_dir)) for d in figure_draws]
+    results.update(fly_draws(figure_jobs, workers, progress, "median-seed runs for the figures"))
     flights_s = time.perf_counter() - start
     start = time.perf_counter()
     metrics = metric_rows(results, cases)
@@ -96,7 +96,7 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
     figures = save_all(load_runs(runs_dir), out / "figures")
     figures_s = time.perf_counter() - start
     counts = {v: sum(r["verdict"] == v for r in claims) for v in ("holds", "indeterminate", "contradicted")}
-    summary = (f"{sum(len(c) for _, c, _ in jobs)} flights{' (quick: shortened runs)' if quick else ''}: "
+    summary = (f"{sum(len(c) for _, c, _ in jobs + figure_jobs)} flights{' (quick: shortened runs)' if quick else ''}: "
                f"{len(seed_list)} seeds for each turbulent group, the deterministic cases once; figures of "
                f"turbulent cases draw the median seed ({', '.join(f'{g}: {s}' for g, s in medians.items())}). "
                f"Compilation or cache load {compile_s:.1f} s, flights {flights_s:.1f} s, statistics "
