@@ -39,7 +39,7 @@ def median_seed(results: dict, group: str, seeds: list[int]) -> int:
     return ordered[(len(ordered) - 1) // 2]
 
 
-def claim_rows(results: dict, groups: list[str], seeds: list[int]) -> list[dict]:
+def claim_rows(results: dict, seeds: list[int]) -> list[dict]:
     rows = []
     for claim in sorted(CLAIMS, key=lambda c: c.id):
         if claim.group == DETERMINISTIC:
@@ -87,7 +87,7 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
     start = time.perf_counter()
     metrics = metric_rows(results, cases)
     _write_csv(out / "metrics.csv", metrics)
-    claims = claim_rows(results, groups, seed_list)
+    claims = claim_rows(results, seed_list)
     _write_csv(out / "claims.csv", claims)
     statistics_s = time.perf_counter() - start
     start = time.perf_counter()
