@@ -110,3 +110,29 @@ def test_fin_added_mass_is_the_flat_plate_estimate_and_gives_roll_inertia(airshi
     assert M_f[2, 2] == pytest.approx(2 * airship.fin_added_mass) and M_f[0, 0] == 0.0
     assert M_f[2, 4] > 0  # the horizontal fins sit aft: heave couples with pitch
     assert np.allclose(airship.M, airship.M.T) and np.linalg.eigvalsh(airship.M).min() > 0
+
+
+def test_a_scenario_changes_airship_entries_by_dotted_key(airship):
+    """Raising the 22 kg gondola from z = 1.6 to 0.69 m moves the CG up by 22 * 0.91 / m_total."""
+    from airshipsim.io.errors import InputError
+    from airshipsim.model.airship import load_airship
+
+    raised = load_airship(changes={"mass.component.2.position": [0.6, 0.0, 0.69]})
+    expected = airship.params.cg[2] - 22.0 * (1.6 - 0.69) / airship.params.mass
+    assert raised.params.cg[2] == pytest.approx(expected, rel=1e-12)
+    halved = load_airship(changes={"aerodynamics.munk_efficiency": 0.3})
+    assert halved.params.potential_area == pytest.approx(0.5 * airship.params.potential_area, rel=1e-12)
+    with pytest.raises(InputError, match="aerodynamics.nope"):
+        load_airship(changes={"aerodynamics.nope": 1.0})
+
+
+def test_airship_changes_survive_the_scenario_record():
+    """The resolved scenario in a result reruns with the same changes (dotted keys quoted in TOML)."""
+    import tomllib
+
+    import airshipsim
+    from airshipsim.sim.scenario import Scenario
+
+    changes = {"mass.component.2.position": [0.6, 0.0, 0.69]}
+    ds = airshipsim.simulate("positioning-actual", airship_changes=changes, simulation__duration=1.0)
+    assert Scenario.model_validate(tomllib.loads(ds.attrs["scenario"])).airship_changes == changes

@@ -94,3 +94,12 @@ def test_a_jumping_heading_reference_is_refused():
     z = np.zeros((101, 3))
     with pytest.raises(ValueError, match="heading reference rate"):
         assemble(t, z, z, z, psi, np.gradient(psi, t), np.zeros(101))
+
+
+def test_the_turn_radius_sets_the_curvature_of_the_oval():
+    """On the turns the reference's lateral acceleration is v^2 / R (5 m/s ground speed)."""
+    for radius in (100.0, 150.0):
+        ref = mission_3d(0.05, 30.0, MissionGeometry(radius=radius))
+        cruising = np.abs(np.hypot(ref.eta_dot[:, 0], ref.eta_dot[:, 1]) - 5.0) < 1e-6  # off the speed ramps
+        lateral = np.hypot(ref.eta_ddot[cruising, 0], ref.eta_ddot[cruising, 1])
+        assert lateral.max() == pytest.approx(25.0 / radius, rel=1e-6)

@@ -2,9 +2,11 @@
 
 import copy
 import csv
+import re
 import subprocess
 import sys
 
+import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 import xarray as xr
@@ -13,7 +15,8 @@ from airshipsim.model.airship import load_airship
 from airshipsim.plots import figures as F
 from airshipsim.reproduce.cases import CONTROLLERS, Draw, all_cases, draw_cases, turbulent_groups
 from airshipsim.reproduce.claims import evaluate_group
-from airshipsim.reproduce.main import DEFAULT_SEEDS, QUICK_SEEDS, median_seed
+from airshipsim.reproduce import main
+from airshipsim.reproduce.main import DEFAULT_SEEDS, QUICK_SEEDS, median_seed, seed_bands
 from airshipsim.reproduce.metrics import run_metrics
 from airshipsim.reproduce.statistics import VERDICTS
 
@@ -55,7 +58,8 @@ def test_every_output_is_written(quick):
         assert float(row["ci_low"]) <= float(row["effect"]) <= float(row["ci_high"])
     html = (out / "report.html").read_text()
     assert html.count("data:image/png;base64,") == len(F.FIGURES)
-    assert "http" not in html.replace("http-equiv", "")  # self-contained: nothing to fetch
+    outside_images = re.sub(r"data:image/png;base64,[A-Za-z0-9+/=]+", "", html)
+    assert not re.search(r"(src|href)\s*=\s*['\"]?https?:|url\(", outside_images)  # self-contained: nothing to fetch
     counts = {v: sum(r["verdict"] == v for r in claims) for v in VERDICTS}
     assert (f"{counts['holds']} of 24 claims hold, {counts['indeterminate']} indeterminate, "
             f"{counts['contradicted']} contradicted (over {QUICK_SEEDS} seeds)") in stdout
@@ -136,3 +140,64 @@ def test_full_reproduction(tmp_path):
     assert run.returncode == 0, run.stderr[-3000:]
     assert len(list((tmp_path / "runs").glob("*.nc"))) == len(all_cases())
     assert f"over {DEFAULT_SEEDS} seeds" in run.stdout
+
+
+def _overlaps(a, b, tolerance=1.0):
+    return a.x0 < b.x1 - tolerance and b.x0 < a.x1 - tolerance and a.y0 < b.y1 - tolerance and b.y0 < a.y1 - tolerance
+
+
+def test_figures_keep_legends_off_the_data(quick):
+    """Every legend of a 2-D panel lies outside every panel's data area (the 3-D view's own excepted)."""
+    _, _, runs = quick
+    for name, (function, _, _) in F.FIGURES.items():
+        fig = function(runs)
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        panels = [ax for ax in fig.axes if ax.name != "3d"]
+        legends = [ax.get_legend() for ax in panels if ax.get_legend()] + list(fig.legends)
+        assert legends or {ax.get_title() for ax in panels} >= {"BS", "SMC", "BSMC"}, name  # or titled columns
+        for legend in legends:
+            box = legend.get_window_extent(renderer)
+            for ax in panels:
+                assert not _overlaps(box, ax.get_window_extent(renderer)), (name, ax.get_ylabel())
+        plt.close(fig)
+
+
+def test_mission_figures_tell_the_controllers_apart(quick):
+    _, _, runs = quick
+    fig = F.mission_forces(runs)
+    assert len(fig.axes) == 9
+    for col, c in enumerate(CONTROLLERS):
+        for row, axis in enumerate(("Fx", "Fy", "Fz")):
+            line = fig.axes[3 * row + col].get_lines()[0]
+            np.testing.assert_array_equal(line.get_ydata(), runs[f"mission-{c}"].force.sel(axis=axis).values)
+    psi = F.mission_euler(runs).axes[2].get_lines()[0].get_ydata()
+    assert np.abs(np.diff(psi)).max() < 90.0  # degrees, unwrapped: no jump of 360
+
+
+def test_bands_are_the_5_to_95_percent_range_across_seeds(quick):
+    seeds = list(range(1, 21))
+    results = {Draw("g", s): {"series": {"g-bs": {"time": np.arange(3.0), "airspeed": np.full(3, float(s))}}}
+               for s in seeds}
+    t, low, high = seed_bands(results, ["g"], seeds)["g-bs"]["airspeed"]
+    np.testing.assert_allclose(low, np.percentile(seeds, 5))
+    np.testing.assert_allclose(high, np.percentile(seeds, 95))
+    _, _, runs = quick
+    t = runs["mission-bs"].time.values
+    bands = {f"mission-{c}": {f"{a}_error": (t, np.full(t.size, -1.0), np.full(t.size, 1.0)) for a in "NED"}
+             for c in CONTROLLERS}
+    fig = F.mission_3d(runs, bands)
+    assert sum(len(ax.collections) for ax in fig.axes[1:]) == 9  # a band per controller and panel
+
+
+def test_sensitivity_names_the_assumption_a_verdict_hangs_on(monkeypatch):
+    """With the law's buoyancy exact, BS keeps no altitude offset: claim 6 is contradicted, and its
+    note in claims.csv says so."""
+    monkeypatch.setattr(main, "SENSITIVITIES", {"exact-buoyancy": main.SENSITIVITIES["exact-buoyancy"]})
+    cases = all_cases(quick=True)
+    baseline = main.claim_rows(main.fly_draws(main.draw_jobs(cases, [1], None), 1, False), [1])
+    rows = main.sensitivity_rows(cases, baseline, [1], 1, False)
+    verdict = {(r["variant"], r["id"]): r["verdict"] for r in rows}
+    assert verdict[("baseline", 6)] == "holds" and verdict[("exact-buoyancy", 6)] == "contradicted"
+    main._flips(baseline, rows)
+    assert "exact-buoyancy" in baseline[5]["note"]

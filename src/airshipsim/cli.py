@@ -126,7 +126,8 @@ def _simulate(args):
 def _reproduce(args):
     from airshipsim.reproduce.main import reproduce
 
-    result = reproduce(Path(args.out), quick=args.quick, workers=args.workers, seeds=args.seeds)
+    result = reproduce(Path(args.out), quick=args.quick, workers=args.workers, seeds=args.seeds,
+                       sensitivity=args.sensitivity)
     for row in result["claims"]:
         print(f"  claim {row['id']:2d} ({row['section']}): {row['verdict']:13s} holds in {row['share_holds']:4.0%} "
               f"of {row['seeds']:2d} seed(s), calm: {row['verdict_calm']:13s} {row['claim']}")
@@ -156,6 +157,8 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--workers", type=int, default=None, help="parallel processes (default: every core)")
     rep.add_argument("--seeds", type=int, default=None,
                      help="turbulence seeds per turbulent case, 1..N (default 40; --quick: 3)")
+    rep.add_argument("--sensitivity", action="store_true",
+                     help="also each claim with one assumption changed at a time (sensitivity.csv; 10 seeds each)")
     rep.set_defaults(run=_reproduce)
 
     scen = sub.add_parser("scenarios", help="list the bundled scenarios")

@@ -120,7 +120,7 @@ def mission_3d(dt: float, wind_from_deg: float, geometry: MissionGeometry = Miss
     (:func:`airshipsim.sim.closed_loop.crab_heading`)."""
     g = geometry
     t_end = g.duration if t_end is None else t_end
-    t = half_step_times(dt, t_end)
+    t = half_step_times(dt, max(t_end, g.duration))  # the whole mission: a shorter run is its beginning
     t_climb, t_hover1, t_cruise, t_hover2, t_land, _ = g.phase_times()
     climb_dur = t_hover1 - t_climb
     v_up, a_up = _speed_profile(t, t_climb, climb_dur, g.climb_speed, g.ramp_vertical)
@@ -135,7 +135,8 @@ def mission_3d(dt: float, wind_from_deg: float, geometry: MissionGeometry = Miss
     p_ddot = np.column_stack([curvature * (v_h**2)[:, None] + tangent * a_h[:, None],
                               -(a_up - a_down + bump2 * v_h**2 + bump1 * a_h)])
     psi, psi_dot, psi_ddot = _heading(t, tangent, v_h, (t > t_cruise) & (t < t_hover2), math.radians(wind_from_deg), g)
-    return assemble(t, p, p_dot, p_ddot, psi, psi_dot, psi_ddot)
+    n = len(half_step_times(dt, t_end))
+    return assemble(*(x[:n] for x in (t, p, p_dot, p_ddot, psi, psi_dot, psi_ddot)))
 
 
 def _heading(t, tangent, v_h, in_cruise, psi_wind, g: MissionGeometry):

@@ -132,14 +132,41 @@ def default_airship_path() -> Path:
     return Path(str(resources.files("airshipsim") / "airships" / "noamay.toml"))
 
 
-def load_airship(path: str | Path | None = None) -> Airship:
-    """Read, validate and derive an airship from its TOML file (NOAMAY by default)."""
+def load_airship(path: str | Path | None = None, changes: dict | None = None) -> Airship:
+    """Read, validate and derive an airship from its TOML file (NOAMAY by default).
+
+    ``changes`` maps dotted keys of the file to new values (a list index is a key:
+    ``{"aerodynamics.munk_efficiency": 0.3, "mass.component.2.position": [0.6, 0, 0.7]}``);
+    an entry given as ``{value, unit, source}`` gets its ``value`` replaced, and its source then
+    names the change."""
     path = Path(path) if path is not None else default_airship_path()
-    spec = validate(AirshipFile, read_toml(path), path)
+    data = read_toml(path)
+    for key, value in (changes or {}).items():
+        _change(data, key, value, path)
+    spec = validate(AirshipFile, data, path)
     try:
         return _derive(spec, str(path))
     except ValueError as exc:
         raise InputError(f"{path}: {exc}") from None
+
+
+def _change(data: dict, key: str, value, path: Path):
+    """Replace the entry at the dotted ``key`` of the raw airship file ``data`` by ``value``."""
+    *parents, last = key.split(".")
+    node = data
+    try:
+        for part in parents:
+            node = node[int(part)] if isinstance(node, list) else node[part]
+        entry = node[int(last)] if isinstance(node, list) else node[last]
+    except (KeyError, IndexError, ValueError, TypeError):
+        raise InputError(f"{path}: airship change '{key}': no such key in the airship file") from None
+    if isinstance(entry, dict) and "value" in entry:
+        entry["value"] = value
+        entry["source"] = f"changed by the scenario (airship_changes '{key}'), was: {entry.get('source', '')}"
+    elif isinstance(node, list):
+        node[int(last)] = value
+    else:
+        node[last] = value
 
 
 def _derive(spec: AirshipFile, source: str) -> Airship:

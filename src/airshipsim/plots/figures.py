@@ -8,11 +8,12 @@ paper's label and caption.
 import numpy as np
 
 from airshipsim.model.airship import WRENCH_NAMES, load_airship
-from airshipsim.plots.style import COLORS, LABELS, LIMIT_STYLE, figure, trace
+from airshipsim.plots.style import COLORS, COLUMN_WIDTH_IN, LABELS, LIMIT_STYLE, figure, trace
 from airshipsim.reproduce.cases import CONTROLLERS, EPSILONS
 
 K1_DEFAULT = 0.2
 K1_INCREASED = 2.0
+ANGLES = ("phi", "theta", "psi", "alpha", "beta")  # drawn in degrees, unwrapped
 
 
 def _limits():
@@ -21,6 +22,42 @@ def _limits():
 
 def _time(ds):
     return ds.time.values
+
+
+def _legend(ax, ncol=4):
+    """The legend above the axes, off the data."""
+    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=ncol, frameon=False, borderaxespad=0.2,
+              handlelength=1.5, columnspacing=1.0)
+
+
+def _band(ax, bands, case, variable, controller, sign=1.0):
+    """The 5-95 % range across seeds of ``variable`` of ``case``, shaded in the controller's colour."""
+    if not bands or case not in bands:
+        return
+    t, low, high = bands[case][variable]
+    lo, hi = sorted((sign * low, sign * high), key=lambda x: np.nanmean(x))
+    ax.fill_between(t, lo, hi, color=COLORS[controller], alpha=0.15, lw=0)
+
+
+def _mean_wind(ds, after_shift=False):
+    """``(speed m/s, from deg)`` of the scenario's mean wind (its shifted wind with ``after_shift``)."""
+    import tomllib
+
+    wind = tomllib.loads(ds.attrs["scenario"]).get("wind", {})
+    wind = wind.get("shift", wind) if after_shift else wind
+    return float(wind.get("speed", 0.0)), float(wind.get("from_deg", 0.0))
+
+
+def _wind_arrow(ax, ds, after_shift=False):
+    """An arrow, upper right in axes coordinates, the way the mean wind blows (East right, North up)."""
+    speed, from_deg = _mean_wind(ds, after_shift)
+    if speed == 0.0:
+        return
+    to = np.radians(from_deg + 180.0)
+    dx, dy = 0.07 * np.sin(to), 0.07 * np.cos(to)
+    ax.annotate("", xy=(0.88 + dx, 0.86 + dy), xytext=(0.88 - dx, 0.86 - dy), xycoords="axes fraction",
+                arrowprops=dict(arrowstyle="->", color="0.2", lw=0.8))
+    ax.text(0.88, 0.72, f"wind {speed:g} m/s", transform=ax.transAxes, ha="center", fontsize=5, color="0.2")
 
 
 def _phase_plane(ax, runs, group, k1, zoom=False):
@@ -36,14 +73,18 @@ def _phase_plane(ax, runs, group, k1, zoom=False):
     ax.set_xlabel("z1 = N error (m)")
     ax.set_ylabel("dz1/dt (m/s)")
     if zoom:
-        inset = ax.inset_axes([0.55, 0.08, 0.4, 0.35])
+        from matplotlib.ticker import MaxNLocator
+
+        inset = ax.inset_axes([0.24, 0.13, 0.36, 0.3])  # under the curves: the data stays clear
         for line in ax.lines[:3]:
             inset.plot(line.get_xdata(), line.get_ydata(), color=line.get_color(), lw=0.6)
         inset.plot(lim, -k1 * lim, "k:", lw=0.6)
         inset.set_xlim(-0.6, 0.1)
         inset.set_ylim(-0.1, 0.25)
-        inset.tick_params(labelsize=5)
-        inset.set_title("zoom", fontsize=5)
+        inset.tick_params(labelsize=4.5, pad=1, length=2)
+        inset.xaxis.set_major_locator(MaxNLocator(2))
+        inset.yaxis.set_major_locator(MaxNLocator(3))
+        inset.set_title("zoom", fontsize=5, pad=2)
 
 
 def ideal_trajectory(runs):
@@ -55,7 +96,8 @@ def ideal_trajectory(runs):
     path.set_ylabel("North (m)")
     path.set_aspect("equal", adjustable="datalim")
     _phase_plane(phase, runs, "ideal", K1_DEFAULT, zoom=True)
-    phase.legend(loc="upper left")
+    _wind_arrow(path, ds)
+    _legend(phase, ncol=2)
     return fig
 
 
@@ -78,7 +120,7 @@ def ideal_responses(runs):
     for ax, label in zip(axes, ("N (m)", "-D (m)", "V_t (m/s)")):
         ax.set_ylabel(label)
     axes[-1].set_xlabel("time (s)")
-    axes[0].legend()
+    _legend(axes[0])
     return fig
 
 
@@ -93,7 +135,7 @@ def ideal_epsilon(runs):
             line = trace(ax, _time(ds), -ds.D.values, c, ls=styles[eps])
             line.set_label(f"{LABELS[c]}, epsilon = {eps:g}")
         ax.set_ylabel("-D (m)")
-        ax.legend(ncol=2)
+        _legend(ax, ncol=2)
     axes[-1].set_xlabel("time (s)")
     return fig
 
@@ -111,7 +153,7 @@ def _force_panels(runs, group, channels, height, limits=False, controllers=CONTR
             ax.axhline(-wrench_max[i], **LIMIT_STYLE)
         ax.set_ylabel(f"{name} ({'N' if name.startswith('F') else 'N m'})")
     np.atleast_1d(axes)[-1].set_xlabel("time (s)")
-    np.atleast_1d(axes)[0].legend(ncol=3)
+    _legend(np.atleast_1d(axes)[0])
     return fig
 
 
@@ -125,7 +167,7 @@ def ideal_gains(runs):
         _phase_plane(ax, runs, group, K1_INCREASED)
         ax.set_title(title)
     fig.suptitle("K1 = 2.0 I", fontsize=7)
-    axes[0].legend(loc="upper left")
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="lower center", ncol=4, frameon=False)
     return fig
 
 
@@ -138,20 +180,23 @@ def actual_path(runs):
     ax.set_xlabel("East (m)")
     ax.set_ylabel("North (m)")
     ax.set_aspect("equal", adjustable="datalim")
-    ax.legend()
+    _wind_arrow(ax, runs["actual-bsmc"])
+    _legend(ax)
     return fig
 
 
-def actual_responses(runs):
+def actual_responses(runs, bands=None):
     fig, axes = figure(4, 1, 4.4, sharex=True)
     for c in CONTROLLERS:
         ds = runs[f"actual-{c}"]
         for ax, values in zip(axes, (ds.r.values, ds.airspeed.values, ds.N.values, -ds.D.values)):
             trace(ax, _time(ds), values, c)
+        for ax, variable, sign in zip(axes[1:], ("airspeed", "N", "D"), (1.0, 1.0, -1.0)):
+            _band(ax, bands, f"actual-{c}", variable, c, sign)
     for ax, label in zip(axes, ("r (rad/s)", "V_t (m/s)", "N (m)", "-D (m)")):
         ax.set_ylabel(label)
     axes[-1].set_xlabel("time (s)")
-    axes[0].legend(ncol=3)
+    _legend(axes[0])
     return fig
 
 
@@ -160,72 +205,113 @@ def actual_forces(runs):
 
 
 def windshift(runs):
+    import tomllib
+
     fig, (path, phase) = figure(1, 2, 2.2)
     for c in CONTROLLERS:
         ds = runs[f"windshift-{c}"]
         trace(path, ds.E.values, ds.N.values, c, lw=0.7)
+        shift = ds.sel(time=tomllib.loads(ds.attrs["scenario"])["wind"]["shift"]["time"], method="nearest")
+        path.plot(float(shift.E), float(shift.N), "o", ms=3, mfc="none", color=COLORS[c],
+                  label="at the shift" if c == CONTROLLERS[-1] else None)
     path.add_patch(_circle(runs["windshift-bsmc"]))
     path.set_xlabel("East (m)")
     path.set_ylabel("North (m)")
     path.set_aspect("equal", adjustable="datalim")
+    _wind_arrow(path, runs["windshift-bsmc"], after_shift=True)
     _phase_plane(phase, runs, "windshift", K1_DEFAULT)
-    path.legend()
+    fig.legend(*path.get_legend_handles_labels(), loc="outside upper center", ncol=4, frameon=False)
     return fig
 
 
-def mission_3d(runs):
-    fig = figure(1, 1, 4.6)[0]
-    fig.clear()
-    ax3 = fig.add_subplot(2, 1, 1, projection="3d")
+def mission_3d(runs, bands=None):
+    """The 3-D path of BSMC above, the position errors of the three controllers below."""
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure(figsize=(COLUMN_WIDTH_IN, 5.6))
+    ax3 = fig.add_axes([0.0, 0.52, 1.0, 0.47], projection="3d")
     ds = runs["mission-bsmc"]
     ax3.plot(ds.E.values, ds.N.values, -ds.D.values, color=COLORS["bsmc"], label=LABELS["bsmc"])
     ax3.plot(ds.E_ref.values, ds.N_ref.values, -ds.D_ref.values, "k:", lw=0.7, label="reference")
-    ax3.set_xlabel("E (m)")
-    ax3.set_ylabel("N (m)")
-    ax3.set_zlabel("-D (m)")
+    ax3.set_xlabel("E (m)", labelpad=-4)
+    ax3.set_ylabel("N (m)", labelpad=-4)
+    ax3.set_zlabel("-D (m)", labelpad=-6)
+    ax3.tick_params(labelsize=5, pad=-2)
+    speed, from_deg = _mean_wind(ds)
+    ax3.text2D(0.02, 0.92, f"mean wind {speed:g} m/s from {from_deg:g} deg", transform=ax3.transAxes, fontsize=5)
+    ax3.legend(loc="upper right", fontsize=5, frameon=False)
     for row, axis in enumerate(("N", "E", "D")):
-        ax = fig.add_subplot(6, 1, 4 + row)
+        ax = fig.add_axes([0.16, 0.08 + (2 - row) * 0.135, 0.8, 0.115], sharex=fig.axes[1] if row else None)
         for c in CONTROLLERS:
             d = runs[f"mission-{c}"]
-            trace(ax, _time(d), d[axis].values, c, lw=0.7)
-        ax.plot(_time(ds), ds[f"{axis}_ref"].values, "k:", lw=0.7, label="reference")
-        ax.set_ylabel(f"{axis} (m)")
+            trace(ax, _time(d), d[axis].values - d[f"{axis}_ref"].values, c, lw=0.7)
+            _band(ax, bands, f"mission-{c}", f"{axis}_error", c)
+        ax.plot(_time(ds), np.zeros_like(_time(ds)), "k:", lw=0.7)
+        ax.set_ylabel(f"{axis} error (m)")
+        if row < 2:
+            ax.tick_params(labelbottom=False)
     fig.axes[-1].set_xlabel("time (s)")
-    fig.axes[1].legend(ncol=4)
+    _legend(fig.axes[1])
     return fig
 
 
-def _mission_states(runs, names, labels, height):
+def _mission_grid(runs, names, labels, height, limits=False):
+    """One column per controller (the controllers apart), one row per quantity, rows sharing y."""
+    fig, axes = figure(len(names), len(CONTROLLERS), height, sharex=True, sharey="row")
+    wrench_max = _limits()
+    for col, c in enumerate(CONTROLLERS):
+        ds = runs[f"mission-{c}"]
+        axes[0, col].set_title(LABELS[c], color=COLORS[c])
+        for row, name in enumerate(names):
+            ax = axes[row, col]
+            values = ds.force.sel(axis=name).values if name in WRENCH_NAMES else ds[name].values
+            trace(ax, _time(ds), values, c, lw=0.6)
+            if limits:
+                i = WRENCH_NAMES.index(name)
+                ax.axhline(wrench_max[i], **LIMIT_STYLE)
+                ax.axhline(-wrench_max[i], **LIMIT_STYLE)
+    for row, label in enumerate(labels):
+        axes[row, 0].set_ylabel(label)
+    for ax in axes[-1]:
+        ax.set_xlabel("time (s)")
+    return fig
+
+
+def _mission_states(runs, names, labels, height, bands=None, band_variable=None):
     fig, axes = figure(len(names), 1, height, sharex=True)
     for c in CONTROLLERS:
         ds = runs[f"mission-{c}"]
         for ax, name in zip(axes, names):
-            trace(ax, _time(ds), ds[name].values, c, lw=0.7)
+            values = np.degrees(np.unwrap(ds[name].values)) if name in ANGLES else ds[name].values
+            trace(ax, _time(ds), values, c, lw=0.7)
+            if name == band_variable:
+                _band(ax, bands, f"mission-{c}", name, c)
     for ax, label in zip(axes, labels):
         ax.set_ylabel(label)
     axes[-1].set_xlabel("time (s)")
-    axes[0].legend(ncol=3)
+    _legend(axes[0])
     return fig
 
 
 def mission_velocities(runs):
-    return _mission_states(runs, ("u", "v", "w"), ("u (m/s)", "v (m/s)", "w (m/s)"), 3.4)
+    return _mission_grid(runs, ("u", "v", "w"), ("u (m/s)", "v (m/s)", "w (m/s)"), 3.4)
 
 
 def mission_euler(runs):
-    return _mission_states(runs, ("phi", "theta", "psi"), ("phi (rad)", "theta (rad)", "psi (rad)"), 3.4)
+    return _mission_states(runs, ("phi", "theta", "psi"), ("phi (deg)", "theta (deg)", "psi (deg, unwrapped)"), 3.4)
 
 
-def mission_air(runs):
-    return _mission_states(runs, ("airspeed", "alpha", "beta"), ("V_t (m/s)", "alpha (rad)", "beta (rad)"), 3.4)
+def mission_air(runs, bands=None):
+    return _mission_states(runs, ("airspeed", "alpha", "beta"), ("V_t (m/s)", "alpha (deg)", "beta (deg)"), 3.4,
+                           bands, "airspeed")
 
 
 def mission_forces(runs):
-    return _force_panels(runs, "mission", ("Fx", "Fy", "Fz"), 3.4, limits=True)
+    return _mission_grid(runs, ("Fx", "Fy", "Fz"), ("Fx (N)", "Fy (N)", "Fz (N)"), 3.4, limits=True)
 
 
 def mission_moments(runs):
-    return _force_panels(runs, "mission", ("Mx", "My", "Mz"), 3.4, limits=True)
+    return _mission_grid(runs, ("Mx", "My", "Mz"), ("Mx (N m)", "My (N m)", "Mz (N m)"), 3.4, limits=True)
 
 
 FIGURES = {
@@ -252,14 +338,18 @@ FIGURES = {
 }
 
 
-def save_all(runs, folder):
-    """Draw every figure and write it as PNG and PDF; returns ``{name: png path}``."""
+BANDED = {"actual-responses", "mission-3d", "mission-air"}  # figures that draw the 5-95 % range across seeds
+
+
+def save_all(runs, folder, bands=None):
+    """Draw every figure and write it as PNG and PDF; returns ``{name: png path}``.  ``bands``
+    (``{case: {variable: (t, low, high)}}``) shades the spread across seeds where it reads well."""
     import matplotlib.pyplot as plt
 
     folder.mkdir(parents=True, exist_ok=True)
     written = {}
     for name, (function, _label, _caption) in FIGURES.items():
-        fig = function(runs)
+        fig = function(runs, bands) if name in BANDED else function(runs)
         fig.savefig(folder / f"{name}.png")
         fig.savefig(folder / f"{name}.pdf")
         plt.close(fig)

@@ -40,9 +40,18 @@ CLAIM_COLUMNS = ["id", "section", "claim", "metric", "seeds", "share_holds", "ef
                  "verdict_calm", "note"]
 
 
+def _sensitivity_table(rows: list[dict]) -> list[dict]:
+    """One row per claim, one column per variant: ``share (verdict)``."""
+    table = {}
+    for r in rows:
+        table.setdefault(r["id"], {"id": r["id"]})[r["variant"]] = f"{r['share_holds']:.0%} ({r['verdict']})"
+    return list(table.values())
+
+
 def write_report(path: Path, figures: dict, metrics_rows: list[dict], claim_rows: list[dict], summary: str,
-                 figure_notes: dict | None = None):
-    """The page; ``figure_notes`` adds a sentence to a figure's caption (which seed it draws)."""
+                 figure_notes: dict | None = None, sensitivity_rows: list[dict] | None = None):
+    """The page; ``figure_notes`` adds a sentence to a figure's caption (which seed it draws);
+    ``sensitivity_rows`` (sensitivity.csv) adds the table of one change at a time."""
     counts = {v: sum(r["verdict"] == v for r in claim_rows) for v in ("holds", "indeterminate", "contradicted")}
     parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>airshipsim: reproduction</title>"
              f"<style>{STYLE}</style></head><body>",
@@ -59,6 +68,12 @@ def write_report(path: Path, figures: dict, metrics_rows: list[dict], claim_rows
                      f"({html.escape(label)}): {html.escape(caption)}</figcaption></figure>")
     parts.append("<h2>Claims</h2>")
     parts.append(_table(claim_rows, CLAIM_COLUMNS))
+    if sensitivity_rows:
+        changes = {r["variant"]: r["change"] for r in sensitivity_rows}
+        parts.append("<h2>Sensitivity: one change at a time</h2><p>Share of seeds in which each claim holds, and its "
+                     f"verdict, over {sensitivity_rows[0]['seeds']} seeds. "
+                     + "; ".join(f"<b>{html.escape(k)}</b>: {html.escape(v)}" for k, v in changes.items()) + ".</p>")
+        parts.append(_table(_sensitivity_table(sensitivity_rows), ["id", *changes]))
     parts.append("<h2>Metrics</h2>")
     columns = list(metrics_rows[0].keys()) if metrics_rows else []
     parts.append(_table(metrics_rows, columns))

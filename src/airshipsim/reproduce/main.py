@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from airshipsim.plots.figures import save_all
+from airshipsim.plots.figures import BANDED, save_all
 from airshipsim.plots.report import write_report
 from airshipsim.reproduce.cases import CONTROLLERS, DETERMINISTIC, Draw, all_cases, draw_cases, turbulent_groups
 from airshipsim.reproduce.claims import CLAIMS
@@ -20,6 +20,22 @@ from airshipsim.reproduce.statistics import claim_row
 
 DEFAULT_SEEDS = 40
 QUICK_SEEDS = 3
+SENSITIVITY_SEEDS = 10  # per variant: a share to 10 %, enough to see which assumption flips a verdict
+
+# One departure from the paper or unpublished parameter at a time: (what changes, scenario overrides).
+SENSITIVITIES = {
+    "pitot-only": ("the paper's sensing: a Pitot along the nose, no three-axis air-data probe",
+                   {"sensors.air_data": False}),
+    "cg-0.4m": ("CG 0.40 m below the CV instead of 0.80 m (gondola raised from z = 1.6 to 0.69 m)",
+                {"airship_changes": {"mass.component.2.position": [0.6, 0.0, 0.69]}}),
+    "munk-0.3": ("hull efficiency eta_k (Munk) 0.3 instead of 0.6",
+                 {"airship_changes": {"aerodynamics.munk_efficiency": 0.3}}),
+    "exact-buoyancy": ("the law's buoyancy exact (no 0.3 kg model error)", {"controller.model_error.weighting_mass": 0.0}),
+    "turns-150m": ("3-D mission turns of 150 m instead of 100 m", {"mission.turn_radius": 150.0}),
+    "heading-path": ("3-D mission nose on the path (the paper's reference)", {"mission.heading": "path"}),
+    "heading-crab": ("3-D mission full crab heading", {"mission.heading": "crab"}),
+    "per-axis": ("the paper's per-axis clipping instead of the attitude priority", {"actuation.saturation": "per-axis"}),
+}
 
 
 def _write_csv(path: Path, rows: list[dict]):
@@ -43,7 +59,7 @@ def claim_rows(results: dict, seeds: list[int]) -> list[dict]:
     rows = []
     for claim in sorted(CLAIMS, key=lambda c: c.id):
         if claim.group == DETERMINISTIC:
-            rows.append(claim_row(claim, [results[Draw(DETERMINISTIC, figure=True)]["claims"][claim.id][1]], None))
+            rows.append(claim_row(claim, [results[Draw(DETERMINISTIC)]["claims"][claim.id][1]], None))
         else:
             draws = [results[Draw(claim.group, s)]["claims"][claim.id][1] for s in seeds]
             rows.append(claim_row(claim, draws, results[Draw(claim.group, calm=True)]["claims"][claim.id][1]))
@@ -62,8 +78,58 @@ def metric_rows(results: dict, cases: list) -> list[dict]:
     return rows
 
 
+BAND_PERCENTILES = (5.0, 95.0)
+
+
+def seed_bands(results: dict, groups: list[str], seeds: list[int]) -> dict:
+    """``{case: {variable: (time, low, high)}}``: the 5 and 95 % percentiles across the seeds
+    (a run that stopped early is NaN beyond its end)."""
+    bands = {}
+    for group in groups:
+        for name in results[Draw(group, seeds[0])]["series"]:
+            per_seed = [results[Draw(group, s)]["series"][name] for s in seeds]
+            longest = max(per_seed, key=lambda x: len(x["time"]))
+            bands[name] = {}
+            for variable in per_seed[0]:
+                if variable == "time":
+                    continue
+                table = np.full((len(per_seed), len(longest["time"])), np.nan)
+                for row, x in zip(table, per_seed):
+                    row[: len(x[variable])] = x[variable]
+                low, high = np.nanpercentile(table, BAND_PERCENTILES, axis=0)
+                bands[name][variable] = (longest["time"], low, high)
+    return bands
+
+
+def draw_jobs(cases: list, seeds: list[int], runs_dir: str | None, overrides: dict | None = None) -> list:
+    """The deterministic draw (its runs kept in ``runs_dir``), and each turbulent group calm and per seed."""
+    groups = turbulent_groups(cases)
+    draws = [Draw(DETERMINISTIC)] + [d for g in groups for d in [Draw(g, calm=True)] + [Draw(g, s) for s in seeds]]
+    return [(d, draw_cases(cases, d, overrides), runs_dir if d.group == DETERMINISTIC else None) for d in draws]
+
+
+def sensitivity_rows(cases: list, baseline: list[dict], seeds: list[int], workers, progress) -> list[dict]:
+    """``sensitivity.csv``: each claim's share and verdict with one change at a time (and the baseline)."""
+    rows = [{"variant": "baseline", "change": "none (the bundled scenarios)", "seeds": len(seeds), "id": r["id"],
+             "share_holds": r["share_holds"], "verdict": r["verdict"], "verdict_calm": r["verdict_calm"]}
+            for r in baseline]
+    for name, (change, overrides) in SENSITIVITIES.items():
+        results = fly_draws(draw_jobs(cases, seeds, None, overrides), workers, progress, f"sensitivity {name}")
+        rows += [{"variant": name, "change": change, "seeds": len(seeds), "id": r["id"], "share_holds": r["share_holds"],
+                  "verdict": r["verdict"], "verdict_calm": r["verdict_calm"]} for r in claim_rows(results, seeds)]
+    return rows
+
+
+def _flips(claims: list[dict], sensitivity: list[dict]):
+    """Add to each claim's note the variants whose verdict differs from the full run's."""
+    for row in claims:
+        flipped = [s["variant"] for s in sensitivity if s["id"] == row["id"] and s["variant"] != "baseline"
+                   and s["verdict"] != row["verdict"]]
+        row["note"] += f"; verdict differs with: {', '.join(flipped)}" if flipped else "; no sensitivity changes it"
+
+
 def reproduce(out: Path, quick: bool = False, workers: int | None = None, progress: bool = True,
-              seeds: int | None = None, say=print) -> dict:
+              seeds: int | None = None, sensitivity: bool = False, say=print) -> dict:
     """Run every draw, then write figures, metrics.csv, claims.csv and report.html into ``out``."""
     out = Path(out)
     runs_dir = out / "runs"
@@ -76,9 +142,7 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
     cases = all_cases(quick)
     groups = turbulent_groups(cases)
     start = time.perf_counter()
-    ideal = Draw(DETERMINISTIC, figure=True)
-    jobs = [(ideal, draw_cases(cases, ideal), str(runs_dir))]
-    jobs += [(d, draw_cases(cases, d), None) for g in groups for d in [Draw(g, calm=True)] + [Draw(g, s) for s in seed_list]]
+    jobs = draw_jobs(cases, seed_list, str(runs_dir))
     results = fly_draws(jobs, workers, progress)
     figure_draws = [Draw(g, median_seed(results, g, seed_list), figure=True) for g in groups]
     figure_jobs = [(d, draw_cases(cases, d), str(runs_dir)) for d in figure_draws]
@@ -88,12 +152,20 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
     metrics = metric_rows(results, cases)
     _write_csv(out / "metrics.csv", metrics)
     claims = claim_rows(results, seed_list)
-    _write_csv(out / "claims.csv", claims)
     statistics_s = time.perf_counter() - start
+    sensitivity_s, table = 0.0, []
+    if sensitivity:
+        start = time.perf_counter()
+        sensitivity_seeds = seed_list[:SENSITIVITY_SEEDS]
+        table = sensitivity_rows(cases, claim_rows(results, sensitivity_seeds), sensitivity_seeds, workers, progress)
+        _write_csv(out / "sensitivity.csv", table)
+        _flips(claims, table)
+        sensitivity_s = time.perf_counter() - start
+    _write_csv(out / "claims.csv", claims)
     start = time.perf_counter()
     say("drawing the figures")
     medians = {d.group: d.seed for d in figure_draws}
-    figures = save_all(load_runs(runs_dir), out / "figures")
+    figures = save_all(load_runs(runs_dir), out / "figures", seed_bands(results, groups, seed_list))
     figures_s = time.perf_counter() - start
     counts = {v: sum(r["verdict"] == v for r in claims) for v in ("holds", "indeterminate", "contradicted")}
     summary = (f"{sum(len(c) for _, c, _ in jobs + figure_jobs)} flights{' (quick: shortened runs)' if quick else ''}: "
@@ -101,8 +173,13 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
                f"turbulent cases draw the median seed ({', '.join(f'{g}: {s}' for g, s in medians.items())}). "
                f"Compilation or cache load {compile_s:.1f} s, flights {flights_s:.1f} s, statistics "
                f"{statistics_s:.1f} s, figures {figures_s:.1f} s.")
-    notes = {name: f"Turbulent case: the run of the median seed ({medians[name.split('-')[0]]} of {len(seed_list)}); "
-             "claims.csv judges every seed." for name in figures if name.split("-")[0] in medians}
-    write_report(out / "report.html", figures, metrics, claims, summary, notes)
+    notes = {name: f"Turbulent case: the run of the median seed ({medians[name.split('-')[0]]} of {len(seed_list)})"
+             + (f", shaded: the 5 to 95 % range across the {len(seed_list)} seeds" if name in BANDED else "")
+             + "; claims.csv judges every seed." for name in figures if name.split("-")[0] in medians}
+    if sensitivity:
+        summary += (f" Sensitivity: {len(SENSITIVITIES)} variants with {len(sensitivity_seeds)} seeds each, "
+                    f"{sensitivity_s:.1f} s.")
+    write_report(out / "report.html", figures, metrics, claims, summary, notes, table)
     return {"counts": counts, "claims": claims, "summary": summary, "compile_s": compile_s, "flights_s": flights_s,
-            "statistics_s": statistics_s, "figures_s": figures_s, "seeds": len(seed_list)}
+            "statistics_s": statistics_s, "figures_s": figures_s, "sensitivity_s": sensitivity_s,
+            "seeds": len(seed_list)}

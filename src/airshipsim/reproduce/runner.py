@@ -17,6 +17,19 @@ from tqdm import tqdm
 from airshipsim.reproduce.cases import Case, Draw
 
 FIGURE_PRECISION = "float32"  # run files: every figure and metric is reported to far fewer digits
+BAND_STEP_S = 0.5  # the figures' 5-95 % bands across seeds are drawn from samples this far apart
+BAND_VARIABLES = ("N", "E", "D", "N_error", "E_error", "D_error", "airspeed")
+
+
+def band_series(result: xr.Dataset) -> dict:
+    """The variables the figures draw as bands across seeds, every :data:`BAND_STEP_S`."""
+    t = result.time.values
+    every = max(1, int(round(BAND_STEP_S / (t[1] - t[0]))))
+    series = {"time": t[::every]}
+    for name in BAND_VARIABLES:
+        values = result[name[0]] - result[f"{name[0]}_ref"] if name.endswith("_error") else result[name]
+        series[name] = values.values[::every].astype(FIGURE_PRECISION)
+    return series
 
 
 def _write_run(result: xr.Dataset, path: Path):
@@ -28,7 +41,8 @@ def _write_run(result: xr.Dataset, path: Path):
 
 
 def fly_draw(draw: Draw, cases: list[Case], runs_dir: str | None) -> dict:
-    """Fly the cases of one draw; returns ``{"metrics": {case: row}, "claims": {id: (values, margins)}}``."""
+    """Fly the cases of one draw; returns ``{"metrics": {case: row}, "claims": {id: (values, margins)},
+    "series": {case: band_series}}`` (series of seeded draws only)."""
     from airshipsim.model.airship import load_airship
     from airshipsim.reproduce.claims import evaluate_group
     from airshipsim.reproduce.metrics import run_metrics
@@ -36,14 +50,16 @@ def fly_draw(draw: Draw, cases: list[Case], runs_dir: str | None) -> dict:
     from airshipsim.sim.simulate import run
 
     limits = load_airship().plant().wrench_max
-    runs, metrics = {}, {}
+    runs, metrics, series = {}, {}, {}
     for case in cases:
         result = run(load_scenario(case.scenario, case.overrides), case.controller)
         result.attrs.update(case=case.name, group=case.group, label=case.label, draw=draw.label)
         runs[case.name], metrics[case.name] = result, run_metrics(result, limits)
+        if draw.seed is not None and not draw.figure:
+            series[case.name] = band_series(result)
         if runs_dir is not None:
             _write_run(result, Path(runs_dir) / f"{case.name}.nc")
-    return {"metrics": metrics, "claims": evaluate_group(draw.group, runs, metrics)}
+    return {"metrics": metrics, "claims": evaluate_group(draw.group, runs, metrics), "series": series}
 
 
 def compile_once() -> float:

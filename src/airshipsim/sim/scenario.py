@@ -102,6 +102,8 @@ class Mission(Strict):
     radius: float = Field(default=2.5, ge=0)
     velocity: list[float] = Field(default_factory=lambda: [5.0, 0.0, 0.0], min_length=3, max_length=3)
     heading_deg: float = 0.0
+    turn_radius: float = Field(default=100.0, gt=0, description="m, the 3-D mission's turns (the paper's "
+                               "figure: about 100 m)")
     heading: Literal["path", "crab", "least-crab"] = Field(
         default="path", description="3-D mission heading in cruise: 'path', the nose on the path (the paper's); "
         "'crab', the nose along the reference air velocity in the mean wind (zero sideslip in a steady wind); "
@@ -186,6 +188,9 @@ class Scenario(Strict):
     estimator: Estimator = Estimator()
     actuation: Actuation = Actuation()
     airship: str | None = Field(default=None, description="airship parameter file (default NOAMAY)")
+    airship_changes: dict[str, float | list[float]] = Field(
+        default_factory=dict, description="dotted keys of the airship file and their new values, e.g. "
+        "{'aerodynamics.munk_efficiency' = 0.3} (model/airship.py::load_airship)")
 
     def resolved_configuration(self) -> dict:
         """The preset of ``config`` with the scenario's own ``[configuration]`` keys on top."""
@@ -239,16 +244,21 @@ def scenario_toml(scenario: Scenario) -> str:
     return _dump_toml(data)
 
 
+def _toml_key(key: str) -> str:
+    """A bare key, or a quoted one where it holds anything else (``"mass.component.2.position"``)."""
+    return key if key and all(c.isalnum() or c in "_-" for c in key) else json.dumps(key)
+
+
 def _dump_toml(data: dict, prefix: str = "") -> str:
     scalars, tables = [], []
     for key, value in data.items():
         if isinstance(value, dict):
             tables.append((key, value))
         else:
-            scalars.append(f"{key} = {_toml_value(value)}")
+            scalars.append(f"{_toml_key(key)} = {_toml_value(value)}")
     text = "\n".join(scalars)
     for key, value in tables:
-        name = f"{prefix}{key}"
+        name = f"{prefix}{_toml_key(key)}"
         text += f"\n\n[{name}]\n" + _dump_toml(value, name + ".")
     return text.strip() + "\n" if not prefix else text.strip()
 

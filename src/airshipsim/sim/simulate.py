@@ -13,7 +13,7 @@ import xarray as xr
 
 from airshipsim.control.framework import Gains, SwitchingLaw, law_gains
 from airshipsim.control.airship_law import make_law_work
-from airshipsim.guidance.mission import mission_3d
+from airshipsim.guidance.mission import MissionGeometry, mission_3d
 from airshipsim.guidance.paths import hold_point, straight_line
 from airshipsim.io.errors import InputError, validate
 from airshipsim.model.airship import load_airship
@@ -77,7 +77,7 @@ class Loop:
 
 def build_loop(scenario: Scenario, controller: str) -> Loop:
     """Draw the state-independent inputs (wind, noise, references) and allocate the loop's arrays."""
-    airship = load_airship(scenario.airship)
+    airship = load_airship(scenario.airship, scenario.airship_changes)
     P = airship.plant()
     cfg = scenario.resolved_configuration()
     if cfg["control"] == "continuous" and cfg["sensing"] != "ideal":
@@ -194,7 +194,7 @@ def _mission(scenario, dt, n, airship):
         empty = np.zeros((1, 7))
         return cl.Mission(cl.POSITIONING, target, m.radius, empty, empty, empty, 0, *crab[1:])
     if m.kind == "mission-3d":
-        ref = mission_3d(dt, scenario.wind.from_deg, t_end=duration)
+        ref = mission_3d(dt, scenario.wind.from_deg, MissionGeometry(radius=m.turn_radius), t_end=duration)
     elif m.kind == "velocity":
         ref = straight_line(dt, duration, target, m.velocity)
     else:
