@@ -1,9 +1,21 @@
 """The verdict rule of claims.csv (reproduce/statistics.py), on margins with known answers."""
 
+import re
+from pathlib import Path
+
 import numpy as np
+import pytest
 from scipy import stats
 
-from airshipsim.reproduce.statistics import (deciding_part, share_holding, summarise_part, verdict_of)
+from airshipsim.reproduce.claims import CLAIMS
+from airshipsim.reproduce.statistics import deciding_part, share_holding, summarise_part, verdict_of
+
+PAPER = Path(__file__).resolve().parents[2] / "shared" / "paper" / "000_abcc58b98b353b69.txt"
+
+
+def _letters(text):
+    """LaTeX markup, spaces and punctuation out: ``$\\matr{z}_2=0$`` and ``z2 = 0`` agree."""
+    return re.sub(r"[^a-z0-9]", "", re.sub(r"\\(matr|boldsymbol|text)", "", text.lower()))
 
 
 def test_interval_is_the_student_t_interval_of_the_mean(rng):
@@ -30,3 +42,16 @@ def test_verdicts_from_the_side_of_the_interval(rng):
 def test_share_counts_seeds_where_every_part_holds():
     margins = {"a": [1.0, 1.0, -1.0, 1.0], "b": [1.0, -1.0, 1.0, 1.0]}
     assert share_holding(margins) == 0.5
+
+
+def test_every_claim_quotes_the_sentence_of_the_paper_it_tests():
+    """Each claim's docstring quotes results.tex; every quoted fragment (between the '...') is in it
+    (checked where the paper's sources lie beside the clone, as in the project's workspace)."""
+    assert len(CLAIMS) == 24 and all(c.function.__doc__.startswith('results.tex: "') for c in CLAIMS)
+    if not PAPER.exists():
+        pytest.skip("the paper's sources are not beside this clone")
+    source = _letters(PAPER.read_text())
+    for claim in CLAIMS:
+        quote = claim.function.__doc__[len('results.tex: "'):claim.function.__doc__.rindex('"')]
+        for fragment in quote.split("..."):
+            assert _letters(fragment) in source, (claim.id, fragment)

@@ -74,6 +74,8 @@ def _others_max(values, key):
 @claim(1, "IV.A", "SMC reaches the sliding surface in finite time and then slides to the origin",
        "North error left when |sigma_N| < 0.01 m/s for good (m); margin: error - 3 m", "ideal")
 def _c1(runs, m):
+    """results.tex: "for the SMC controller, the state error approaches, in finite time, this
+    sliding surface (z2 = 0), and then slides asymptotically toward the origin" """
     t, d = m["ideal-smc"]["sliding_reached_s"], m["ideal-smc"]["distance_at_sliding_m"]
     return {"reached_s": t, "N_error_at_reach_m": d}, {"far_from_origin": d - 3.0 if np.isfinite(t) else -3.0}
 
@@ -82,6 +84,8 @@ def _c1(runs, m):
        "North error left when BS's sigma_N enters the band for good (m; margin 0.5 m - error); sign changes of "
        "the North error (margin 1.5 - changes)", "ideal")
 def _c2(runs, m):
+    """results.tex: "The error of the BS controller case evolves like a typical stable node
+    atraction in the state space." """
     d = m["ideal-bs"]["distance_at_sliding_m"]
     changes = _sign_changes(runs["ideal-bs"].z1.sel(eta="N").values)
     return {"N_error_at_reach_m": d, "sign_changes": changes}, \
@@ -92,6 +96,8 @@ def _c2(runs, m):
        "North error when BSMC's sigma_N enters the band for good (m): above 0.3 m and below SMC's; it crossed "
        "the band before (+1/-1)", "ideal")
 def _c3(runs, m):
+    """results.tex: "the state error for the BSMC controller evolves initially like a stable node,
+    but later it is attracted by the sliding surface, sliding toward the origin." """
     d = {c: m[f"ideal-{c}"]["distance_at_sliding_m"] for c in CONTROLLERS}
     sigma = runs["ideal-bsmc"].sigma.sel(eta="N").values
     k = held_from(sigma, SLIDING_BAND)
@@ -104,6 +110,7 @@ def _c3(runs, m):
 @claim(4, "IV.A", "BS and BSMC respond slightly faster than SMC", "90 % rise time of the distance to the target (s)",
        "ideal")
 def _c4(runs, m):
+    """results.tex: "Note that the BS and BSMC responses are slightly faster than those of SMC." """
     r = _per(m, "ideal", "rise_time_s")
     return r, {"bs": r["smc"] - r["bs"], "bsmc": r["smc"] - r["bsmc"]}
 
@@ -120,6 +127,8 @@ def _heading_off_wind_deg(ds):
        "airspeed at the end (m/s; margin 0.15 - |V_t - 1|) and the heading off the wind at the end "
        f"(deg; margin {HOVER_HEADING_DEG:g} - off): in hover V_t equals the wind at any heading", "ideal")
 def _c5(runs, m):
+    """results.tex: "the true airspeed signal, which is equal to V_t = 1 m/s at the initial and
+    final instant of times due to the heading wind." """
     values, margins = {}, {}
     for c in CONTROLLERS:
         ds = runs[f"ideal-{c}"]
@@ -133,6 +142,8 @@ def _c5(runs, m):
 @claim(6, "IV.A", "BS keeps an altitude offset; ideal SMC and BSMC none",
        "|steady altitude error| (m), last 20 % of the run: BS above 0.05 m and 5 times the others'", "ideal")
 def _c6(runs, m):
+    """results.tex: "there is an offset error in altitude for the BS, not seen in the ideal SMC and
+    BSMC due to the switching term compensation." """
     e = {c: abs(v) for c, v in _per(m, "ideal", "steady_altitude_error_m").items()}
     return e, {"bs_offset": e["bs"] - 0.05, "others_none": e["bs"] - 5 * max(e["smc"], e["bsmc"])}
 
@@ -141,6 +152,8 @@ def _c6(runs, m):
        "settling time of f_cmd to within 10 % of its swing around its final value (s); margin: the others' "
        "earliest - BSMC's, per channel", "ideal")
 def _c7(runs, m):
+    """results.tex: "the response time is slightly shorter, in the BSMC case for the three control
+    inputs F_x, M_y and F_z" """
     values, margins = {}, {}
     for axis in ("Fx", "My", "Fz"):
         t = {c: _settling_time(runs[f"ideal-{c}"], axis) for c in CONTROLLERS}
@@ -153,6 +166,8 @@ def _c7(runs, m):
        "RMS gap of SMC's North error to BS's and BSMC's, over the initial error; margin: half the default's gap "
        "- the K1 = 2.0 gap", "ideal")
 def _c8(runs, m):
+    """results.tex: "with an increased K1 gain, the SMC controller tends to behave like a BS or
+    BSMC, as this gain modifies the slope of the sliding surface" """
     def gap(group):
         smc = runs[f"{group}-smc"].z1.sel(eta="N").values
         others = [runs[f"{group}-{c}"].z1.sel(eta="N").values for c in ("bs", "bsmc")]
@@ -166,6 +181,8 @@ def _c8(runs, m):
        "chattering index (mean second difference of f_cmd over its limit) and |steady altitude error| (m), "
        "epsilon = 0.1, 0.5, 1.0: each step down in chattering and up in offset", "ideal")
 def _c9(runs, m):
+    """results.tex: "the greater the epsilon value, the less will be the chattering in the control
+    signal, with corresponding greater offset errors in the controlled variables." """
     values, margins = {}, {}
     for c in ("smc", "bsmc"):
         chat = [m[f"epsilon-{c}-{e:g}"]["chattering_index"] for e in EPSILONS]
@@ -181,6 +198,9 @@ def _c9(runs, m):
 @claim(10, "IV.A", "SMC degrades most with epsilon and is worse than BS at 0.5 and 1.0; BSMC's degradation is mitigated",
        "|steady altitude error| (m) of SMC and BSMC at epsilon 0.5, 1.0 against BS (ideal, sign)", "ideal")
 def _c10(runs, m):
+    """results.tex: "the performance is degraded for higher epsilon values in the SMC case, becoming
+    even worse than BS case for epsilon = 0.5 and 1.0. However, ... the same does not happen for the
+    BSMC controller, where the degradation is mitigated." """
     bs = abs(m["ideal-bs"]["steady_altitude_error_m"])
     values, margins = {"bs": bs}, {}
     for e in (0.5, 1.0):
@@ -203,6 +223,8 @@ def _overshoot_past_rest(ds):
 @claim(11, "IV.B", "BS and BSMC are more aggressive than SMC (higher airspeed, North overshoot)",
        "maximum airspeed (m/s) and North overshoot past the resting point (m)", "actual")
 def _c11(runs, m):
+    """results.tex: "BS and BSMC controllers yield a more aggressive response than the SMC case,
+    with higher airspeeds and with an oveshoot in North direction" """
     v = _per(m, "actual", "max_airspeed_m_s")
     o = {c: _overshoot_past_rest(runs[f"actual-{c}"])[0] for c in CONTROLLERS}
     values = {**{f"Vt_{c}": x for c, x in v.items()}, **{f"overshoot_{c}": x for c, x in o.items()}}
@@ -212,6 +234,8 @@ def _c11(runs, m):
 @claim(12, "IV.B", "The North overshoot is bigger and longer with BS than with BSMC",
        "North overshoot past the resting point (m) and its duration (s)", "actual")
 def _c12(runs, m):
+    """results.tex: "the overshoot in North is bigger (from the path plot) and longer (from the
+    North plot) for the BS controller, as compared with the overshoot of BSMC." """
     o = {c: _overshoot_past_rest(runs[f"actual-{c}"]) for c in ("bs", "bsmc")}
     return {"bs_m": o["bs"][0], "bsmc_m": o["bsmc"][0], "bs_s": o["bs"][1], "bsmc_s": o["bsmc"][1]}, \
         {"bigger": o["bs"][0] - o["bsmc"][0], "longer": o["bs"][1] - o["bsmc"][1]}
@@ -219,6 +243,8 @@ def _c12(runs, m):
 
 @claim(13, "IV.B", "BSMC is slightly faster than SMC", "90 % rise time of the distance to the target (s)", "actual")
 def _c13(runs, m):
+    """results.tex: "when we compare SMC with BSMC, we see that this last one generates a slightly
+    faster response" """
     r = _per(m, "actual", "rise_time_s")
     return r, {"faster": r["smc"] - r["bsmc"]}
 
@@ -226,6 +252,8 @@ def _c13(runs, m):
 @claim(14, "IV.B", "Every controller keeps a steady altitude error, largest with SMC, smallest with BSMC",
        "|steady altitude error| (m), last 20 % of the run", "actual")
 def _c14(runs, m):
+    """results.tex: "The final altitude shows a steady-state error for all controllers ... this
+    error is bigger for the SMC case, and smaller for the BSMC case." """
     e = {c: abs(v) for c, v in _per(m, "actual", "steady_altitude_error_m").items()}
     return e, {"every_one": min(e.values()) - 0.05, "smc_largest": e["smc"] - max(e["bs"], e["bsmc"]),
                "bsmc_smallest": min(e["bs"], e["smc"]) - e["bsmc"]}
@@ -235,6 +263,8 @@ def _c14(runs, m):
        f"per controller: Fy the longest-saturated axis (s, margin over the next) and at its limit for at least "
        f"{APPROACH_SHARE:.0%} of the approach (the 90 % rise time)", "actual")
 def _c15(runs, m):
+    """results.tex: "We can see the long saturation time in the lateral force for all nonlinear
+    controllers, due to the reduced airship lateral actuation." """
     values, margins = {}, {}
     for c in CONTROLLERS:
         sat = {a: m[f"actual-{c}"][f"saturated_{a}_s"] for a in AXES}
@@ -247,12 +277,17 @@ def _c15(runs, m):
 
 @claim(16, "IV.B", "The My amplitude over 0 to 20 s is largest with BSMC", "peak-to-peak My over 0-20 s (N m)", "actual")
 def _c16(runs, m):
+    """results.tex: "comparing the amplitude range of the pitch moment M_y, between t=0 and t=20s
+    ... the amplitude change in this control signal is bigger for BSMC when compared to both SMC and
+    BS." """
     a = {c: float(np.ptp(_window(runs[f"actual-{c}"], "force", 0, 20, "My"))) for c in CONTROLLERS}
     return a, {"largest": a["bsmc"] - _others_max(a, "bsmc")}
 
 
 @claim(17, "IV.B", "Fz is more active with BSMC than with SMC in the first 10 s", "RMS of Fz over 0-10 s (N)", "actual")
 def _c17(runs, m):
+    """results.tex: "in the first 10 seconds of flight, the vertical force F_z is much more active
+    for BSMC than for SMC" """
     r = {c: float(np.sqrt(np.mean(_window(runs[f"actual-{c}"], "force", 0, 10, "Fz") ** 2))) for c in ("smc", "bsmc")}
     return r, {"more_active": r["bsmc"] - r["smc"]}
 
@@ -260,6 +295,8 @@ def _c17(runs, m):
 @claim(18, "IV.B", "Mz over 0 to 20 s is higher with BSMC than with BS, and so is the yaw rate near 10 s",
        "mean |Mz| over 0-20 s (N m) and mean |r| over 8-12 s (rad/s)", "actual")
 def _c18(runs, m):
+    """results.tex: "the yaw moment M_z, in the time interval of t=0-20, shows a sustained higher
+    value for BSMC when compared to BS ..., resulting in a higher yaw rate around t=10s" """
     mz = {c: float(np.mean(np.abs(_window(runs[f"actual-{c}"], "force", 0, 20, "Mz")))) for c in ("bs", "bsmc")}
     r = {c: float(np.mean(np.abs(_window(runs[f"actual-{c}"], "r", 8, 12)))) for c in ("bs", "bsmc")}
     return {"Mz_bs": mz["bs"], "Mz_bsmc": mz["bsmc"], "r_bs": r["bs"], "r_bsmc": r["bsmc"]}, \
@@ -276,6 +313,7 @@ def _shift_time(ds):
        f"horizontal distance to the point of interest averaged over the last {FINAL_WINDOW_S:g} s (m); margin: "
        "the 2.5 m circle + 1 m - distance", "windshift")
 def _c19(runs, m):
+    """results.tex: "We can see that the 3 controllers are robust to reject the perturbation" """
     d = {}
     for c in CONTROLLERS:
         ds = runs[f"windshift-{c}"]
@@ -287,6 +325,7 @@ def _c19(runs, m):
 @claim(20, "IV.B", "SMC has the largest distance error while repositioning",
        "maximum distance to the target after the shift (m)", "windshift")
 def _c20(runs, m):
+    """results.tex: "but the SMC case shows a higher distance error during the repositioning phase." """
     d = {}
     for c in CONTROLLERS:
         ds = runs[f"windshift-{c}"]
@@ -297,6 +336,9 @@ def _c20(runs, m):
 @claim(21, "IV.C", "Tracking errors in distance and velocity are slightly lower with BSMC, whose control effort is larger",
        "RMS distance (m) and velocity (m/s) errors; effort: sum over axes of integral |f| / limit (s)", "mission")
 def _c21(runs, m):
+    """results.tex: "the tracking errors, both in distance to the trajectory as well as the
+    commanded velocities are slightly lower for the BSMC controller, despite its greater control
+    effort." """
     d, v = _per(m, "mission", "rms_distance_m"), _per(m, "mission", "rms_velocity_error_m_s")
     effort = _per(m, "mission", "effort_over_limits_s")
     values = {**{f"dist_{c}": x for c, x in d.items()}, **{f"vel_{c}": x for c, x in v.items()},
@@ -327,6 +369,8 @@ def _oscillations(ds, t0, t1, smoothing_s=1.0):
        "zero crossings of the vertical velocity error (1 s average) during the altitude change, SMC and BSMC "
        "against BS", "mission")
 def _c22(runs, m):
+    """results.tex: "we can see a slightly oscillatory response (for SMC and BSMC) during the
+    altitude shift, in the middle of the mission." """
     values = {}
     for c in CONTROLLERS:
         ds = runs[f"mission-{c}"]
@@ -338,6 +382,8 @@ def _c22(runs, m):
 @claim(23, "IV.C", "V_t ranges from about 1 to about 8 m/s", "minimum (below 1.6) and maximum (6.5 to 9.5) airspeed (m/s)",
        "mission")
 def _c23(runs, m):
+    """results.tex: "the V_t airspeed response ... varies from about 1m/s to nearly 8m/s during the
+    overall path." """
     lo, hi = _per(m, "mission", "min_airspeed_m_s"), _per(m, "mission", "max_airspeed_m_s")
     values = {**{f"min_{c}": x for c, x in lo.items()}, **{f"max_{c}": x for c, x in hi.items()}}
     margins = {"min": 1.6 - max(lo.values()), "max_low": min(hi.values()) - 6.5, "max_high": 9.5 - max(hi.values())}
@@ -348,6 +394,9 @@ def _c23(runs, m):
        "time at the limit per axis, summed over the controllers (s): Fy and Mz above every other axis; Fy: BS > BSMC > SMC",
        "mission")
 def _c24(runs, m):
+    """results.tex: "We can observe the saturations, mainly in the lateral force F_y and the yaw
+    moment M_z, but somehow on the vertical force F_z. The saturation in the lateral force, during
+    the circular maneuvers, lasts longer for the BS controller and less for the SMC controller." """
     sat = {a: sum(m[f"mission-{c}"][f"saturated_{a}_s"] for c in CONTROLLERS) for a in AXES}
     fy = _per(m, "mission", "saturated_Fy_s")
     third = max(v for a, v in sat.items() if a not in ("Fy", "Mz"))

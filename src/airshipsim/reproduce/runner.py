@@ -32,11 +32,18 @@ def band_series(result: xr.Dataset) -> dict:
     return series
 
 
+FIGURE_SAMPLES = 5000  # a run file keeps at most about this many times: a figure column shows far fewer
+
+
 def _write_run(result: xr.Dataset, path: Path):
-    """Write a run file in float32 through a temporary name (no half-written file)."""
-    encoding = {name: {"dtype": FIGURE_PRECISION} for name, var in result.data_vars.items() if var.dtype.kind == "f"}
+    """Write a run file for the figures, in float32 and thinned to about :data:`FIGURE_SAMPLES`
+    times (metrics and claims are computed at the full rate before), through a temporary name."""
+    every = -(-result.sizes["time"] // FIGURE_SAMPLES)
+    thinned = result.isel(time=slice(None, None, every))
+    thinned.attrs["thinned_every"] = every
+    encoding = {name: {"dtype": FIGURE_PRECISION} for name, var in thinned.data_vars.items() if var.dtype.kind == "f"}
     partial = path.with_suffix(".partial")
-    result.to_netcdf(partial, engine="scipy", encoding=encoding)
+    thinned.to_netcdf(partial, engine="scipy", encoding=encoding)
     os.replace(partial, path)
 
 
