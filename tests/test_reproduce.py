@@ -63,7 +63,7 @@ def test_every_output_is_written(quick):
     counts = {v: sum(r["verdict"] == v for r in claims) for v in VERDICTS}
     assert (f"{counts['holds']} of 24 claims hold, {counts['indeterminate']} indeterminate, "
             f"{counts['contradicted']} contradicted (over {QUICK_SEEDS} seeds)") in stdout
-    assert "compiling" in stdout
+    assert "compiling the simulation core" in stdout or "loading the compiled simulation core" in stdout
 
 
 def test_claims_follow_the_data(quick):

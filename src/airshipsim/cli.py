@@ -1,31 +1,63 @@
 """The ``airshipsim`` command line."""
 
 import argparse
+import math
+import os
+import signal
 import sys
+import threading
 from pathlib import Path
 
 from airshipsim import __version__
 from airshipsim.io.errors import InputError
 
 
-def _modes(args):
-    import csv
+class Terminated(BaseException):
+    """SIGTERM, raised in the main thread so that outputs are cleaned up as for Ctrl-C."""
 
+
+def _terminate(signum, frame):
+    raise Terminated()
+
+
+def number(kind=float, low=None, strict=False):
+    """An argparse type: a finite ``kind`` (float or int), at least ``low`` (above it if ``strict``)."""
+    def parse(text):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r}: expected {'an integer' if kind is int else 'a number'}") from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"{text!r}: expected a finite number")
+        if low is not None and (value <= low if strict else value < low):
+            raise argparse.ArgumentTypeError(f"{text!r}: expected a value {'>' if strict else '>='} {low}")
+        return value
+
+    return parse
+
+
+def _workers(requested):
+    """``--workers``: at most the core count (a note says when capped)."""
+    cores = os.cpu_count() or 1
+    if requested is not None and requested > cores:
+        print(f"airshipsim: note: --workers {requested} capped at the {cores} cores of this machine", file=sys.stderr)
+        return cores
+    return requested
+
+
+def _modes(args):
     import numpy as np
 
     from airshipsim.analysis.modes import mode_table, plot_modes
+    from airshipsim.io.outputs import check_output_folder, write_csv
     from airshipsim.model.airship import load_airship
 
     airship = load_airship(args.airship)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = check_output_folder(args.out)
     table = mode_table(np.arange(0.0, args.max_airspeed + 1e-9, args.step), airship=airship, mode=args.mode)
-    with open(out / "modes.csv", "w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(["airspeed_m_s", "mode", "real_1_s", "imag_rad_s", "period_s", "damping_ratio"])
-        for m in table:
-            writer.writerow([m.airspeed, m.name, f"{m.eigenvalue.real:.6g}", f"{m.eigenvalue.imag:.6g}",
-                             f"{m.period:.4g}", f"{m.damping:.4g}"])
+    write_csv(out / "modes.csv", [{"airspeed_m_s": m.airspeed, "mode": m.name, "real_1_s": f"{m.eigenvalue.real:.6g}",
+                                   "imag_rad_s": f"{m.eigenvalue.imag:.6g}", "period_s": f"{m.period:.4g}",
+                                   "damping_ratio": f"{m.damping:.4g}"} for m in table])
     plot_modes(table, out / "modes.png")
     hover = [m for m in table if m.airspeed == 0.0]
     for m in hover:
@@ -57,23 +89,16 @@ def _airship(args):
     if not args.coefficients:
         print(derived_table(airship))
         return
-    import csv
-
+    from airshipsim.io.outputs import check_output_file, write_csv
     from airshipsim.model.coefficients import COLUMNS, format_cuts, static_coefficients
 
-    if not args.airspeed > 0:
-        raise InputError(f"--airspeed {args.airspeed}: expected a positive airspeed in m/s")
+    out = check_output_file(args.out, "coefficient table") if args.out else None
     rows = static_coefficients(airship, airspeed=args.airspeed)
     print(f"{airship.name} static coefficients at {args.airspeed:g} m/s, rho = {airship.rho_ref:.4f} kg/m^3; "
           "body axes FRD, forces on qbar V^(2/3), moments on qbar V about the CV")
     print(format_cuts(rows))
-    if args.out:
-        out = Path(args.out)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        with open(out, "w", newline="") as handle:
-            writer = csv.DictWriter(handle, fieldnames=COLUMNS)
-            writer.writeheader()
-            writer.writerows(rows)
+    if out:
+        write_csv(out, rows, COLUMNS)
         print(f"wrote {out} ({len(rows)} rows: every alpha and beta from -20 to 20 deg)")
 
 
@@ -101,6 +126,8 @@ def _parse_sets(pairs):
 def _simulate(args):
     import numpy as np
 
+    from airshipsim.io.outputs import atomic_output, check_output_file, safe_file_name
+    from airshipsim.jit import COMPILING, is_compiled
     from airshipsim.sim.scenario import load_scenario
     from airshipsim.sim.simulate import run
 
@@ -110,10 +137,12 @@ def _simulate(args):
     if args.seed is not None:
         overrides["simulation.seed"] = args.seed
     scenario = load_scenario(args.scenario, overrides)
+    out = check_output_file(args.out or f"{safe_file_name(scenario.name)}-{args.controller}.nc", "NetCDF result")
+    if not is_compiled():
+        print(f"airshipsim: {COMPILING}", file=sys.stderr)
     result = run(scenario, args.controller)
-    out = Path(args.out) if args.out else Path(f"{scenario.name}-{args.controller}.nc")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    result.to_netcdf(out, engine="scipy")
+    with atomic_output(out) as tmp:
+        result.to_netcdf(tmp, engine="scipy")
     distance = np.hypot(result.N - result.N_ref, result.E - result.E_ref)
     print(f"{scenario.name} / {args.controller} / {scenario.config}: {result.attrs['message']}")
     print(f"  final position N {float(result.N[-1]):.2f} m, E {float(result.E[-1]):.2f} m, "
@@ -126,7 +155,7 @@ def _simulate(args):
 def _reproduce(args):
     from airshipsim.reproduce.main import reproduce
 
-    result = reproduce(Path(args.out), quick=args.quick, workers=args.workers, seeds=args.seeds,
+    result = reproduce(Path(args.out), quick=args.quick, workers=_workers(args.workers), seeds=args.seeds,
                        sensitivity=args.sensitivity)
     for row in result["claims"]:
         print(f"  claim {row['id']:2d} ({row['section']}): {row['verdict']:13s} holds in {row['share_holds']:4.0%} "
@@ -145,8 +174,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     modes = sub.add_parser("modes", help="eigenvalues of the linearised airship over airspeed, with a plot")
     modes.add_argument("--out", default="results", help="output folder (default: results)")
-    modes.add_argument("--max-airspeed", type=float, default=15.0, help="m/s (default 15)")
-    modes.add_argument("--step", type=float, default=0.5, help="airspeed step, m/s (default 0.5)")
+    modes.add_argument("--max-airspeed", type=number(float, 0.0), default=15.0, help="m/s (default 15)")
+    modes.add_argument("--step", type=number(float, 0.0, strict=True), default=0.5, help="airspeed step, m/s (default 0.5)")
     modes.add_argument("--mode", choices=("wrench", "actuator"), default="wrench")
     modes.add_argument("--airship", help="airship parameter file (default: bundled NOAMAY)")
     modes.set_defaults(run=_modes)
@@ -154,8 +183,8 @@ def build_parser() -> argparse.ArgumentParser:
     rep = sub.add_parser("reproduce", help="every figure, metric and claim of the paper's section IV")
     rep.add_argument("--out", default="results", help="output folder (default: results)")
     rep.add_argument("--quick", action="store_true", help="shortened runs (for CI); every output is still written")
-    rep.add_argument("--workers", type=int, default=None, help="parallel processes (default: every core)")
-    rep.add_argument("--seeds", type=int, default=None,
+    rep.add_argument("--workers", type=number(int, 1), default=None, help="parallel processes (default: every core)")
+    rep.add_argument("--seeds", type=number(int, 1), default=None,
                      help="turbulence seeds per turbulent case, 1..N (default 40; --quick: 3)")
     rep.add_argument("--sensitivity", action="store_true",
                      help="also each claim with one assumption changed at a time (sensitivity.csv; 10 seeds each)")
@@ -168,7 +197,7 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("scenario", help="a bundled scenario name (see 'airshipsim scenarios') or a TOML file")
     simulate.add_argument("--controller", choices=("bs", "smc", "bsmc", "bsmc1"), default="bsmc")
     simulate.add_argument("--config", choices=("ideal", "actual"), help="override the scenario's configuration")
-    simulate.add_argument("--seed", type=int, help="override the scenario's seed")
+    simulate.add_argument("--seed", type=number(int, 0), help="override the scenario's seed")
     simulate.add_argument("--set", action="append", metavar="KEY=VALUE",
                           help="override a scenario key by its dotted path (repeatable), e.g. wind.speed=3")
     simulate.add_argument("--out", help="output NetCDF file (default SCENARIO-CONTROLLER.nc)")
@@ -180,14 +209,14 @@ def build_parser() -> argparse.ArgumentParser:
     ship.add_argument("--coefficients", action="store_true",
                       help="print the coefficients of hull, fins and total over alpha (beta = 0) and beta "
                            "(alpha = 0), -20 to 20 deg every 2 deg; --out writes every (alpha, beta) pair")
-    ship.add_argument("--airspeed", type=float, default=5.0, help="m/s, for --coefficients (default 5)")
+    ship.add_argument("--airspeed", type=number(float, 0.0, strict=True), default=5.0, help="m/s, for --coefficients (default 5)")
     ship.add_argument("--out", help="CSV file for --coefficients: part, alpha_deg, beta_deg, CX, CY, CZ, Cl, Cm, Cn")
     ship.set_defaults(run=_airship)
 
     trim = sub.add_parser("trim", help="trim for level flight or hover and print the inputs")
-    trim.add_argument("--airspeed", type=float, default=None, help="m/s (default: hover in the wind)")
-    trim.add_argument("--wind", type=float, default=0.0, help="wind speed, m/s")
-    trim.add_argument("--wind-from", type=float, default=0.0, help="direction the wind blows from, deg")
+    trim.add_argument("--airspeed", type=number(float, 0.0), default=None, help="m/s (default: hover in the wind)")
+    trim.add_argument("--wind", type=number(float, 0.0), default=0.0, help="wind speed, m/s")
+    trim.add_argument("--wind-from", type=number(float), default=0.0, help="direction the wind blows from, deg")
     trim.add_argument("--mode", choices=("wrench", "actuator"), default="wrench")
     trim.add_argument("--configuration", default="independent",
                       choices=("collective", "longitudinal", "lateral", "independent"))
@@ -197,12 +226,27 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    args = build_parser().parse_args(argv)
+    """Run a command: 0 done, 1 a flight diverged, 2 bad input, 130 Ctrl-C, 143 SIGTERM (outputs
+    are written whole or not at all, so an interrupt leaves every finished file and no partial one)."""
+    try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as exc:  # argparse: --help, --version (0) or a bad argument (2, its message printed)
+        return exc.code
+    in_main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminate) if in_main_thread else None
     try:
         return args.run(args) or 0
     except InputError as exc:
         print(f"airshipsim: error: {exc}", file=sys.stderr)
         return 2
+    except (KeyboardInterrupt, Terminated) as exc:
+        name, status = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("Ctrl-C", 130)
+        print(f"airshipsim: stopped by {name}; the files already written are whole, none is half-written",
+              file=sys.stderr)
+        return status
+    finally:
+        if in_main_thread:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

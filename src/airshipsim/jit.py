@@ -9,9 +9,56 @@ emits for every array held in a NamedTuple such as :class:`~airshipsim.model.air
 Python (they receive and return NumPy arrays, which needs the runtime).
 
 Set ``NUMBA_DISABLE_JIT=1`` to run everything as plain Python for debugging and coverage.
+
+The compiled code is cached in ``~/.cache/airshipsim/numba-<key>`` (``AIRSHIPSIM_CACHE_DIR`` moves
+the root; an explicit ``NUMBA_CACHE_DIR`` wins), where the key hashes every source file of the
+package and the Numba version.  Numba's own check looks only at the file of the function it
+loads, so a kernel that calls a changed function of another module could load stale machine
+code; a new key for any change rules that out.
 """
 
+import hashlib
+import os
+from pathlib import Path
+
+import numba
 from numba import njit
+
+PACKAGE = Path(__file__).resolve().parent
+
+
+def cache_key() -> str:
+    """Hash of every source file of the package and of the Numba version."""
+    digest = hashlib.sha256(numba.__version__.encode())
+    for path in sorted(PACKAGE.rglob("*.py")):
+        digest.update(path.relative_to(PACKAGE).as_posix().encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def _use_cache_dir() -> Path | None:
+    """Point Numba's cache at this version's folder (before any kernel is decorated)."""
+    if "NUMBA_CACHE_DIR" in os.environ:
+        return Path(os.environ["NUMBA_CACHE_DIR"])
+    root = Path(os.environ.get("AIRSHIPSIM_CACHE_DIR", Path.home() / ".cache" / "airshipsim"))
+    folder = root / f"numba-{cache_key()}"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return None  # not writable: Numba's default (beside the sources)
+    numba.config.CACHE_DIR = str(folder)
+    return folder
+
+
+CACHE_DIR = _use_cache_dir()
+
+
+def is_compiled() -> bool:
+    """Whether the closed loop's compiled code is already in the cache (no minute of compiling)."""
+    return CACHE_DIR is not None and any(CACHE_DIR.rglob("*fly_closed_loop*.nbi"))
+
+
+COMPILING = "compiling the simulation core, once, about a minute (later runs load it from the cache)"
 
 
 def kernel(function):

@@ -88,6 +88,7 @@ def plot_modes(table: list[Mode], path):
     import matplotlib
 
     matplotlib.use("Agg")
+    from airshipsim.io.outputs import save_figure
     import matplotlib.pyplot as plt
 
     fig, (ax_re, ax_im) = plt.subplots(2, 1, figsize=(7.0, 6.0), sharex=True, constrained_layout=True)
@@ -103,6 +104,6 @@ def plot_modes(table: list[Mode], path):
     ax_im.set_xlabel("airspeed V_t (m/s)")
     ax_re.legend(ncol=3, fontsize=8)
     ax_re.set_title("NOAMAY open-loop modes (linearised, level flight into the wind)")
-    fig.savefig(path, dpi=150)
+    save_figure(fig, path, dpi=150)
     plt.close(fig)
     return path

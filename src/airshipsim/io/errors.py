@@ -17,17 +17,34 @@ def read_toml(path: Path) -> dict:
             return tomllib.load(handle)
     except FileNotFoundError:
         raise InputError(f"{path}: file not found") from None
+    except IsADirectoryError:
+        raise InputError(f"{path}: is a directory; expected a TOML file") from None
+    except PermissionError:
+        raise InputError(f"{path}: cannot be read (permission denied)") from None
+    except UnicodeDecodeError:
+        raise InputError(f"{path}: not a text file (expected UTF-8 TOML)") from None
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"{path}: not valid TOML: {exc}") from None
+    except OSError as exc:
+        raise InputError(f"{path}: cannot be read ({exc.strerror or exc})") from None
 
 
-def validate(model: type[pydantic.BaseModel], data: dict, path: Path | str):
-    """Validate ``data`` against ``model``; errors list each offending dotted key."""
+def validate(model: type[pydantic.BaseModel], data: dict, path: Path | str, overrides: dict | None = None):
+    """Validate ``data`` against ``model``; errors list each offending dotted key, and name the
+    ``--set KEY=VALUE`` that gave it where the key came from ``overrides``."""
     try:
         return model.model_validate(data)
     except pydantic.ValidationError as exc:
-        lines = []
+        grouped = {}  # the entries of one list with the same error make one line
         for err in exc.errors():
-            key = ".".join(str(part) for part in err["loc"]) or "(top level)"
-            lines.append(f"{path}: key '{key}': {err['msg']} (got {err.get('input')!r})")
+            loc = err["loc"]
+            entry = loc[-1] if loc and isinstance(loc[-1], int) else None
+            key = ".".join(str(part) for part in (loc[:-1] if entry is not None else loc)) or "(top level)"
+            grouped.setdefault((key, err["msg"]), []).append((entry, err.get("input")))
+        lines = []
+        for (key, msg), entries in grouped.items():
+            given = next((k for k in (overrides or {}) if key == k or key.startswith(k + ".")), None)
+            source = f"--set {given}={overrides[given]!r} (over {path})" if given else str(path)
+            where = f" (entries {', '.join(str(e) for e, _ in entries)})" if entries[0][0] is not None else ""
+            lines.append(f"{source}: key '{key}'{where}: {msg} (got {entries[0][1]!r})")
         raise InputError("\n".join(lines)) from None

@@ -18,7 +18,7 @@ import numpy as np
 from airshipsim.io.errors import InputError, read_toml, validate
 from airshipsim.model.added_mass import VirtualMasses, lamb_factors, virtual_masses
 from airshipsim.model.atmosphere import helium_density, isa_density
-from airshipsim.model.schema import AirshipFile
+from airshipsim.model.schema import AirshipFile, unit_errors
 
 N_ACTUATORS = 10  # u = [delta_e, delta_r, delta_1..4, delta_v1..4] (modeling.tex)
 ACTUATOR_NAMES = ("delta_e", "delta_r", "delta_1", "delta_2", "delta_3", "delta_4",
@@ -144,6 +144,9 @@ def load_airship(path: str | Path | None = None, changes: dict | None = None) ->
     for key, value in (changes or {}).items():
         _change(data, key, value, path)
     spec = validate(AirshipFile, data, path)
+    wrong_units = unit_errors(data)
+    if wrong_units:
+        raise InputError("\n".join(f"{path}: {e}" for e in wrong_units))
     try:
         return _derive(spec, str(path))
     except ValueError as exc:
@@ -177,6 +180,9 @@ def _derive(spec: AirshipFile, source: str) -> Airship:
         raise ValueError(f"key 'hull': volume {volume} m^3 too large for a prolate hull of length {length} m")
     h_ref = spec.environment.reference_altitude.value
     dT = spec.environment.temperature_offset.value
+    if not 288.15 - 0.0065 * h_ref + dT > 0.0:
+        raise ValueError(f"key 'environment.temperature_offset': {dT} K makes the ISA temperature at "
+                         f"{h_ref} m fall to or below 0 K")
     rho = float(isa_density(h_ref, dT))
     helium = helium_density(h_ref, dT) * volume
     thrusters = np.array(spec.thrusters.positions.value, dtype=float)

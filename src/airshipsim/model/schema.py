@@ -10,7 +10,37 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+
+
+# The unit the code expects for every entry (list indices as ``*``): a file in other units is refused.
+EXPECTED_UNITS = {
+    "hull.length": "m", "hull.diameter": "m", "hull.volume": "m^3",
+    "environment.reference_altitude": "m", "environment.temperature_offset": "K", "environment.gravity": "m/s^2",
+    "mass.component.*.mass": "kg", "mass.component.*.position": "m",
+    "aerodynamics.appendage_drag_factor": "1", "aerodynamics.drag_reference_speed": "m/s",
+    "aerodynamics.crossflow_drag_coefficient": "1", "aerodynamics.separation_station": "m",
+    "aerodynamics.munk_efficiency": "1", "aerodynamics.air_viscosity": "Pa s",
+    "tail.fin_area": "m^2", "tail.fin_aspect_ratio": "1", "tail.fin_arm": "m", "tail.fin_efficiency": "1",
+    "tail.flap_effectiveness": "1", "tail.fin_crossflow_drag_coefficient": "1", "tail.max_deflection": "deg",
+    "thrusters.positions": "m", "thrusters.max_thrust": "N", "thrusters.tilt_min": "deg", "thrusters.tilt_max": "deg",
+    "thrusters.tilt_hold_thrust": "N", "actuators.time_constant": "s", "wrench_limits": "N, N, N, N m, N m, N m",
+}
+
+
+def unit_errors(data: dict, prefix: str = "") -> list[str]:
+    """``key 'K.unit': ...`` for every entry of the raw file whose unit is not the expected one."""
+    errors = []
+    if isinstance(data, dict) and "unit" in data and "value" in data:
+        pattern = ".".join("*" if part.isdigit() else part for part in prefix.split("."))
+        expected = EXPECTED_UNITS.get(pattern)
+        if expected is not None and data["unit"] != expected:
+            errors.append(f"key '{prefix}.unit': {data['unit']!r}, but the code expects {expected!r}")
+        return errors
+    items = data.items() if isinstance(data, dict) else enumerate(data) if isinstance(data, list) else []
+    for key, value in items:
+        errors += unit_errors(value, f"{prefix}.{key}" if prefix else str(key))
+    return errors
 
 
 class Quantity(Strict):

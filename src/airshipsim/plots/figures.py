@@ -7,6 +7,7 @@ paper's label and caption.
 
 import numpy as np
 
+from airshipsim.io.outputs import save_figure
 from airshipsim.model.airship import WRENCH_NAMES, load_airship
 from airshipsim.plots.style import COLORS, COLUMN_WIDTH_IN, LABELS, LIMIT_STYLE, figure, trace
 from airshipsim.reproduce.cases import CONTROLLERS, EPSILONS
@@ -341,17 +342,19 @@ FIGURES = {
 BANDED = {"actual-responses", "mission-3d", "mission-air"}  # figures that draw the 5-95 % range across seeds
 
 
-def save_all(runs, folder, bands=None):
+def save_all(runs, folder, bands=None, progress=False):
     """Draw every figure and write it as PNG and PDF; returns ``{name: png path}``.  ``bands``
     (``{case: {variable: (t, low, high)}}``) shades the spread across seeds where it reads well."""
     import matplotlib.pyplot as plt
+    from tqdm import tqdm
 
     folder.mkdir(parents=True, exist_ok=True)
     written = {}
-    for name, (function, _label, _caption) in FIGURES.items():
+    for name, (function, _label, _caption) in tqdm(FIGURES.items(), desc="figures", unit="figure",
+                                                    disable=not progress):
         fig = function(runs, bands) if name in BANDED else function(runs)
-        fig.savefig(folder / f"{name}.png")
-        fig.savefig(folder / f"{name}.pdf")
+        save_figure(fig, folder / f"{name}.png")
+        save_figure(fig, folder / f"{name}.pdf")
         plt.close(fig)
         written[name] = folder / f"{name}.png"
     return written

@@ -5,6 +5,7 @@ import base64
 import html
 from pathlib import Path
 
+from airshipsim.io.outputs import atomic_output
 from airshipsim.plots.figures import FIGURES
 
 STYLE = """
@@ -78,5 +79,6 @@ def write_report(path: Path, figures: dict, metrics_rows: list[dict], claim_rows
     columns = list(metrics_rows[0].keys()) if metrics_rows else []
     parts.append(_table(metrics_rows, columns))
     parts.append("</body></html>")
-    path.write_text("\n".join(parts), encoding="utf-8")
+    with atomic_output(path) as tmp:
+        tmp.write_text("\n".join(parts), encoding="utf-8")
     return path

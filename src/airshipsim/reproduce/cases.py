@@ -50,8 +50,13 @@ def all_cases(quick: bool = False) -> list[Case]:
         cases.append(Case(f"gains-b-{c}", "gains-b", "positioning-ideal", c,
                           {"controller.K1": 2.0, "controller.Lambda1": INCREASED_LAMBDA1},
                           "K1 = 2.0 I, Lambda1 = diag(0.25 x3, 0.2 x4)"))
-    return [case.with_overrides({"simulation.duration": QUICK_DURATION[case.scenario]} if quick else {})
-            for case in cases]
+    return [case.with_overrides(_quick(case.scenario) if quick else {}) for case in cases]
+
+
+def _quick(scenario: str) -> dict:
+    """The shortened run of ``--quick`` (a 3-D mission flown only in part says so)."""
+    partial = {"mission.partial": True} if scenario == "mission-3d" else {}
+    return {"simulation.duration": QUICK_DURATION[scenario], **partial}
 
 
 DETERMINISTIC = "ideal"  # the draw of every case without turbulence

@@ -5,12 +5,13 @@ calm; the deterministic cases fly once.  The figures draw the median seed of eac
 (the seed whose mean RMS distance to the reference over the controllers is the median).
 """
 
-import csv
 import time
 from pathlib import Path
 
 import numpy as np
 
+from airshipsim.io.outputs import check_output_folder, write_csv
+from airshipsim.jit import COMPILING, is_compiled
 from airshipsim.plots.figures import BANDED, save_all
 from airshipsim.plots.report import write_report
 from airshipsim.reproduce.cases import CONTROLLERS, DETERMINISTIC, Draw, all_cases, draw_cases, turbulent_groups
@@ -36,15 +37,6 @@ SENSITIVITIES = {
     "heading-crab": ("3-D mission full crab heading", {"mission.heading": "crab"}),
     "per-axis": ("the paper's per-axis clipping instead of the attitude priority", {"actuation.saturation": "per-axis"}),
 }
-
-
-def _write_csv(path: Path, rows: list[dict]):
-    partial = path.with_suffix(".partial")
-    with open(partial, "w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=list(rows[0].keys()))
-        writer.writeheader()
-        writer.writerows(rows)
-    partial.replace(path)
 
 
 def median_seed(results: dict, group: str, seeds: list[int]) -> int:
@@ -128,15 +120,26 @@ def _flips(claims: list[dict], sensitivity: list[dict]):
         row["note"] += f"; verdict differs with: {', '.join(flipped)}" if flipped else "; no sensitivity changes it"
 
 
+OUTPUTS = ("metrics.csv", "claims.csv", "sensitivity.csv", "report.html")
+
+
+def _clear_earlier(out: Path, say):
+    """Remove an earlier reproduction's files from ``out`` (saying so), so that none is left stale."""
+    earlier = [out / name for name in OUTPUTS if (out / name).exists()]
+    earlier += sorted((out / "runs").glob("*.nc")) + sorted((out / "figures").glob("*.p[dn][gf]"))
+    if earlier:
+        say(f"replacing the earlier reproduction in {out} ({len(earlier)} files: runs, figures, tables, report)")
+    for path in earlier:
+        path.unlink()
+
+
 def reproduce(out: Path, quick: bool = False, workers: int | None = None, progress: bool = True,
               seeds: int | None = None, sensitivity: bool = False, say=print) -> dict:
     """Run every draw, then write figures, metrics.csv, claims.csv and report.html into ``out``."""
-    out = Path(out)
-    runs_dir = out / "runs"
-    runs_dir.mkdir(parents=True, exist_ok=True)
-    for stale in runs_dir.glob("*.nc"):
-        stale.unlink()
-    say("compiling the simulation kernels (a minute or two the first time; then loaded from the cache)")
+    out = check_output_folder(out, "reproduction")
+    runs_dir = check_output_folder(out / "runs", "reproduction's run files")
+    _clear_earlier(out, say)
+    say(COMPILING if not is_compiled() else "loading the compiled simulation core from the cache")
     compile_s = compile_once()
     seed_list = list(range(1, (seeds or (QUICK_SEEDS if quick else DEFAULT_SEEDS)) + 1))
     cases = all_cases(quick)
@@ -150,7 +153,7 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
     flights_s = time.perf_counter() - start
     start = time.perf_counter()
     metrics = metric_rows(results, cases)
-    _write_csv(out / "metrics.csv", metrics)
+    write_csv(out / "metrics.csv", metrics)
     claims = claim_rows(results, seed_list)
     statistics_s = time.perf_counter() - start
     sensitivity_s, table = 0.0, []
@@ -158,14 +161,13 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
         start = time.perf_counter()
         sensitivity_seeds = seed_list[:SENSITIVITY_SEEDS]
         table = sensitivity_rows(cases, claim_rows(results, sensitivity_seeds), sensitivity_seeds, workers, progress)
-        _write_csv(out / "sensitivity.csv", table)
+        write_csv(out / "sensitivity.csv", table)
         _flips(claims, table)
         sensitivity_s = time.perf_counter() - start
-    _write_csv(out / "claims.csv", claims)
+    write_csv(out / "claims.csv", claims)
     start = time.perf_counter()
-    say("drawing the figures")
     medians = {d.group: d.seed for d in figure_draws}
-    figures = save_all(load_runs(runs_dir), out / "figures", seed_bands(results, groups, seed_list))
+    figures = save_all(load_runs(runs_dir), out / "figures", seed_bands(results, groups, seed_list), progress)
     figures_s = time.perf_counter() - start
     counts = {v: sum(r["verdict"] == v for r in claims) for v in ("holds", "indeterminate", "contradicted")}
     summary = (f"{sum(len(c) for _, c, _ in jobs + figure_jobs)} flights{' (quick: shortened runs)' if quick else ''}: "

@@ -14,6 +14,7 @@ from pathlib import Path
 import xarray as xr
 from tqdm import tqdm
 
+from airshipsim.io.outputs import atomic_output
 from airshipsim.reproduce.cases import Case, Draw
 
 FIGURE_PRECISION = "float32"  # run files: every figure and metric is reported to far fewer digits
@@ -42,9 +43,8 @@ def _write_run(result: xr.Dataset, path: Path):
     thinned = result.isel(time=slice(None, None, every))
     thinned.attrs["thinned_every"] = every
     encoding = {name: {"dtype": FIGURE_PRECISION} for name, var in thinned.data_vars.items() if var.dtype.kind == "f"}
-    partial = path.with_suffix(".partial")
-    thinned.to_netcdf(partial, engine="scipy", encoding=encoding)
-    os.replace(partial, path)
+    with atomic_output(path) as tmp:
+        thinned.to_netcdf(tmp, engine="scipy", encoding=encoding)
 
 
 def fly_draw(draw: Draw, cases: list[Case], runs_dir: str | None) -> dict:
@@ -93,14 +93,28 @@ def fly_draws(jobs: list[tuple[Draw, list[Case], str | None]], workers: int | No
             results[draw] = fly_draw(draw, cases, runs_dir)
             bar.update(len(cases))
     else:
-        with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
+        pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"))
+        try:
             futures = {pool.submit(fly_draw, draw, cases, runs_dir): (draw, len(cases)) for draw, cases, runs_dir in jobs}
             for future in as_completed(futures):
                 draw, count = futures[future]
                 results[draw] = future.result()
                 bar.update(count)
+        except BaseException:  # an interrupt or a failure: stop the workers now, not after their tasks
+            _stop(pool)
+            raise
+        pool.shutdown()
     bar.close()
     return results
+
+
+def _stop(pool: ProcessPoolExecutor):
+    """Cancel the pending tasks and terminate the worker processes (the executor has no public
+    call for the running ones; ``_processes`` is its table of them)."""
+    processes = list((pool._processes or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        process.terminate()
 
 
 def load_runs(runs_dir: Path) -> dict:

@@ -45,10 +45,21 @@ class OpenLoopFlight:
         return self.X[:, STATE_NAMES.index(name)]
 
 
+def divergence_cause(X: np.ndarray) -> str:
+    """Which variable tripped :func:`airshipsim.sim.integrate.is_diverged`, with its value."""
+    for name, value in zip(STATE_NAMES, X):
+        if not np.isfinite(value):
+            return f"{name} = {value}"
+    airspeed, rate = float(np.linalg.norm(X[0:3])), float(np.linalg.norm(X[3:6]))
+    if airspeed > MAX_AIRSPEED:
+        return f"air-relative speed |(u, v, w)| = {airspeed:.4g} m/s above {MAX_AIRSPEED:g} m/s"
+    return f"body rate |(p, q, r)| = {rate:.4g} rad/s above {MAX_RATE:g} rad/s"
+
+
 def divergence_message(t: float, X: np.ndarray) -> str:
-    """Human message naming the time and the state at which a flight diverged."""
+    """Human message naming the time, the variable that diverged and the state."""
     named = ", ".join(f"{n}={v:.4g}" for n, v in zip(STATE_NAMES, X))
-    return f"simulation diverged at t = {t:.2f} s; state: {named}"
+    return f"simulation diverged at t = {t:.2f} s: {divergence_cause(X)}; state: {named}"
 
 
 def fly(X0, commands, dt: float = 0.01, mode: str = "wrench", wind_ned=None, airship: Airship | None = None,

@@ -18,7 +18,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from airshipsim.io.errors import InputError, read_toml, validate
 
@@ -31,7 +31,7 @@ CONFIG_PRESETS = {
 
 
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
 def _seven(value):
@@ -81,14 +81,20 @@ class Configuration(Strict):
 class Simulation(Strict):
     duration: float = Field(gt=0)
     dt: float = Field(default=0.01, gt=0, le=0.1)
-    seed: int = 1
+    seed: int = Field(default=1, ge=0)
     diagnostics: bool = Field(default=True, description="compute lyapunov and lyapunov_dot (about 0.25 us a step)")
+
+    @model_validator(mode="after")
+    def _at_least_one_step(self):
+        if self.duration < self.dt:
+            raise ValueError(f"duration {self.duration} s is shorter than one step (dt = {self.dt} s)")
+        return self
 
 
 class Initial(Strict):
     north: float = 0.0
     east: float = 0.0
-    altitude: float = 50.0
+    altitude: float = Field(default=50.0, ge=0, le=11000, description="m, within the ISA troposphere")
     roll_deg: float = 0.0
     pitch_deg: float = 0.0
     yaw_deg: float = 0.0
@@ -109,14 +115,19 @@ class Mission(Strict):
         "'crab', the nose along the reference air velocity in the mean wind (zero sideslip in a steady wind); "
         "'least-crab', the nose on the path unless the sideslip's side force would pass sideslip_force_share "
         "of the Fy limit, then turned into the wind just enough")
+    partial: bool = Field(default=False, description="3-D mission: allow a duration shorter than the mission "
+                          "(the run is its beginning; by default a shorter duration is refused)")
     sideslip_force_share: float = Field(
         default=0.5, gt=0, le=1, description="least-crab: the share of the Fy limit the steady sideslip may "
         "take (assumption: the other half is left to the gusts and the turns)")
 
 
+MAX_WIND = 20.0  # m/s: the aerodynamic model is built for airspeeds of an 11 m airship (docs/model.md)
+
+
 class Shift(Strict):
     time: float = Field(ge=0)
-    speed: float = Field(ge=0)
+    speed: float = Field(ge=0, le=MAX_WIND)
     from_deg: float
     duration: float = Field(default=0.0, ge=0)
     form: Literal["air-mass", "frozen"] = Field(
@@ -126,16 +137,18 @@ class Shift(Strict):
 
 
 class Turbulence(Strict):
-    sigma: float = Field(ge=0, description="m/s, horizontal intensity (the paper's standard deviation); "
-                         "vertical from the MIL-F-8785C ratio")
-    altitude: float = Field(default=50.0, gt=0, description="m, for the MIL-F-8785C scale lengths")
-    convection_speed: float = Field(default=0.0, ge=0, description="m/s; 0: the gust field is convected at the "
+    sigma: float = Field(ge=0, le=5.0, description="m/s, horizontal intensity (the paper's standard deviation); "
+                         "vertical from the MIL-F-8785C ratio; at most 5 m/s, beyond the standard's severe "
+                         "low-altitude intensities")
+    altitude: float = Field(default=50.0, gt=0, le=304.8, description="m, for the MIL-F-8785C scale lengths (its "
+                            "low-altitude forms hold below 1000 ft)")
+    convection_speed: float = Field(default=0.0, ge=0, le=2 * MAX_WIND, description="m/s; 0: the gust field is convected at the "
                                     "airspeed of the reference motion, |v_d - v_w| (MIL-F-8785C, Taylor), floored "
                                     "at 2 m/s for hover")
 
 
 class Wind(Strict):
-    speed: float = Field(default=0.0, ge=0)
+    speed: float = Field(default=0.0, ge=0, le=MAX_WIND)
     from_deg: float = 0.0
     shift: Shift | None = None
     turbulence: Turbulence | None = None
@@ -220,7 +233,7 @@ def apply_overrides(data: dict, overrides: dict, source) -> dict:
         for part in parts[:-1]:
             child = node.setdefault(part, {})
             if not isinstance(child, dict):
-                raise InputError(f"{source}: key '{key}': '{part}' is a value, not a table")
+                raise InputError(f"--set {key}={value!r} (over {source}): '{part}' is a value, not a table")
             node = child
         node[parts[-1]] = value
     return data
@@ -234,7 +247,10 @@ def load_scenario(name_or_path, overrides: dict | None = None) -> Scenario:
         raise InputError(f"{name_or_path}: no such scenario file, and not a bundled scenario "
                          f"(bundled: {', '.join(sorted(bundled))})")
     data = apply_overrides(read_toml(path), overrides or {}, path)
-    return validate(Scenario, data, path)
+    airship = data.get("airship")
+    if isinstance(airship, str) and not Path(airship).is_absolute() and (path.parent / airship).exists():
+        data["airship"] = str(path.parent / airship)  # a relative airship file lies beside the scenario file
+    return validate(Scenario, data, path, overrides)
 
 
 def scenario_toml(scenario: Scenario) -> str:

@@ -85,6 +85,7 @@ def build_loop(scenario: Scenario, controller: str) -> Loop:
                          "sensing = 'ideal' (the law sees the true state at every RK4 stage)")
     dt = scenario.simulation.dt
     n = int(round(scenario.simulation.duration / dt))
+    _check_size(scenario, n)
     t = dt * np.arange(n + 1)
     streams = np.random.default_rng(scenario.simulation.seed).spawn(2)
     mission = _mission(scenario, dt, n, airship)
@@ -116,10 +117,27 @@ def run(scenario: Scenario, controller: str) -> xr.Dataset:
                            loop.record, done, loop.mode, message)
 
 
+MAX_MEMORY_BYTES = 2 * 1024**3  # the arrays of one run (records, wind, noise, references)
+
+
+def _check_size(scenario, n):
+    """Refuse, before allocating, a run whose arrays would pass :data:`MAX_MEMORY_BYTES`."""
+    per_step = 8 * (sum(int(np.prod(s[1:])) for s in _record_shapes(1)) + 6 + 15 + 2 * 21)
+    if (n + 1) * per_step > MAX_MEMORY_BYTES:
+        s = scenario.simulation
+        raise InputError(f"scenario {scenario.name}: keys 'simulation.duration' = {s.duration:g} s and "
+                         f"'simulation.dt' = {s.dt:g} s make {n} steps, about {(n + 1) * per_step / 1e9:.1f} GB of "
+                         f"arrays; at most {MAX_MEMORY_BYTES // per_step} steps ({MAX_MEMORY_BYTES / 1e9:.1f} GB) fit")
+
+
 def _law_model(P, airship, scenario):
     """The plant parameters as the law believes them (``controller.model_error``)."""
     err = scenario.controller.model_error
     k = err.aerodynamics_scale
+    if not P.volume - err.weighting_mass / airship.rho_ref > 0.0:
+        raise InputError(f"scenario {scenario.name}: key 'controller.model_error.weighting_mass' = "
+                         f"{err.weighting_mass} kg: beyond the buoyancy's reach (the law's displaced air, "
+                         f"{airship.rho_ref * P.volume:.1f} kg, would be zero or negative)")
     return P._replace(volume=P.volume - err.weighting_mass / airship.rho_ref, drag_area=k * P.drag_area,
                       crossflow_area=k * P.crossflow_area, crossflow_moment=k * P.crossflow_moment,
                       potential_area=k * P.potential_area, potential_volume=k * P.potential_volume,
@@ -194,7 +212,12 @@ def _mission(scenario, dt, n, airship):
         empty = np.zeros((1, 7))
         return cl.Mission(cl.POSITIONING, target, m.radius, empty, empty, empty, 0, *crab[1:])
     if m.kind == "mission-3d":
-        ref = mission_3d(dt, scenario.wind.from_deg, MissionGeometry(radius=m.turn_radius), t_end=duration)
+        geometry = MissionGeometry(radius=m.turn_radius)
+        if duration < geometry.duration - 0.5 * dt and not m.partial:
+            raise InputError(f"scenario {scenario.name}: key 'simulation.duration' = {duration:g} s stops the 3-D "
+                             f"mission ({geometry.duration:.1f} s) mid-flight; fly at least that long or set "
+                             "mission.partial = true")
+        ref = mission_3d(dt, scenario.wind.from_deg, geometry, t_end=duration)
     elif m.kind == "velocity":
         ref = straight_line(dt, duration, target, m.velocity)
     else:

@@ -1,0 +1,83 @@
+"""Outputs written whole or not at all, to paths checked before any work is done."""
+
+import os
+import re
+from contextlib import contextmanager
+from pathlib import Path
+
+from airshipsim.io.errors import InputError
+
+PARTIAL = ".partial"  # the temporary name of an output is ``.NAME.partial.SUFFIX`` beside it
+
+
+def partial_path(target: Path) -> Path:
+    """The temporary file beside ``target`` (same suffix, so writers that infer the format work)."""
+    return target.with_name(f".{target.stem}{PARTIAL}{target.suffix}")
+
+
+@contextmanager
+def atomic_output(target):
+    """Yield a temporary path beside ``target``; on success it is renamed over ``target`` (an
+    atomic replace: a reader sees the old file or the new one, never a part), on any failure or
+    interrupt it is removed.  A temporary left by a killed process is removed first."""
+    target = Path(target)
+    tmp = partial_path(target)
+    tmp.unlink(missing_ok=True)
+    try:
+        yield tmp
+        os.replace(tmp, target)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def check_output_file(path, what: str = "output file") -> Path:
+    """Refuse, before any flight, an output path that cannot be written: a directory, a folder
+    under a regular file, or a folder without write permission.  Creates the folder."""
+    path = Path(path)
+    if path.is_dir():
+        raise InputError(f"{path}: is a directory; expected the name of the {what}")
+    check_output_folder(path.parent, what, named=path)
+    return path
+
+
+def check_output_folder(folder, what: str = "output folder", named=None) -> Path:
+    """Create ``folder`` if needed and check that a file can be written in it (``named``: the
+    file the message names instead of the folder)."""
+    folder = Path(folder)
+    blocking = next((p for p in [folder, *folder.parents] if p.exists() and not p.is_dir()), None)
+    if blocking is not None:
+        raise InputError(f"{named or folder}: cannot write the {what} there ({blocking} is a file, not a folder)")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        probe = folder / f".airshipsim-write-test-{os.getpid()}"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except (OSError, ValueError) as exc:
+        reason = exc.strerror or str(exc) if isinstance(exc, OSError) else str(exc)
+        raise InputError(f"{named or folder}: cannot write the {what} there ({reason})") from None
+    return folder
+
+
+def safe_file_name(name: str, fallback: str = "scenario") -> str:
+    """``name`` reduced to letters, digits, ``.``, ``_`` and ``-`` (no folder, no leading dot)."""
+    cleaned = re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._")
+    return cleaned or fallback
+
+
+def write_csv(path, rows: list[dict], columns: list[str] | None = None) -> Path:
+    """Write ``rows`` (dicts) as CSV, whole or not at all."""
+    import csv
+
+    with atomic_output(path) as tmp, open(tmp, "w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=columns or list(rows[0].keys()))
+        writer.writeheader()
+        writer.writerows(rows)
+    return Path(path)
+
+
+def save_figure(fig, path, **kw) -> Path:
+    """``fig.savefig`` whole or not at all (the format from the suffix)."""
+    with atomic_output(path) as tmp:
+        fig.savefig(tmp, **kw)
+    return Path(path)

@@ -1,0 +1,255 @@
+"""Hostile inputs: every bad input is refused before the flight in one line naming the file or
+key, with exit status 2 and no traceback, and leaves no file behind, whole or partial."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from airshipsim.cli import main
+from airshipsim.model.airship import default_airship_path
+
+BASE = """name = "hostile"
+config = "ideal"
+[simulation]
+duration = 0.2
+[mission]
+kind = "positioning"
+"""
+
+# (id, --set overrides, text appended to the scenario file, what the message must name)
+SCENARIO_CASES = [
+    ("wind-nan", ["wind.speed=nan"], "", "wind.speed"),
+    ("wind-inf", ["wind.speed=inf"], "", "wind.speed"),
+    ("wind-negative", ["wind.speed=-1"], "", "wind.speed"),
+    ("wind-hurricane", ["wind.speed=50"], "", "wind.speed"),
+    ("wind-direction-nan", ["wind.from_deg=nan"], "", "wind.from_deg"),
+    ("target-nan", ["mission.target=[nan, 0, 50]"], "", "mission.target"),
+    ("radius-negative", ["mission.radius=-1"], "", "mission.radius"),
+    ("mission-kind", ["mission.kind='loop'"], "", "mission.kind"),
+    ("turn-radius-zero", ["mission.turn_radius=0"], "", "mission.turn_radius"),
+    ("sideslip-share", ["mission.sideslip_force_share=2"], "", "mission.sideslip_force_share"),
+    ("heading-option", ["mission.heading='sideways'"], "", "mission.heading"),
+    ("dt-zero", ["simulation.dt=0"], "", "simulation.dt"),
+    ("dt-too-large", ["simulation.dt=1"], "", "simulation.dt"),
+    ("dt-tiny", ["simulation.dt=1e-9"], "", "simulation.dt"),
+    ("duration-inf", ["simulation.duration=inf"], "", "simulation.duration"),
+    ("duration-huge", ["simulation.duration=1e9"], "", "simulation.duration"),
+    ("duration-negative", ["simulation.duration=-3"], "", "simulation.duration"),
+    ("duration-below-step", ["simulation.duration=0.001"], "", "simulation"),
+    ("seed-negative", ["simulation.seed=-1"], "", "simulation.seed"),
+    ("seed-text", ["simulation.seed='abc'"], "", "simulation.seed"),
+    ("gain-nan", ["controller.K1=nan"], "", "controller.K1"),
+    ("gain-negative", ["controller.K1=-1"], "", "controller.K1"),
+    ("gain-length", ["controller.Lambda1=[1, 2]"], "", "controller.Lambda1"),
+    ("epsilon-zero", ["controller.epsilon=0"], "", "controller.epsilon"),
+    ("rho0-negative", ["controller.rho0=-0.1"], "", "controller.rho0"),
+    ("weighting-mass-huge", ["controller.model_error.weighting_mass=1e6"], "", "weighting_mass"),
+    ("aero-scale-zero", ["controller.model_error.aerodynamics_scale=0"], "", "aerodynamics_scale"),
+    ("altitude-underground", ["initial.altitude=-5"], "", "initial.altitude"),
+    ("altitude-stratosphere", ["initial.altitude=20000"], "", "initial.altitude"),
+    ("yaw-nan", ["initial.yaw_deg=nan"], "", "initial.yaw_deg"),
+    ("velocity-inf", ["initial.ground_velocity=[1, inf, 0]"], "", "initial.ground_velocity"),
+    ("gps-rate-zero", ["sensors.gps_rate=0"], "", "sensors.gps_rate"),
+    ("gps-noise-nan", ["sensors.gps_position_noise=nan"], "", "sensors.gps_position_noise"),
+    ("noise-negative", ["sensors.gyro_noise=-1"], "", "sensors.gyro_noise"),
+    ("turbulence-violent", ["wind.turbulence.sigma=50"], "", "wind.turbulence.sigma"),
+    ("turbulence-high", ["wind.turbulence.sigma=1", "wind.turbulence.altitude=5000"], "", "wind.turbulence.altitude"),
+    ("turbulence-nan", ["wind.turbulence.sigma=nan"], "", "wind.turbulence.sigma"),
+    ("shift-violent", [], "[wind.shift]\ntime = 1.0\nspeed = 100.0\nfrom_deg = 0.0\n", "wind.shift.speed"),
+    ("shift-no-time", [], "[wind.shift]\nspeed = 1.0\nfrom_deg = 0.0\n", "wind.shift.time"),
+    ("config-name", ["config='weird'"], "", "config"),
+    ("configuration-value", ["configuration.switching='tanh'"], "", "configuration.switching"),
+    ("actuation-mode", ["actuation.mode='rockets'"], "", "actuation.mode"),
+    ("saturation-option", ["actuation.saturation='soft'"], "", "actuation.saturation"),
+    ("unknown-key", ["wind.speeed=3"], "", "wind.speeed"),
+    ("unknown-table", ["weather.rain=1"], "", "weather"),
+    ("value-not-table", ["mission.kind.x=1"], "", "--set mission.kind.x"),
+    ("table-replaced", ["simulation=1"], "", "--set simulation"),
+    ("mission-cut-short", ["mission.kind='mission-3d'", "simulation.duration=100"], "", "simulation.duration"),
+    ("airship-missing", ["airship='no-such-airship.toml'"], "", "no-such-airship.toml"),
+    ("airship-change-nan", [], "[airship_changes]\n\"hull.length\" = nan\n", "airship_changes"),
+    ("airship-change-unknown", [], "[airship_changes]\n\"hull.lenght\" = 11.0\n", "hull.lenght"),
+    ("airship-change-negative", [], "[airship_changes]\n\"hull.volume\" = -40.0\n", "hull.volume"),
+]
+
+
+def _check_refused(capsys, argv, status, names, folder):
+    code = main(argv)
+    err = capsys.readouterr().err
+    assert code == status, err
+    assert names in err, err
+    assert "Traceback" not in err
+    assert not [p for p in folder.rglob("*") if ".partial" in p.name or p.suffix == ".nc"], "a file was left"
+    return err
+
+
+@pytest.mark.parametrize("sets, extra, names", [c[1:] for c in SCENARIO_CASES], ids=[c[0] for c in SCENARIO_CASES])
+def test_a_bad_scenario_is_refused_before_the_flight(tmp_path, capsys, sets, extra, names):
+    scenario = tmp_path / "s.toml"
+    scenario.write_text(BASE + extra)
+    argv = ["simulate", str(scenario), "--out", str(tmp_path / "out" / "r.nc")]
+    for s in sets:
+        argv += ["--set", s]
+    err = _check_refused(capsys, argv, 2, names, tmp_path)
+    assert err.count("\n") <= 3  # one line per offending key
+
+
+def _airship_file(tmp_path, old, new):
+    text = default_airship_path().read_text()
+    assert old in text
+    path = tmp_path / "ship.toml"
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
+AIRSHIP_CASES = [
+    ("unit-feet", 'unit = "m", source = "paper, modeling.tex', 'unit = "ft", source = "paper, modeling.tex', "unit"),
+    ("temperature-below-zero-kelvin", "temperature_offset = { value = 0.0", "temperature_offset = { value = -400.0",
+     "temperature_offset"),
+    ("limit-nan", "value = [150.0, 30.0, 35.0, 10.0, 90.0, 90.0]", "value = [150.0, nan, 35.0, 10.0, 90.0, 90.0]",
+     "wrench_limits"),
+    ("volume-zero", "volume = { value = 40.0", "volume = { value = 0.0", "hull.volume"),
+    ("fin-area-inf", "fin_area = { value = 1.6", "fin_area = { value = inf", "tail.fin_area"),
+]
+
+
+@pytest.mark.parametrize("old, new, names", [c[1:] for c in AIRSHIP_CASES], ids=[c[0] for c in AIRSHIP_CASES])
+def test_a_bad_airship_file_is_refused(tmp_path, capsys, old, new, names):
+    ship = _airship_file(tmp_path, old, new)
+    _check_refused(capsys, ["airship", "--airship", str(ship)], 2, names, tmp_path)
+
+
+def _file_cases(tmp_path):
+    (tmp_path / "binary.toml").write_bytes(bytes(range(256)) * 4)
+    (tmp_path / "syntax.toml").write_text("name = \n[simulation\n")
+    (tmp_path / "empty.toml").write_text("")
+    (tmp_path / "folder.toml").mkdir()
+    (tmp_path / "regular").write_text("")
+    return {
+        "missing-scenario": (["simulate", str(tmp_path / "nope.toml")], "nope.toml"),
+        "binary-scenario": (["simulate", str(tmp_path / "binary.toml")], "binary.toml"),
+        "syntax-scenario": (["simulate", str(tmp_path / "syntax.toml")], "not valid TOML"),
+        "empty-scenario": (["simulate", str(tmp_path / "empty.toml")], "simulation"),
+        "directory-scenario": (["simulate", str(tmp_path / "folder.toml")], "is a directory"),
+        "binary-airship": (["airship", "--airship", str(tmp_path / "binary.toml")], "binary.toml"),
+        "missing-airship": (["trim", "--airship", str(tmp_path / "nope.toml")], "nope.toml"),
+        "out-in-proc": (["simulate", "positioning-ideal", "--out", "/proc/airshipsim.nc"], "/proc/airshipsim.nc"),
+        "out-under-a-file": (["simulate", "positioning-ideal", "--out", str(tmp_path / "regular" / "r.nc")],
+                             "is a file, not a folder"),
+        "out-a-directory": (["simulate", "positioning-ideal", "--out", str(tmp_path)], "is a directory"),
+        "csv-under-a-file": (["airship", "--coefficients", "--out", str(tmp_path / "regular" / "c.csv")],
+                             "is a file, not a folder"),
+        "modes-under-a-file": (["modes", "--out", str(tmp_path / "regular" / "m")], "is a file, not a folder"),
+        "reproduce-under-a-file": (["reproduce", "--quick", "--out", str(tmp_path / "regular" / "r")],
+                                   "is a file, not a folder"),
+        "set-without-equals": (["simulate", "positioning-ideal", "--set", "wind.speed"], "--set 'wind.speed'"),
+        "set-without-key": (["simulate", "positioning-ideal", "--set", "=3"], "--set '=3'"),
+        "set-bundled-key": (["simulate", "positioning-ideal", "--set", "wind.speed=-2"], "--set wind.speed=-2"),
+        "unknown-scenario-name": (["simulate", "no-such-scenario"], "not a bundled scenario"),
+    }
+
+
+FILE_CASES = ["missing-scenario", "binary-scenario", "syntax-scenario", "empty-scenario", "directory-scenario",
+              "binary-airship", "missing-airship", "out-in-proc", "out-under-a-file", "out-a-directory",
+              "csv-under-a-file", "modes-under-a-file", "reproduce-under-a-file", "set-without-equals",
+              "set-without-key", "set-bundled-key", "unknown-scenario-name"]
+
+
+@pytest.mark.parametrize("case", FILE_CASES)
+def test_a_bad_file_or_path_is_one_line(tmp_path, capsys, case):
+    argv, names = _file_cases(tmp_path)[case]
+    _check_refused(capsys, argv, 2, names, tmp_path)
+
+
+NUMBER_CASES = [
+    ("seed-negative", ["simulate", "positioning-ideal", "--seed", "-1"], "--seed"),
+    ("seed-text", ["simulate", "positioning-ideal", "--seed", "abc"], "--seed"),
+    ("workers-zero", ["reproduce", "--workers", "0"], "--workers"),
+    ("seeds-zero", ["reproduce", "--seeds", "0"], "--seeds"),
+    ("modes-step-zero", ["modes", "--step", "0"], "--step"),
+    ("modes-step-nan", ["modes", "--step", "nan"], "--step"),
+    ("modes-airspeed-negative", ["modes", "--max-airspeed", "-1"], "--max-airspeed"),
+    ("trim-airspeed-negative", ["trim", "--airspeed", "-1"], "--airspeed"),
+    ("trim-wind-inf", ["trim", "--wind", "inf"], "--wind"),
+    ("trim-direction-nan", ["trim", "--wind-from", "nan"], "--wind-from"),
+    ("coefficients-airspeed-zero", ["airship", "--coefficients", "--airspeed", "0"], "--airspeed"),
+]
+
+
+@pytest.mark.parametrize("argv, names", [c[1:] for c in NUMBER_CASES], ids=[c[0] for c in NUMBER_CASES])
+def test_a_bad_number_on_the_command_line_is_refused(tmp_path, capsys, argv, names):
+    _check_refused(capsys, argv, 2, names, tmp_path)
+
+
+def test_counting_the_hostile_cases():
+    assert len(SCENARIO_CASES) + len(AIRSHIP_CASES) + len(FILE_CASES) + len(NUMBER_CASES) >= 60
+
+
+def test_a_diverging_flight_exits_1_naming_time_variable_and_value(tmp_path, capsys):
+    scenario = tmp_path / "s.toml"
+    scenario.write_text(BASE)
+    out = tmp_path / "d.nc"
+    sets = ["config=actual", "configuration.saturation=false", "configuration.lag=false", "controller.K1=1000",
+            "initial.north=-20", "simulation.duration=5"]
+    code = main(["simulate", str(scenario), "--out", str(out), *sum((["--set", s] for s in sets), [])])
+    output = capsys.readouterr().out
+    assert code == 1
+    assert "diverged at t = 0.02 s: air-relative speed" in output and "above 100 m/s" in output
+    assert xr.load_dataset(out).attrs["status"] == "diverged"  # the partial flight is kept
+
+
+def test_the_default_output_name_stays_in_the_working_folder(tmp_path, capsys, monkeypatch):
+    scenario = tmp_path / "s.toml"
+    scenario.write_text(BASE.replace('name = "hostile"', 'name = "../escaped"'))
+    work = tmp_path / "work"
+    work.mkdir()
+    monkeypatch.chdir(work)
+    assert main(["simulate", str(scenario)]) == 0
+    assert [p.name for p in work.iterdir()] == ["escaped-bsmc.nc"] and not (tmp_path / "escaped-bsmc.nc").exists()
+
+
+def test_an_airship_file_named_by_a_scenario_lies_beside_it(tmp_path, capsys, monkeypatch):
+    folder = tmp_path / "project"
+    folder.mkdir()
+    (folder / "ship.toml").write_text(default_airship_path().read_text())
+    (folder / "s.toml").write_text('airship = "ship.toml"\n' + BASE)  # a top-level key, before the tables
+    monkeypatch.chdir(tmp_path)
+    assert main(["simulate", str(folder / "s.toml"), "--out", str(tmp_path / "r.nc")]) == 0
+
+
+def test_a_killed_simulation_leaves_the_previous_result_intact(tmp_path):
+    """SIGKILL at several moments of a flight and its write: the earlier file stays readable and
+    unchanged, or is the new one whole; no partial file is left under the target's name."""
+    out = tmp_path / "r.nc"
+    command = [sys.executable, "-m", "airshipsim.cli", "simulate", "mission-3d", "--out", str(out)]
+    subprocess.run(command + ["--set", "simulation.duration=20", "--set", "mission.partial=true"], check=True,
+                   capture_output=True)
+    before = xr.load_dataset(out)
+    for delay in (0.3, 1.0, 1.6, 2.2):
+        process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(delay)
+        process.send_signal(signal.SIGKILL)
+        process.wait()
+        after = xr.load_dataset(out)
+        assert after.equals(before) or float(after.time[-1]) > 400.0
+    assert [p.name for p in tmp_path.iterdir() if not p.name.startswith(".")] == ["r.nc"]
+
+
+def test_ctrl_c_and_sigterm_exit_130_and_143_with_one_line(tmp_path):
+    for sig, status in ((signal.SIGINT, 130), (signal.SIGTERM, 143)):
+        process = subprocess.Popen([sys.executable, "-m", "airshipsim.cli", "reproduce", "--quick", "--out",
+                                    str(tmp_path / sig.name), "--workers", "2"], stdout=subprocess.PIPE,
+                                   stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONUNBUFFERED": "1"})
+        time.sleep(6.0)
+        process.send_signal(sig)
+        _, err = process.communicate(timeout=60)
+        assert process.returncode == status, err[-2000:]
+        assert "stopped by" in err and "Traceback" not in err
+        assert not list((tmp_path / sig.name).rglob("*.partial*"))
+        assert np.all([p.stat().st_size > 0 for p in (tmp_path / sig.name).rglob("*.nc")])
