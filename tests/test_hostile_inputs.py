@@ -253,3 +253,13 @@ def test_ctrl_c_and_sigterm_exit_130_and_143_with_one_line(tmp_path):
         assert "stopped by" in err and "Traceback" not in err
         assert not list((tmp_path / sig.name).rglob("*.partial*"))
         assert np.all([p.stat().st_size > 0 for p in (tmp_path / sig.name).rglob("*.nc")])
+
+
+@pytest.mark.parametrize("kw", [{"airspeed": -1.0}, {"airspeed": float("nan")}, {"wind_speed": float("inf")},
+                                {"wind_from_deg": float("nan")}])
+def test_the_trim_api_refuses_what_the_command_line_refuses(kw):
+    from airshipsim.analysis.trim import trim
+    from airshipsim.io.errors import InputError
+
+    with pytest.raises(InputError, match="trim: airspeed"):
+        trim(**kw)

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+from airshipsim.io.errors import InputError
 from airshipsim.model.airship import Airship, load_airship
 from airshipsim.model.allocation import allocate_wrench
 from airshipsim.model.dynamics import air_density, make_workspace, plant_derivative
@@ -75,8 +76,9 @@ def trim(airspeed: float | None = None, wind_speed: float = 0.0, wind_from_deg: 
     P = airship.plant()
     altitude = airship.reference_altitude if altitude is None else altitude
     V = wind_speed if airspeed is None else airspeed
-    if V < 0 or wind_speed < 0:
-        raise ValueError("airspeed and wind speed must be non-negative")
+    if not all(math.isfinite(v) and v >= 0 for v in (V, wind_speed)) or not math.isfinite(wind_from_deg):
+        raise InputError(f"trim: airspeed {V} m/s, wind {wind_speed} m/s from {wind_from_deg} deg: expected finite, "
+                         "non-negative speeds and a finite direction")
     wind = wind_vector(wind_speed, wind_from_deg)
     psi = math.radians(wind_from_deg)
     if mode == "wrench":
