@@ -17,5 +17,6 @@ from airshipsim.analysis.trim import trim  # noqa: E402
 from airshipsim.analysis.linearize import linearize  # noqa: E402
 from airshipsim.sim.scenario import load_scenario  # noqa: E402
 from airshipsim.sim.simulate import simulate  # noqa: E402
+from airshipsim.sim.stepper import Simulator  # noqa: E402
 
-__all__ = ["Airship", "load_airship", "trim", "linearize", "load_scenario", "simulate", "__version__"]
+__all__ = ["Airship", "load_airship", "trim", "linearize", "load_scenario", "simulate", "Simulator", "__version__"]

@@ -6,6 +6,8 @@ worker unless the draw is kept for the figures, whose runs go to ``DIR/runs``.
 """
 
 import os
+import signal
+import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from multiprocessing import get_context
@@ -14,7 +16,7 @@ from pathlib import Path
 import xarray as xr
 from tqdm import tqdm
 
-from airshipsim.io.outputs import atomic_output
+from airshipsim.io.outputs import PARTIAL, atomic_output
 from airshipsim.reproduce.cases import Case, Draw
 
 FIGURE_PRECISION = "float32"  # run files: every figure and metric is reported to far fewer digits
@@ -93,7 +95,7 @@ def fly_draws(jobs: list[tuple[Draw, list[Case], str | None]], workers: int | No
             results[draw] = fly_draw(draw, cases, runs_dir)
             bar.update(len(cases))
     else:
-        pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"))
+        pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"), initializer=_worker_signals)
         try:
             futures = {pool.submit(fly_draw, draw, cases, runs_dir): (draw, len(cases)) for draw, cases, runs_dir in jobs}
             for future in as_completed(futures):
@@ -102,19 +104,31 @@ def fly_draws(jobs: list[tuple[Draw, list[Case], str | None]], workers: int | No
                 bar.update(count)
         except BaseException:  # an interrupt or a failure: stop the workers now, not after their tasks
             _stop(pool)
+            for runs_dir in {d for _, _, d in jobs if d}:
+                for partial in Path(runs_dir).glob(f".*{PARTIAL}*"):  # a file a stopped worker was writing
+                    partial.unlink(missing_ok=True)
             raise
         pool.shutdown()
     bar.close()
     return results
 
 
+def _worker_signals():
+    """In a worker: Ctrl-C is the parent's to handle; SIGTERM exits through the cleanup of any
+    output being written (its temporary file is removed)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(143))
+
+
 def _stop(pool: ProcessPoolExecutor):
-    """Cancel the pending tasks and terminate the worker processes (the executor has no public
-    call for the running ones; ``_processes`` is its table of them)."""
+    """Cancel the pending tasks and terminate the worker processes, and wait for them (the
+    executor has no public call for the running ones; ``_processes`` is its table of them)."""
     processes = list((pool._processes or {}).values())
     pool.shutdown(wait=False, cancel_futures=True)
     for process in processes:
         process.terminate()
+    for process in processes:
+        process.join(timeout=10)
 
 
 def load_runs(runs_dir: Path) -> dict:

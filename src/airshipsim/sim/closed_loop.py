@@ -352,19 +352,29 @@ def true_lyapunov(P, G, X, Xdot, wind, wind_rate, LWk):
 
 
 @kernel
-def closed_loop_step(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading, rec, W, LWk, LW, FW, AW,
-                     max_airspeed, max_rate):
-    """Step ``k`` of the loop: record, sense, reference, law, actuation, plant.  Returns the
-    reference heading and whether the state diverged."""
+def observe(P, mission, sensing, X, wind, dt, k, heading, rec, LWk, FW):
+    """Start of step ``k``: record the state, sense, and fill the reference; returns the heading."""
     copy_into(X, rec.X[k])
     sense(P, sensing, X, k, dt, wind[k], LWk, FW)
     if mission.crab:  # the crab heading's low-passed wind (see crab_heading)
         for i in range(3):
             LWk.crab_wind[i] = LWk.wind_hat[i] + mission.crab_decay * (LWk.crab_wind[i] - LWk.wind_hat[i])
-    heading = reference_at(mission, 2 * k, LWk.eta_hat, heading, LWk)
+    return reference_at(mission, 2 * k, LWk.eta_hat, heading, LWk)
+
+
+@kernel
+def unified_law(Pc, G, LWk, LW):
+    """The paper's law (Table 2) on what the loop measured: the wrench into ``LWk.f_cmd``."""
     airship_law(Pc, G, LWk.x_hat, LWk.eta_hat, LWk.wind_hat, LWk.eta_d, LWk.eta_d_dot, LWk.eta_d_ddot,
                 isa_density(-LWk.eta_hat[2], Pc.temperature_offset), LWk.f_cmd, LWk.z1, LWk.z1_dot, LWk.z2,
                 LWk.sigma, LW)
+
+
+@kernel
+def advance(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading, rec, W, LWk, LW, AW, max_airspeed,
+            max_rate):
+    """End of step ``k``: record what the law asked (``LWk.f_cmd``) and saw, actuate, and integrate
+    the plant over the step.  Returns whether the state diverged."""
     copy_into(LWk.f_cmd, rec.f_cmd[k])
     copy_into(LWk.z1, rec.z1[k])
     copy_into(LWk.z2, rec.z2[k])
@@ -403,7 +413,30 @@ def closed_loop_step(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading
         V, V_dot = true_lyapunov(P, G, rec.X[k], W.k1, W.wind, W.wind_rate, LWk)
         rec.V[k] = V
         rec.V_dot[k] = V_dot
-    return heading, k < n and is_diverged(X, max_airspeed, max_rate)
+    diverged = k < n and is_diverged(X, max_airspeed, max_rate)
+    if diverged:
+        copy_into(X, rec.X[k + 1])
+    return diverged
+
+
+@kernel
+def closed_loop_step(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading, rec, W, LWk, LW, FW, AW,
+                     max_airspeed, max_rate):
+    """Step ``k`` of the loop with the paper's law: observe, law, advance.  Returns the
+    reference heading and whether the state diverged."""
+    heading = observe(P, mission, sensing, X, wind, dt, k, heading, rec, LWk, FW)
+    unified_law(Pc, G, LWk, LW)
+    return heading, advance(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading, rec, W, LWk, LW, AW,
+                            max_airspeed, max_rate)
+
+
+@kernel
+def errors_for_record(G, LWk):
+    """``z1, z2, sigma`` of what the loop measured, for the record of a law that is not the
+    paper's (eq. ``imple:1``-``imple:4``)."""
+    earth_to_body(LWk.eta_hat[3:7], LWk.S)
+    tracking_errors(G, LWk.x_hat, LWk.eta_hat, LWk.wind_hat, LWk.eta_d, LWk.eta_d_dot, LWk.S, LWk.z1, LWk.z1_dot,
+                    LWk.z2, LWk.sigma)
 
 
 @entry
@@ -418,6 +451,28 @@ def fly_closed_loop(P, Pc, G, mission, sensing, act, X, wind, dt, n, rec, W, LWk
         heading, diverged = closed_loop_step(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading, rec, W,
                                              LWk, LW, FW, AW, max_airspeed, max_rate)
         if diverged:
-            copy_into(X, rec.X[k + 1])
             return k + 1
     return n
+
+
+@entry
+def start_outside(P, mission, sensing, X, wind, dt, rec, LWk, FW):
+    """The step API's first observation (step 0); returns the reference heading."""
+    return observe(P, mission, sensing, X, wind, dt, 0, 0.0, rec, LWk, FW)
+
+
+@entry
+def step_outside(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading, rec, W, LWk, LW, FW, AW,
+                 max_airspeed, max_rate):
+    """Step ``k`` with the wrench a law outside the loop put in ``LWk.f_cmd``: record its
+    errors, advance, and observe step ``k + 1``.  Returns the heading and 0 (running or done),
+    1 (diverged) or 2 (the wrench is not finite: nothing done)."""
+    for i in range(6):
+        if not math.isfinite(LWk.f_cmd[i]):
+            return heading, 2
+    errors_for_record(G, LWk)
+    diverged = advance(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading, rec, W, LWk, LW, AW,
+                       max_airspeed, max_rate)
+    if not diverged and k < n:
+        heading = observe(P, mission, sensing, X, wind, dt, k + 1, heading, rec, LWk, FW)
+    return heading, 1 if diverged else 0

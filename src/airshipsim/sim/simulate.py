@@ -32,10 +32,12 @@ HEADINGS = {"path": cl.HEADING_PATH, "crab": cl.HEADING_CRAB, "least-crab": cl.H
 CRAB_WIND_TIME_CONSTANT = 5.0  # s: the crab heading follows the wind estimate low-passed over this time
 
 
-def simulate(scenario, controller: str = "bsmc", config: str | None = None, seed: int | None = None,
+def simulate(scenario, controller="bsmc", config: str | None = None, seed: int | None = None,
              **overrides) -> xr.Dataset:
     """Fly a scenario (bundled name, TOML path or :class:`Scenario`) with a controller of the
-    unified framework (``bs``, ``smc``, ``bsmc``, ``bsmc1``).
+    unified framework (``bs``, ``smc``, ``bsmc``, ``bsmc1``) or your own law: a callable
+    ``law(t, m)`` returning the 6 wrench values (N, N m) from the measurement ``m``
+    (:class:`airshipsim.sim.stepper.Measurement`), flown through the step API.
 
     ``config`` (``ideal`` or ``actual``) and ``seed`` override the scenario's; further keyword
     overrides use ``__`` for the dots of a key path: ``wind__speed=3.0``.
@@ -50,6 +52,10 @@ def simulate(scenario, controller: str = "bsmc", config: str | None = None, seed
         scenario = validate(Scenario, data, scenario.name)
     else:
         scenario = load_scenario(scenario, dotted)
+    if callable(controller):
+        from airshipsim.sim.stepper import fly_law
+
+        return fly_law(scenario, controller)
     return run(scenario, controller)
 
 

@@ -1,0 +1,60 @@
+"""The step API's cost per control period, against the compiled loop's, on positioning-actual.
+
+    python benchmarks/bench_step_api.py
+
+Prints microseconds per step of: the compiled closed loop (the paper's law inside), the step API
+with a constant wrench (the loop's own cost from Python), and a Python law (the tutorial's PD)
+through ``airshipsim.simulate(..., controller=law)``; and the ratios to the compiled loop.
+Target for the step API: at most 20 us per step.
+"""
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+
+import airshipsim  # noqa: E402
+from airshipsim.sim.scenario import load_scenario  # noqa: E402
+from airshipsim.sim.simulate import build_loop  # noqa: E402
+from airshipsim.sim.stepper import Simulator  # noqa: E402
+from test_step_api import pd_law  # noqa: E402
+
+
+def per_step(function, steps, repeats=3):
+    best = np.inf
+    for _ in range(repeats):
+        start = time.perf_counter()
+        function()
+        best = min(best, time.perf_counter() - start)
+    return best / steps * 1e6
+
+
+def main():
+    scenario = load_scenario("positioning-actual")
+    steps = int(round(scenario.simulation.duration / scenario.simulation.dt)) + 1
+    loop = build_loop(scenario, "bsmc")
+    loop.fly()
+    compiled = per_step(loop.fly, steps)
+    sim = Simulator(scenario)
+    sim.reset()
+
+    def step_api():
+        sim.reset()
+        status, f = "running", np.zeros(6)
+        while status == "running":
+            _, status = sim.step(f)
+
+    step_api()
+    stepped = per_step(step_api, steps)
+    python_law = per_step(lambda: airshipsim.simulate(scenario, controller=pd_law), steps, repeats=1)
+    print(f"positioning-actual, {steps} steps, us per step (best of runs)")
+    print(f"compiled loop, paper's law   {compiled:7.2f}")
+    print(f"step API, constant wrench    {stepped:7.2f}  ({stepped / compiled:5.1f} x compiled; target <= 20 us)")
+    print(f"Python law (tutorial PD)     {python_law:7.2f}  ({python_law / compiled:5.1f} x compiled)")
+
+
+if __name__ == "__main__":
+    main()

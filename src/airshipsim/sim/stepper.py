@@ -1,0 +1,127 @@
+"""The step API: a control period at a time from Python, for your own law, Gymnasium or a co-simulation.
+
+    sim = Simulator("positioning-actual")
+    m = sim.reset(seed=3)                 # the first measurement
+    while True:
+        m, status = sim.step(my_law(m.t, m))  # Fx, Fy, Fz (N), Mx, My, Mz (N m), body axes at the CV
+        if status != "running":
+            break
+    ds = sim.result()                     # the same labelled dataset as airshipsim.simulate
+
+The wrench a law returns goes through the scenario's actuation (saturation, attitude priority,
+lag, or allocation to the actuators) like the paper's law's.  Sensors, wind estimator and
+reference are the scenario's.  A law from outside is sampled: each wrench is held over one step.
+"""
+
+from typing import NamedTuple
+
+import numba
+import numpy as np
+import xarray as xr
+
+from airshipsim.io.errors import InputError
+from airshipsim.sim import closed_loop as cl
+from airshipsim.sim.open_loop import divergence_message
+from airshipsim.sim.result import labelled_result
+from airshipsim.sim.scenario import Scenario
+
+RUNNING, COMPLETED, DIVERGED = "running", "completed", "diverged"
+
+
+class Measurement(NamedTuple):
+    """What a law sees at time ``t`` (s); the arrays are the loop's own, valid until the next step."""
+
+    t: float
+    x_hat: np.ndarray  # (6,) u_a, v_a, w_a (m/s), p, q, r (rad/s): body axes, air-relative velocity
+    eta_hat: np.ndarray  # (7,) N, E, D (m), q0, q1, q2, q3
+    wind_hat: np.ndarray  # (3,) estimated wind, NED (m/s)
+    eta_d: np.ndarray  # (7,) reference position and attitude
+    eta_d_dot: np.ndarray  # (7,)
+    eta_d_ddot: np.ndarray  # (7,)
+
+
+class Simulator:
+    """One scenario flown a step at a time (see the module docstring).
+
+    ``label`` names the law in the result (``controller`` attribute); the scenario's gains of
+    ``gains_of`` (default ``bsmc``) define the recorded ``z2`` and ``sigma`` and the Lyapunov
+    diagnostics, which are the paper's quantities whatever law flies."""
+
+    def __init__(self, scenario: Scenario, label: str = "user", gains_of: str = "bsmc"):
+        self.scenario, self.label, self.gains_of = scenario, label, gains_of
+        self.loop = None
+
+    def reset(self, seed: int | None = None) -> Measurement:
+        """Draw the wind, turbulence and noise of ``seed`` (default the scenario's) and return the
+        first measurement."""
+        from airshipsim.sim.simulate import build_loop
+
+        scenario = self.scenario
+        if seed is not None:
+            data = scenario.model_dump(exclude_none=True)
+            data["simulation"]["seed"] = int(seed)
+            scenario = Scenario.model_validate(data)
+        self.loop = build_loop(scenario, self.gains_of)
+        P, Pc, G, mission, sensing, act, wind, dt, n, rec, W, LWk, LW, FW, AW, vmax, wmax = self.loop.args
+        if act.continuous:
+            raise InputError(f"scenario {scenario.name}: key 'configuration.control' = 'continuous': a law from "
+                             "outside the loop is sampled; set it to 'sampled' (or use config = 'actual')")
+        self.X = self.loop.X0.copy()
+        self.k, self.status = 0, RUNNING
+        self.heading = cl.start_outside(P, mission, sensing, self.X, wind, dt, rec, LWk, FW)
+        self._args = (P, Pc, G, mission, sensing, act, self.X, wind, dt, n)
+        self._rest = (rec, W, LWk, LW, FW, AW, vmax, wmax)
+        self._f, self._n = LWk.f_cmd, n
+        self._step = _compiled(cl.step_outside, (*self._args, 0, 0.0, *self._rest))
+        return self._measurement()
+
+    def step(self, wrench) -> tuple[Measurement, str]:
+        """Hold ``wrench`` (6 values, N and N m) over one step; returns the next measurement and
+        the status: ``running``, ``completed`` (the scenario's duration is flown) or ``diverged``."""
+        if self.loop is None or self.status != RUNNING:
+            raise RuntimeError("call reset() first (and again after the run ended)")
+        try:
+            self._f[:] = wrench
+        except (ValueError, TypeError):
+            raise ValueError(f"a law must return 6 values Fx, Fy, Fz, Mx, My, Mz; got {wrench!r}") from None
+        self.heading, code = self._step(*self._args, self.k, self.heading, *self._rest)
+        if code == 2:
+            raise ValueError(f"a law must return 6 finite values Fx, Fy, Fz, Mx, My, Mz; got {wrench!r}")
+        if code == 1:
+            self.status = DIVERGED
+            self.k += 1
+        elif self.k == self._n:
+            self.status = COMPLETED
+        else:
+            self.k += 1
+        return self._measurement(), self.status
+
+    def _measurement(self) -> Measurement:
+        LWk = self.loop.args[11]
+        return Measurement(float(self.loop.t[self.k]), LWk.x_hat, LWk.eta_hat, LWk.wind_hat, LWk.eta_d, LWk.eta_d_dot,
+                           LWk.eta_d_ddot)
+
+    def result(self) -> xr.Dataset:
+        """The labelled result of what was flown so far (as :func:`airshipsim.simulate`)."""
+        loop, done = self.loop, self.k
+        message = divergence_message(loop.t[done], loop.record.X[done]) if self.status == DIVERGED else (
+            "completed" if self.status == COMPLETED else f"stopped at t = {loop.t[done]:.2f} s by the caller")
+        return labelled_result(loop.scenario, self.label, loop.airship, loop.t[: done + 1], loop.wind[: done + 1, 0:3],
+                               loop.record, done, loop.mode, message)
+
+
+def _compiled(dispatcher, args):
+    """The compiled entry point of ``dispatcher`` for these arguments (compiled or loaded from the
+    cache once): calling it skips Numba's per-call type dispatch, about 24 us of a step's 42 with
+    the loop's twenty arguments."""
+    return dispatcher.compile(tuple(numba.typeof(a) for a in args))
+
+
+def fly_law(scenario: Scenario, law) -> xr.Dataset:
+    """Fly ``law(t, m)`` (a Python callable returning the 6 wrench values) through the step API."""
+    sim = Simulator(scenario, label=getattr(law, "__name__", "user"))
+    m = sim.reset()
+    status = RUNNING
+    while status == RUNNING:
+        m, status = sim.step(law(m.t, m))
+    return sim.result()

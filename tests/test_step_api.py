@@ -1,0 +1,110 @@
+"""The step API and your own law: a control period at a time from Python (sim/stepper.py)."""
+
+import math
+
+import numba
+import numpy as np
+import pytest
+
+import airshipsim
+from airshipsim.io.errors import InputError
+from airshipsim.model.airship import load_airship
+from airshipsim.sim import closed_loop as cl
+from airshipsim.sim.scenario import load_scenario
+from airshipsim.sim.stepper import COMPLETED, DIVERGED, Simulator
+
+
+@numba.njit
+def _paper_law(Pc, G, LWk, LW):
+    cl.unified_law(Pc, G, LWk, LW)
+
+
+def test_the_paper_law_flown_from_outside_is_the_built_in_flight_bit_for_bit():
+    """The step API adds nothing and loses nothing: the same law, stepped from Python, gives the
+    very same record as the compiled loop (same seed, sensors, estimator, lag, saturation)."""
+    scenario = load_scenario("positioning-actual", {"simulation.duration": 20.0})
+    inside = airshipsim.simulate(scenario, controller="bsmc")
+    sim = Simulator(scenario, label="bsmc")
+    m, status = sim.reset(), "running"
+    Pc, G, LWk, LW = sim.loop.args[1], sim.loop.args[2], sim.loop.args[11], sim.loop.args[12]
+    while status == "running":
+        _paper_law(Pc, G, LWk, LW)
+        m, status = sim.step(LWk.f_cmd.copy())
+    outside = sim.result()
+    assert status == COMPLETED
+    for name in ("N", "E", "D", "force", "force_cmd", "wind_est", "lyapunov"):
+        np.testing.assert_array_equal(outside[name].values, inside[name].values)
+
+
+def pd_law(t, m):
+    """A cascaded PD of the tutorial: NED position error to a body-axis force, attitude held level."""
+    q0, q1, q2, q3 = m.eta_hat[3:7]
+    S = np.array([[q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2 * (q1 * q2 + q0 * q3), 2 * (q1 * q3 - q0 * q2)],
+                  [2 * (q1 * q2 - q0 * q3), q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3, 2 * (q2 * q3 + q0 * q1)],
+                  [2 * (q1 * q3 + q0 * q2), 2 * (q2 * q3 - q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3]])
+    v_ground = S.T @ m.x_hat[:3] + m.wind_hat
+    force = S @ (-8.0 * (m.eta_hat[:3] - m.eta_d[:3]) - 40.0 * (v_ground - m.eta_d_dot[:3]))
+    phi = math.atan2(2 * (q0 * q1 + q2 * q3), 1 - 2 * (q1 * q1 + q2 * q2))
+    theta = math.asin(max(-1.0, min(1.0, 2 * (q0 * q2 - q3 * q1))))
+    psi = math.atan2(2 * (q0 * q3 + q1 * q2), 1 - 2 * (q2 * q2 + q3 * q3))
+    yaw_error = (psi - 2 * math.atan2(m.eta_d[6], m.eta_d[3]) + math.pi) % (2 * math.pi) - math.pi
+    p, q, r = m.x_hat[3:6]
+    return [*force, -20.0 * phi - 40.0 * p, -200.0 * theta - 400.0 * q, -60.0 * yaw_error - 200.0 * r]
+
+
+def test_a_python_law_flies_the_positioning_through_the_scenarios_actuation():
+    ds = airshipsim.simulate("positioning-actual", controller=pd_law)
+    assert ds.attrs["status"] == "completed" and ds.attrs["controller"] == "pd_law"
+    distance = np.hypot(ds.N.values, ds.E.values)
+    assert distance[0] > 70.0 and distance[-1] < 4.0  # from 71 m away to the 2.5 m circle
+    limits = load_airship().params.wrench_max
+    assert np.all(np.abs(ds.force.values) <= limits + 1e-9)  # saturated like the paper's law
+    assert np.abs(ds.force_cmd.values[:, 0]).max() > limits[0]  # it asked for more
+
+
+def test_a_diverging_law_stops_with_the_time_and_keeps_the_flight():
+    ds = airshipsim.simulate("positioning-actual", controller=lambda t, m: [0.0, 0.0, 0.0, 0.0, 0.0, 1e6],
+                             configuration__saturation=False)  # an unlimited yaw moment spins the airship up
+    assert ds.attrs["status"] == DIVERGED and "diverged at t = " in ds.attrs["message"]
+    assert 0 < len(ds.time) < 12001 and np.isfinite(ds.N.values).all()
+
+
+def test_the_step_api_refuses_bad_wrenches_and_steps_after_the_end():
+    sim = Simulator(load_scenario("velocity-tracking", {"simulation.duration": 0.05}))
+    sim.reset()
+    with pytest.raises(ValueError, match="6 values"):
+        sim.step([1.0, 2.0])
+    with pytest.raises(ValueError, match="finite"):
+        sim.step([0.0, 0.0, math.nan, 0.0, 0.0, 0.0])
+    status = "running"
+    while status == "running":
+        _, status = sim.step(np.zeros(6))
+    assert status == COMPLETED and len(sim.result().time) == 6
+    with pytest.raises(RuntimeError, match="reset"):
+        sim.step(np.zeros(6))
+    with pytest.raises(InputError, match="configuration.control"):
+        Simulator(load_scenario("positioning-ideal")).reset()
+
+
+def test_reset_draws_the_seed_s_turbulence():
+    sim = Simulator(load_scenario("positioning-actual", {"simulation.duration": 2.0}))
+    runs = []
+    for seed in (4, 4, 5):
+        sim.reset(seed=seed)
+        status = "running"
+        while status == "running":
+            _, status = sim.step(np.zeros(6))
+        runs.append(sim.result())
+    assert runs[0].equals(runs[1]) and not np.array_equal(runs[0].wind.values, runs[2].wind.values)
+
+
+def test_the_tutorial_law_in_the_docs_runs_and_reaches_the_target():
+    """The snippet of docs/control.md ("Your own law") runs as written."""
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "control.md").read_text()
+    snippet = text.split("## Your own law, and the step API", 1)[1].split("```python", 1)[1].split("```", 1)[0]
+    namespace = {}
+    exec(compile(snippet, "docs/control.md", "exec"), namespace)
+    ds = namespace["ds"]
+    assert np.hypot(ds.N.values[-1], ds.E.values[-1]) < 4.0 and airshipsim.Simulator is Simulator
