@@ -108,3 +108,16 @@ def test_the_tutorial_law_in_the_docs_runs_and_reaches_the_target():
     exec(compile(snippet, "docs/control.md", "exec"), namespace)
     ds = namespace["ds"]
     assert np.hypot(ds.N.values[-1], ds.E.values[-1]) < 4.0 and airshipsim.Simulator is Simulator
+
+
+def test_a_batch_member_is_the_run_of_its_seed_and_members_stack():
+    """Prepared once, drawn per seed: each member is bit for bit the single run of its seed."""
+    scenario = load_scenario("positioning-actual", {"simulation.duration": 10.0})
+    stacked = airshipsim.batch(scenario, controller="smc", seeds=[3, 8])
+    assert stacked.sizes["member"] == 2 and list(stacked.seed.values) == [3, 8]
+    for i, seed in enumerate((3, 8)):
+        single = airshipsim.simulate(scenario, controller="smc", seed=seed)
+        for name in ("N", "force", "wind", "lyapunov"):
+            np.testing.assert_array_equal(stacked[name].values[i], single[name].values)
+    assert list(stacked.status.values) == ["completed", "completed"]
+    assert not np.array_equal(stacked.N.values[0], stacked.N.values[1])

@@ -16,7 +16,7 @@ from airshipsim.model.airship import Airship, load_airship  # noqa: E402
 from airshipsim.analysis.trim import trim  # noqa: E402
 from airshipsim.analysis.linearize import linearize  # noqa: E402
 from airshipsim.sim.scenario import load_scenario  # noqa: E402
-from airshipsim.sim.simulate import simulate  # noqa: E402
+from airshipsim.sim.simulate import batch, simulate  # noqa: E402
 from airshipsim.sim.stepper import Simulator  # noqa: E402
 
-__all__ = ["Airship", "load_airship", "trim", "linearize", "load_scenario", "simulate", "Simulator", "__version__"]
+__all__ = ["Airship", "load_airship", "trim", "linearize", "load_scenario", "simulate", "batch", "Simulator", "__version__"]

@@ -42,21 +42,52 @@ def simulate(scenario, controller="bsmc", config: str | None = None, seed: int |
     ``config`` (``ideal`` or ``actual``) and ``seed`` override the scenario's; further keyword
     overrides use ``__`` for the dots of a key path: ``wind__speed=3.0``.
     """
-    dotted = {key.replace("__", "."): value for key, value in overrides.items()}
+    scenario = resolve_scenario(scenario, config, seed, overrides)
+    if callable(controller):
+        from airshipsim.sim.stepper import fly_law
+
+        return fly_law(scenario, controller)
+    return run(scenario, controller)
+
+
+def resolve_scenario(scenario, config=None, seed=None, overrides=None) -> Scenario:
+    """A bundled name, TOML path or :class:`Scenario` with ``config``, ``seed`` and ``__``-keyed overrides."""
+    dotted = {key.replace("__", "."): value for key, value in (overrides or {}).items()}
     if config is not None:
         dotted["config"] = config
     if seed is not None:
         dotted["simulation.seed"] = seed
     if isinstance(scenario, Scenario):
         data = apply_overrides(scenario.model_dump(exclude_none=True), dotted, scenario.name)
-        scenario = validate(Scenario, data, scenario.name)
-    else:
-        scenario = load_scenario(scenario, dotted)
-    if callable(controller):
-        from airshipsim.sim.stepper import fly_law
+        return validate(Scenario, data, scenario.name)
+    return load_scenario(scenario, dotted)
 
-        return fly_law(scenario, controller)
-    return run(scenario, controller)
+
+def batch(scenario, controller: str = "bsmc", seeds=range(1, 11), config: str | None = None,
+          **overrides) -> xr.Dataset:
+    """Fly the scenario once per seed: what no seed changes (airship, gains, reference, actuation)
+    is prepared once, then each member draws its wind, turbulence and noise and flies.  The
+    results are stacked on a ``member`` dimension (coordinate ``seed``); ``status`` and
+    ``message`` are per member, and a member that diverged is NaN after its end."""
+    prep = prepare(resolve_scenario(scenario, config, None, overrides), controller)
+    seeds = [int(s) for s in seeds]
+    members = [fly_loop(draw(prep, s)) for s in seeds]
+    return _stack(members, seeds)
+
+
+def _stack(members: list, seeds: list) -> xr.Dataset:
+    """Members on a ``member`` dimension, on the longest member's time (NaN after a shorter end)."""
+    longest = max(members, key=lambda m: m.sizes["time"])
+    data = {}
+    for name, var in longest.data_vars.items():
+        values = np.full((len(members), *var.shape), np.nan)
+        for i, member in enumerate(members):
+            values[i, : member.sizes["time"]] = member[name].values
+        data[name] = (("member", *var.dims), values, var.attrs)
+    attrs = {k: v for k, v in longest.attrs.items() if all(m.attrs.get(k) == v for m in members)}
+    stacked = xr.Dataset(data, coords={**longest.coords, "seed": ("member", seeds)}, attrs=attrs)
+    return stacked.assign(status=("member", [m.attrs["status"] for m in members]),
+                          message=("member", [m.attrs["message"] for m in members]))
 
 
 @dataclass
@@ -81,8 +112,27 @@ class Loop:
         return cl.fly_closed_loop(P, Pc, G, mission, sensing, act, self.X0.copy(), *rest)
 
 
-def build_loop(scenario: Scenario, controller: str) -> Loop:
-    """Draw the state-independent inputs (wind, noise, references) and allocate the loop's arrays."""
+@dataclass
+class Prepared:
+    """What a scenario flown with a controller needs that does not depend on the seed: the airship,
+    the law's model and gains, the configuration, the sampled reference, the actuation."""
+
+    scenario: Scenario
+    controller: str
+    airship: object
+    P: object
+    Pc: object
+    cfg: dict
+    dt: float
+    n: int
+    t: np.ndarray
+    mission: object
+    G: object
+    act: object
+
+
+def prepare(scenario: Scenario, controller: str) -> Prepared:
+    """Build, once, everything of the scenario that no seed changes (see :func:`draw`)."""
     airship = load_airship(scenario.airship, scenario.airship_changes)
     P = airship.plant()
     cfg = scenario.resolved_configuration()
@@ -92,12 +142,24 @@ def build_loop(scenario: Scenario, controller: str) -> Loop:
     dt = scenario.simulation.dt
     n = int(round(scenario.simulation.duration / dt))
     _check_size(scenario, n)
-    t = dt * np.arange(n + 1)
-    streams = np.random.default_rng(scenario.simulation.seed).spawn(2)
-    mission = _mission(scenario, dt, n, airship)
-    wind = _wind(scenario, mission, t, dt, streams[0])
     G = law_gains(_gains(scenario, cfg), controller, scenario.controller.reference_acceleration)
-    act = _actuation(P, scenario, cfg, dt)
+    return Prepared(scenario, controller, airship, P, _law_model(P, airship, scenario), cfg, dt, n,
+                    dt * np.arange(n + 1), _mission(scenario, dt, n, airship), G, _actuation(P, scenario, cfg, dt))
+
+
+def build_loop(scenario: Scenario, controller: str) -> Loop:
+    """The loop of a scenario with its own seed: :func:`prepare`, then :func:`draw`."""
+    return draw(prepare(scenario, controller), scenario.simulation.seed)
+
+
+def draw(prep: Prepared, seed: int) -> Loop:
+    """Draw the seed's wind, turbulence and sensor noise and allocate the loop's arrays."""
+    scenario = prep.scenario
+    if seed != scenario.simulation.seed:
+        scenario = scenario.model_copy(update={"simulation": scenario.simulation.model_copy(update={"seed": seed})})
+    airship, P, cfg, dt, n, t, mission, act = prep.airship, prep.P, prep.cfg, prep.dt, prep.n, prep.t, prep.mission, prep.act
+    streams = np.random.default_rng(seed).spawn(2)
+    wind = _wind(scenario, mission, t, dt, streams[0])
     ini = scenario.initial
     X0 = initial_state(ini.north, ini.east, ini.altitude, math.radians(ini.roll_deg), math.radians(ini.pitch_deg),
                        math.radians(ini.yaw_deg), ini.ground_velocity, wind_ned=wind[0, 0:3])
@@ -107,15 +169,20 @@ def build_loop(scenario: Scenario, controller: str) -> Loop:
     if scenario.estimator.initial == "mean-wind":
         LWk.w_est[:] = MeanWind(scenario.wind.speed, scenario.wind.from_deg).sample(t[:1])[0]
     LWk.crab_wind[:] = LWk.w_est if cfg["estimator"] else wind[0, 0:3]
-    args = (P, _law_model(P, airship, scenario), G, mission, _sensing(scenario, cfg, dt, n, streams[1]),
+    args = (P, prep.Pc, prep.G, mission, _sensing(scenario, cfg, dt, n, streams[1]),
             act, wind, dt, n, rec, make_workspace(), LWk, make_law_work(), make_filter_work(), make_allocation_work(),
             MAX_AIRSPEED, MAX_RATE)
-    return Loop(scenario, controller, cfg, airship, t, wind, args, X0, rec, act.mode)
+    return Loop(scenario, prep.controller, cfg, airship, t, wind, args, X0, rec, act.mode)
 
 
 def run(scenario: Scenario, controller: str) -> xr.Dataset:
     """Fly a validated scenario with a controller and label the result."""
-    loop = build_loop(scenario, controller)
+    return fly_loop(build_loop(scenario, controller))
+
+
+def fly_loop(loop: Loop) -> xr.Dataset:
+    """Fly a drawn loop and label the result."""
+    scenario, controller = loop.scenario, loop.controller
     done = loop.fly()
     n = len(loop.t) - 1
     message = "completed" if done == n else divergence_message(loop.t[done], loop.record.X[done])
