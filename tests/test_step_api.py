@@ -121,3 +121,46 @@ def test_a_batch_member_is_the_run_of_its_seed_and_members_stack():
             np.testing.assert_array_equal(stacked[name].values[i], single[name].values)
     assert list(stacked.status.values) == ["completed", "completed"]
     assert not np.array_equal(stacked.N.values[0], stacked.N.values[1])
+
+
+def test_the_pid_baseline_flies_every_bundled_scenario_with_its_default_gains():
+    """``controller="pid"``: positioning ends on the circle, the wind shift is rejected, the
+    velocity is tracked, the 3-D mission stays near its path (the ideal preset is flown sampled)."""
+    from scipy.spatial import cKDTree
+
+    from airshipsim.sim.scenario import bundled_scenarios
+
+    limits = load_airship().params.wrench_max
+    for name in sorted(bundled_scenarios()):
+        ds = airshipsim.simulate(name, controller="pid")
+        assert ds.attrs["status"] == COMPLETED and ds.attrs["controller"] == "pid", name
+        if ds.attrs["config"] == "actual":
+            assert np.all(np.abs(ds.force.values) <= limits + 1e-9), name
+        if name.startswith("positioning") or name == "windshift":
+            assert np.hypot(ds.N.values[-1], ds.E.values[-1]) < 3.5, name  # the 2.5 m circle + 1 m
+        elif name == "velocity-tracking":
+            error = np.linalg.norm(ds.v_ground.values - ds.v_ref.values, axis=1)
+            assert error[-500:].mean() < 0.5, name
+        else:
+            path = np.column_stack([ds.N_ref.values, ds.E_ref.values, ds.D_ref.values])
+            distance, _ = cKDTree(path).query(np.column_stack([ds.N.values, ds.E.values, ds.D.values]))
+            assert np.sqrt(np.mean(distance**2)) < 20.0, name
+
+
+def test_the_pid_velocity_loop_and_its_anti_windup():
+    from airshipsim.control.pid import PIDLaw
+    from airshipsim.sim.scenario import PIDGains
+    from airshipsim.sim.stepper import Measurement
+
+    g = PIDGains()
+    law = PIDLaw(g, 0.01)
+    level = np.array([0.0, 0.0, -50.0, 1.0, 0.0, 0.0, 0.0])
+    m = Measurement(0.0, np.array([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]), level, np.zeros(3), level.copy(), np.zeros(7),
+                    np.zeros(7))
+    f = law(0.0, m)  # at the reference, moving north at 1 m/s in calm air, nose north
+    assert f[0] == pytest.approx(-g.velocity_gain * 1.0 - g.velocity_integral * 0.01) and abs(f[1]) < 1e-12
+    for _ in range(100_000):
+        law(0.0, m)
+    assert np.abs(law.integral).max() * g.velocity_integral == pytest.approx(g.integral_limit)  # bounded
+    far = m._replace(eta_d=np.array([1000.0, 0.0, -50.0, 1.0, 0.0, 0.0, 0.0]))
+    assert np.hypot(*law.velocity_command(far)[:2]) == pytest.approx(g.max_speed)

@@ -48,6 +48,21 @@ class ModelError(Strict):
     aerodynamics_scale: float = Field(default=1.0, gt=0, description="factor on the law's F_a1")
 
 
+class PIDGains(Strict):
+    """The cascaded PID baseline's gains (control/pid.py); the defaults fly every bundled scenario."""
+
+    position_gain: float = Field(default=0.2, ge=0, description="1/s, position error to velocity command")
+    max_speed: float = Field(default=5.0, gt=0, description="m/s, horizontal velocity command limit")
+    max_climb: float = Field(default=1.0, gt=0, description="m/s, vertical velocity command limit")
+    velocity_gain: float = Field(default=40.0, ge=0, description="N s/m, velocity error to force")
+    velocity_integral: float = Field(default=4.0, ge=0, description="N/m, integral of the velocity error")
+    integral_limit: float = Field(default=30.0, ge=0, description="N, the integral term's bound (anti-windup)")
+    attitude_gain: list[float] = Field(default_factory=lambda: [20.0, 200.0, 60.0], min_length=3, max_length=3,
+                                       description="N m/rad on roll, pitch, yaw error")
+    rate_gain: list[float] = Field(default_factory=lambda: [40.0, 400.0, 200.0], min_length=3, max_length=3,
+                                   description="N m s/rad on p, q, r")
+
+
 class Controller(Strict):
     K1: list[float] = Field(default_factory=lambda: [0.2] * 7, min_length=7, max_length=7)
     Lambda1: list[float] = Field(default_factory=lambda: [0.05] * 3 + [0.2] * 4, min_length=7, max_length=7)
@@ -58,6 +73,7 @@ class Controller(Strict):
     rho0: float = Field(default=0.1, ge=0)
     reference_acceleration: bool = True
     model_error: ModelError = ModelError()
+    pid: PIDGains = PIDGains()
 
     _broadcast = field_validator("K1", "Lambda1", "Lambda2", "Lambda_s", mode="before")(_seven)
 

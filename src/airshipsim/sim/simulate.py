@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from airshipsim.control.baselines import BASELINES
 from airshipsim.control.framework import Gains, SwitchingLaw, law_gains
 from airshipsim.control.airship_law import make_law_work
 from airshipsim.guidance.mission import MissionGeometry, mission_3d
@@ -43,11 +44,21 @@ def simulate(scenario, controller="bsmc", config: str | None = None, seed: int |
     overrides use ``__`` for the dots of a key path: ``wind__speed=3.0``.
     """
     scenario = resolve_scenario(scenario, config, seed, overrides)
-    if callable(controller):
+    if callable(controller) or controller in BASELINES:
         from airshipsim.sim.stepper import fly_law
 
-        return fly_law(scenario, controller)
+        scenario = sampled(scenario)
+        return fly_law(scenario, controller if callable(controller) else BASELINES[controller](scenario))
     return run(scenario, controller)
+
+
+def sampled(scenario: Scenario) -> Scenario:
+    """The scenario with a law from outside the loop: sampled (the ideal preset's continuous law is
+    the paper's, evaluated at each RK4 stage); the recorded scenario says so."""
+    if scenario.resolved_configuration()["control"] != "continuous":
+        return scenario
+    configuration = scenario.configuration.model_copy(update={"control": "sampled"})
+    return scenario.model_copy(update={"configuration": configuration})
 
 
 def resolve_scenario(scenario, config=None, seed=None, overrides=None) -> Scenario:
