@@ -123,17 +123,19 @@ def test_a_batch_member_is_the_run_of_its_seed_and_members_stack():
     assert not np.array_equal(stacked.N.values[0], stacked.N.values[1])
 
 
-def test_the_pid_baseline_flies_every_bundled_scenario_with_its_default_gains():
-    """``controller="pid"``: positioning ends on the circle, the wind shift is rejected, the
-    velocity is tracked, the 3-D mission stays near its path (the ideal preset is flown sampled)."""
+@pytest.mark.parametrize("baseline", ["pid", "lqr"])
+def test_each_baseline_flies_every_bundled_scenario_with_its_default_gains(baseline):
+    """``controller="pid"`` or ``"lqr"``: positioning ends on the circle, the wind shift is
+    rejected, the velocity is tracked, the 3-D mission stays near its path (the ideal preset is
+    flown sampled)."""
     from scipy.spatial import cKDTree
 
     from airshipsim.sim.scenario import bundled_scenarios
 
     limits = load_airship().params.wrench_max
     for name in sorted(bundled_scenarios()):
-        ds = airshipsim.simulate(name, controller="pid")
-        assert ds.attrs["status"] == COMPLETED and ds.attrs["controller"] == "pid", name
+        ds = airshipsim.simulate(name, controller=baseline)
+        assert ds.attrs["status"] == COMPLETED and ds.attrs["controller"] == baseline, name
         if ds.attrs["config"] == "actual":
             assert np.all(np.abs(ds.force.values) <= limits + 1e-9), name
         if name.startswith("positioning") or name == "windshift":
@@ -164,3 +166,19 @@ def test_the_pid_velocity_loop_and_its_anti_windup():
     assert np.abs(law.integral).max() * g.velocity_integral == pytest.approx(g.integral_limit)  # bounded
     far = m._replace(eta_d=np.array([1000.0, 0.0, -50.0, 1.0, 0.0, 0.0, 0.0]))
     assert np.hypot(*law.velocity_command(far)[:2]) == pytest.approx(g.max_speed)
+
+
+def test_the_lqr_schedule_stabilises_the_linearised_airship_at_every_airspeed(airship):
+    """Each gain of the schedule makes ``A - B K`` of its own linearisation stable."""
+    from airshipsim.analysis.linearize import linearize
+    from airshipsim.control.lqr import schedule
+    from airshipsim.sim.scenario import LQRWeights
+
+    weights = LQRWeights()
+    speeds, K, f_trim = schedule(airship, weights)
+    assert K.shape == (len(weights.airspeeds), 6, 12) and f_trim.shape == (len(weights.airspeeds), 6)
+    for V, gain in zip(speeds, K):
+        system = linearize(airspeed=V, airship=airship)
+        open_loop = np.linalg.eigvals(system.A).real.max()
+        closed_loop = np.linalg.eigvals(system.A - system.B @ gain).real.max()
+        assert open_loop >= -1e-9 and closed_loop < -1e-3, V  # position integrates: not stable alone

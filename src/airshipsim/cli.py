@@ -195,8 +195,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     simulate = sub.add_parser("simulate", help="fly a scenario with a controller and write the result (NetCDF)")
     simulate.add_argument("scenario", help="a bundled scenario name (see 'airshipsim scenarios') or a TOML file")
-    simulate.add_argument("--controller", choices=("bs", "smc", "bsmc", "bsmc1", "pid"), default="bsmc",
-                          help="the paper's laws, or the cascaded PID baseline (gains: [controller.pid])")
+    simulate.add_argument("--controller", choices=("bs", "smc", "bsmc", "bsmc1", "pid", "lqr"),
+                          default="bsmc", help="the paper's laws, or the baselines: cascaded PID ([controller.pid]) "
+                          "and gain-scheduled LQR ([controller.lqr])")
     simulate.add_argument("--config", choices=("ideal", "actual"), help="override the scenario's configuration")
     simulate.add_argument("--seed", type=number(int, 0), help="override the scenario's seed")
     simulate.add_argument("--set", action="append", metavar="KEY=VALUE",

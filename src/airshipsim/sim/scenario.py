@@ -63,6 +63,24 @@ class PIDGains(Strict):
                                    description="N m s/rad on p, q, r")
 
 
+class LQRWeights(Strict):
+    """The LQR baseline's schedule and Bryson weights (control/lqr.py)."""
+
+    airspeeds: list[float] = Field(default_factory=lambda: [0.0, 2.0, 4.0, 6.0, 8.0], min_length=1,
+                                   description="m/s, the trim airspeeds of the gain schedule")
+    max_velocity_error: float = Field(default=1.0, gt=0, description="m/s, Bryson's largest velocity error")
+    max_rate_error: float = Field(default=0.2, gt=0, description="rad/s")
+    max_position_error: float = Field(default=5.0, gt=0, description="m")
+    max_angle_error: float = Field(default=0.2, gt=0, description="rad")
+
+    @field_validator("airspeeds")
+    @classmethod
+    def _non_negative(cls, value):
+        if any(v < 0 for v in value):
+            raise ValueError("trim airspeeds must be non-negative")
+        return value
+
+
 class Controller(Strict):
     K1: list[float] = Field(default_factory=lambda: [0.2] * 7, min_length=7, max_length=7)
     Lambda1: list[float] = Field(default_factory=lambda: [0.05] * 3 + [0.2] * 4, min_length=7, max_length=7)
@@ -74,6 +92,7 @@ class Controller(Strict):
     reference_acceleration: bool = True
     model_error: ModelError = ModelError()
     pid: PIDGains = PIDGains()
+    lqr: LQRWeights = LQRWeights()
 
     _broadcast = field_validator("K1", "Lambda1", "Lambda2", "Lambda_s", mode="before")(_seven)
 
