@@ -47,3 +47,13 @@ def test_coefficient_table_csv_has_every_part_and_angle_and_the_symmetries(tmp_p
             hull, fins = float(table["hull", a, 6.0][c]), float(table["fins", a, 6.0][c])
             assert float(table["total", a, 6.0][c]) == pytest.approx(hull + fins, abs=1e-12)
     assert main(["airship", "--coefficients", "--airspeed", "0"]) == 2
+
+
+def test_the_package_and_the_command_line_import_lazily():
+    """``import airshipsim`` and the CLI's parser load no Numba, SciPy or python-control (so
+    ``airshipsim --help`` answers at once); using a public name loads what it needs."""
+    code = ("import sys, airshipsim, airshipsim.cli; airshipsim.cli.build_parser(); "
+            "heavy = {'numba', 'scipy', 'control', 'xarray', 'matplotlib'} & set(sys.modules); "
+            "assert not heavy, heavy; airshipsim.simulate; assert 'numba' in sys.modules; "
+            "assert airshipsim.sim.scenario.bundled_scenarios()")
+    subprocess.run([sys.executable, "-c", code], check=True)

@@ -13,7 +13,7 @@ import xarray as xr
 
 from airshipsim.model.airship import load_airship
 from airshipsim.plots import figures as F
-from airshipsim.reproduce.cases import CONTROLLERS, Draw, all_cases, draw_cases, turbulent_groups
+from airshipsim.reproduce.cases import CONTROLLERS, FIGURE_ONLY, Draw, all_cases, draw_cases, turbulent_groups
 from airshipsim.reproduce.claims import evaluate_group
 from airshipsim.reproduce import main
 from airshipsim.reproduce.main import DEFAULT_SEEDS, QUICK_SEEDS, median_seed, seed_bands
@@ -41,7 +41,9 @@ def test_every_output_is_written(quick):
     metrics = list(csv.DictReader(open(out / "metrics.csv")))
     groups = turbulent_groups(cases)
     deterministic = [c for c in cases if c.group not in groups]
-    assert len(metrics) == len(deterministic) + len(groups) * ((QUICK_SEEDS + 1) * len(CONTROLLERS) + 1)
+    figure_only = [c for c in cases if c.group in groups and c.controller in FIGURE_ONLY]  # median seed only
+    assert len(metrics) == len(deterministic) + len(groups) * (QUICK_SEEDS + 1) * len(CONTROLLERS) + len(figure_only)
+    assert {"actual-pid", "mission-lqr"} <= {r["case"] for r in metrics}
     assert {r["draw"] for r in metrics} == {"deterministic", "calm"} | {f"seed {s}" for s in range(1, QUICK_SEEDS + 1)}
     for column in ("rms_distance_m", "max_distance_m", "final_distance_m", "overshoot_N_m", "overshoot_N_s",
                    "rise_time_s", "settling_time_s", "steady_altitude_error_m", "rms_velocity_error_m_s",

@@ -3,8 +3,12 @@
 The plant follows section II of Vieira, de Paiva, Moriguchi & Carvalho, "Unified Backstepping
 Sliding Mode Framework for Airship Control Design" (eq. ``dinamica:airship:reformulada`` and
 ``final:aceleracao``); see ``docs/model.md`` for the map from each term to the code.
+
+The public names import lazily (PEP 562): ``import airshipsim`` or the command line's ``--help``
+costs no Numba, SciPy or python-control import until a name that needs them is used.
 """
 
+from importlib import import_module
 from importlib.metadata import PackageNotFoundError, version
 
 try:
@@ -12,11 +16,34 @@ try:
 except PackageNotFoundError:  # running from a source tree without installation
     __version__ = "0.0.0+unknown"
 
-from airshipsim.model.airship import Airship, load_airship  # noqa: E402
-from airshipsim.analysis.trim import trim  # noqa: E402
-from airshipsim.analysis.linearize import linearize  # noqa: E402
-from airshipsim.sim.scenario import load_scenario  # noqa: E402
-from airshipsim.sim.simulate import batch, simulate  # noqa: E402
-from airshipsim.sim.stepper import Simulator  # noqa: E402
+_PUBLIC = {
+    "Airship": "airshipsim.model.airship",
+    "load_airship": "airshipsim.model.airship",
+    "trim": "airshipsim.analysis.trim",
+    "linearize": "airshipsim.analysis.linearize",
+    "load_scenario": "airshipsim.sim.scenario",
+    "simulate": "airshipsim.sim.simulate",
+    "batch": "airshipsim.sim.simulate",
+    "Simulator": "airshipsim.sim.stepper",
+}
 
-__all__ = ["Airship", "load_airship", "trim", "linearize", "load_scenario", "simulate", "batch", "Simulator", "__version__"]
+__all__ = [*_PUBLIC, "__version__"]
+
+
+_SUBPACKAGES = {"analysis", "control", "examples", "guidance", "io", "model", "plots", "reproduce", "sim", "wind",
+                "cli", "jit"}
+
+
+def __getattr__(name):
+    if name in _PUBLIC:
+        value = getattr(import_module(_PUBLIC[name]), name)
+    elif name in _SUBPACKAGES:
+        value = import_module(f"airshipsim.{name}")
+    else:
+        raise AttributeError(f"module 'airshipsim' has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(__all__)

@@ -10,7 +10,7 @@ import numpy as np
 from airshipsim.io.outputs import save_figure
 from airshipsim.model.airship import WRENCH_NAMES, load_airship
 from airshipsim.plots.style import COLORS, COLUMN_WIDTH_IN, LABELS, LIMIT_STYLE, figure, trace
-from airshipsim.reproduce.cases import CONTROLLERS, EPSILONS
+from airshipsim.reproduce.cases import BASELINES, CONTROLLERS, EPSILONS
 
 K1_DEFAULT = 0.2
 K1_INCREASED = 2.0
@@ -23,6 +23,15 @@ def _limits():
 
 def _time(ds):
     return ds.time.values
+
+
+def _compared(runs, group):
+    """The paper's three laws and, where flown, the baselines (drawn beside them, dashed)."""
+    return CONTROLLERS + tuple(b for b in BASELINES if f"{group}-{b}" in runs)
+
+
+def _style(controller):
+    return {"ls": "--", "lw": 0.7} if controller in BASELINES else {}
 
 
 def _legend(ax, ncol=4):
@@ -49,16 +58,17 @@ def _mean_wind(ds, after_shift=False):
     return float(wind.get("speed", 0.0)), float(wind.get("from_deg", 0.0))
 
 
-def _wind_arrow(ax, ds, after_shift=False):
-    """An arrow, upper right in axes coordinates, the way the mean wind blows (East right, North up)."""
+def _wind_arrow(ax, ds, after_shift=False, at=(0.85, 0.2)):
+    """An arrow at ``at`` (axes fraction, clear of the data) the way the mean wind blows (East
+    right, North up)."""
     speed, from_deg = _mean_wind(ds, after_shift)
     if speed == 0.0:
         return
     to = np.radians(from_deg + 180.0)
-    dx, dy = 0.07 * np.sin(to), 0.07 * np.cos(to)
-    ax.annotate("", xy=(0.88 + dx, 0.86 + dy), xytext=(0.88 - dx, 0.86 - dy), xycoords="axes fraction",
+    (x, y), dx, dy = at, 0.07 * np.sin(to), 0.07 * np.cos(to)
+    ax.annotate("", xy=(x + dx, y + dy), xytext=(x - dx, y - dy), xycoords="axes fraction",
                 arrowprops=dict(arrowstyle="->", color="0.2", lw=0.8))
-    ax.text(0.88, 0.72, f"wind {speed:g} m/s", transform=ax.transAxes, ha="center", fontsize=5, color="0.2")
+    ax.text(x, y - 0.14, f"wind {speed:g} m/s", transform=ax.transAxes, ha="center", fontsize=5, color="0.2")
 
 
 def _phase_plane(ax, runs, group, k1, zoom=False):
@@ -174,9 +184,9 @@ def ideal_gains(runs):
 
 def actual_path(runs):
     fig, ax = figure(1, 1, 3.0)
-    for c in CONTROLLERS:
+    for c in _compared(runs, "actual"):
         ds = runs[f"actual-{c}"]
-        trace(ax, ds.E.values, ds.N.values, c)
+        trace(ax, ds.E.values, ds.N.values, c, **_style(c))
     ax.add_patch(_circle(runs["actual-bsmc"]))
     ax.set_xlabel("East (m)")
     ax.set_ylabel("North (m)")
@@ -188,10 +198,10 @@ def actual_path(runs):
 
 def actual_responses(runs, bands=None):
     fig, axes = figure(4, 1, 4.4, sharex=True)
-    for c in CONTROLLERS:
+    for c in _compared(runs, "actual"):
         ds = runs[f"actual-{c}"]
         for ax, values in zip(axes, (ds.r.values, ds.airspeed.values, ds.N.values, -ds.D.values)):
-            trace(ax, _time(ds), values, c)
+            trace(ax, _time(ds), values, c, **_style(c))
         for ax, variable, sign in zip(axes[1:], ("airspeed", "N", "D"), (1.0, 1.0, -1.0)):
             _band(ax, bands, f"actual-{c}", variable, c, sign)
     for ax, label in zip(axes, ("r (rad/s)", "V_t (m/s)", "N (m)", "-D (m)")):
@@ -209,9 +219,9 @@ def windshift(runs):
     import tomllib
 
     fig, (path, phase) = figure(1, 2, 2.2)
-    for c in CONTROLLERS:
+    for c in _compared(runs, "windshift"):
         ds = runs[f"windshift-{c}"]
-        trace(path, ds.E.values, ds.N.values, c, lw=0.7)
+        trace(path, ds.E.values, ds.N.values, c, **{"lw": 0.7, **_style(c)})
         shift = ds.sel(time=tomllib.loads(ds.attrs["scenario"])["wind"]["shift"]["time"], method="nearest")
         path.plot(float(shift.E), float(shift.N), "o", ms=3, mfc="none", color=COLORS[c],
                   label="at the shift" if c == CONTROLLERS[-1] else None)
@@ -219,7 +229,7 @@ def windshift(runs):
     path.set_xlabel("East (m)")
     path.set_ylabel("North (m)")
     path.set_aspect("equal", adjustable="datalim")
-    _wind_arrow(path, runs["windshift-bsmc"], after_shift=True)
+    _wind_arrow(path, runs["windshift-bsmc"], after_shift=True, at=(0.88, 0.86))
     _phase_plane(phase, runs, "windshift", K1_DEFAULT)
     fig.legend(*path.get_legend_handles_labels(), loc="outside upper center", ncol=4, frameon=False)
     return fig
@@ -243,9 +253,9 @@ def mission_3d(runs, bands=None):
     ax3.legend(loc="upper right", fontsize=5, frameon=False)
     for row, axis in enumerate(("N", "E", "D")):
         ax = fig.add_axes([0.16, 0.08 + (2 - row) * 0.135, 0.8, 0.115], sharex=fig.axes[1] if row else None)
-        for c in CONTROLLERS:
+        for c in _compared(runs, "mission"):
             d = runs[f"mission-{c}"]
-            trace(ax, _time(d), d[axis].values - d[f"{axis}_ref"].values, c, lw=0.7)
+            trace(ax, _time(d), d[axis].values - d[f"{axis}_ref"].values, c, **{"lw": 0.7, **_style(c)})
             _band(ax, bands, f"mission-{c}", f"{axis}_error", c)
         ax.plot(_time(ds), np.zeros_like(_time(ds)), "k:", lw=0.7)
         ax.set_ylabel(f"{axis} error (m)")
@@ -339,7 +349,8 @@ FIGURES = {
 }
 
 
-BANDED = {"actual-responses", "mission-3d", "mission-air"}  # figures that draw the 5-95 % range across seeds
+BANDED = {"actual-responses", "mission-3d", "mission-air"}
+WITH_BASELINES = {"actual-path", "actual-responses", "windshift", "mission-3d"}  # draw the PID and LQR too  # figures that draw the 5-95 % range across seeds
 
 
 def save_all(runs, folder, bands=None, progress=False):

@@ -5,8 +5,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-COLORS = {"bs": "#1f77b4", "smc": "#d62728", "bsmc": "#2ca02c", "bsmc1": "#9467bd"}
-LABELS = {"bs": "BS", "smc": "SMC", "bsmc": "BSMC", "bsmc1": "BSMC-1"}
+COLORS = {"bs": "#1f77b4", "smc": "#d62728", "bsmc": "#2ca02c", "bsmc1": "#9467bd", "pid": "#7f7f7f",
+          "lqr": "#ff7f0e"}
+LABELS = {"bs": "BS", "smc": "SMC", "bsmc": "BSMC", "bsmc1": "BSMC-1", "pid": "PID", "lqr": "LQR"}
 COLUMN_WIDTH_IN = 3.5  # IEEE single column
 LIMIT_STYLE = dict(color="0.4", lw=0.8, ls="--")
 

@@ -11,6 +11,9 @@ from functools import cache
 
 CONTROLLERS = ("bs", "smc", "bsmc")
 EXTRA = "bsmc1"  # BSMC type 1, an extra column where cheap
+BASELINES = ("pid", "lqr")  # drawn beside the paper's laws where its figures compare controllers, never in a claim
+BASELINE_GROUPS = ("actual", "windshift", "mission")
+FIGURE_ONLY = (EXTRA, *BASELINES)  # flown in the median-seed draws only
 EPSILONS = (0.1, 0.5, 1.0)
 INCREASED_LAMBDA1 = [0.25, 0.25, 0.25, 0.2, 0.2, 0.2, 0.2]
 
@@ -40,6 +43,9 @@ def all_cases(quick: bool = False) -> list[Case]:
         cases.append(Case(f"windshift-{c}", "windshift", "windshift", c))
         cases.append(Case(f"mission-{c}", "mission", "mission-3d", c))
         cases.append(Case(f"velocity-{c}", "velocity", "velocity-tracking", c))
+    scenarios = {"actual": "positioning-actual", "windshift": "windshift", "mission": "mission-3d"}
+    for group in BASELINE_GROUPS:
+        cases += [Case(f"{group}-{b}", group, scenarios[group], b) for b in BASELINES]
     for c in ("smc", "bsmc"):
         for eps in EPSILONS:
             cases.append(Case(f"epsilon-{c}-{eps:g}", "epsilon", "positioning-ideal", c,
@@ -92,7 +98,7 @@ def turbulent_groups(cases: list[Case]) -> list[str]:
 
 def draw_cases(cases: list[Case], draw: Draw, overrides: dict | None = None) -> list[Case]:
     """The cases of ``draw`` with its seed or calm wind (and ``overrides``, a sensitivity's)."""
-    chosen = [c for c in cases if draw_group(c) == draw.group and (draw.figure or c.controller != EXTRA
+    chosen = [c for c in cases if draw_group(c) == draw.group and (draw.figure or c.controller not in FIGURE_ONLY
                                                                    or draw.group == DETERMINISTIC)]
     extra = dict(overrides or {})
     if draw.seed is not None:

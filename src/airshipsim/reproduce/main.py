@@ -12,7 +12,7 @@ import numpy as np
 
 from airshipsim.io.outputs import check_output_folder, write_csv
 from airshipsim.jit import COMPILING, is_compiled
-from airshipsim.plots.figures import BANDED, save_all
+from airshipsim.plots.figures import BANDED, WITH_BASELINES, save_all
 from airshipsim.plots.report import write_report
 from airshipsim.reproduce.cases import CONTROLLERS, DETERMINISTIC, Draw, all_cases, draw_cases, turbulent_groups
 from airshipsim.reproduce.claims import CLAIMS
@@ -177,7 +177,9 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
                f"{statistics_s:.1f} s, figures {figures_s:.1f} s.")
     notes = {name: f"Turbulent case: the run of the median seed ({medians[name.split('-')[0]]} of {len(seed_list)})"
              + (f", shaded: the 5 to 95 % range across the {len(seed_list)} seeds" if name in BANDED else "")
-             + "; claims.csv judges every seed." for name in figures if name.split("-")[0] in medians}
+             + "; claims.csv judges every seed."
+             + (" Dashed: the PID and LQR baselines, beside the paper's laws (in no claim)." if name in WITH_BASELINES
+                else "") for name in figures if name.split("-")[0] in medians}
     if sensitivity:
         summary += (f" Sensitivity: {len(SENSITIVITIES)} variants with {len(sensitivity_seeds)} seeds each, "
                     f"{sensitivity_s:.1f} s.")

@@ -56,12 +56,12 @@ def fly_draw(draw: Draw, cases: list[Case], runs_dir: str | None) -> dict:
     from airshipsim.reproduce.claims import evaluate_group
     from airshipsim.reproduce.metrics import run_metrics
     from airshipsim.sim.scenario import load_scenario
-    from airshipsim.sim.simulate import run
+    from airshipsim.sim.simulate import simulate
 
     limits = load_airship().plant().wrench_max
     runs, metrics, series = {}, {}, {}
     for case in cases:
-        result = run(load_scenario(case.scenario, case.overrides), case.controller)
+        result = simulate(load_scenario(case.scenario, case.overrides), controller=case.controller)
         result.attrs.update(case=case.name, group=case.group, label=case.label, draw=draw.label)
         runs[case.name], metrics[case.name] = result, run_metrics(result, limits)
         if draw.seed is not None and not draw.figure:
