@@ -182,3 +182,20 @@ def test_the_lqr_schedule_stabilises_the_linearised_airship_at_every_airspeed(ai
         open_loop = np.linalg.eigvals(system.A).real.max()
         closed_loop = np.linalg.eigvals(system.A - system.B @ gain).real.max()
         assert open_loop >= -1e-9 and closed_loop < -1e-3, V  # position integrates: not stable alone
+
+
+def test_a_result_carries_its_airship_s_limits_and_the_figures_draw_them():
+    """With another airship's limits the saturation and the figures' limit lines follow the run,
+    not the default airship."""
+    from airshipsim.plots import figures as F
+
+    limits = [150.0, 20.0, 35.0, 10.0, 90.0, 90.0]
+    ds = airshipsim.simulate("positioning-actual", simulation__duration=10.0, airship_changes={"wrench_limits": limits})
+    np.testing.assert_array_equal(ds.attrs["wrench_limits"], limits)
+    assert np.abs(ds.force.sel(axis="Fy").values).max() <= 20.0 + 1e-9
+    fig = F.actual_forces({f"actual-{c}": ds for c in ("bs", "smc", "bsmc")})
+    assert np.isclose(np.max(np.abs(fig.axes[1].get_lines()[3].get_ydata())), 20.0)
+    stopped = Simulator(load_scenario("velocity-tracking", {"simulation.duration": 1.0}))
+    stopped.reset()
+    stopped.step(np.zeros(6))
+    assert stopped.result().attrs["status"] == "stopped"

@@ -8,7 +8,7 @@ paper's label and caption.
 import numpy as np
 
 from airshipsim.io.outputs import save_figure
-from airshipsim.model.airship import WRENCH_NAMES, load_airship
+from airshipsim.model.airship import WRENCH_NAMES
 from airshipsim.plots.style import COLORS, COLUMN_WIDTH_IN, LABELS, LIMIT_STYLE, figure, trace
 from airshipsim.reproduce.cases import BASELINES, CONTROLLERS, EPSILONS
 
@@ -17,8 +17,9 @@ K1_INCREASED = 2.0
 ANGLES = ("phi", "theta", "psi", "alpha", "beta")  # drawn in degrees, unwrapped
 
 
-def _limits():
-    return load_airship().plant().wrench_max
+def _limits(ds):
+    """The wrench limits of the airship the run flew (N, N m)."""
+    return np.asarray(ds.attrs["wrench_limits"], dtype=float)
 
 
 def _time(ds):
@@ -153,7 +154,7 @@ def ideal_epsilon(runs):
 
 def _force_panels(runs, group, channels, height, limits=False, controllers=CONTROLLERS):
     fig, axes = figure(len(channels), 1, height, sharex=True)
-    wrench_max = _limits()
+    wrench_max = _limits(runs[f"{group}-{controllers[0]}"])
     for ax, name in zip(np.atleast_1d(axes), channels):
         i = WRENCH_NAMES.index(name)
         for c in controllers:
@@ -269,7 +270,7 @@ def mission_3d(runs, bands=None):
 def _mission_grid(runs, names, labels, height, limits=False):
     """One column per controller (the controllers apart), one row per quantity, rows sharing y."""
     fig, axes = figure(len(names), len(CONTROLLERS), height, sharex=True, sharey="row")
-    wrench_max = _limits()
+    wrench_max = _limits(runs[f"mission-{CONTROLLERS[0]}"])
     for col, c in enumerate(CONTROLLERS):
         ds = runs[f"mission-{c}"]
         axes[0, col].set_title(LABELS[c], color=COLORS[c])

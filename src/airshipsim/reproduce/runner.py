@@ -52,18 +52,16 @@ def _write_run(result: xr.Dataset, path: Path):
 def fly_draw(draw: Draw, cases: list[Case], runs_dir: str | None) -> dict:
     """Fly the cases of one draw; returns ``{"metrics": {case: row}, "claims": {id: (values, margins)},
     "series": {case: band_series}}`` (series of seeded draws only)."""
-    from airshipsim.model.airship import load_airship
     from airshipsim.reproduce.claims import evaluate_group
     from airshipsim.reproduce.metrics import run_metrics
     from airshipsim.sim.scenario import load_scenario
     from airshipsim.sim.simulate import simulate
 
-    limits = load_airship().plant().wrench_max
     runs, metrics, series = {}, {}, {}
     for case in cases:
         result = simulate(load_scenario(case.scenario, case.overrides), controller=case.controller)
         result.attrs.update(case=case.name, group=case.group, label=case.label, draw=draw.label)
-        runs[case.name], metrics[case.name] = result, run_metrics(result, limits)
+        runs[case.name], metrics[case.name] = result, run_metrics(result, result.attrs["wrench_limits"])
         if draw.seed is not None and not draw.figure:
             series[case.name] = band_series(result)
         if runs_dir is not None:

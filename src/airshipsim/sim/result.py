@@ -1,5 +1,7 @@
 """The result of a flight: the compiled loop's record as a labelled ``xarray.Dataset``."""
 
+from enum import Enum
+
 import numpy as np
 import xarray as xr
 
@@ -18,7 +20,16 @@ def _air_data(X):
     return V_t, np.arctan2(w, u), np.arcsin(np.divide(v, V_t, out=np.zeros_like(v), where=V_t > 0))
 
 
-def labelled_result(scenario, controller, airship, t, wind, rec, done, mode, message) -> xr.Dataset:
+class ExitStatus(str, Enum):
+    """How a run ended (the result's ``status`` attribute; ``message`` says more)."""
+
+    COMPLETED = "completed"  # the scenario's duration was flown
+    DIVERGED = "diverged"  # the state left the plant's validity (message: time, variable, value)
+    STOPPED = "stopped"  # a step-API caller stopped before the end
+
+
+def labelled_result(scenario, controller, airship, t, wind, rec, done, mode, message,
+                    status: ExitStatus | None = None) -> xr.Dataset:
     """The record of a flight as an ``xarray.Dataset`` with units, names and attributes (docs/results.md)."""
     k = done + 1
     X = rec.X[:k]
@@ -80,6 +91,6 @@ def labelled_result(scenario, controller, airship, t, wind, rec, done, mode, mes
               "eta": list(ETA_NAMES), "ned": ["N", "E", "D"], "actuators": list(ACTUATOR_NAMES)}
     attrs = {"controller": controller, "config": scenario.config, "seed": scenario.simulation.seed,
              "airshipsim_version": __version__, "scenario": scenario_toml(scenario), "scenario_name": scenario.name,
-             "status": "completed" if message == "completed" else "diverged", "message": message,
-             "airship": airship.name}
+             "status": (status or (ExitStatus.COMPLETED if message == "completed" else ExitStatus.DIVERGED)).value,
+             "message": message, "airship": airship.name, "wrench_limits": [float(v) for v in airship.params.wrench_max]}
     return xr.Dataset(data, coords=coords, attrs=attrs)

@@ -86,6 +86,10 @@ def batch(scenario, controller: str = "bsmc", seeds=range(1, 11), config: str | 
     return _stack(members, seeds)
 
 
+def _same(a, b) -> bool:
+    return bool(np.array_equal(a, b)) if isinstance(a, np.ndarray) or isinstance(b, np.ndarray) else a == b
+
+
 def _stack(members: list, seeds: list) -> xr.Dataset:
     """Members on a ``member`` dimension, on the longest member's time (NaN after a shorter end)."""
     longest = max(members, key=lambda m: m.sizes["time"])
@@ -95,7 +99,7 @@ def _stack(members: list, seeds: list) -> xr.Dataset:
         for i, member in enumerate(members):
             values[i, : member.sizes["time"]] = member[name].values
         data[name] = (("member", *var.dims), values, var.attrs)
-    attrs = {k: v for k, v in longest.attrs.items() if all(m.attrs.get(k) == v for m in members)}
+    attrs = {k: v for k, v in longest.attrs.items() if all(_same(m.attrs.get(k), v) for m in members)}
     stacked = xr.Dataset(data, coords={**longest.coords, "seed": ("member", seeds)}, attrs=attrs)
     return stacked.assign(status=("member", [m.attrs["status"] for m in members]),
                           message=("member", [m.attrs["message"] for m in members]))

@@ -22,10 +22,11 @@ import xarray as xr
 from airshipsim.io.errors import InputError
 from airshipsim.sim import closed_loop as cl
 from airshipsim.sim.open_loop import divergence_message
-from airshipsim.sim.result import labelled_result
+from airshipsim.sim.result import ExitStatus, labelled_result
 from airshipsim.sim.scenario import Scenario
 
-RUNNING, COMPLETED, DIVERGED = "running", "completed", "diverged"
+RUNNING = "running"
+COMPLETED, DIVERGED, STOPPED = ExitStatus.COMPLETED.value, ExitStatus.DIVERGED.value, ExitStatus.STOPPED.value
 
 
 class Measurement(NamedTuple):
@@ -106,8 +107,9 @@ class Simulator:
         loop, done = self.loop, self.k
         message = divergence_message(loop.t[done], loop.record.X[done]) if self.status == DIVERGED else (
             "completed" if self.status == COMPLETED else f"stopped at t = {loop.t[done]:.2f} s by the caller")
+        status = ExitStatus.STOPPED if self.status == RUNNING else ExitStatus(self.status)
         return labelled_result(loop.scenario, self.label, loop.airship, loop.t[: done + 1], loop.wind[: done + 1, 0:3],
-                               loop.record, done, loop.mode, message)
+                               loop.record, done, loop.mode, message, status)
 
 
 def _compiled(dispatcher, args):
