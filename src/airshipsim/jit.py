@@ -66,6 +66,13 @@ def kernel(function):
     return njit(cache=True, _nrt=False)(function)
 
 
+def block(function):
+    """A block of the loop's step (observe, law, advance): compiled like :func:`kernel` and inlined
+    into its caller at Numba's IR level, so that splitting the step costs nothing (called as
+    separate functions, the loop's NamedTuples were passed by value: +1 us a step)."""
+    return njit(cache=True, _nrt=False, inline="always")(function)
+
+
 def entry(function):
     """Compile a loop called from Python (may allocate; keep allocations outside its loop)."""
     return njit(cache=True)(function)

@@ -22,7 +22,7 @@ import numpy as np
 from airshipsim.control.airship_law import airship_law, tracking_errors
 from airshipsim.control.framework import lyapunov_function
 from airshipsim.guidance.positioning import circle_reference
-from airshipsim.jit import entry, kernel
+from airshipsim.jit import block, entry, kernel
 from airshipsim.model.allocation import allocate
 from airshipsim.model.atmosphere import isa_density
 from airshipsim.model.dynamics import air_density, plant_derivative
@@ -351,7 +351,7 @@ def true_lyapunov(P, G, X, Xdot, wind, wind_rate, LWk):
     return lyapunov_function(G, LWk.z1, LWk.z1_dot, LWk.z2, LWk.z2_dot)
 
 
-@kernel
+@block
 def observe(P, mission, sensing, X, wind, dt, k, heading, rec, LWk, FW):
     """Start of step ``k``: record the state, sense, and fill the reference; returns the heading."""
     copy_into(X, rec.X[k])
@@ -362,7 +362,7 @@ def observe(P, mission, sensing, X, wind, dt, k, heading, rec, LWk, FW):
     return reference_at(mission, 2 * k, LWk.eta_hat, heading, LWk)
 
 
-@kernel
+@block
 def unified_law(Pc, G, LWk, LW):
     """The paper's law (Table 2) on what the loop measured: the wrench into ``LWk.f_cmd``."""
     airship_law(Pc, G, LWk.x_hat, LWk.eta_hat, LWk.wind_hat, LWk.eta_d, LWk.eta_d_dot, LWk.eta_d_ddot,
@@ -370,7 +370,7 @@ def unified_law(Pc, G, LWk, LW):
                 LWk.sigma, LW)
 
 
-@kernel
+@block
 def advance(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading, rec, W, LWk, LW, AW, max_airspeed,
             max_rate):
     """End of step ``k``: record what the law asked (``LWk.f_cmd``) and saw, actuate, and integrate
@@ -430,7 +430,7 @@ def closed_loop_step(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading
                             max_airspeed, max_rate)
 
 
-@kernel
+@block
 def errors_for_record(G, LWk):
     """``z1, z2, sigma`` of what the loop measured, for the record of a law that is not the
     paper's (eq. ``imple:1``-``imple:4``)."""
