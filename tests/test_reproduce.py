@@ -12,7 +12,7 @@ import pytest
 import xarray as xr
 
 from airshipsim.model.airship import load_airship
-from airshipsim.plots import figures as F
+from airshipsim.reproduce import figures as F
 from airshipsim.reproduce.cases import CONTROLLERS, FIGURE_ONLY, Draw, all_cases, draw_cases, turbulent_groups
 from airshipsim.reproduce.claims import evaluate_group
 from airshipsim.reproduce import main

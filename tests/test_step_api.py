@@ -150,7 +150,7 @@ def test_each_baseline_flies_every_bundled_scenario_with_its_default_gains(basel
 
 
 def test_the_pid_velocity_loop_and_its_anti_windup():
-    from airshipsim.control.pid import PIDLaw
+    from airshipsim.baselines.pid import PIDLaw
     from airshipsim.sim.scenario import PIDGains
     from airshipsim.sim.stepper import Measurement
 
@@ -171,7 +171,7 @@ def test_the_pid_velocity_loop_and_its_anti_windup():
 def test_the_lqr_schedule_stabilises_the_linearised_airship_at_every_airspeed(airship):
     """Each gain of the schedule makes ``A - B K`` of its own linearisation stable."""
     from airshipsim.analysis.linearize import linearize
-    from airshipsim.control.lqr import schedule
+    from airshipsim.baselines.lqr import schedule
     from airshipsim.sim.scenario import LQRWeights
 
     weights = LQRWeights()
@@ -187,7 +187,7 @@ def test_the_lqr_schedule_stabilises_the_linearised_airship_at_every_airspeed(ai
 def test_a_result_carries_its_airship_s_limits_and_the_figures_draw_them():
     """With another airship's limits the saturation and the figures' limit lines follow the run,
     not the default airship."""
-    from airshipsim.plots import figures as F
+    from airshipsim.reproduce import figures as F
 
     limits = [150.0, 20.0, 35.0, 10.0, 90.0, 90.0]
     ds = airshipsim.simulate("positioning-actual", simulation__duration=10.0, airship_changes={"wrench_limits": limits})

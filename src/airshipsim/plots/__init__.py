@@ -1,1 +1,1 @@
-"""Figures of the paper's section IV and the HTML report (matplotlib, headless Agg)."""
+"""Plot style shared by every figure: a colour per controller, IEEE column sizes, headless Agg."""

@@ -12,8 +12,8 @@ import numpy as np
 
 from airshipsim.io.outputs import check_output_folder, write_csv
 from airshipsim.jit import COMPILING, is_compiled
-from airshipsim.plots.figures import BANDED, WITH_BASELINES, save_all
-from airshipsim.plots.report import write_report
+from airshipsim.reproduce.figures import BANDED, WITH_BASELINES, save_all
+from airshipsim.reproduce.report import write_report
 from airshipsim.reproduce.cases import CONTROLLERS, DETERMINISTIC, Draw, all_cases, draw_cases, turbulent_groups
 from airshipsim.reproduce.claims import CLAIMS
 from airshipsim.reproduce.runner import compile_once, fly_draws, load_runs

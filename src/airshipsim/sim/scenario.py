@@ -49,7 +49,7 @@ class ModelError(Strict):
 
 
 class PIDGains(Strict):
-    """The cascaded PID baseline's gains (control/pid.py); the defaults fly every bundled scenario."""
+    """The cascaded PID baseline's gains (baselines/pid.py); the defaults fly every bundled scenario."""
 
     position_gain: float = Field(default=0.2, ge=0, description="1/s, position error to velocity command")
     max_speed: float = Field(default=5.0, gt=0, description="m/s, horizontal velocity command limit")
@@ -64,7 +64,7 @@ class PIDGains(Strict):
 
 
 class LQRWeights(Strict):
-    """The LQR baseline's schedule and Bryson weights (control/lqr.py)."""
+    """The LQR baseline's schedule and Bryson weights (baselines/lqr.py)."""
 
     airspeeds: list[float] = Field(default_factory=lambda: [0.0, 2.0, 4.0, 6.0, 8.0], min_length=1,
                                    description="m/s, the trim airspeeds of the gain schedule")

@@ -7,11 +7,11 @@ independent streams; the loop itself (``sim/closed_loop.py``) allocates nothing.
 
 import math
 from dataclasses import dataclass
+from importlib import import_module
 
 import numpy as np
 import xarray as xr
 
-from airshipsim.control.baselines import BASELINES
 from airshipsim.control.framework import Gains, SwitchingLaw, law_gains
 from airshipsim.control.airship_law import make_law_work
 from airshipsim.guidance.mission import MissionGeometry, mission_3d
@@ -30,6 +30,10 @@ from airshipsim.wind.estimator import WindFilter, make_filter_work
 
 ALLOCATION_GAMMA = 1e-6
 HEADINGS = {"path": cl.HEADING_PATH, "crab": cl.HEADING_CRAB, "least-crab": cl.HEADING_LEAST_CRAB}
+BASELINES = {  # name -> "module:factory" of a baseline (airshipsim.baselines), imported when flown
+    "pid": "airshipsim.baselines.pid:law",
+    "lqr": "airshipsim.baselines.lqr:law",
+}
 CRAB_WIND_TIME_CONSTANT = 5.0  # s: the crab heading follows the wind estimate low-passed over this time
 
 
@@ -48,8 +52,14 @@ def simulate(scenario, controller="bsmc", config: str | None = None, seed: int |
         from airshipsim.sim.stepper import fly_law
 
         scenario = sampled(scenario)
-        return fly_law(scenario, controller if callable(controller) else BASELINES[controller](scenario))
+        return fly_law(scenario, controller if callable(controller) else baseline(controller, scenario))
     return run(scenario, controller)
+
+
+def baseline(name: str, scenario: Scenario):
+    """The law of the baseline ``name`` (:data:`BASELINES`) for ``scenario``."""
+    module, _, factory = BASELINES[name].partition(":")
+    return getattr(import_module(module), factory)(scenario)
 
 
 def sampled(scenario: Scenario) -> Scenario:

@@ -1,4 +1,4 @@
-"""The figures of section IV, drawn from the runs (``{case name: Dataset}``).
+"""The figures of section IV, drawn from the runs (``{case name: Dataset}``); the paper's figures belong to the reproduction.
 
 Every function returns a :class:`matplotlib.figure.Figure` whose lines carry the data they show
 (the tests read them back); :data:`FIGURES` maps each figure's name to its function, the

@@ -59,3 +59,10 @@ class LQRLaw:
         dx[6:9] = (c * e[0] + s * e[1], -s * e[0] + c * e[1], e[2])
         dx[9:12] = (phi, theta, (psi - psi_d + math.pi) % (2.0 * math.pi) - math.pi)
         return self.f_trim[i] - self.K[i] @ dx
+
+
+def law(scenario) -> LQRLaw:
+    """The registry's factory: an LQR scheduled for the scenario's airship and ``[controller.lqr]``."""
+    from airshipsim.model.airship import load_airship
+
+    return LQRLaw(*schedule(load_airship(scenario.airship, scenario.airship_changes), scenario.controller.lqr))

@@ -48,3 +48,8 @@ class PIDLaw:
         angles = np.array([phi, theta, yaw_error])
         moment = -np.asarray(g.attitude_gain) * angles - np.asarray(g.rate_gain) * m.x_hat[3:6]
         return np.concatenate([force, moment])
+
+
+def law(scenario) -> PIDLaw:
+    """The registry's factory: a PID with the scenario's ``[controller.pid]`` gains."""
+    return PIDLaw(scenario.controller.pid, scenario.simulation.dt)

@@ -6,7 +6,7 @@ import html
 from pathlib import Path
 
 from airshipsim.io.outputs import atomic_output
-from airshipsim.plots.figures import FIGURES
+from airshipsim.reproduce.figures import FIGURES
 
 STYLE = """
 body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; color: #222; line-height: 1.4 }
