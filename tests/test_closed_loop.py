@@ -281,3 +281,14 @@ def test_wind_shift_form_decides_whether_the_step_drags_the_airship():
         jumps[form] = ground, air
     assert jumps["air-mass"][0] > 1.0 and jumps["air-mass"][1] < 0.5
     assert jumps["frozen"][0] < 0.1 and jumps["frozen"][1] > 1.0
+
+
+def test_the_record_keeps_what_the_law_saw(ideal_runs):
+    """Ideal sensing: the law saw the true state; measured sensing: GPS-like errors of tenths of a metre."""
+    ideal = ideal_runs["bsmc"]
+    np.testing.assert_array_equal(ideal.eta_hat.sel(eta="N").values, ideal.N.values)
+    np.testing.assert_allclose(np.linalg.norm(ideal.x_hat.values[:, :3], axis=1), ideal.airspeed.values, atol=1e-12)
+    np.testing.assert_array_equal(ideal.x_hat.sel(body="r").values, ideal.r.values)
+    actual = airshipsim.simulate("positioning-actual", controller="bsmc", simulation__duration=20.0)
+    error = actual.eta_hat.sel(eta="N").values - actual.N.values
+    assert 0.05 < np.sqrt(np.mean(error**2)) < 1.0  # 0.3 m GPS noise, dead-reckoned between fixes

@@ -96,6 +96,8 @@ class Record(NamedTuple):
     u_cmd: np.ndarray  # (n+1, 10)
     u: np.ndarray
     alloc_error: np.ndarray  # (n+1, 6)
+    x_hat: np.ndarray  # (n+1, 6) what the law saw: air-relative velocity and rates
+    eta_hat: np.ndarray  # (n+1, 7) what the law saw: position and attitude
 
 
 class LoopWork(NamedTuple):
@@ -376,6 +378,8 @@ def advance(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading, rec, W,
     """End of step ``k``: record what the law asked (``LWk.f_cmd``) and saw, actuate, and integrate
     the plant over the step.  Returns whether the state diverged."""
     copy_into(LWk.f_cmd, rec.f_cmd[k])
+    copy_into(LWk.x_hat, rec.x_hat[k])
+    copy_into(LWk.eta_hat, rec.eta_hat[k])
     copy_into(LWk.z1, rec.z1[k])
     copy_into(LWk.z2, rec.z2[k])
     copy_into(LWk.sigma, rec.sigma[k])

@@ -73,6 +73,9 @@ def labelled_result(scenario, controller, airship, t, wind, rec, done, mode, mes
         "z1": var(ETA, rec.z1[:k], "m or 1", "backstepping error z1 = eta - eta_d"),
         "z2": var(ETA, rec.z2[:k], "m/s or 1/s", "backstepping error z2 = z1_dot + K1 z1"),
         "sigma": var(ETA, rec.sigma[:k], "m/s or 1/s", "sliding variable of the controller"),
+        "x_hat": var(("time", "body"), rec.x_hat[:k], "m/s or rad/s",
+                     "what the law saw: air-relative velocity u_a, v_a, w_a and rates p, q, r (body axes)"),
+        "eta_hat": var(ETA, rec.eta_hat[:k], "m or 1", "what the law saw: position N, E, D and attitude q0..q3"),
         "wind": var(NED, wind, "m/s", "wind velocity (NED)"),
         "wind_est": var(NED, rec.wind_est[:k], "m/s", "wind used by the controller (Kalman estimate or true)"),
         "wind_est_var": var(NED, rec.P_diag[:k], "m2/s2", "Kalman covariance diagonal of the wind estimate"),
@@ -88,7 +91,8 @@ def labelled_result(scenario, controller, airship, t, wind, rec, done, mode, mes
         data["actuator"] = var(A, rec.u[:k], "rad or N", "actuators after saturation and lag")
         data["allocation_error"] = var(AX, rec.alloc_error[:k], "N or N m", "desired minus allocated wrench")
     coords = {"time": ("time", t, {"units": "s", "long_name": "time"}), "axis": list(WRENCH_NAMES),
-              "eta": list(ETA_NAMES), "ned": ["N", "E", "D"], "actuators": list(ACTUATOR_NAMES)}
+              "eta": list(ETA_NAMES), "ned": ["N", "E", "D"],
+              "body": ["u_a", "v_a", "w_a", "p", "q", "r"], "actuators": list(ACTUATOR_NAMES)}
     attrs = {"controller": controller, "config": scenario.config, "seed": scenario.simulation.seed,
              "airshipsim_version": __version__, "scenario": scenario_toml(scenario), "scenario_name": scenario.name,
              "status": (status or (ExitStatus.COMPLETED if message == "completed" else ExitStatus.DIVERGED)).value,

@@ -246,7 +246,7 @@ def _record_shapes(n, diagnostics=True):
     m = n + 1
     v = m if diagnostics else 0
     return [(m, 13), (m, 6), (m, 6), (m, 7), (m, 7), (m, 7), (v,), (v,), (m, 3), (m, 2), (m, 3), (m, 7), (m, 3),
-            (m, 10), (m, 10), (m, 6)]
+            (m, 10), (m, 10), (m, 6), (m, 6), (m, 7)]
 
 
 def _wind(scenario, mission, t, dt, rng):
