@@ -15,7 +15,6 @@ import os
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 CONTROLLERS = ("bs", "smc", "bsmc")
 
@@ -23,16 +22,14 @@ CONTROLLERS = ("bs", "smc", "bsmc")
 def fly(job):
     """RMS distance to the path (m) and seconds of saturated Fy and Mx of one run."""
     import airshipsim
-    from airshipsim.model.airship import load_airship
+    from airshipsim.reproduce.metrics import distance_to_path
 
     controller, seed, heading, saturation = job
     overrides = {"mission__heading": heading} if heading else {}
     overrides["actuation__saturation"] = saturation
     ds = airshipsim.simulate("mission-3d", controller=controller, config="actual", seed=seed, **overrides)
-    path = np.column_stack([ds.N_ref.values, ds.E_ref.values, ds.D_ref.values])
-    flown = np.column_stack([ds.N.values, ds.E.values, ds.D.values])
-    distance, _ = cKDTree(path).query(flown)
-    limits = load_airship().params.wrench_max
+    distance = distance_to_path(ds)
+    limits = np.asarray(ds.attrs["wrench_limits"])
     dt = float(ds.time.values[1] - ds.time.values[0])
     saturated = (np.abs(ds.force.values) >= 0.999 * limits).sum(axis=0) * dt
     return float(np.sqrt(np.mean(distance**2))), float(saturated[1]), float(saturated[3]), ds.attrs["status"]

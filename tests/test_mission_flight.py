@@ -5,9 +5,9 @@ import math
 
 import numpy as np
 import pytest
-from scipy.spatial import cKDTree
 
 import airshipsim
+from airshipsim.reproduce.metrics import distance_to_path
 from airshipsim.sim import closed_loop as cl
 from airshipsim.sim.integrate import saturate
 from airshipsim.sim.simulate import _priority, sideslip_gain
@@ -40,9 +40,7 @@ def test_attitude_priority_delivers_the_commanded_angular_acceleration(P):
 
 
 def _rms_distance_and_saturation(ds, limits):
-    path = np.column_stack([ds.N_ref.values, ds.E_ref.values, ds.D_ref.values])
-    flown = np.column_stack([ds.N.values, ds.E.values, ds.D.values])
-    distance, _ = cKDTree(path).query(flown)
+    distance = distance_to_path(ds)
     saturated = (np.abs(ds.force.values) >= 0.999 * limits).mean(axis=0)
     return math.sqrt(np.mean(distance**2)), saturated
 

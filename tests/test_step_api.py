@@ -128,8 +128,7 @@ def test_each_baseline_flies_every_bundled_scenario_with_its_default_gains(basel
     """``controller="pid"`` or ``"lqr"``: positioning ends on the circle, the wind shift is
     rejected, the velocity is tracked, the 3-D mission stays near its path (the ideal preset is
     flown sampled)."""
-    from scipy.spatial import cKDTree
-
+    from airshipsim.reproduce.metrics import distance_to_path
     from airshipsim.sim.scenario import bundled_scenarios
 
     limits = load_airship().params.wrench_max
@@ -144,9 +143,7 @@ def test_each_baseline_flies_every_bundled_scenario_with_its_default_gains(basel
             error = np.linalg.norm(ds.v_ground.values - ds.v_ref.values, axis=1)
             assert error[-500:].mean() < 0.5, name
         else:
-            path = np.column_stack([ds.N_ref.values, ds.E_ref.values, ds.D_ref.values])
-            distance, _ = cKDTree(path).query(np.column_stack([ds.N.values, ds.E.values, ds.D.values]))
-            assert np.sqrt(np.mean(distance**2)) < 20.0, name
+            assert np.sqrt(np.mean(distance_to_path(ds)**2)) < 20.0, name
 
 
 def test_the_pid_velocity_loop_and_its_anti_windup():

@@ -25,6 +25,16 @@ def distance_to_reference(ds):
     return np.sqrt(sum((ds[a].values - ds[f"{a}_ref"].values) ** 2 for a in POSITION_AXES))
 
 
+def distance_to_path(ds):
+    """Distance (m) from each flown point to the nearest point of the whole sampled reference path
+    (3-D): how far the airship is from the path, whatever the timing along it."""
+    from scipy.spatial import cKDTree
+
+    path = np.column_stack([ds.N_ref.values, ds.E_ref.values, ds.D_ref.values])
+    distance, _ = cKDTree(path).query(np.column_stack([ds.N.values, ds.E.values, ds.D.values]))
+    return distance
+
+
 def horizontal_distance_to_target(ds):
     target, _ = _positioning_target(ds)
     return np.hypot(ds.N.values - target[0], ds.E.values - target[1])
