@@ -7,7 +7,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "airshipsim"
 
 # Lowest first; a module may import its own layer and those before it.
 LAYERS = [
-    {"io", "jit"},
+    {"io", "jit", "version"},
     {"model"},
     {"wind", "guidance"},
     {"control"},
@@ -54,3 +54,16 @@ def test_the_compiled_aerodynamics_does_not_import_the_file_loaders():
     for name in ("aerodynamics", "dynamics", "kinodynamics", "frames", "propulsion"):
         imported = set(_imports(PACKAGE / "model" / f"{name}.py"))
         assert not imported & loaders, (name, imported & loaders)
+
+
+def test_no_module_imports_the_package_init():
+    """The package's ``__init__`` is the users' door, lazily importing everything: a module that
+    imported it would pull the whole package in (and cycle)."""
+    offenders = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.module == "airshipsim" and node.level == 0:
+                offenders.append(str(path.relative_to(PACKAGE)))
+            elif isinstance(node, ast.Import) and any(a.name == "airshipsim" for a in node.names):
+                offenders.append(str(path.relative_to(PACKAGE)))
+    assert not offenders, offenders

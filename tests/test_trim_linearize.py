@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import airshipsim
-from airshipsim.analysis.linearize import STATE_NAMES, chart_to_state, linearize
+from airshipsim.analysis.linearize import EULER_STATE_NAMES, chart_to_state, linearize
 from airshipsim.analysis.modes import classify
 from airshipsim.analysis.trim import trim
 from airshipsim.sim.open_loop import fly
@@ -36,7 +36,7 @@ def test_hover_in_wind_faces_the_wind_with_zero_ground_speed(airship):
 def test_linearize_defaults_and_labels():
     sys = airshipsim.linearize(airspeed=5.0)
     assert isinstance(sys, control.StateSpace)
-    assert sys.state_labels == list(STATE_NAMES)
+    assert sys.state_labels == list(EULER_STATE_NAMES)
     assert sys.input_labels == ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
     actuator = airshipsim.linearize(airspeed=5.0, mode="actuator")
     assert actuator.input_labels[0] == "delta_e" and actuator.ninputs == 10

@@ -9,12 +9,7 @@ costs no Numba, SciPy or python-control import until a name that needs them is u
 """
 
 from importlib import import_module
-from importlib.metadata import PackageNotFoundError, version
-
-try:
-    __version__ = version("airshipsim")
-except PackageNotFoundError:  # running from a source tree without installation
-    __version__ = "0.0.0+unknown"
+from airshipsim.version import __version__
 
 _PUBLIC = {
     "Airship": "airshipsim.model.airship",

@@ -8,7 +8,7 @@ import sys
 import threading
 from pathlib import Path
 
-from airshipsim import __version__
+from airshipsim.version import __version__
 from airshipsim.io.errors import InputError
 
 

@@ -15,7 +15,7 @@ from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES
 from airshipsim.model.dynamics import make_workspace
 from airshipsim.sim.integrate import MODES, held_input_derivative
 
-STATE_NAMES = ("u_a", "v_a", "w_a", "p", "q", "r", "N", "E", "D", "phi", "theta", "psi")
+EULER_STATE_NAMES = ("u_a", "v_a", "w_a", "p", "q", "r", "N", "E", "D", "phi", "theta", "psi")  # the 12 states of the linear model (Euler angles for the quaternion)
 
 
 def _quat_mul(a, b):
@@ -91,8 +91,8 @@ def linearize_at(point: TrimPoint) -> control.StateSpace:
     """Linear model at a given trim point, states and inputs labelled."""
     A, B = jacobians(point)
     inputs = ACTUATOR_NAMES if point.mode == "actuator" else WRENCH_NAMES
-    sys = control.ss(A, B, np.eye(12), np.zeros((12, B.shape[1])), states=list(STATE_NAMES),
-                     inputs=list(inputs), outputs=list(STATE_NAMES),
+    sys = control.ss(A, B, np.eye(12), np.zeros((12, B.shape[1])), states=list(EULER_STATE_NAMES),
+                     inputs=list(inputs), outputs=list(EULER_STATE_NAMES),
                      name=f"{point.airship.name}_{point.airspeed:.2f}mps_{point.mode}".replace(".", "p"))
     sys.trim = point
     return sys

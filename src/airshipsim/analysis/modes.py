@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from airshipsim.analysis.linearize import STATE_NAMES, linearize
+from airshipsim.analysis.linearize import EULER_STATE_NAMES, linearize
 
 _SCALE = dict(u_a=1.0, v_a=1.0, w_a=1.0, p=0.1, q=0.1, r=0.1, N=np.inf, E=np.inf, D=1.0,
               phi=0.1, theta=0.1, psi=0.1)  # D is weighed by |lambda|: the climb rate it implies
@@ -48,13 +48,13 @@ class Mode:
 def classify(sys, airspeed: float, tolerance: float = 1e-6) -> list[Mode]:
     """Named modes of a linearised plant (one per eigenvalue pair, neutral ones skipped)."""
     values, vectors = np.linalg.eig(sys.A)
-    scale = np.array([_SCALE[name] for name in STATE_NAMES])
+    scale = np.array([_SCALE[name] for name in EULER_STATE_NAMES])
     modes = []
     for value, vector in zip(values, vectors.T):
         if abs(value) < tolerance or value.imag < 0:
             continue
         weight = np.abs(vector) / scale
-        weight[STATE_NAMES.index("D")] *= abs(value)
+        weight[EULER_STATE_NAMES.index("D")] *= abs(value)
         modes.append(Mode(airspeed, mode_name(weight, value), complex(value)))
     return sorted(modes, key=lambda m: (m.name, abs(m.eigenvalue)))
 
@@ -62,7 +62,7 @@ def classify(sys, airspeed: float, tolerance: float = 1e-6) -> list[Mode]:
 def mode_name(weight: np.ndarray, value: complex) -> str:
     """Name of a mode from its scaled eigenvector magnitudes ``weight`` (one per state)."""
     def energy(states):
-        return sum(weight[STATE_NAMES.index(s)] ** 2 for s in states)
+        return sum(weight[EULER_STATE_NAMES.index(s)] ** 2 for s in states)
 
     groups = _LONGITUDINAL if energy(sum(_LONGITUDINAL.values(), ())) >= energy(sum(_LATERAL.values(), ())) \
         else _LATERAL

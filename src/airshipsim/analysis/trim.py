@@ -19,13 +19,11 @@ from scipy.optimize import minimize_scalar
 
 from airshipsim.io.errors import InputError
 from airshipsim.model.airship import Airship, load_airship
-from airshipsim.model.allocation import allocate_wrench
+from airshipsim.model.allocation import ALLOCATION_GAMMA, allocate_wrench
 from airshipsim.model.dynamics import air_density, make_workspace, plant_derivative
 from airshipsim.model.frames import quaternion_from_euler
 from airshipsim.model.propulsion import actuator_wrench
 from airshipsim.wind.mean import wind_vector
-
-ALLOCATION_GAMMA = 1e-9  # regularisation of the allocation at trim (keeps the residual < 1e-8 N)
 
 
 @dataclass(frozen=True)

@@ -42,6 +42,16 @@ class SwitchingLaw(IntEnum):
     SAT = 2
 
 
+PAPER_GAINS = {  # eq. ``ganha:padrao`` (7 axes: position N, E, D and quaternion q0..q3); the scenario defaults
+    "K1": (0.2,) * 7,
+    "Lambda1": (0.05,) * 3 + (0.2,) * 4,
+    "Lambda2": (0.5,) * 7,
+    "Lambda_s": (0.1,) * 3 + (0.2,) * 4,
+    "epsilon": 0.1,
+    "rho0": 0.1,
+}
+
+
 @dataclass(frozen=True)
 class Gains:
     """Diagonal gains of the unified law (vectors of the diagonals) and the switching options.
@@ -56,17 +66,15 @@ class Gains:
     Lambda2: np.ndarray
     Lambda_s: np.ndarray
     switching: SwitchingLaw = SwitchingLaw.SAT
-    epsilon: float = 0.1
+    epsilon: float = PAPER_GAINS["epsilon"]
     variable_gain: bool = False
-    rho0: float = 0.1
+    rho0: float = PAPER_GAINS["rho0"]
     C: np.ndarray | None = field(default=None)  # surface weights of bsmc1 (default K1)
 
     @classmethod
     def paper_defaults(cls, **changes):
-        """Eq. ``ganha:padrao``: K1 = 0.2 I, Lambda1 = diag(0.05 x3, 0.2 x4), Lambda2 = 0.5 I,
-        Lambda_s = diag(0.1 x3, 0.2 x4), epsilon = 0.1 (7 axes: position and quaternion)."""
-        values = dict(K1=np.full(7, 0.2), Lambda1=np.array([0.05] * 3 + [0.2] * 4),
-                      Lambda2=np.full(7, 0.5), Lambda_s=np.array([0.1] * 3 + [0.2] * 4))
+        """The paper's gains (:data:`PAPER_GAINS`, eq. ``ganha:padrao``) with ``changes``."""
+        values = {key: np.array(value) if isinstance(value, tuple) else value for key, value in PAPER_GAINS.items()}
         values.update(changes)
         return cls(**values)
 

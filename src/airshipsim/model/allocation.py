@@ -27,6 +27,8 @@ import numpy as np
 from airshipsim.jit import kernel
 from airshipsim.model.propulsion import actuator_inputs, effectiveness_matrix
 
+ALLOCATION_GAMMA = 1e-6  # gamma: the input penalty of the allocation (damps idle thrusters' tilts; trim residual ~1e-10 N)
+
 CONFIGURATIONS = ("collective", "longitudinal", "lateral", "independent")
 # thruster order: front-right, front-left, rear-right, rear-left (airships/noamay.toml)
 _THRUSTER_GROUPS = {
@@ -220,7 +222,7 @@ def allocate(P, x, rho, f_desired, G, weights, gamma, lower, upper, B, u_out, er
         error_out[i] = f_desired[i] - acc
 
 
-def allocate_wrench(P, x, rho, f_desired, configuration="independent", gamma=1e-9, weights=None):
+def allocate_wrench(P, x, rho, f_desired, configuration="independent", gamma=ALLOCATION_GAMMA, weights=None):
     """Python convenience: ``(u, error)`` for the desired wrench at state ``x``."""
     G = grouping_matrix(configuration)
     lower, upper = grouped_bounds(P, G)

@@ -147,3 +147,11 @@ def euler_angles(q_history):
     theta = np.arcsin(np.clip(2 * (q0 * q2 - q3 * q1), -1.0, 1.0))
     psi = np.arctan2(2 * (q0 * q3 + q1 * q2), 1 - 2 * (q2**2 + q3**2))
     return phi, theta, psi
+
+
+
+@kernel
+def earth_to_body_history(q_history, S):
+    """``S(q)`` (:func:`earth_to_body`) of each row of an ``(n, 4)`` array of unit quaternions, into ``S`` (n, 3, 3)."""
+    for i in range(q_history.shape[0]):
+        earth_to_body(q_history[i], S[i])

@@ -77,29 +77,6 @@ class Actuation(NamedTuple):
     priority: np.ndarray  # (3, 3) M_rt M_tt^-1 of the attitude priority (zeros: per-axis clipping)
 
 
-class Record(NamedTuple):
-    """Preallocated outputs, one row per step boundary (``n + 1``)."""
-
-    X: np.ndarray  # (n+1, 13)
-    f_cmd: np.ndarray  # (n+1, 6)
-    f: np.ndarray  # (n+1, 6) wrench acting on the airship
-    z1: np.ndarray  # (n+1, 7)
-    z2: np.ndarray
-    sigma: np.ndarray
-    V: np.ndarray  # (n+1,), or (0,): no Lyapunov diagnostics (faster, e.g. for Monte Carlo)
-    V_dot: np.ndarray
-    wind_est: np.ndarray  # (n+1, 3)
-    innovation: np.ndarray  # (n+1, 2) Pitot residual and its variance
-    P_diag: np.ndarray  # (n+1, 3)
-    eta_ref: np.ndarray  # (n+1, 7)
-    v_ref: np.ndarray  # (n+1, 3) reference ground velocity (eta_d_dot, position part)
-    u_cmd: np.ndarray  # (n+1, 10)
-    u: np.ndarray
-    alloc_error: np.ndarray  # (n+1, 6)
-    x_hat: np.ndarray  # (n+1, 6) what the law saw: air-relative velocity and rates
-    eta_hat: np.ndarray  # (n+1, 7) what the law saw: position and attitude
-
-
 class LoopWork(NamedTuple):
     """Scratch of the loop (allocated once per simulation)."""
 

@@ -20,6 +20,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from airshipsim.control.framework import PAPER_GAINS
 from airshipsim.io.errors import InputError, read_toml, validate
 
 CONFIG_PRESETS = {
@@ -82,13 +83,13 @@ class LQRWeights(Strict):
 
 
 class Controller(Strict):
-    K1: list[float] = Field(default_factory=lambda: [0.2] * 7, min_length=7, max_length=7)
-    Lambda1: list[float] = Field(default_factory=lambda: [0.05] * 3 + [0.2] * 4, min_length=7, max_length=7)
-    Lambda2: list[float] = Field(default_factory=lambda: [0.5] * 7, min_length=7, max_length=7)
-    Lambda_s: list[float] = Field(default_factory=lambda: [0.1] * 3 + [0.2] * 4, min_length=7, max_length=7)
-    epsilon: float = Field(default=0.1, gt=0)
+    K1: list[float] = Field(default_factory=lambda: list(PAPER_GAINS["K1"]), min_length=7, max_length=7)
+    Lambda1: list[float] = Field(default_factory=lambda: list(PAPER_GAINS["Lambda1"]), min_length=7, max_length=7)
+    Lambda2: list[float] = Field(default_factory=lambda: list(PAPER_GAINS["Lambda2"]), min_length=7, max_length=7)
+    Lambda_s: list[float] = Field(default_factory=lambda: list(PAPER_GAINS["Lambda_s"]), min_length=7, max_length=7)
+    epsilon: float = Field(default=PAPER_GAINS["epsilon"], gt=0)
     variable_gain: bool = False
-    rho0: float = Field(default=0.1, ge=0)
+    rho0: float = Field(default=PAPER_GAINS["rho0"], ge=0)
     reference_acceleration: bool = True
     model_error: ModelError = ModelError()
     pid: PIDGains = PIDGains()

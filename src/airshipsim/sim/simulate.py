@@ -18,17 +18,17 @@ from airshipsim.guidance.mission import MissionGeometry, mission_3d
 from airshipsim.guidance.paths import hold_point, straight_line
 from airshipsim.io.errors import InputError, validate
 from airshipsim.model.airship import load_airship
-from airshipsim.model.allocation import grouped_bounds, grouping_matrix, make_allocation_work
+from airshipsim.model.allocation import ALLOCATION_GAMMA, grouped_bounds, grouping_matrix, make_allocation_work
 from airshipsim.model.dynamics import make_workspace
 from airshipsim.sim import closed_loop as cl
 from airshipsim.sim.integrate import MODES, lag_decay, periodic_channels, wind_table
 from airshipsim.sim.open_loop import MAX_AIRSPEED, MAX_RATE, divergence_message, initial_state
+from airshipsim.sim.record import Record, make_record, record_bytes_per_step
 from airshipsim.sim.result import labelled_result
 from airshipsim.sim.scenario import Scenario, apply_overrides, load_scenario
 from airshipsim.wind import DrydenTurbulence, MeanWind, WindShift
 from airshipsim.wind.estimator import WindFilter, make_filter_work
 
-ALLOCATION_GAMMA = 1e-6
 HEADINGS = {"path": cl.HEADING_PATH, "crab": cl.HEADING_CRAB, "least-crab": cl.HEADING_LEAST_CRAB}
 BASELINES = {  # name -> "module:factory" of a baseline (airshipsim.baselines), imported when flown
     "pid": "airshipsim.baselines.pid:law",
@@ -127,7 +127,7 @@ class Loop:
     wind: np.ndarray
     args: tuple  # the arguments of closed_loop.fly_closed_loop after X
     X0: np.ndarray
-    record: cl.Record
+    record: Record
     mode: int
 
     def fly(self) -> int:
@@ -188,7 +188,7 @@ def draw(prep: Prepared, seed: int) -> Loop:
     ini = scenario.initial
     X0 = initial_state(ini.north, ini.east, ini.altitude, math.radians(ini.roll_deg), math.radians(ini.pitch_deg),
                        math.radians(ini.yaw_deg), ini.ground_velocity, wind_ned=wind[0, 0:3])
-    rec = cl.Record(*[np.full(shape, np.nan) for shape in _record_shapes(n, scenario.simulation.diagnostics)])
+    rec = make_record(n, scenario.simulation.diagnostics, act.mode == MODES["actuator"])
     LWk = cl.make_loop_work(10 if act.mode == MODES["actuator"] else 6)
     LWk.P_cov[:, :] = np.eye(3) * scenario.estimator.initial_sigma**2
     if scenario.estimator.initial == "mean-wind":
@@ -220,7 +220,7 @@ MAX_MEMORY_BYTES = 2 * 1024**3  # the arrays of one run (records, wind, noise, r
 
 def _check_size(scenario, n):
     """Refuse, before allocating, a run whose arrays would pass :data:`MAX_MEMORY_BYTES`."""
-    per_step = 8 * (sum(int(np.prod(s[1:])) for s in _record_shapes(1)) + 6 + 15 + 2 * 21)
+    per_step = record_bytes_per_step() + 8 * (6 + 15 + 2 * 21)
     if (n + 1) * per_step > MAX_MEMORY_BYTES:
         s = scenario.simulation
         raise InputError(f"scenario {scenario.name}: keys 'simulation.duration' = {s.duration:g} s and "
@@ -240,13 +240,6 @@ def _law_model(P, airship, scenario):
                       crossflow_area=k * P.crossflow_area, crossflow_moment=k * P.crossflow_moment,
                       potential_area=k * P.potential_area, potential_volume=k * P.potential_volume,
                       fin_lift=k * P.fin_lift, fin_crossflow=k * P.fin_crossflow)
-
-
-def _record_shapes(n, diagnostics=True):
-    m = n + 1
-    v = m if diagnostics else 0
-    return [(m, 13), (m, 6), (m, 6), (m, 7), (m, 7), (m, 7), (v,), (v,), (m, 3), (m, 2), (m, 3), (m, 7), (m, 3),
-            (m, 10), (m, 10), (m, 6), (m, 6), (m, 7)]
 
 
 def _wind(scenario, mission, t, dt, rng):

@@ -1,0 +1,131 @@
+"""The record of a flight, declared once.
+
+:data:`RECORD_FIELDS` lists the arrays the compiled loop fills (one row per step boundary);
+it generates the :class:`Record` named tuple and its arrays (:func:`make_record`).
+:data:`RESULT_VARIABLES` lists the labelled result's variables, each with its dimensions, units
+and meaning and where its values come from; it generates the result (``sim/result.py``) and the
+variables table of docs/results.md (:func:`variables_table`, kept equal by a test).
+"""
+
+from collections import namedtuple
+from typing import NamedTuple
+
+import numpy as np
+
+
+class RecordField(NamedTuple):
+    name: str
+    width: int  # columns per step (0: one value per step)
+    kept: str  # "always", "diagnostics" (simulation.diagnostics) or "actuator" (actuator mode)
+    meaning: str
+
+
+RECORD_FIELDS = (
+    RecordField("X", 13, "always", "true state x = (u_a, v_a, w_a, p, q, r, N, E, D, q0..q3)"),
+    RecordField("f_cmd", 6, "always", "the law's wrench"),
+    RecordField("f", 6, "always", "wrench acting on the airship"),
+    RecordField("z1", 7, "always", "backstepping error z1"),
+    RecordField("z2", 7, "always", "backstepping error z2"),
+    RecordField("sigma", 7, "always", "sliding variable"),
+    RecordField("V", 0, "diagnostics", "Lyapunov function (true state)"),
+    RecordField("V_dot", 0, "diagnostics", "its rate along the flight"),
+    RecordField("wind_est", 3, "always", "wind the law used"),
+    RecordField("innovation", 2, "always", "Pitot innovation and its variance"),
+    RecordField("P_diag", 3, "always", "Kalman covariance diagonal"),
+    RecordField("eta_ref", 7, "always", "reference eta_d"),
+    RecordField("v_ref", 3, "always", "reference ground velocity"),
+    RecordField("u_cmd", 10, "actuator", "allocated actuator commands"),
+    RecordField("u", 10, "actuator", "lagged actuators"),
+    RecordField("alloc_error", 6, "actuator", "desired minus allocated wrench"),
+    RecordField("x_hat", 6, "always", "what the law saw: air-relative velocity and rates"),
+    RecordField("eta_hat", 7, "always", "what the law saw: position and attitude"),
+)
+
+Record = namedtuple("Record", [f.name for f in RECORD_FIELDS])
+Record.__doc__ = "The compiled loop's preallocated outputs (:data:`RECORD_FIELDS`), one row per step boundary."
+
+
+def record_shapes(n: int, diagnostics: bool = True, actuator: bool = True) -> list[tuple]:
+    """Shapes of the record arrays of ``n`` steps; a field not kept has no rows."""
+    kept = {"always": True, "diagnostics": diagnostics, "actuator": actuator}
+    shapes = []
+    for f in RECORD_FIELDS:
+        rows = n + 1 if kept[f.kept] else 0
+        shapes.append((rows, f.width) if f.width else (rows,))
+    return shapes
+
+
+def make_record(n: int, diagnostics: bool = True, actuator: bool = True) -> Record:
+    """The record of ``n`` steps, filled with NaN."""
+    return Record(*[np.full(shape, np.nan) for shape in record_shapes(n, diagnostics, actuator)])
+
+
+def record_bytes_per_step() -> int:
+    """Bytes of every record field in one step (all kept)."""
+    return 8 * sum(max(f.width, 1) for f in RECORD_FIELDS)
+
+
+class Variable(NamedTuple):
+    name: str
+    dims: tuple  # after "time"
+    units: str
+    long_name: str
+    source: str  # key of the values computed by sim/result.py::result_values
+    kept: str = "always"  # as RecordField.kept
+
+
+T, AX, ETA, NED, BODY, ACT = (), ("axis",), ("eta",), ("ned",), ("body",), ("actuators",)
+
+RESULT_VARIABLES = (
+    Variable("N", T, "m", "North position", "N"),
+    Variable("E", T, "m", "East position", "E"),
+    Variable("D", T, "m", "Down position (altitude is -D)", "D"),
+    Variable("phi", T, "rad", "roll angle (ZYX Euler)", "phi"),
+    Variable("theta", T, "rad", "pitch angle (ZYX Euler)", "theta"),
+    Variable("psi", T, "rad", "yaw angle (ZYX Euler)", "psi"),
+    Variable("u", T, "m/s", "ground velocity, body x (v_a + S v_w)", "u_ground"),
+    Variable("v", T, "m/s", "ground velocity, body y", "v_ground_body"),
+    Variable("w", T, "m/s", "ground velocity, body z", "w_ground"),
+    Variable("p", T, "rad/s", "roll rate", "p"),
+    Variable("q", T, "rad/s", "pitch rate", "q"),
+    Variable("r", T, "rad/s", "yaw rate", "r"),
+    Variable("airspeed", T, "m/s", "true airspeed V_t", "airspeed"),
+    Variable("alpha", T, "rad", "angle of attack", "alpha"),
+    Variable("beta", T, "rad", "sideslip angle", "beta"),
+    Variable("N_ref", T, "m", "reference North position", "N_ref"),
+    Variable("E_ref", T, "m", "reference East position", "E_ref"),
+    Variable("D_ref", T, "m", "reference Down position", "D_ref"),
+    Variable("psi_ref", T, "rad", "reference yaw angle", "psi_ref"),
+    Variable("v_ref", NED, "m/s", "reference ground velocity (NED; zero for positioning)", "v_ref"),
+    Variable("v_ground", NED, "m/s", "ground velocity (NED)", "v_ground"),
+    Variable("force_cmd", AX, "N or N m", "control wrench commanded by the law", "f_cmd"),
+    Variable("force", AX, "N or N m", "wrench acting on the airship (after saturation and lag)", "f"),
+    Variable("z1", ETA, "m or 1", "backstepping error z1 = eta - eta_d", "z1"),
+    Variable("z2", ETA, "m/s or 1/s", "backstepping error z2 = z1_dot + K1 z1", "z2"),
+    Variable("sigma", ETA, "m/s or 1/s", "sliding variable of the controller", "sigma"),
+    Variable("x_hat", BODY, "m/s or rad/s",
+             "what the law saw: air-relative velocity u_a, v_a, w_a and rates p, q, r (body axes)", "x_hat"),
+    Variable("eta_hat", ETA, "m or 1", "what the law saw: position N, E, D and attitude q0..q3", "eta_hat"),
+    Variable("wind", NED, "m/s", "wind velocity (NED: mean, shift and turbulence)", "wind"),
+    Variable("wind_est", NED, "m/s", "wind used by the controller (Kalman estimate or true)", "wind_est"),
+    Variable("wind_est_var", NED, "m2/s2", "Kalman covariance diagonal of the wind estimate", "P_diag"),
+    Variable("innovation", T, "m/s", "Pitot innovation of the wind estimator (NaN: no update)", "pitot_innovation"),
+    Variable("innovation_var", T, "m2/s2", "innovation variance", "innovation_var"),
+    Variable("lyapunov", T, "1", "Lyapunov function of Table 1 (true state)", "V", "diagnostics"),
+    Variable("lyapunov_dot", T, "1/s", "time derivative of the Lyapunov function along the flight", "V_dot",
+             "diagnostics"),
+    Variable("actuator_cmd", ACT, "rad or N", "actuator commands from the allocation", "u_cmd", "actuator"),
+    Variable("actuator", ACT, "rad or N", "actuators after saturation and lag", "u", "actuator"),
+    Variable("allocation_error", AX, "N or N m", "desired minus allocated wrench", "alloc_error", "actuator"),
+)
+
+KEPT_NOTE = {"always": "", "diagnostics": "with `simulation.diagnostics = true`", "actuator": "actuator mode"}
+
+
+def variables_table() -> str:
+    """The Markdown table of :data:`RESULT_VARIABLES` (docs/results.md, "Variables")."""
+    lines = ["| variable | dims | units | meaning | kept |", "| --- | --- | --- | --- | --- |"]
+    for v in RESULT_VARIABLES:
+        dims = ", ".join(("time", *v.dims))
+        lines.append(f"| `{v.name}` | {dims} | {v.units} | {v.long_name} | {KEPT_NOTE[v.kept] or 'always'} |")
+    return "\n".join(lines)
