@@ -20,13 +20,14 @@ _PUBLIC = {
     "simulate": "airshipsim.sim.simulate",
     "batch": "airshipsim.sim.simulate",
     "Simulator": "airshipsim.sim.stepper",
+    "sweep": "airshipsim.studies.engine",
 }
 
 __all__ = [*_PUBLIC, "__version__"]
 
 
-_SUBPACKAGES = {"analysis", "control", "examples", "guidance", "io", "model", "plots", "reproduce", "sim", "wind",
-                "cli", "jit"}
+_SUBPACKAGES = {"analysis", "control", "examples", "guidance", "io", "model", "plots", "reproduce", "sim", "studies",
+                "wind", "cli", "jit"}
 
 
 def __getattr__(name):

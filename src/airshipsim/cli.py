@@ -129,7 +129,7 @@ def _simulate(args):
     from airshipsim.io.outputs import atomic_output, check_output_file, safe_file_name
     from airshipsim.jit import COMPILING, is_compiled
     from airshipsim.sim.scenario import load_scenario
-    from airshipsim.sim.simulate import run
+    from airshipsim.sim.simulate import simulate
 
     overrides = _parse_sets(args.set)
     if args.config:
@@ -140,7 +140,7 @@ def _simulate(args):
     out = check_output_file(args.out or f"{safe_file_name(scenario.name)}-{args.controller}.nc", "NetCDF result")
     if not is_compiled():
         print(f"airshipsim: {COMPILING}", file=sys.stderr)
-    result = run(scenario, args.controller)
+    result = simulate(scenario, controller=args.controller)
     with atomic_output(out) as tmp:
         result.to_netcdf(tmp, engine="scipy")
     distance = np.hypot(result.N - result.N_ref, result.E - result.E_ref)
@@ -164,6 +164,21 @@ def _reproduce(args):
     c = result["counts"]
     print(f"{c['holds']} of {len(result['claims'])} claims hold, {c['indeterminate']} indeterminate, "
           f"{c['contradicted']} contradicted (over {result['seeds']} seeds); report: {Path(args.out) / 'report.html'}")
+
+
+def _sweep(args):
+    from airshipsim.studies.engine import sweep
+
+    table = sweep(args.sweep, out=args.out, workers=_workers(args.workers), scheduler=args.scheduler,
+                  resume=args.resume, force=args.force)
+    completed = table.status.eq("completed")
+    for controller, runs in table.groupby("controller", sort=False):
+        done = completed[runs.index]
+        rms = runs.rms_distance_m[done] if "rms_distance_m" in runs else runs.run_id[:0]
+        summary = f", RMS distance median {rms.median():.2f} m, worst {rms.max():.2f} m" if len(rms) else ""
+        print(f"  {controller:10s} {int(done.sum()):5d} of {len(runs)} runs completed{summary}")
+    print(f"wrote {Path(args.out) / 'runs.parquet'} ({len(table)} runs) and {Path(args.out) / 'report.html'}")
+    return 0
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -204,6 +219,16 @@ def build_parser() -> argparse.ArgumentParser:
                           help="override a scenario key by its dotted path (repeatable), e.g. wind.speed=3")
     simulate.add_argument("--out", help="output NetCDF file (default SCENARIO-CONTROLLER.nc)")
     simulate.set_defaults(run=_simulate)
+
+    sw = sub.add_parser("sweep", help="a Monte Carlo study or parameter sweep (runs.parquet, report.html)")
+    sw.add_argument("sweep", help="a sweep file (TOML) or a bundled sweep's name (robustness)")
+    sw.add_argument("--out", required=True, help="output folder (finished runs there are kept and skipped)")
+    sw.add_argument("--workers", type=number(int, 1), default=None, help="processes (default: every core)")
+    sw.add_argument("--scheduler", metavar="ADDRESS|local", help="run on a Dask cluster: a scheduler address "
+                    "(tcp://host:8786) or 'local' for a LocalCluster of --workers processes (needs airshipsim[cluster])")
+    sw.add_argument("--resume", action="store_true", help="demand that OUT holds this sweep started before")
+    sw.add_argument("--force", action="store_true", help="OUT holds another sweep: discard its runs and start anew")
+    sw.set_defaults(run=_sweep)
 
     ship = sub.add_parser("airship", help="print the airship's derived quantities (mass, CG, inertia, M, ...) "
                           "or its static aerodynamic coefficients")

@@ -62,7 +62,10 @@ class LQRLaw:
 
 
 def law(scenario) -> LQRLaw:
-    """The registry's factory: an LQR scheduled for the scenario's airship and ``[controller.lqr]``."""
+    """The registry's factory: an LQR scheduled for the scenario's airship as the law's model
+    believes it (``controller.model_error``) and ``[controller.lqr]``."""
     from airshipsim.model.airship import load_airship
+    from airshipsim.sim.simulate import law_model
 
-    return LQRLaw(*schedule(load_airship(scenario.airship, scenario.airship_changes), scenario.controller.lqr))
+    airship = load_airship(scenario.airship, scenario.airship_changes)
+    return LQRLaw(*schedule(airship.with_params(law_model(airship, scenario)), scenario.controller.lqr))

@@ -8,7 +8,7 @@ right-hand side reads.
 """
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from importlib import resources
 from pathlib import Path
 from typing import NamedTuple
@@ -92,6 +92,39 @@ class Airship:
     def plant(self, **changes) -> PlantParams:
         """The compiled plant's parameters, optionally with fields replaced."""
         return self.params._replace(**changes)
+
+    def with_params(self, params: PlantParams) -> "Airship":
+        """This airship as a model that believes ``params`` (e.g. :func:`model_params`)."""
+        return replace(self, params=params, M=params.M)
+
+
+def model_params(airship: Airship, mass_scale=1.0, inertia_scale=1.0, added_mass_scale=1.0, cg_offset=(0.0, 0.0, 0.0),
+                 weighting_mass=0.0, aerodynamics_scale=1.0) -> PlantParams:
+    """The plant's parameters as a model with these errors believes them (the defaults: exact,
+    bit for bit):
+
+    * rigid-body mass ``m' = mass_scale m`` and inertia about the CV ``J' = inertia_scale J_CV``
+      in ``M_RB`` and in the weight; the centre of gravity ``c' = c + cg_offset`` (m) in ``M_RB``
+      and in the restoring moment;
+    * added masses ``M_A' = added_mass_scale (M_A + M_fins)``;
+    * the static balance: the model's displaced air ``rho V'`` is set so that its weighting mass
+      is ``m_w + weighting_mass`` (kg), whatever ``mass_scale``: a mass error is an inertia error;
+    * every coefficient of ``F_a1`` times ``aerodynamics_scale``.
+    """
+    P, v, rho, k = airship.params, airship.virtual, airship.rho_ref, aerodynamics_scale
+    mass = mass_scale * P.mass
+    volume = P.volume + (mass - P.mass) / rho - weighting_mass / rho
+    if not volume > 0.0:
+        raise ValueError(f"the model's displaced air ({rho * volume:.1f} kg) would be zero or negative: "
+                         f"weighting_mass = {weighting_mass} kg, mass_scale = {mass_scale} are beyond the buoyancy's reach")
+    cg = P.cg + np.asarray(cg_offset, dtype=float)
+    virtual = VirtualMasses(*(added_mass_scale * value for value in v))
+    M = _mass_matrix(mass, cg, inertia_scale * airship.inertia, virtual) + added_mass_scale * airship.M_fins
+    return P._replace(M=M, M_inv=np.linalg.inv(M), mass=mass, volume=volume, cg=cg,
+                      drag_area=k * P.drag_area, crossflow_area=k * P.crossflow_area,
+                      crossflow_moment=k * P.crossflow_moment, potential_area=k * P.potential_area,
+                      potential_volume=k * P.potential_volume, fin_lift=k * P.fin_lift,
+                      fin_crossflow=k * P.fin_crossflow)
 
 
 def derived_table(airship: Airship) -> str:

@@ -19,11 +19,11 @@ th { background: #f3f3f3 } .holds { color: #176b2c; font-weight: bold } .fails {
 """
 
 
-def _image(path: Path) -> str:
+def image_uri(path: Path) -> str:
     return "data:image/png;base64," + base64.b64encode(path.read_bytes()).decode("ascii")
 
 
-def _table(rows: list[dict], columns: list[str]) -> str:
+def table_html(rows: list[dict], columns: list[str]) -> str:
     head = "".join(f"<th>{html.escape(c)}</th>" for c in columns)
     body = []
     for row in rows:
@@ -65,19 +65,19 @@ def write_report(path: Path, figures: dict, metrics_rows: list[dict], claim_rows
     for name, png in figures.items():
         _, label, caption = FIGURES[name]
         caption = f"{caption} {(figure_notes or {}).get(name, '')}".strip()
-        parts.append(f"<figure><img src='{_image(png)}' alt='{name}'><figcaption><b>{name}</b> "
+        parts.append(f"<figure><img src='{image_uri(png)}' alt='{name}'><figcaption><b>{name}</b> "
                      f"({html.escape(label)}): {html.escape(caption)}</figcaption></figure>")
     parts.append("<h2>Claims</h2>")
-    parts.append(_table(claim_rows, CLAIM_COLUMNS))
+    parts.append(table_html(claim_rows, CLAIM_COLUMNS))
     if sensitivity_rows:
         changes = {r["variant"]: r["change"] for r in sensitivity_rows}
         parts.append("<h2>Sensitivity: one change at a time</h2><p>Share of seeds in which each claim holds, and its "
                      f"verdict, over {sensitivity_rows[0]['seeds']} seeds. "
                      + "; ".join(f"<b>{html.escape(k)}</b>: {html.escape(v)}" for k, v in changes.items()) + ".</p>")
-        parts.append(_table(_sensitivity_table(sensitivity_rows), ["id", *changes]))
+        parts.append(table_html(_sensitivity_table(sensitivity_rows), ["id", *changes]))
     parts.append("<h2>Metrics</h2>")
     columns = list(metrics_rows[0].keys()) if metrics_rows else []
-    parts.append(_table(metrics_rows, columns))
+    parts.append(table_html(metrics_rows, columns))
     parts.append("</body></html>")
     with atomic_output(path) as tmp:
         tmp.write_text("\n".join(parts), encoding="utf-8")

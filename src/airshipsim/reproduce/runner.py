@@ -93,7 +93,7 @@ def fly_draws(jobs: list[tuple[Draw, list[Case], str | None]], workers: int | No
             results[draw] = fly_draw(draw, cases, runs_dir)
             bar.update(len(cases))
     else:
-        pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"), initializer=_worker_signals)
+        pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"), initializer=worker_signals)
         try:
             futures = {pool.submit(fly_draw, draw, cases, runs_dir): (draw, len(cases)) for draw, cases, runs_dir in jobs}
             for future in as_completed(futures):
@@ -101,7 +101,7 @@ def fly_draws(jobs: list[tuple[Draw, list[Case], str | None]], workers: int | No
                 results[draw] = future.result()
                 bar.update(count)
         except BaseException:  # an interrupt or a failure: stop the workers now, not after their tasks
-            _stop(pool)
+            stop_pool(pool)
             for runs_dir in {d for _, _, d in jobs if d}:
                 for partial in Path(runs_dir).glob(f".*{PARTIAL}*"):  # a file a stopped worker was writing
                     partial.unlink(missing_ok=True)
@@ -111,14 +111,14 @@ def fly_draws(jobs: list[tuple[Draw, list[Case], str | None]], workers: int | No
     return results
 
 
-def _worker_signals():
+def worker_signals():
     """In a worker: Ctrl-C is the parent's to handle; SIGTERM exits through the cleanup of any
     output being written (its temporary file is removed)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(143))
 
 
-def _stop(pool: ProcessPoolExecutor):
+def stop_pool(pool: ProcessPoolExecutor):
     """Cancel the pending tasks and terminate the worker processes, and wait for them (the
     executor has no public call for the running ones; ``_processes`` is its table of them)."""
     processes = list((pool._processes or {}).values())

@@ -43,10 +43,24 @@ def _seven(value):
 
 
 class ModelError(Strict):
-    """What the law's model gets wrong (0 and 1: the exact model)."""
+    """What the law's model gets wrong (0 and 1: the exact model); see
+    :func:`airshipsim.model.airship.model_params`.  The framework's laws use this model; the LQR
+    baseline is designed on it; the PID has none."""
 
     weighting_mass: float = Field(default=0.0, description="kg the law adds to m_w (buoyancy error)")
-    aerodynamics_scale: float = Field(default=1.0, gt=0, description="factor on the law's F_a1")
+    aerodynamics_scale: float = Field(default=1.0, gt=0, le=10, description="factor on the law's F_a1")
+    mass_scale: float = Field(default=1.0, gt=0, le=10, description="factor on the law's rigid-body mass (inertia only)")
+    inertia_scale: float = Field(default=1.0, gt=0, le=10, description="factor on the law's inertia J_CV")
+    added_mass_scale: float = Field(default=1.0, ge=0, le=10, description="factor on the law's added masses M_A")
+    cg_offset: list[float] = Field(default_factory=lambda: [0.0, 0.0, 0.0], min_length=3, max_length=3,
+                                   description="m added to the law's centre of gravity (body x, y, z)")
+
+    @field_validator("cg_offset")
+    @classmethod
+    def _within_the_hull(cls, value):
+        if any(abs(v) > 5.0 for v in value):
+            raise ValueError("a CG offset beyond 5 m is outside any airship of this kind")
+        return value
 
 
 class PIDGains(Strict):
@@ -262,17 +276,33 @@ def parse_value(text: str):
 
 
 def apply_overrides(data: dict, overrides: dict, source) -> dict:
-    """Set each dotted key of ``overrides`` in the nested ``data`` (tables created as needed)."""
+    """Set each dotted key of ``overrides`` in the nested ``data`` (tables created as needed; an
+    integer part indexes a list: ``controller.model_error.cg_offset.2``)."""
     for key, value in overrides.items():
         node = data
         parts = key.split(".")
         for part in parts[:-1]:
+            if isinstance(node, list):
+                node = _entry(node, part, key, value, source)
+                continue
             child = node.setdefault(part, {})
-            if not isinstance(child, dict):
+            if not isinstance(child, (dict, list)):
                 raise InputError(f"--set {key}={value!r} (over {source}): '{part}' is a value, not a table")
             node = child
-        node[parts[-1]] = value
+        if isinstance(node, list):
+            _entry(node, parts[-1], key, value, source)
+            node[int(parts[-1])] = value
+        else:
+            node[parts[-1]] = value
     return data
+
+
+def _entry(items: list, part: str, key: str, value, source):
+    """The entry ``part`` (an index) of a list, or an error naming the key."""
+    if not part.isdigit() or int(part) >= len(items):
+        raise InputError(f"--set {key}={value!r} (over {source}): '{part}' is not an index of a list of "
+                         f"{len(items)} entries")
+    return items[int(part)]
 
 
 def load_scenario(name_or_path, overrides: dict | None = None) -> Scenario:
@@ -293,7 +323,7 @@ def scenario_toml(scenario: Scenario) -> str:
     """The fully resolved scenario as TOML text (enough to rerun it)."""
     data = scenario.model_dump(exclude_none=True)
     data["configuration"] = scenario.resolved_configuration()
-    return _dump_toml(data)
+    return dump_toml(data)
 
 
 def _toml_key(key: str) -> str:
@@ -301,7 +331,8 @@ def _toml_key(key: str) -> str:
     return key if key and all(c.isalnum() or c in "_-" for c in key) else json.dumps(key)
 
 
-def _dump_toml(data: dict, prefix: str = "") -> str:
+def dump_toml(data: dict, prefix: str = "") -> str:
+    """``data`` (nested dicts of TOML values) as TOML text."""
     scalars, tables = [], []
     for key, value in data.items():
         if isinstance(value, dict):
@@ -311,7 +342,7 @@ def _dump_toml(data: dict, prefix: str = "") -> str:
     text = "\n".join(scalars)
     for key, value in tables:
         name = f"{prefix}{_toml_key(key)}"
-        text += f"\n\n[{name}]\n" + _dump_toml(value, name + ".")
+        text += f"\n\n[{name}]\n" + dump_toml(value, name + ".")
     return text.strip() + "\n" if not prefix else text.strip()
 
 
@@ -322,4 +353,6 @@ def _toml_value(value):
         return repr(value)
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{ " + ", ".join(f"{_toml_key(k)} = {_toml_value(v)}" for k, v in value.items()) + " }"
     return json.dumps(str(value))  # a JSON string is a valid TOML basic string

@@ -17,7 +17,7 @@ from airshipsim.control.airship_law import make_law_work
 from airshipsim.guidance.mission import MissionGeometry, mission_3d
 from airshipsim.guidance.paths import hold_point, straight_line
 from airshipsim.io.errors import InputError, validate
-from airshipsim.model.airship import load_airship
+from airshipsim.model.airship import load_airship, model_params
 from airshipsim.model.allocation import ALLOCATION_GAMMA, grouped_bounds, grouping_matrix, make_allocation_work
 from airshipsim.model.dynamics import make_workspace
 from airshipsim.sim import closed_loop as cl
@@ -168,7 +168,7 @@ def prepare(scenario: Scenario, controller: str) -> Prepared:
     n = int(round(scenario.simulation.duration / dt))
     _check_size(scenario, n)
     G = law_gains(_gains(scenario, cfg), controller, scenario.controller.reference_acceleration)
-    return Prepared(scenario, controller, airship, P, _law_model(P, airship, scenario), cfg, dt, n,
+    return Prepared(scenario, controller, airship, P, law_model(airship, scenario), cfg, dt, n,
                     dt * np.arange(n + 1), _mission(scenario, dt, n, airship), G, _actuation(P, scenario, cfg, dt))
 
 
@@ -228,18 +228,13 @@ def _check_size(scenario, n):
                          f"arrays; at most {MAX_MEMORY_BYTES // per_step} steps ({MAX_MEMORY_BYTES / 1e9:.1f} GB) fit")
 
 
-def _law_model(P, airship, scenario):
-    """The plant parameters as the law believes them (``controller.model_error``)."""
-    err = scenario.controller.model_error
-    k = err.aerodynamics_scale
-    if not P.volume - err.weighting_mass / airship.rho_ref > 0.0:
-        raise InputError(f"scenario {scenario.name}: key 'controller.model_error.weighting_mass' = "
-                         f"{err.weighting_mass} kg: beyond the buoyancy's reach (the law's displaced air, "
-                         f"{airship.rho_ref * P.volume:.1f} kg, would be zero or negative)")
-    return P._replace(volume=P.volume - err.weighting_mass / airship.rho_ref, drag_area=k * P.drag_area,
-                      crossflow_area=k * P.crossflow_area, crossflow_moment=k * P.crossflow_moment,
-                      potential_area=k * P.potential_area, potential_volume=k * P.potential_volume,
-                      fin_lift=k * P.fin_lift, fin_crossflow=k * P.fin_crossflow)
+def law_model(airship, scenario):
+    """The plant parameters as the law believes them (``controller.model_error``,
+    :func:`airshipsim.model.airship.model_params`)."""
+    try:
+        return model_params(airship, **scenario.controller.model_error.model_dump())
+    except ValueError as exc:
+        raise InputError(f"scenario {scenario.name}: key 'controller.model_error': {exc}") from None
 
 
 def _wind(scenario, mission, t, dt, rng):

@@ -1,0 +1,151 @@
+"""Run a sweep: chunks of runs on a local process pool or a Dask cluster, each finished chunk
+written durably as it completes; a killed sweep resumes where it stopped.
+
+``sweep(spec, out=...)`` is the Python entry point (``airshipsim sweep`` the command).  The table
+does not depend on the engine or the number of workers: every run's randomness is its own
+(``sweep/spec.py``), and the table is sorted by ``run_id``.
+"""
+
+import os
+import tomllib
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
+from multiprocessing import get_context
+
+import pandas as pd
+from tqdm import tqdm
+
+from airshipsim.io.errors import InputError
+from airshipsim.io.outputs import check_output_folder
+from airshipsim.reproduce.runner import stop_pool, worker_signals
+from airshipsim.sim.scenario import dump_toml
+from airshipsim.studies.flights import CRASHED, fly_chunk, run_row
+from airshipsim.studies.spec import SEED_KEY, SweepSpec, base_scenario, check_runs, expand, load_sweep
+from airshipsim.studies.store import SweepFolder
+
+POOL_RESTARTS = 3  # a worker that dies: the pool is replaced and its chunks redone, this many times
+
+
+def resolved_sweep(spec: SweepSpec, base) -> dict:
+    """The sweep as ``spec.toml`` holds it: its keys and the fully resolved base scenario (a
+    changed bundled scenario makes it another sweep)."""
+    data = spec.model_dump(exclude_none=True)
+    data["base_scenario"] = base.model_dump(exclude_none=True)
+    return tomllib.loads(dump_toml(data))
+
+
+def sweep(spec, out, workers: int | None = None, scheduler: str | None = None, resume: bool = False,
+          force: bool = False, progress: bool = True, report: bool = True) -> pd.DataFrame:
+    """Run the sweep ``spec`` (a bundled name, a sweep file or a :class:`SweepSpec`) into the
+    folder ``out`` and return its runs table (one row per run).
+
+    ``workers``: local processes (default every core; 1 flies in this process); ``scheduler``:
+    ``"local"`` for a Dask ``LocalCluster`` of ``workers`` processes, or a Dask scheduler's
+    address (``tcp://host:8786``).  Finished runs in ``out`` are kept and skipped (``resume``
+    demands that there are some); a folder holding a different sweep is refused unless ``force``.
+    """
+    spec, source = (spec, "sweep") if isinstance(spec, SweepSpec) else load_sweep(spec)
+    base = base_scenario(spec, source)
+    runs = expand(spec)
+    check_runs(spec, base, runs, source)
+    folder = SweepFolder(check_output_folder(out, "sweep folder"))
+    folder.open(resolved_sweep(spec, base), resume=resume, force=force)
+    chunks = [runs[i: i + spec.chunk_size] for i in range(0, len(runs), spec.chunk_size)]
+    varied = [*spec.varied, *([SEED_KEY] if SEED_KEY not in spec.varied else [])]
+    if not folder.runs.exists() or any(folder.parts.glob("chunk-*.parquet")):
+        todo = [i for i in range(len(chunks)) if i not in folder.finished_chunks()]
+        bar = tqdm(total=len(runs), initial=len(runs) - sum(len(chunks[i]) for i in todo), unit="run",
+                   desc=spec.name, disable=not progress, smoothing=0.1)
+        try:
+            execute(base, chunks, todo, folder, bar, workers, scheduler)
+        finally:
+            bar.close()
+    table = folder.compact(len(chunks), varied)
+    if report:
+        from airshipsim.studies.report import write_report
+
+        write_report(folder.folder / "report.html", spec, table, base)
+    return table
+
+
+def execute(base, chunks, todo, folder: SweepFolder, bar, workers, scheduler):
+    """Fly the chunks ``todo``, writing each one's part as it finishes."""
+    def done(index, rows):
+        folder.write_part(index, rows)
+        bar.update(len(rows))
+
+    if scheduler is not None:
+        _on_dask(base, chunks, todo, done, scheduler, workers)
+    elif (workers or os.cpu_count() or 1) == 1:
+        for index in todo:
+            done(index, fly_chunk(base, chunks[index]))
+    else:
+        _on_pool(base, chunks, todo, done, workers or os.cpu_count())
+
+
+def _on_pool(base, chunks, todo, done, workers):
+    """A local process pool; a worker that dies breaks the pool: it is replaced and the chunks not
+    yet written are flown again, at most :data:`POOL_RESTARTS` times, then one by one, a chunk
+    that still kills its worker being recorded as ``crashed``."""
+    pending = list(todo)
+    for _ in range(POOL_RESTARTS + 1):
+        if not pending:
+            return
+        pending = _pool_round(base, chunks, pending, done, workers)
+    for index in pending:
+        if _pool_round(base, chunks, [index], done, 1):
+            done(index, [run_row(run, CRASHED, "its worker process died each time it flew this chunk")
+                         for run in chunks[index]])
+
+
+def _pool_round(base, chunks, pending, done, workers) -> list[int]:
+    """Fly ``pending`` on a fresh pool; returns the chunks left when a worker died (else [])."""
+    pool = ProcessPoolExecutor(max_workers=min(workers, len(pending)), mp_context=get_context("spawn"),
+                               initializer=worker_signals)
+    left = set(pending)
+    try:
+        futures = {pool.submit(fly_chunk, base, chunks[i]): i for i in pending}
+        for future in as_completed(futures):
+            index = futures[future]
+            try:
+                rows = future.result()
+            except BrokenProcessPool:
+                break
+            done(index, rows)
+            left.discard(index)
+    except BaseException:  # an interrupt: stop the workers now; what was written stays
+        stop_pool(pool)
+        raise
+    stop_pool(pool)
+    return sorted(left)
+
+
+def _on_dask(base, chunks, todo, done, scheduler, workers):
+    """A Dask cluster: ``"local"`` starts a ``LocalCluster`` on this machine (loopback), else the
+    scheduler at the given address.  Dask reschedules the tasks of a worker that dies."""
+    try:
+        from dask.distributed import Client, LocalCluster, as_completed as dask_completed
+    except ImportError:
+        raise InputError("--scheduler needs Dask: pip install 'airshipsim[cluster]'") from None
+    cluster = None
+    if scheduler == "local":
+        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                               host="127.0.0.1", dashboard_address=None)
+    try:
+        client = Client(cluster if cluster is not None else scheduler, timeout="30s")
+    except (OSError, TimeoutError) as exc:
+        raise InputError(f"--scheduler {scheduler}: cannot reach the Dask scheduler ({exc})") from None
+    try:
+        futures = {client.submit(fly_chunk, base, chunks[i], pure=False, retries=POOL_RESTARTS): i for i in todo}
+        for future in dask_completed(futures):
+            index = futures[future]
+            try:
+                rows = future.result()
+            except Exception as exc:  # noqa: BLE001 - a chunk whose workers kept dying (KilledWorker)
+                rows = [run_row(run, CRASHED, f"{type(exc).__name__}: {exc}") for run in chunks[index]]
+            done(index, rows)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+

@@ -1,0 +1,38 @@
+"""Users' laws for the sweep tests (``module:function`` controllers)."""
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+KILL_MARKER = "AIRSHIPSIM_TEST_KILL_MARKER"
+
+
+def hold(t, m):
+    """A PD on the position error and the attitude (enough to stay near the target)."""
+    e = m.eta_d[:3] - m.eta_hat[:3]
+    f = np.zeros(6)
+    f[0:3] = 20.0 * e - 40.0 * m.x_hat[0:3]
+    f[3:6] = -200.0 * m.x_hat[3:6]
+    return f
+
+
+def raising(t, m):
+    """Fails after one second of flight."""
+    if t > 1.0:
+        raise RuntimeError("this law gives up after 1 s")
+    return hold(t, m)
+
+
+def kills_its_worker_once(t, m):
+    """Kills its process the first time any process flies it (the marker file says it did)."""
+    marker = Path(os.environ[KILL_MARKER])
+    if not marker.exists():
+        marker.write_text("killed")
+        os._exit(9)
+    return hold(t, m)
+
+
+def pushes_hard(t, m):
+    """A wrench no airship survives unsaturated (the ideal configuration): it diverges."""
+    return np.array([1e5, 0.0, 0.0, 0.0, 0.0, 0.0])

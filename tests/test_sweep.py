@@ -1,0 +1,279 @@
+"""Sweeps: the file, the expansion, the engines, and nothing lost (issue: Monte Carlo robustness)."""
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import airshipsim
+from airshipsim.cli import main
+from airshipsim.io.errors import InputError
+from airshipsim.studies.spec import SEED_KEY, base_scenario, check_runs, expand, load_sweep, sample_seed
+from airshipsim.studies.store import SweepFolder
+
+TESTS = Path(__file__).resolve().parent
+
+SMALL = """
+name = "small"
+scenario = "positioning-actual"
+controllers = ["bs", "bsmc"]
+seed = 7
+chunk_size = 3
+
+[set]
+"simulation.duration" = 10.0
+"simulation.diagnostics" = false
+
+[grid]
+"controller.epsilon" = [0.05, 0.2]
+
+[random]
+count = 3
+
+[random.keys]
+"wind.speed" = { uniform = [0.0, 2.0] }
+"controller.model_error.mass_scale" = { log_uniform = [0.8, 1.25] }
+"controller.model_error.cg_offset.2" = { normal = [0.0, 0.05] }
+"""
+
+
+def write(tmp_path, text, name="sweep.toml"):
+    path = tmp_path / name
+    path.write_text(textwrap.dedent(text))
+    return path
+
+
+def test_the_runs_are_controllers_times_grid_times_samples_and_paired(tmp_path):
+    spec, _ = load_sweep(write(tmp_path, SMALL))
+    runs = expand(spec)
+    assert len(runs) == 2 * 2 * 3
+    assert [r.run_id for r in runs] == list(range(12))
+    by_sample = {}
+    for run in runs:  # every controller and grid point meets the same sample (values and seed)
+        random_part = {k: v for k, v in run.values.items() if k != "controller.epsilon"}
+        by_sample.setdefault(run.sample, []).append(random_part)
+    for sample, parts in by_sample.items():
+        assert all(p == parts[0] for p in parts), sample
+        assert parts[0][SEED_KEY] == sample_seed(7, sample)
+        assert 0.0 <= parts[0]["wind.speed"] <= 2.0
+        assert 0.8 <= parts[0]["controller.model_error.mass_scale"] <= 1.25
+    assert len({parts[0][SEED_KEY] for parts in by_sample.values()}) == 3
+
+
+def test_another_sweep_seed_draws_other_samples(tmp_path):
+    a, _ = load_sweep(write(tmp_path, SMALL))
+    b, _ = load_sweep(write(tmp_path, SMALL.replace("seed = 7", "seed = 8"), "b.toml"))
+    assert expand(a)[0].values["wind.speed"] != expand(b)[0].values["wind.speed"]
+
+
+def test_cases_and_an_explicit_seed_grid(tmp_path):
+    spec, _ = load_sweep(write(tmp_path, """
+        name = "cases"
+        scenario = "positioning-actual"
+        controllers = ["bs"]
+        [grid]
+        "simulation.seed" = [1, 2]
+        [[cases]]
+        "wind.speed" = 1.0
+        [[cases]]
+        "wind.speed" = 3.0
+        "wind.from_deg" = 180.0
+    """))
+    runs = expand(spec)
+    assert [(r.values["simulation.seed"], r.values["wind.speed"]) for r in runs] == [(1, 1.0), (1, 3.0), (2, 1.0),
+                                                                                     (2, 3.0)]
+    assert spec.varied == ["simulation.seed", "wind.speed", "wind.from_deg"]
+
+
+@pytest.mark.parametrize("change, expected", [
+    ('controllers = ["bs", "bsmc"]', None),
+    ('controllers = ["bs", "fuzzy"]', "controller 'fuzzy'"),
+    ('"wind.speed" = { uniform = [0.0, 2.0] }', None),
+    ('"wind.speed" = { uniform = [2.0, 0.0] }', "low must be below high"),
+    ('"wind.speed" = { uniform = [0.0, 2.0], normal = [1.0, 1.0] }', "exactly one"),
+    ('"wind.speed" = { uniform = [0.0, 200.0] }', "wind.speed"),
+    ('"controller.epsilon" = [0.05, 0.2]', None),
+    ('"controller.epsilon" = [0.05, -0.2]', "controller.epsilon"),
+    ('"controller.epsilon" = []', "without values"),
+    ('"controller.epsilon" = [0.05]', None),
+])
+def test_a_bad_sweep_is_refused_before_anything_flies_naming_file_and_key(tmp_path, change, expected):
+    key = change.split(" = ")[0]
+    text = "\n".join(change if line.startswith(key + " = ") else line for line in SMALL.splitlines())
+    path = write(tmp_path, text)
+    if expected is None:
+        spec, source = load_sweep(path)
+        check_runs(spec, base_scenario(spec, source), expand(spec), source)
+        return
+    with pytest.raises(InputError) as error:
+        spec, source = load_sweep(path)
+        check_runs(spec, base_scenario(spec, source), expand(spec), source)
+    assert str(path) in str(error.value) and expected in str(error.value)
+
+
+def test_an_unknown_key_is_named(tmp_path):
+    path = write(tmp_path, SMALL.replace('"controller.epsilon" = [0.05, 0.2]', '"controller.epsilom" = [0.05]'))
+    spec, source = load_sweep(path)
+    with pytest.raises(InputError, match="epsilom") as error:
+        check_runs(spec, base_scenario(spec, source), expand(spec), source)
+    assert str(path) in str(error.value)
+
+
+def test_the_command_line_reports_a_bad_sweep_without_a_traceback(tmp_path, capsys):
+    path = write(tmp_path, SMALL.replace('"wind.speed" = { uniform = [0.0, 2.0] }',
+                                         '"wind.speed" = { uniform = [0.0, 200.0] }'))
+    assert main(["sweep", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and "wind.speed" in err and str(path) in err
+
+
+@pytest.fixture(scope="module")
+def small_table(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("small")
+    spec = write(folder, SMALL)
+    return spec, airshipsim.sweep(spec, out=folder / "one", workers=1, progress=False)
+
+
+def test_the_table_has_one_row_per_run_with_values_status_and_metrics(small_table):
+    spec_path, table = small_table
+    assert list(table.run_id) == list(range(12))
+    assert list(table.columns[:9]) == ["run_id", "sample", "controller", "controller.epsilon", "wind.speed",
+                                       "controller.model_error.mass_scale", "controller.model_error.cg_offset.2",
+                                       SEED_KEY, "status"]
+    assert set(table.status) == {"completed"}
+    assert np.isfinite(table.rms_distance_m).all() and (table.rms_distance_m > 0).all()
+    out = spec_path.parent / "one"
+    assert (out / "runs.parquet").exists() and (out / "report.html").exists() and (out / "spec.toml").exists()
+    assert not list((out / "parts").glob("*"))  # compacted
+    pd.testing.assert_frame_equal(pd.read_parquet(out / "runs.parquet"), table)
+
+
+def test_a_run_is_the_simulation_it_names(small_table):
+    """A row's metrics are those of ``simulate`` with the row's values (the rerun command's run)."""
+    from airshipsim.reproduce.metrics import run_metrics
+
+    _, table = small_table
+    row = table.iloc[7]
+    keys = ["controller.epsilon", "wind.speed", "controller.model_error.mass_scale", SEED_KEY]
+    overrides = {k.replace(".", "__"): row[k] for k in keys}
+    ds = airshipsim.simulate("positioning-actual", controller=row.controller, simulation__duration=10.0,
+                             simulation__diagnostics=False, **overrides,
+                             controller__model_error__cg_offset=[0.0, 0.0, row["controller.model_error.cg_offset.2"]])
+    assert run_metrics(ds, np.asarray(ds.attrs["wrench_limits"]))["rms_distance_m"] == row.rms_distance_m
+
+
+def test_the_table_is_the_same_on_two_workers_and_on_a_dask_cluster(small_table, tmp_path):
+    spec_path, table = small_table
+    two = airshipsim.sweep(spec_path, out=tmp_path / "two", workers=2, progress=False, report=False)
+    pd.testing.assert_frame_equal(two, table)
+    cluster = airshipsim.sweep(spec_path, out=tmp_path / "dask", workers=2, scheduler="local", progress=False,
+                               report=False)
+    pd.testing.assert_frame_equal(cluster, table)
+
+
+def test_a_folder_holding_another_sweep_is_refused_naming_what_differs_unless_forced(small_table, tmp_path):
+    spec_path, table = small_table
+    out = tmp_path / "out"
+    airshipsim.sweep(spec_path, out=out, workers=1, progress=False, report=False)
+    other = write(tmp_path, SMALL.replace('controllers = ["bs", "bsmc"]', 'controllers = ["bs"]'), "other.toml")
+    with pytest.raises(InputError, match="controllers"):
+        airshipsim.sweep(other, out=out, workers=1, progress=False)
+    forced = airshipsim.sweep(other, out=out, workers=1, progress=False, force=True, report=False)
+    assert set(forced.controller) == {"bs"} and len(forced) == 6
+    with pytest.raises(InputError, match="nothing to resume"):
+        airshipsim.sweep(spec_path, out=tmp_path / "empty", resume=True, progress=False)
+
+
+def test_a_run_that_raises_or_diverges_is_recorded_and_the_sweep_goes_on(tmp_path):
+    path = write(tmp_path, """
+        name = "failing"
+        scenario = "positioning-actual"
+        config = "ideal"
+        controllers = ["sweep_laws:raising", "sweep_laws:pushes_hard", "bsmc"]
+        chunk_size = 4
+        [set]
+        "simulation.duration" = 5.0
+        [grid]
+        "wind.speed" = [0.0, 1.0]
+    """)
+    table = airshipsim.sweep(path, out=tmp_path / "out", workers=1, progress=False)
+    raised = table[table.controller == "sweep_laws:raising"]
+    assert set(raised.status) == {"error"} and raised.message.str.contains("gives up after 1 s").all()
+    assert np.isnan(raised.rms_distance_m).all()
+    diverged = table[table.controller == "sweep_laws:pushes_hard"]
+    assert set(diverged.status) == {"diverged"} and diverged.message.str.contains("diverged at t = ").all()
+    assert len(table) == 6 and set(table[table.controller == "bsmc"].status) == {"completed"}
+    page = (tmp_path / "out" / "report.html").read_text()
+    assert "from sweep_laws import raising" in page  # a user's law reruns through Python
+
+
+def test_a_worker_that_dies_is_replaced_and_its_runs_redone(tmp_path, monkeypatch):
+    monkeypatch.setenv("AIRSHIPSIM_TEST_KILL_MARKER", str(tmp_path / "killed"))
+    path = write(tmp_path, """
+        name = "killer"
+        scenario = "positioning-actual"
+        controllers = ["sweep_laws:kills_its_worker_once", "sweep_laws:hold"]
+        chunk_size = 1
+        [set]
+        "simulation.duration" = 2.0
+        [random]
+        count = 2
+    """)
+    table = airshipsim.sweep(path, out=tmp_path / "out", workers=2, progress=False, report=False)
+    assert (tmp_path / "killed").exists()  # a worker did die
+    assert list(table.status) == ["completed"] * 4
+
+
+def test_the_report_shows_distributions_success_and_rerun_commands(small_table):
+    spec_path, _ = small_table
+    page = (spec_path.parent / "one" / "report.html").read_text()
+    assert "data:image/png;base64," in page and "Success" in page and "Worst runs" in page
+    assert "airshipsim simulate positioning-actual --controller" in page and "--set simulation.seed=" in page
+
+
+def test_the_bundled_robustness_sweep_is_valid_and_has_1000_runs():
+    spec, source = load_sweep("robustness")
+    runs = expand(spec)
+    assert len(runs) == 1000 and spec.controllers == ["bs", "smc", "bsmc", "pid", "lqr"]
+    check_runs(spec, base_scenario(spec, source), runs[:50], source)
+    assert {"controller.model_error.mass_scale", "wind.from_deg"} <= set(spec.varied)
+
+
+def _parts(folder: Path) -> int:
+    return len(list((folder / "parts").glob("chunk-*.parquet")))
+
+
+def test_a_sweep_killed_by_sigkill_resumes_to_the_same_table(tmp_path):
+    path = write(tmp_path, SMALL.replace("count = 3", "count = 20").replace('"simulation.duration" = 10.0',
+                                                                             '"simulation.duration" = 60.0'))
+    whole = airshipsim.sweep(path, out=tmp_path / "whole", workers=1, progress=False, report=False)
+    out = tmp_path / "killed"
+    command = [sys.executable, "-m", "airshipsim.cli", "sweep", str(path), "--out", str(out), "--workers", "1"]
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while _parts(out) < 2 and process.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.01)
+    os.kill(process.pid, signal.SIGKILL)
+    process.wait()
+    written = _parts(out)
+    assert 0 < written < 80 / 3, "the sweep was not killed part-way"
+    assert not (out / "runs.parquet").exists()
+    again = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    assert again.returncode == 0, again.stderr
+    pd.testing.assert_frame_equal(pd.read_parquet(out / "runs.parquet"), whole)
+
+
+def test_a_part_is_whole_or_absent(tmp_path):
+    folder = SweepFolder(tmp_path)
+    folder.parts.mkdir()
+    (folder.parts / ".chunk-00003.partial.parquet").write_bytes(b"half")  # a killed writer's temporary
+    folder.write_part(1, [{"run_id": 3, "x": 1.0}])
+    assert folder.finished_chunks() == {1}
+    assert pd.read_parquet(folder.part_path(1)).x.tolist() == [1.0]
