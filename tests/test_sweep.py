@@ -277,3 +277,17 @@ def test_a_part_is_whole_or_absent(tmp_path):
     folder.write_part(1, [{"run_id": 3, "x": 1.0}])
     assert folder.finished_chunks() == {1}
     assert pd.read_parquet(folder.part_path(1)).x.tolist() == [1.0]
+
+
+def test_keep_series_writes_each_chunks_runs_and_they_match_the_table(tmp_path):
+    import xarray as xr
+
+    path = write(tmp_path, SMALL.replace("count = 3", "count = 1"))
+    table = airshipsim.sweep(path, out=tmp_path / "out", workers=1, keep_series=True, progress=False, report=False)
+    files = sorted((tmp_path / "out" / "series").glob("chunk-*.nc"))
+    assert len(files) == 2  # 4 runs in chunks of 3
+    series = xr.concat([xr.load_dataset(f) for f in files], dim="member")
+    assert list(series.run_id.values) == list(table.run_id)
+    distance = np.sqrt(((series.N - series.N_ref) ** 2 + (series.E - series.E_ref) ** 2
+                        + (series.D - series.D_ref) ** 2).mean("time"))
+    np.testing.assert_allclose(distance.values, table.rms_distance_m.values, rtol=1e-12)

@@ -16,6 +16,8 @@ _PUBLIC = {
     "load_airship": "airshipsim.model.airship",
     "trim": "airshipsim.analysis.trim",
     "linearize": "airshipsim.analysis.linearize",
+    "to_nlsys": "airshipsim.analysis.nlsys",
+    "open_result": "airshipsim.sim.files",
     "load_scenario": "airshipsim.sim.scenario",
     "simulate": "airshipsim.sim.simulate",
     "batch": "airshipsim.sim.simulate",

@@ -65,6 +65,45 @@ def _modes(args):
     print(f"wrote {out / 'modes.csv'} and {out / 'modes.png'}")
 
 
+def _linearize(args):
+    import numpy as np
+
+    from airshipsim.analysis.linearize import linearize
+    from airshipsim.analysis.modes import classify
+    from airshipsim.io.outputs import atomic_output, check_output_file
+    from airshipsim.model.airship import load_airship
+
+    out = check_output_file(args.out, "linear model") if args.out else None
+    if out is not None and out.suffix not in (".npz", ".mat"):
+        raise InputError(f"{out}: expected a .npz or .mat file for the linear model")
+    sys = linearize(airspeed=args.airspeed, wind_speed=args.wind, wind_from_deg=args.wind_from, mode=args.mode,
+                    airship=load_airship(args.airship))
+    point = sys.trim
+    print(f"{point.airship.name} linearised at airspeed {point.airspeed:.2f} m/s ({args.mode} mode; "
+          f"{len(sys.state_labels)} states, Euler angles for the attitude)")
+    print(f"{'mode':18s} {'eigenvalue (1/s)':>24s} {'frequency (rad/s)':>18s} {'damping':>8s} {'period (s)':>11s}  "
+          "dominant states")
+    for m in classify(sys, point.airspeed):
+        value = f"{m.eigenvalue.real:.4g} {'+-' if m.eigenvalue.imag else '  '} {abs(m.eigenvalue.imag):.4g}j"
+        period = f"{m.period:.1f}" if np.isfinite(m.period) else "-"
+        print(f"{m.name:18s} {value:>24s} {m.frequency:18.4g} {m.damping:8.3f} {period:>11s}  {', '.join(m.dominant)}")
+    if out is None:
+        return
+    names = {"states": np.array(sys.state_labels), "inputs": np.array(sys.input_labels),
+             "outputs": np.array(sys.output_labels)}
+    matrices = {"A": sys.A, "B": sys.B, "C": sys.C, "D": sys.D, "x_trim": point.X,
+                "u_trim": point.actuators if point.actuators is not None else point.wrench}
+    with atomic_output(out) as tmp:
+        if out.suffix == ".npz":
+            with open(tmp, "wb") as handle:
+                np.savez(handle, **matrices, **names)
+        else:
+            from scipy.io import savemat
+
+            savemat(tmp, {**matrices, **{k: np.array(v, dtype=object) for k, v in names.items()}})
+    print(f"wrote {out}: A, B, C, D, the trim state and input, and the names of states, inputs and outputs")
+
+
 def _trim(args):
     import numpy as np
 
@@ -103,8 +142,14 @@ def _airship(args):
 
 
 def _scenarios(args):
-    from airshipsim.sim.scenario import bundled_scenarios, load_scenario
+    from airshipsim.sim.scenario import bundled_scenarios, load_scenario, scenario_toml
 
+    if args.show:
+        scenario = load_scenario(args.show, _parse_sets(args.set))
+        print(f"# {scenario.name}, fully resolved (every key, defaults included; docs/scenarios.md says what "
+              "each means): save it and edit it to make your own")
+        print(scenario_toml(scenario), end="")
+        return
     for name, path in sorted(bundled_scenarios().items()):
         scenario = load_scenario(path)
         summary = " ".join(scenario.description.split())
@@ -126,7 +171,8 @@ def _parse_sets(pairs):
 def _simulate(args):
     import numpy as np
 
-    from airshipsim.io.outputs import atomic_output, check_output_file, safe_file_name
+    from airshipsim.io.outputs import check_output_file, safe_file_name
+    from airshipsim.sim.files import save_result
     from airshipsim.jit import COMPILING, is_compiled
     from airshipsim.sim.scenario import load_scenario
     from airshipsim.sim.simulate import simulate
@@ -141,8 +187,7 @@ def _simulate(args):
     if not is_compiled():
         print(f"airshipsim: {COMPILING}", file=sys.stderr)
     result = simulate(scenario, controller=args.controller)
-    with atomic_output(out) as tmp:
-        result.to_netcdf(tmp, engine="scipy")
+    save_result(result, out, dtype=args.precision)
     distance = np.hypot(result.N - result.N_ref, result.E - result.E_ref)
     print(f"{scenario.name} / {args.controller} / {scenario.config}: {result.attrs['message']}")
     print(f"  final position N {float(result.N[-1]):.2f} m, E {float(result.E[-1]):.2f} m, "
@@ -170,7 +215,7 @@ def _sweep(args):
     from airshipsim.studies.engine import sweep
 
     table = sweep(args.sweep, out=args.out, workers=_workers(args.workers), scheduler=args.scheduler,
-                  resume=args.resume, force=args.force)
+                  resume=args.resume, force=args.force, keep_series=args.keep_series)
     completed = table.status.eq("completed")
     for controller, runs in table.groupby("controller", sort=False):
         done = completed[runs.index]
@@ -179,6 +224,16 @@ def _sweep(args):
         print(f"  {controller:10s} {int(done.sum()):5d} of {len(runs)} runs completed{summary}")
     print(f"wrote {Path(args.out) / 'runs.parquet'} ({len(table)} runs) and {Path(args.out) / 'report.html'}")
     return 0
+
+
+def _export(args):
+    from airshipsim.io.outputs import check_output_file
+    from airshipsim.sim.files import export_result, open_result
+
+    ds = open_result(args.result)
+    out = check_output_file(args.out or Path(args.result).with_suffix(f".{args.format}"), f"{args.format} export")
+    export_result(ds, out, args.format)
+    print(f"wrote {out} ({ds.sizes['time']} samples)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -205,7 +260,10 @@ def build_parser() -> argparse.ArgumentParser:
                      help="also each claim with one assumption changed at a time (sensitivity.csv; 10 seeds each)")
     rep.set_defaults(run=_reproduce)
 
-    scen = sub.add_parser("scenarios", help="list the bundled scenarios")
+    scen = sub.add_parser("scenarios", help="list the bundled scenarios, or print one fully resolved (--show)")
+    scen.add_argument("--show", metavar="NAME", help="print this scenario (a bundled name or a file) fully resolved, "
+                      "as TOML: a template to copy")
+    scen.add_argument("--set", action="append", metavar="KEY=VALUE", help="with --show: override a key first")
     scen.set_defaults(run=_scenarios)
 
     simulate = sub.add_parser("simulate", help="fly a scenario with a controller and write the result (NetCDF)")
@@ -218,6 +276,9 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--set", action="append", metavar="KEY=VALUE",
                           help="override a scenario key by its dotted path (repeatable), e.g. wind.speed=3")
     simulate.add_argument("--out", help="output NetCDF file (default SCENARIO-CONTROLLER.nc)")
+    simulate.add_argument("--precision", choices=("float32", "float64"), default="float32",
+                          help="of the file's values (default float32: 7 digits, a third of the size; zlib-compressed "
+                          "NetCDF-4 either way)")
     simulate.set_defaults(run=_simulate)
 
     sw = sub.add_parser("sweep", help="a Monte Carlo study or parameter sweep (runs.parquet, report.html)")
@@ -228,7 +289,17 @@ def build_parser() -> argparse.ArgumentParser:
                     "(tcp://host:8786) or 'local' for a LocalCluster of --workers processes (needs airshipsim[cluster])")
     sw.add_argument("--resume", action="store_true", help="demand that OUT holds this sweep started before")
     sw.add_argument("--force", action="store_true", help="OUT holds another sweep: discard its runs and start anew")
+    sw.add_argument("--keep-series", action="store_true", help="also keep every run's time series "
+                    "(OUT/series/chunk-NNNNN.nc, one NetCDF file per chunk; large: ~50 MB per 495 s run)")
     sw.set_defaults(run=_sweep)
+
+    export = sub.add_parser("export", help="a result (NetCDF) as CSV, MATLAB .mat or Parquet")
+    export.add_argument("result", help="a result file written by 'airshipsim simulate' (.nc)")
+    export.add_argument("--format", choices=("csv", "mat", "parquet"), required=True,
+                        help="csv: a header of names [units]; mat: one variable per signal (scipy.io, for "
+                        "MATLAB and Simulink); parquet: for data tools, units in the file's metadata")
+    export.add_argument("--out", help="output file (default: RESULT with the format's suffix)")
+    export.set_defaults(run=_export)
 
     ship = sub.add_parser("airship", help="print the airship's derived quantities (mass, CG, inertia, M, ...) "
                           "or its static aerodynamic coefficients")
@@ -239,6 +310,16 @@ def build_parser() -> argparse.ArgumentParser:
     ship.add_argument("--airspeed", type=number(float, 0.0, strict=True), default=5.0, help="m/s, for --coefficients (default 5)")
     ship.add_argument("--out", help="CSV file for --coefficients: part, alpha_deg, beta_deg, CX, CY, CZ, Cl, Cm, Cn")
     ship.set_defaults(run=_airship)
+
+    lin = sub.add_parser("linearize", help="the linear model at a trim point: its modes, and A, B, C, D to a file")
+    lin.add_argument("--airspeed", type=number(float, 0.0), default=None, help="m/s (default: hover in the wind)")
+    lin.add_argument("--wind", type=number(float, 0.0), default=0.0, help="wind speed, m/s (default 0)")
+    lin.add_argument("--wind-from", type=number(float), default=0.0, help="direction the wind blows from, deg")
+    lin.add_argument("--mode", choices=("wrench", "actuator"), default="wrench",
+                     help="inputs: the wrench Fx..Mz (N, N m) or the ten actuators (rad, N)")
+    lin.add_argument("--airship", help="airship parameter file (default: bundled NOAMAY)")
+    lin.add_argument("--out", help="a .npz (NumPy) or .mat (MATLAB) file for A, B, C, D and the names")
+    lin.set_defaults(run=_linearize)
 
     trim = sub.add_parser("trim", help="trim for level flight or hover and print the inputs")
     trim.add_argument("--airspeed", type=number(float, 0.0), default=None, help="m/s (default: hover in the wind)")

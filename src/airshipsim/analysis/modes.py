@@ -28,6 +28,12 @@ class Mode:
     airspeed: float  # m/s
     name: str
     eigenvalue: complex  # 1/s
+    dominant: tuple[str, ...] = ()  # the states of the largest scaled eigenvector entries, largest first
+
+    @property
+    def frequency(self) -> float:
+        """Natural frequency ``|lambda|`` (rad/s)."""
+        return abs(self.eigenvalue)
 
     @property
     def period(self) -> float:
@@ -55,7 +61,8 @@ def classify(sys, airspeed: float, tolerance: float = 1e-6) -> list[Mode]:
             continue
         weight = np.abs(vector) / scale
         weight[EULER_STATE_NAMES.index("D")] *= abs(value)
-        modes.append(Mode(airspeed, mode_name(weight, value), complex(value)))
+        dominant = tuple(EULER_STATE_NAMES[i] for i in np.argsort(-weight)[:3] if weight[i] > 0.1 * weight.max())
+        modes.append(Mode(airspeed, mode_name(weight, value), complex(value), dominant))
     return sorted(modes, key=lambda m: (m.name, abs(m.eigenvalue)))
 
 

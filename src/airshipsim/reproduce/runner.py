@@ -16,8 +16,9 @@ from pathlib import Path
 import xarray as xr
 from tqdm import tqdm
 
-from airshipsim.io.outputs import PARTIAL, atomic_output
+from airshipsim.io.outputs import PARTIAL
 from airshipsim.reproduce.cases import Case, Draw
+from airshipsim.sim.files import save_result
 
 FIGURE_PRECISION = "float32"  # run files: every figure and metric is reported to far fewer digits
 BAND_STEP_S = 0.5  # the figures' 5-95 % bands across seeds are drawn from samples this far apart
@@ -44,9 +45,7 @@ def _write_run(result: xr.Dataset, path: Path):
     every = -(-result.sizes["time"] // FIGURE_SAMPLES)
     thinned = result.isel(time=slice(None, None, every))
     thinned.attrs["thinned_every"] = every
-    encoding = {name: {"dtype": FIGURE_PRECISION} for name, var in thinned.data_vars.items() if var.dtype.kind == "f"}
-    with atomic_output(path) as tmp:
-        thinned.to_netcdf(tmp, engine="scipy", encoding=encoding)
+    save_result(thinned, path, dtype=FIGURE_PRECISION)
 
 
 def fly_draw(draw: Draw, cases: list[Case], runs_dir: str | None) -> dict:
@@ -131,4 +130,4 @@ def stop_pool(pool: ProcessPoolExecutor):
 
 def load_runs(runs_dir: Path) -> dict:
     """``{case: Dataset}`` of the run files kept for the figures."""
-    return {path.stem: xr.load_dataset(path, engine="scipy") for path in sorted(Path(runs_dir).glob("*.nc"))}
+    return {path.stem: xr.load_dataset(path) for path in sorted(Path(runs_dir).glob("*.nc"))}

@@ -14,6 +14,8 @@ Keys given in the scenario's own ``[configuration]`` table win over the preset.
 
 import json
 import tomllib
+import types
+import typing
 from importlib import resources
 from pathlib import Path
 from typing import Literal
@@ -42,18 +44,29 @@ def _seven(value):
     return value
 
 
+def key(default=..., unit: str = "", meaning: str = "", **constraints):
+    """A scenario key with its unit and meaning (``docs/scenarios.md`` is generated from them);
+    a list default is copied for each scenario."""
+    extra = {"json_schema_extra": {"unit": unit}, "description": meaning}
+    if isinstance(default, (list, tuple)):
+        values = list(default)
+        return Field(default_factory=lambda: list(values), **extra, **constraints)
+    return Field(default=default, **extra, **constraints)
+
+
 class ModelError(Strict):
     """What the law's model gets wrong (0 and 1: the exact model); see
     :func:`airshipsim.model.airship.model_params`.  The framework's laws use this model; the LQR
     baseline is designed on it; the PID has none."""
 
-    weighting_mass: float = Field(default=0.0, description="kg the law adds to m_w (buoyancy error)")
-    aerodynamics_scale: float = Field(default=1.0, gt=0, le=10, description="factor on the law's F_a1")
-    mass_scale: float = Field(default=1.0, gt=0, le=10, description="factor on the law's rigid-body mass (inertia only)")
-    inertia_scale: float = Field(default=1.0, gt=0, le=10, description="factor on the law's inertia J_CV")
-    added_mass_scale: float = Field(default=1.0, ge=0, le=10, description="factor on the law's added masses M_A")
-    cg_offset: list[float] = Field(default_factory=lambda: [0.0, 0.0, 0.0], min_length=3, max_length=3,
-                                   description="m added to the law's centre of gravity (body x, y, z)")
+    weighting_mass: float = key(0.0, "kg", "added to the law's weighting mass m_w (buoyancy error)")
+    aerodynamics_scale: float = key(1.0, "1", "factor on the law's F_a1 coefficients", gt=0, le=10)
+    mass_scale: float = key(1.0, "1", "factor on the law's rigid-body mass (an inertia error: the static "
+                            "balance keeps weighting_mass)", gt=0, le=10)
+    inertia_scale: float = key(1.0, "1", "factor on the law's inertia J_CV", gt=0, le=10)
+    added_mass_scale: float = key(1.0, "1", "factor on the law's added masses (hull and fins)", ge=0, le=10)
+    cg_offset: list[float] = key([0.0, 0.0, 0.0], "m", "added to the law's centre of gravity (body x, y, z)",
+                                 min_length=3, max_length=3)
 
     @field_validator("cg_offset")
     @classmethod
@@ -66,27 +79,27 @@ class ModelError(Strict):
 class PIDGains(Strict):
     """The cascaded PID baseline's gains (baselines/pid.py); the defaults fly every bundled scenario."""
 
-    position_gain: float = Field(default=0.2, ge=0, description="1/s, position error to velocity command")
-    max_speed: float = Field(default=5.0, gt=0, description="m/s, horizontal velocity command limit")
-    max_climb: float = Field(default=1.0, gt=0, description="m/s, vertical velocity command limit")
-    velocity_gain: float = Field(default=40.0, ge=0, description="N s/m, velocity error to force")
-    velocity_integral: float = Field(default=4.0, ge=0, description="N/m, integral of the velocity error")
-    integral_limit: float = Field(default=30.0, ge=0, description="N, the integral term's bound (anti-windup)")
-    attitude_gain: list[float] = Field(default_factory=lambda: [20.0, 200.0, 60.0], min_length=3, max_length=3,
-                                       description="N m/rad on roll, pitch, yaw error")
-    rate_gain: list[float] = Field(default_factory=lambda: [40.0, 400.0, 200.0], min_length=3, max_length=3,
-                                   description="N m s/rad on p, q, r")
+    position_gain: float = key(0.2, "1/s", "position error to velocity command", ge=0)
+    max_speed: float = key(5.0, "m/s", "horizontal velocity command limit", gt=0)
+    max_climb: float = key(1.0, "m/s", "vertical velocity command limit", gt=0)
+    velocity_gain: float = key(40.0, "N s/m", "velocity error to force", ge=0)
+    velocity_integral: float = key(4.0, "N/m", "integral of the velocity error to force", ge=0)
+    integral_limit: float = key(30.0, "N", "the integral term's bound (anti-windup)", ge=0)
+    attitude_gain: list[float] = key([20.0, 200.0, 60.0], "N m/rad", "on the roll, pitch, yaw errors",
+                                     min_length=3, max_length=3)
+    rate_gain: list[float] = key([40.0, 400.0, 200.0], "N m s/rad", "on the rates p, q, r", min_length=3,
+                                 max_length=3)
 
 
 class LQRWeights(Strict):
     """The LQR baseline's schedule and Bryson weights (baselines/lqr.py)."""
 
-    airspeeds: list[float] = Field(default_factory=lambda: [0.0, 2.0, 4.0, 6.0, 8.0], min_length=1,
-                                   description="m/s, the trim airspeeds of the gain schedule")
-    max_velocity_error: float = Field(default=1.0, gt=0, description="m/s, Bryson's largest velocity error")
-    max_rate_error: float = Field(default=0.2, gt=0, description="rad/s")
-    max_position_error: float = Field(default=5.0, gt=0, description="m")
-    max_angle_error: float = Field(default=0.2, gt=0, description="rad")
+    airspeeds: list[float] = key([0.0, 2.0, 4.0, 6.0, 8.0], "m/s", "the trim airspeeds of the gain schedule",
+                                 min_length=1)
+    max_velocity_error: float = key(1.0, "m/s", "Bryson's largest velocity error", gt=0)
+    max_rate_error: float = key(0.2, "rad/s", "Bryson's largest rate error", gt=0)
+    max_position_error: float = key(5.0, "m", "Bryson's largest position error", gt=0)
+    max_angle_error: float = key(0.2, "rad", "Bryson's largest attitude error", gt=0)
 
     @field_validator("airspeeds")
     @classmethod
@@ -96,15 +109,20 @@ class LQRWeights(Strict):
         return value
 
 
+SEVEN = "diagonal over N, E, D, q0..q3 (a number: all seven)"
+
+
 class Controller(Strict):
-    K1: list[float] = Field(default_factory=lambda: list(PAPER_GAINS["K1"]), min_length=7, max_length=7)
-    Lambda1: list[float] = Field(default_factory=lambda: list(PAPER_GAINS["Lambda1"]), min_length=7, max_length=7)
-    Lambda2: list[float] = Field(default_factory=lambda: list(PAPER_GAINS["Lambda2"]), min_length=7, max_length=7)
-    Lambda_s: list[float] = Field(default_factory=lambda: list(PAPER_GAINS["Lambda_s"]), min_length=7, max_length=7)
-    epsilon: float = Field(default=PAPER_GAINS["epsilon"], gt=0)
-    variable_gain: bool = False
-    rho0: float = Field(default=PAPER_GAINS["rho0"], ge=0)
-    reference_acceleration: bool = True
+    K1: list[float] = key(PAPER_GAINS["K1"], "1/s", f"K1 of eq. ganha:padrao, {SEVEN}", min_length=7, max_length=7)
+    Lambda1: list[float] = key(PAPER_GAINS["Lambda1"], "1/s^2", f"Lambda1, {SEVEN}", min_length=7, max_length=7)
+    Lambda2: list[float] = key(PAPER_GAINS["Lambda2"], "1/s", f"Lambda2, {SEVEN}", min_length=7, max_length=7)
+    Lambda_s: list[float] = key(PAPER_GAINS["Lambda_s"], "m/s^2 or 1/s^2", f"switching gain Lambda_s, {SEVEN}",
+                                min_length=7, max_length=7)
+    epsilon: float = key(PAPER_GAINS["epsilon"], "m/s or 1/s", "boundary layer of the sat smoothing (eq. suavizacao)",
+                         gt=0)
+    variable_gain: bool = key(False, "", "the variable switching gain rho(z) = max|Lambda1 z1| + rho0")
+    rho0: float = key(PAPER_GAINS["rho0"], "m/s^2", "rho0 of the variable switching gain", ge=0)
+    reference_acceleration: bool = key(True, "", "feed the reference acceleration eta_d'' forward")
     model_error: ModelError = ModelError()
     pid: PIDGains = PIDGains()
     lqr: LQRWeights = LQRWeights()
@@ -120,19 +138,22 @@ class Controller(Strict):
 
 
 class Configuration(Strict):
-    control: Literal["continuous", "sampled"] | None = None
-    sensing: Literal["ideal", "measured"] | None = None
-    saturation: bool | None = None
-    lag: bool | None = None
-    switching: Literal["sign", "sat", "none"] | None = None
-    estimator: bool | None = None
+    """Keys over the preset of ``config`` (unset: the preset's)."""
+
+    control: Literal["continuous", "sampled"] | None = key(None, "", "the law at every RK4 stage on the true state, "
+                                                           "or once per step on the measurement")
+    sensing: Literal["ideal", "measured"] | None = key(None, "", "the true state, or GPS, air data, attitude, gyro")
+    saturation: bool | None = key(None, "", "the wrench limits")
+    lag: bool | None = key(None, "", "the first-order actuator lag")
+    switching: Literal["sign", "sat", "none"] | None = key(None, "", "phi(sigma) of the switching term")
+    estimator: bool | None = key(None, "", "the Kalman wind estimator (else the law sees the true wind)")
 
 
 class Simulation(Strict):
-    duration: float = Field(gt=0)
-    dt: float = Field(default=0.01, gt=0, le=0.1)
-    seed: int = Field(default=1, ge=0)
-    diagnostics: bool = Field(default=True, description="compute lyapunov and lyapunov_dot (about 0.25 us a step)")
+    duration: float = key(..., "s", "simulated time", gt=0)
+    dt: float = key(0.01, "s", "step (the control period and the RK4 step)", gt=0, le=0.1)
+    seed: int = key(1, "", "seed of the turbulence and the sensor noise", ge=0)
+    diagnostics: bool = key(True, "", "compute lyapunov and lyapunov_dot (about 0.25 us a step)")
 
     @model_validator(mode="after")
     def _at_least_one_step(self):
@@ -142,105 +163,109 @@ class Simulation(Strict):
 
 
 class Initial(Strict):
-    north: float = 0.0
-    east: float = 0.0
-    altitude: float = Field(default=50.0, ge=0, le=11000, description="m, within the ISA troposphere")
-    roll_deg: float = 0.0
-    pitch_deg: float = 0.0
-    yaw_deg: float = 0.0
-    ground_velocity: list[float] = Field(default_factory=lambda: [0.0, 0.0, 0.0], min_length=3, max_length=3)
+    north: float = key(0.0, "m", "initial North position")
+    east: float = key(0.0, "m", "initial East position")
+    altitude: float = key(50.0, "m", "initial altitude, within the ISA troposphere", ge=0, le=11000)
+    roll_deg: float = key(0.0, "deg", "initial roll")
+    pitch_deg: float = key(0.0, "deg", "initial pitch")
+    yaw_deg: float = key(0.0, "deg", "initial yaw")
+    ground_velocity: list[float] = key([0.0, 0.0, 0.0], "m/s", "initial ground velocity, body axes", min_length=3,
+                                       max_length=3)
 
 
 class Mission(Strict):
-    kind: Literal["positioning", "mission-3d", "velocity", "hold"]
-    target: list[float] = Field(default_factory=lambda: [0.0, 0.0, 50.0], min_length=3, max_length=3,
-                                description="north, east (m), altitude (m)")
-    radius: float = Field(default=2.5, ge=0)
-    velocity: list[float] = Field(default_factory=lambda: [5.0, 0.0, 0.0], min_length=3, max_length=3)
-    heading_deg: float = 0.0
-    turn_radius: float = Field(default=100.0, gt=0, description="m, the 3-D mission's turns (the paper's "
-                               "figure: about 100 m)")
-    heading: Literal["path", "crab", "least-crab"] = Field(
-        default="path", description="3-D mission heading in cruise: 'path', the nose on the path (the paper's); "
+    kind: Literal["positioning", "mission-3d", "velocity", "hold"] = key(
+        ..., "", "positioning on a virtual circle, the paper's 3-D mission, velocity tracking, or hold a point")
+    target: list[float] = key([0.0, 0.0, 50.0], "m", "north, east, altitude of the target (positioning, hold) "
+                              "or the start (velocity)", min_length=3, max_length=3)
+    radius: float = key(2.5, "m", "positioning: radius of the virtual circle", ge=0)
+    velocity: list[float] = key([5.0, 0.0, 0.0], "m/s", "velocity tracking: the reference ground velocity (NED)",
+                                min_length=3, max_length=3)
+    heading_deg: float = key(0.0, "deg", "hold: the reference heading")
+    turn_radius: float = key(100.0, "m", "the 3-D mission's turns (the paper's figure: about 100 m)", gt=0)
+    heading: Literal["path", "crab", "least-crab"] = key(
+        "path", "", "3-D mission heading in cruise: 'path', the nose on the path (the paper's); "
         "'crab', the nose along the reference air velocity in the mean wind (zero sideslip in a steady wind); "
         "'least-crab', the nose on the path unless the sideslip's side force would pass sideslip_force_share "
         "of the Fy limit, then turned into the wind just enough")
-    partial: bool = Field(default=False, description="3-D mission: allow a duration shorter than the mission "
-                          "(the run is its beginning; by default a shorter duration is refused)")
-    sideslip_force_share: float = Field(
-        default=0.5, gt=0, le=1, description="least-crab: the share of the Fy limit the steady sideslip may "
-        "take (assumption: the other half is left to the gusts and the turns)")
+    partial: bool = key(False, "", "3-D mission: allow a duration shorter than the mission (the run is its "
+                        "beginning; by default a shorter duration is refused)")
+    sideslip_force_share: float = key(
+        0.5, "1", "least-crab: the share of the Fy limit the steady sideslip may take (assumption: the other "
+        "half is left to the gusts and the turns)", gt=0, le=1)
 
 
 MAX_WIND = 20.0  # m/s: the aerodynamic model is built for airspeeds of an 11 m airship (docs/model.md)
 
 
 class Shift(Strict):
-    time: float = Field(ge=0)
-    speed: float = Field(ge=0, le=MAX_WIND)
-    from_deg: float
-    duration: float = Field(default=0.0, ge=0)
-    form: Literal["air-mass", "frozen"] = Field(
-        default="air-mass", description="how the shift acts (docs/model.md, gust forms): 'air-mass', the wind "
-        "changes in time everywhere, so the air mass accelerates as a whole (pressure-gradient push); 'frozen', "
-        "a wind front the airship flies through (its ground momentum is kept)")
+    time: float = key(..., "s", "when the wind shift starts", ge=0)
+    speed: float = key(..., "m/s", "the mean wind after the shift", ge=0, le=MAX_WIND)
+    from_deg: float = key(..., "deg", "direction the wind blows from after the shift")
+    duration: float = key(0.0, "s", "the shift's ramp (0: a step)", ge=0)
+    form: Literal["air-mass", "frozen"] = key(
+        "air-mass", "", "how the shift acts (docs/model.md, gust forms): 'air-mass', the wind changes in time "
+        "everywhere, so the air mass accelerates as a whole (pressure-gradient push); 'frozen', a wind front the "
+        "airship flies through (its ground momentum is kept)")
 
 
 class Turbulence(Strict):
-    sigma: float = Field(ge=0, le=5.0, description="m/s, horizontal intensity (the paper's standard deviation); "
-                         "vertical from the MIL-F-8785C ratio; at most 5 m/s, beyond the standard's severe "
-                         "low-altitude intensities")
-    altitude: float = Field(default=50.0, gt=0, le=304.8, description="m, for the MIL-F-8785C scale lengths (its "
-                            "low-altitude forms hold below 1000 ft)")
-    convection_speed: float = Field(default=0.0, ge=0, le=2 * MAX_WIND, description="m/s; 0: the gust field is convected at the "
-                                    "airspeed of the reference motion, |v_d - v_w| (MIL-F-8785C, Taylor), floored "
-                                    "at 2 m/s for hover")
+    sigma: float = key(..., "m/s", "horizontal intensity (the paper's standard deviation); vertical from the "
+                       "MIL-F-8785C ratio; at most 5 m/s, beyond the standard's severe low-altitude intensities",
+                       ge=0, le=5.0)
+    altitude: float = key(50.0, "m", "for the MIL-F-8785C scale lengths (its low-altitude forms hold below "
+                          "1000 ft)", gt=0, le=304.8)
+    convection_speed: float = key(0.0, "m/s", "0: the gust field is convected at the airspeed of the reference "
+                                  "motion, |v_d - v_w| (MIL-F-8785C, Taylor), floored at 2 m/s for hover",
+                                  ge=0, le=2 * MAX_WIND)
 
 
 class Wind(Strict):
-    speed: float = Field(default=0.0, ge=0, le=MAX_WIND)
-    from_deg: float = 0.0
+    speed: float = key(0.0, "m/s", "mean wind speed", ge=0, le=MAX_WIND)
+    from_deg: float = key(0.0, "deg", "direction the mean wind blows from")
     shift: Shift | None = None
     turbulence: Turbulence | None = None
 
 
 class Sensors(Strict):
-    gps_rate: float = Field(default=4.0, gt=0, description="Hz (physics.md 4)")
-    gps_position_noise: float = Field(default=0.3, ge=0, description="m")
-    gps_velocity_noise: float = Field(default=0.1, ge=0, description="m/s")
-    pitot_rate: float = Field(default=18.0, gt=0, description="Hz")
-    pitot_noise: float = Field(default=0.1, ge=0, description="m/s (also the air-data probe's, per axis)")
-    air_data: bool = Field(default=True, description="a three-axis air-data probe gives the law v_a (the paper's "
-                                                     "x) and the estimator every wind component; false: Pitot only, "
-                                                     "v_a = S (v_g - w_hat)")
-    attitude_noise_deg: float = Field(default=0.2, ge=0)
-    gyro_noise: float = Field(default=0.005, ge=0, description="rad/s")
+    gps_rate: float = key(4.0, "Hz", "GPS fixes (physics.md 4)", gt=0)
+    gps_position_noise: float = key(0.3, "m", "GPS position noise, standard deviation per axis", ge=0)
+    gps_velocity_noise: float = key(0.1, "m/s", "GPS velocity noise, standard deviation per axis", ge=0)
+    pitot_rate: float = key(18.0, "Hz", "Pitot (and air-data) samples and estimator updates", gt=0)
+    pitot_noise: float = key(0.1, "m/s", "Pitot noise (also the air-data probe's, per axis)", ge=0)
+    air_data: bool = key(True, "", "a three-axis air-data probe gives the law v_a (the paper's x) and the "
+                         "estimator every wind component; false: Pitot only, v_a = S (v_g - w_hat)")
+    attitude_noise_deg: float = key(0.2, "deg", "attitude noise, standard deviation per axis", ge=0)
+    gyro_noise: float = key(0.005, "rad/s", "gyro noise, standard deviation per axis", ge=0)
 
 
 class Estimator(Strict):
-    q_horizontal: float = Field(default=0.01, gt=0, description="(m/s)^2/s random walk")
-    q_vertical: float = Field(default=0.01, gt=0)
-    q_air_data: float = Field(default=0.5, gt=0, description="(m/s)^2/s on every axis with an air-data probe: "
-                                                             "the filter then follows the turbulence")
-    r_vertical: float = Field(default=0.25, gt=0, description="(m/s)^2")
-    initial_sigma: float = Field(default=0.5, gt=0, description="m/s")
-    initial: Literal["mean-wind", "zero"] = Field(
-        default="mean-wind", description="start from the mean wind (converged during a pre-flight hover) or from 0")
+    q_horizontal: float = key(0.01, "(m/s)^2/s", "random walk of the horizontal wind (Pitot only)", gt=0)
+    q_vertical: float = key(0.01, "(m/s)^2/s", "random walk of the vertical wind (Pitot only)", gt=0)
+    q_air_data: float = key(0.5, "(m/s)^2/s", "random walk on every axis with an air-data probe: the filter then "
+                            "follows the turbulence", gt=0)
+    r_vertical: float = key(0.25, "(m/s)^2", "variance of the vertical pseudo-measurement (Pitot only)", gt=0)
+    initial_sigma: float = key(0.5, "m/s", "initial standard deviation of the estimate", gt=0)
+    initial: Literal["mean-wind", "zero"] = key(
+        "mean-wind", "", "start from the mean wind (converged during a pre-flight hover) or from 0")
 
 
 class Actuation(Strict):
-    mode: Literal["wrench", "actuator"] = "wrench"
-    thrust_configuration: Literal["collective", "longitudinal", "lateral", "independent"] = "independent"
-    saturation: Literal["attitude-priority", "per-axis"] = Field(
-        default="attitude-priority", description="wrench mode: 'per-axis' clips each axis (the paper); "
-        "'attitude-priority' also takes off the moments the part the mass matrix couples to the force "
-        "lost, so that a saturated force does not tip the airship (closed_loop.attitude_priority)")
+    mode: Literal["wrench", "actuator"] = key("wrench", "", "the law's wrench acts directly (limits, lag), or is "
+                                              "allocated to the ten actuators")
+    thrust_configuration: Literal["collective", "longitudinal", "lateral", "independent"] = key(
+        "independent", "", "actuator mode: how the four thrusters are grouped in the allocation")
+    saturation: Literal["attitude-priority", "per-axis"] = key(
+        "attitude-priority", "", "wrench mode: 'per-axis' clips each axis (the paper); 'attitude-priority' also "
+        "takes off the moments the part the mass matrix couples to the force lost, so that a saturated force "
+        "does not tip the airship (closed_loop.attitude_priority)")
 
 
 class Scenario(Strict):
-    name: str
-    description: str = ""
-    config: Literal["ideal", "actual"] = "actual"
+    name: str = key(..., "", "the scenario's name")
+    description: str = key("", "", "what it flies")
+    config: Literal["ideal", "actual"] = key("actual", "", "the paper's configuration preset ([configuration] "
+                                             "keys win over it)")
     simulation: Simulation
     initial: Initial = Initial()
     mission: Mission
@@ -250,10 +275,10 @@ class Scenario(Strict):
     sensors: Sensors = Sensors()
     estimator: Estimator = Estimator()
     actuation: Actuation = Actuation()
-    airship: str | None = Field(default=None, description="airship parameter file (default NOAMAY)")
+    airship: str | None = key(None, "", "airship parameter file (default NOAMAY)")
     airship_changes: dict[str, float | list[float]] = Field(
         default_factory=dict, description="dotted keys of the airship file and their new values, e.g. "
-        "{'aerodynamics.munk_efficiency' = 0.3} (model/airship.py::load_airship)")
+        "{'aerodynamics.munk_efficiency' = 0.3} (model/airship.py::load_airship)", json_schema_extra={"unit": ""})
 
     def resolved_configuration(self) -> dict:
         """The preset of ``config`` with the scenario's own ``[configuration]`` keys on top."""
@@ -356,3 +381,77 @@ def _toml_value(value):
     if isinstance(value, dict):
         return "{ " + ", ".join(f"{_toml_key(k)} = {_toml_value(v)}" for k, v in value.items()) + " }"
     return json.dumps(str(value))  # a JSON string is a valid TOML basic string
+
+
+def _range(info) -> str:
+    """The constraints of a field as text (``0 <= x <= 5``, ``3 values``)."""
+    bounds, length = {}, []
+    for item in info.metadata:
+        for attr, symbol in (("ge", ">="), ("gt", ">"), ("le", "<="), ("lt", "<")):
+            if getattr(item, attr, None) is not None:
+                bounds[symbol] = getattr(item, attr)
+        for attr in ("min_length", "max_length"):
+            if getattr(item, attr, None) is not None:
+                length.append(getattr(item, attr))
+    low = next((f"{bounds[s]:g} {'<=' if s == '>=' else '<'} " for s in (">=", ">") if s in bounds), "")
+    high = next((f" {s} {bounds[s]:g}" for s in ("<=", "<") if s in bounds), "")
+    text = f"{low}x{high}" if low or high else ""
+    if length:
+        count = f"{length[0]} values" if len(set(length)) == 1 and len(length) == 2 else f"at least {length[0]} values"
+        text = f"{text}, {count}" if text else count
+    return text
+
+
+def _type_name(annotation) -> str:
+    args = [a for a in typing.get_args(annotation) if a is not type(None)]
+    if typing.get_origin(annotation) is Literal:
+        return " \\| ".join(f"`{a}`" for a in typing.get_args(annotation))
+    if typing.get_origin(annotation) in (typing.Union, types.UnionType) and len(args) == 1:
+        return _type_name(args[0])
+    return getattr(annotation, "__name__", str(annotation)).replace("|", "\\|")
+
+
+def _nested_model(annotation):
+    for candidate in (annotation, *typing.get_args(annotation)):
+        if isinstance(candidate, type) and issubclass(candidate, BaseModel):
+            return candidate
+    return None
+
+
+def scenario_key_rows(model=None, prefix: str = "") -> list[dict]:
+    """Every scenario key (dotted) with its type, unit, default, range and meaning."""
+    rows = []
+    for name, info in (model or Scenario).model_fields.items():
+        nested = _nested_model(info.annotation)
+        if nested is not None:
+            rows.extend(scenario_key_rows(nested, f"{prefix}{name}."))
+            continue
+        default = "required" if info.is_required() else repr(info.get_default(call_default_factory=True))
+        extra = info.json_schema_extra or {}
+        rows.append({"key": f"{prefix}{name}", "type": _type_name(info.annotation), "unit": extra.get("unit", ""),
+                     "default": default, "range": _range(info), "meaning": info.description or ""})
+    return rows
+
+
+def scenario_keys_markdown() -> str:
+    """docs/scenarios.md: the bundled scenarios and every key (generated; a test keeps the file equal)."""
+    lines = ["# Scenario keys", "",
+             "Generated from the typed schema (`src/airshipsim/sim/scenario.py`) by "
+             "`python -m airshipsim.sim.scenario > docs/scenarios.md`; `tests/test_scenario_docs.py` keeps this "
+             "file equal to it. `airshipsim scenarios --show NAME` prints a bundled scenario fully resolved, a "
+             "template to copy; any key can be set on the command line with `--set KEY=VALUE` (an integer part "
+             "indexes a list: `controller.model_error.cg_offset.2`).", "",
+             "Optional tables (`wind.shift`, `wind.turbulence`) exist only when the scenario gives them. The "
+             "`[configuration]` keys default to the preset of `config`: " + "; ".join(
+                 f"`{name}`: " + ", ".join(f"{k} = {v}" for k, v in preset.items())
+                 for name, preset in CONFIG_PRESETS.items()) + ".", "",
+             "| key | type | unit | default | range | meaning |", "| --- | --- | --- | --- | --- | --- |"]
+    for row in scenario_key_rows():
+        cells = [f"`{row['key']}`", row["type"], row["unit"], f"`{row['default']}`", row["range"],
+                 row["meaning"].replace("|", "\\|")]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+if __name__ == "__main__":
+    print(scenario_keys_markdown(), end="")

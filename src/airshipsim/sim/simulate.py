@@ -93,15 +93,16 @@ def batch(scenario, controller: str = "bsmc", seeds=range(1, 11), config: str | 
     prep = prepare(resolve_scenario(scenario, config, None, overrides), controller)
     seeds = [int(s) for s in seeds]
     members = [fly_loop(draw(prep, s)) for s in seeds]
-    return _stack(members, seeds)
+    return stack_members(members, "seed", seeds)
 
 
 def _same(a, b) -> bool:
     return bool(np.array_equal(a, b)) if isinstance(a, np.ndarray) or isinstance(b, np.ndarray) else a == b
 
 
-def _stack(members: list, seeds: list) -> xr.Dataset:
-    """Members on a ``member`` dimension, on the longest member's time (NaN after a shorter end)."""
+def stack_members(members: list, label: str, labels: list) -> xr.Dataset:
+    """Members on a ``member`` dimension labelled by the coordinate ``label`` (``labels``), on the
+    longest member's time (NaN after a shorter end); ``status`` and ``message`` per member."""
     longest = max(members, key=lambda m: m.sizes["time"])
     data = {}
     for name, var in longest.data_vars.items():
@@ -110,7 +111,7 @@ def _stack(members: list, seeds: list) -> xr.Dataset:
             values[i, : member.sizes["time"]] = member[name].values
         data[name] = (("member", *var.dims), values, var.attrs)
     attrs = {k: v for k, v in longest.attrs.items() if all(_same(m.attrs.get(k), v) for m in members)}
-    stacked = xr.Dataset(data, coords={**longest.coords, "seed": ("member", seeds)}, attrs=attrs)
+    stacked = xr.Dataset(data, coords={**longest.coords, label: ("member", labels)}, attrs=attrs)
     return stacked.assign(status=("member", [m.attrs["status"] for m in members]),
                           message=("member", [m.attrs["message"] for m in members]))
 

@@ -35,7 +35,7 @@ def resolved_sweep(spec: SweepSpec, base) -> dict:
 
 
 def sweep(spec, out, workers: int | None = None, scheduler: str | None = None, resume: bool = False,
-          force: bool = False, progress: bool = True, report: bool = True) -> pd.DataFrame:
+          force: bool = False, keep_series: bool = False, progress: bool = True, report: bool = True) -> pd.DataFrame:
     """Run the sweep ``spec`` (a bundled name, a sweep file or a :class:`SweepSpec`) into the
     folder ``out`` and return its runs table (one row per run).
 
@@ -43,6 +43,9 @@ def sweep(spec, out, workers: int | None = None, scheduler: str | None = None, r
     ``"local"`` for a Dask ``LocalCluster`` of ``workers`` processes, or a Dask scheduler's
     address (``tcp://host:8786``).  Finished runs in ``out`` are kept and skipped (``resume``
     demands that there are some); a folder holding a different sweep is refused unless ``force``.
+    ``keep_series`` also writes the time series of the chunks it flies, one NetCDF file per chunk
+    in ``out/series`` (the runs on a ``member`` dimension, coordinate ``run_id``; on a cluster the
+    workers write there, so ``out`` must be a folder they share).
     """
     spec, source = (spec, "sweep") if isinstance(spec, SweepSpec) else load_sweep(spec)
     base = base_scenario(spec, source)
@@ -57,7 +60,7 @@ def sweep(spec, out, workers: int | None = None, scheduler: str | None = None, r
         bar = tqdm(total=len(runs), initial=len(runs) - sum(len(chunks[i]) for i in todo), unit="run",
                    desc=spec.name, disable=not progress, smoothing=0.1)
         try:
-            execute(base, chunks, todo, folder, bar, workers, scheduler)
+            execute(base, chunks, todo, folder, bar, workers, scheduler, keep_series)
         finally:
             bar.close()
     table = folder.compact(len(chunks), varied)
@@ -68,43 +71,44 @@ def sweep(spec, out, workers: int | None = None, scheduler: str | None = None, r
     return table
 
 
-def execute(base, chunks, todo, folder: SweepFolder, bar, workers, scheduler):
+def execute(base, chunks, todo, folder: SweepFolder, bar, workers, scheduler, keep_series=False):
     """Fly the chunks ``todo``, writing each one's part as it finishes."""
     def done(index, rows):
         folder.write_part(index, rows)
         bar.update(len(rows))
 
+    tasks = {i: (base, chunks[i], folder.series_path(i) if keep_series else None) for i in todo}
     if scheduler is not None:
-        _on_dask(base, chunks, todo, done, scheduler, workers)
+        _on_dask(tasks, done, scheduler, workers)
     elif (workers or os.cpu_count() or 1) == 1:
-        for index in todo:
-            done(index, fly_chunk(base, chunks[index]))
+        for index, task in tasks.items():
+            done(index, fly_chunk(*task))
     else:
-        _on_pool(base, chunks, todo, done, workers or os.cpu_count())
+        _on_pool(tasks, done, workers or os.cpu_count())
 
 
-def _on_pool(base, chunks, todo, done, workers):
+def _on_pool(tasks, done, workers):
     """A local process pool; a worker that dies breaks the pool: it is replaced and the chunks not
     yet written are flown again, at most :data:`POOL_RESTARTS` times, then one by one, a chunk
     that still kills its worker being recorded as ``crashed``."""
-    pending = list(todo)
+    pending = list(tasks)
     for _ in range(POOL_RESTARTS + 1):
         if not pending:
             return
-        pending = _pool_round(base, chunks, pending, done, workers)
+        pending = _pool_round(tasks, pending, done, workers)
     for index in pending:
-        if _pool_round(base, chunks, [index], done, 1):
+        if _pool_round(tasks, [index], done, 1):
             done(index, [run_row(run, CRASHED, "its worker process died each time it flew this chunk")
-                         for run in chunks[index]])
+                         for run in tasks[index][1]])
 
 
-def _pool_round(base, chunks, pending, done, workers) -> list[int]:
+def _pool_round(tasks, pending, done, workers) -> list[int]:
     """Fly ``pending`` on a fresh pool; returns the chunks left when a worker died (else [])."""
     pool = ProcessPoolExecutor(max_workers=min(workers, len(pending)), mp_context=get_context("spawn"),
                                initializer=worker_signals)
     left = set(pending)
     try:
-        futures = {pool.submit(fly_chunk, base, chunks[i]): i for i in pending}
+        futures = {pool.submit(fly_chunk, *tasks[i]): i for i in pending}
         for future in as_completed(futures):
             index = futures[future]
             try:
@@ -120,7 +124,7 @@ def _pool_round(base, chunks, pending, done, workers) -> list[int]:
     return sorted(left)
 
 
-def _on_dask(base, chunks, todo, done, scheduler, workers):
+def _on_dask(tasks, done, scheduler, workers):
     """A Dask cluster: ``"local"`` starts a ``LocalCluster`` on this machine (loopback), else the
     scheduler at the given address.  Dask reschedules the tasks of a worker that dies."""
     try:
@@ -136,13 +140,13 @@ def _on_dask(base, chunks, todo, done, scheduler, workers):
     except (OSError, TimeoutError) as exc:
         raise InputError(f"--scheduler {scheduler}: cannot reach the Dask scheduler ({exc})") from None
     try:
-        futures = {client.submit(fly_chunk, base, chunks[i], pure=False, retries=POOL_RESTARTS): i for i in todo}
+        futures = {client.submit(fly_chunk, *task, pure=False, retries=POOL_RESTARTS): i for i, task in tasks.items()}
         for future in dask_completed(futures):
             index = futures[future]
             try:
                 rows = future.result()
             except Exception as exc:  # noqa: BLE001 - a chunk whose workers kept dying (KilledWorker)
-                rows = [run_row(run, CRASHED, f"{type(exc).__name__}: {exc}") for run in chunks[index]]
+                rows = [run_row(run, CRASHED, f"{type(exc).__name__}: {exc}") for run in tasks[index][1]]
             done(index, rows)
     finally:
         client.close()

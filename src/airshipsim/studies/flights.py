@@ -7,14 +7,17 @@ run that raises is recorded with status ``error`` and the exception's text; the 
 
 import json
 from importlib import import_module
+from pathlib import Path
 
 import numpy as np
 
 from airshipsim.control.framework import VARIANTS
 from airshipsim.reproduce.metrics import run_metrics
+from airshipsim.sim.files import compressed
 from airshipsim.sim.scenario import Scenario
-from airshipsim.sim.simulate import draw, fly_loop, prepare, simulate
+from airshipsim.sim.simulate import draw, fly_loop, prepare, simulate, stack_members
 from airshipsim.studies.spec import Run, run_scenario
+from airshipsim.studies.store import write_durably
 
 ERROR = "error"  # status of a run that raised (its message says what)
 CRASHED = "crashed"  # status of a run whose worker process died every time it was flown
@@ -58,19 +61,30 @@ def fly(scenario: Scenario, controller: str):
     return fly_loop(draw(prep, scenario.simulation.seed))
 
 
-def fly_run(base: Scenario, run: Run) -> dict:
-    """One run's row: its values, exit status and message, and every metric of
-    :func:`airshipsim.reproduce.metrics.run_metrics`."""
+def fly_run(base: Scenario, run: Run):
+    """One run's row (its values, exit status and message, and every metric of
+    :func:`airshipsim.reproduce.metrics.run_metrics`) and its result (None if it raised)."""
     try:
         result = fly(run_scenario(base, run), run.controller)
         row = run_row(run, result.attrs["status"], result.attrs["message"])
         row.update(run_metrics(result, np.asarray(result.attrs["wrench_limits"])))
+        return row, result
     except Exception as exc:  # noqa: BLE001 - any failure of one run is recorded, and the sweep goes on
-        row = run_row(run, ERROR, f"{type(exc).__name__}: {exc}")
-    return row
+        return run_row(run, ERROR, f"{type(exc).__name__}: {exc}"), None
 
 
-def fly_chunk(base: Scenario, runs: list[Run]) -> list[dict]:
-    """The rows of a chunk of runs (a worker's task)."""
-    return [fly_run(base, run) for run in runs]
+def fly_chunk(base: Scenario, runs: list[Run], series: Path | None = None) -> list[dict]:
+    """The rows of a chunk of runs (a worker's task); with ``series``, the chunk's results are
+    also written there (NetCDF, runs on a ``member`` dimension with coordinate ``run_id``; a run
+    that raised has none), before the rows are returned."""
+    rows, results = [], []
+    for run in runs:
+        row, result = fly_run(base, run)
+        rows.append(row)
+        if series is not None and result is not None:
+            results.append((run.run_id, result))
+    if results:
+        stacked = stack_members([r for _, r in results], "run_id", [i for i, _ in results])
+        write_durably(Path(series), lambda tmp: stacked.to_netcdf(tmp, engine="h5netcdf", encoding=compressed(stacked)))
+    return rows
 

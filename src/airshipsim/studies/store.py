@@ -71,6 +71,7 @@ class SweepFolder:
         self.parts = self.folder / "parts"
         self.spec = self.folder / "spec.toml"
         self.runs = self.folder / "runs.parquet"
+        self.series = self.folder / "series"
 
     def open(self, resolved: dict, resume: bool, force: bool) -> None:
         """Start the sweep ``resolved`` here, or resume it: a folder holding another sweep is
@@ -92,8 +93,12 @@ class SweepFolder:
             write_durably(self.spec, lambda tmp: tmp.write_text(dump_toml(resolved)))
 
     def clear(self) -> None:
-        for path in [*self.parts.glob("*"), self.runs, self.spec]:
+        for path in [*self.parts.glob("*"), *self.series.glob("*"), self.runs, self.spec]:
             path.unlink(missing_ok=True)
+
+    def series_path(self, chunk: int) -> Path:
+        self.series.mkdir(exist_ok=True)
+        return self.series / f"chunk-{chunk:05d}.nc"
 
     def part_path(self, chunk: int) -> Path:
         return self.parts / f"chunk-{chunk:05d}.parquet"

@@ -1,0 +1,160 @@
+"""Result files: NetCDF (compressed), and the exports people open elsewhere.
+
+* :func:`save_result` writes a result as NetCDF-4 (HDF5, zlib-compressed, lossless), whole or
+  not at all;
+* :func:`export_result` writes it as CSV (a header of names and units), MATLAB ``.mat`` (one
+  variable per signal) or Parquet (units and attributes in the file's metadata);
+* :func:`open_result` reads any of them back as the same labelled dataset (values, units,
+  long names; the attributes too except from CSV).
+
+A signal of a result variable with a second dimension is named ``VARIABLE.LABEL`` in CSV and
+Parquet (``force.Fx``) and ``VARIABLE_LABEL`` in MATLAB (``force_Fx``), whose names allow no dots.
+"""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+from airshipsim.io.errors import InputError
+from airshipsim.io.outputs import atomic_output
+from airshipsim.sim.record import RESULT_VARIABLES
+
+FORMATS = ("csv", "mat", "parquet")
+COMPRESSION = {"zlib": True, "complevel": 4, "shuffle": True}
+LONG_NAMES = {v.name: v.long_name for v in RESULT_VARIABLES}
+
+
+def save_result(ds: xr.Dataset, path, dtype: str | None = None) -> Path:
+    """Write ``ds`` as zlib-compressed NetCDF-4, lossless unless ``dtype`` (``"float32"``) asks
+    for a smaller precision of its floating-point variables."""
+    with atomic_output(path) as tmp:
+        ds.to_netcdf(tmp, engine="h5netcdf", encoding=compressed(ds, dtype))
+    return Path(path)
+
+
+def compressed(ds: xr.Dataset, dtype: str | None = None) -> dict:
+    """The NetCDF-4 encoding of :func:`save_result`: zlib on every floating-point variable."""
+    precision = {"dtype": dtype} if dtype else {}
+    return {name: {**COMPRESSION, **precision} for name in ds.data_vars if ds[name].dtype.kind == "f"}
+
+
+def signals(ds: xr.Dataset, separator: str = ".") -> dict[str, tuple[np.ndarray, str]]:
+    """``{signal name: (values over time, units)}`` of every variable with a time dimension."""
+    out = {}
+    for name, var in ds.data_vars.items():
+        if var.dims[:1] != ("time",) or var.ndim > 2:
+            continue
+        units = var.attrs.get("units", "")
+        if var.ndim == 1:
+            out[name] = (var.values, units)
+        else:
+            for label in var[var.dims[1]].values:
+                out[f"{name}{separator}{label}"] = (var.sel({var.dims[1]: label}).values, units)
+    return out
+
+
+def _attrs_json(ds: xr.Dataset) -> str:
+    """The attributes as JSON (NumPy scalars and arrays as numbers and lists)."""
+    return json.dumps({k: (v.tolist() if isinstance(v, (np.ndarray, np.generic)) else v) for k, v in ds.attrs.items()})
+
+
+def export_result(ds: xr.Dataset, path, fmt: str) -> Path:
+    """Write ``ds`` as ``fmt`` (:data:`FORMATS`) to ``path``, whole or not at all."""
+    path = Path(path)
+    if fmt == "mat":
+        from scipy.io import savemat
+
+        data = {"time": ds.time.values[:, None]}
+        units = {"time": "s"}
+        for name, (values, unit) in signals(ds, "_").items():
+            data[name], units[name] = values[:, None], unit
+        data["units"], data["attributes"] = units, _attrs_json(ds)
+        with atomic_output(path) as tmp:
+            savemat(tmp, data, do_compression=True, long_field_names=True)
+        return path
+    table = pd.DataFrame({"time": ds.time.values, **{n: v for n, (v, _) in signals(ds).items()}})
+    units = {"time": "s", **{n: u for n, (_, u) in signals(ds).items()}}
+    with atomic_output(path) as tmp:
+        if fmt == "csv":
+            table.rename(columns={c: f"{c} [{units[c]}]" for c in table.columns}).to_csv(tmp, index=False)
+        elif fmt == "parquet":
+            import pyarrow as pa
+            import pyarrow.parquet as pq
+
+            arrow = pa.Table.from_pandas(table, preserve_index=False)
+            meta = {**(arrow.schema.metadata or {}), b"airshipsim.units": json.dumps(units).encode(),
+                    b"airshipsim.attributes": _attrs_json(ds).encode()}
+            pq.write_table(arrow.replace_schema_metadata(meta), tmp, compression="zstd")
+        else:
+            raise InputError(f"{path}: unknown export format {fmt!r}; expected one of {', '.join(FORMATS)}")
+    return path
+
+
+def _split(name: str, separator: str) -> tuple[str, str]:
+    """``(variable, label)`` of a signal name: the longest result variable it starts with (labels
+    and variable names may hold underscores: ``x_hat_u_a``)."""
+    if name in LONG_NAMES:
+        return name, ""
+    for variable in sorted(LONG_NAMES, key=len, reverse=True):
+        if name.startswith(variable + separator):
+            return variable, name[len(variable) + len(separator):]
+    variable, _, label = name.partition(separator)
+    return variable, label
+
+
+def _dataset(columns: dict[str, np.ndarray], units: dict, attrs: dict, separator: str) -> xr.Dataset:
+    """The labelled dataset of flat signals (the inverse of :func:`signals`)."""
+    time = columns.pop("time")
+    grouped: dict[str, list] = {}
+    for name, values in columns.items():
+        variable, label = _split(name, separator)
+        grouped.setdefault(variable, []).append((label, values, units.get(name, "")))
+    dims = {v.name: v.dims for v in RESULT_VARIABLES}
+    data, coords = {}, {"time": ("time", time, {"units": "s", "long_name": "time"})}
+    for variable, parts in grouped.items():
+        meta = {"units": parts[0][2], "long_name": LONG_NAMES.get(variable, variable)}
+        if len(parts) == 1 and parts[0][0] == "":
+            data[variable] = (("time",), parts[0][1], meta)
+            continue
+        dim = dims.get(variable, (f"{variable}_component",))[0]
+        coords.setdefault(dim, [label for label, _, _ in parts])
+        data[variable] = (("time", dim), np.column_stack([v for _, v, _ in parts]), meta)
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def open_result(path) -> xr.Dataset:
+    """A result file (``.nc``, ``.parquet``, ``.mat`` or ``.csv``) as the labelled dataset."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"{path}: no such result file")
+    suffix = path.suffix.lower()
+    try:
+        if suffix == ".nc":
+            return xr.load_dataset(path)
+        if suffix == ".parquet":
+            import pyarrow.parquet as pq
+
+            arrow = pq.read_table(path)
+            meta = arrow.schema.metadata or {}
+            units = json.loads(meta.get(b"airshipsim.units", b"{}"))
+            attrs = json.loads(meta.get(b"airshipsim.attributes", b"{}"))
+            frame = arrow.to_pandas()
+            return _dataset({c: frame[c].to_numpy() for c in frame.columns}, units, attrs, ".")
+        if suffix == ".mat":
+            from scipy.io import loadmat
+
+            mat = loadmat(path, simplify_cells=True)
+            units, attrs = mat.pop("units"), json.loads(mat.pop("attributes"))
+            columns = {k: np.ravel(v).astype(float) for k, v in mat.items() if not k.startswith("__")}
+            return _dataset(columns, units, attrs, "_")
+        if suffix == ".csv":
+            frame = pd.read_csv(path)
+            names = {c: c.rsplit(" [", 1)[0] for c in frame.columns}
+            units = {names[c]: c.rsplit(" [", 1)[1].rstrip("]") for c in frame.columns if " [" in c}
+            return _dataset({names[c]: frame[c].to_numpy() for c in frame.columns}, units, {}, ".")
+    except (OSError, ValueError, KeyError) as exc:
+        raise InputError(f"{path}: not a readable result file ({exc})") from None
+    raise InputError(f"{path}: unknown result file type {suffix!r}; expected .nc, .parquet, .mat or .csv")
