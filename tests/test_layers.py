@@ -16,7 +16,7 @@ LAYERS = [
     {"baselines"},
     {"plots"},
     {"reproduce"},
-    {"studies"},
+    {"studies", "envs"},
     {"cli", "examples"},
 ]
 LAYER = {room: i for i, rooms in enumerate(LAYERS) for room in rooms}

@@ -29,7 +29,7 @@ __all__ = [*_PUBLIC, "__version__"]
 
 
 _SUBPACKAGES = {"analysis", "control", "examples", "guidance", "io", "model", "plots", "reproduce", "sim", "studies",
-                "wind", "cli", "jit"}
+                "wind", "cli", "jit", "envs"}
 
 
 def __getattr__(name):

@@ -107,12 +107,14 @@ class LoopWork(NamedTuple):
     innovation: np.ndarray  # (2,)
     B: np.ndarray  # (6, 10)
     crab_wind: np.ndarray  # (3,) low-passed wind estimate of the crab heading
+    direct: np.ndarray  # (1,) 1: the actuator command u_cmd comes from outside (step API), not from the allocation
 
 
 def make_loop_work(n_input: int) -> LoopWork:
     z = np.zeros
     return LoopWork(z(6), z(7), z(3), z(3), z((3, 3)), z(6), z(7), z(7), z(7), z(7), z(7), z(7), z(7), z(7),
-                    z(6), z(n_input), z(n_input), z(10), z(6), z(6), z((3, 3)), z((3, 3)), z(7), z(7), z(2), z((6, 10)), z(3))
+                    z(6), z(n_input), z(n_input), z(10), z(6), z(6), z((3, 3)), z((3, 3)), z(7), z(7), z(2), z((6, 10)), z(3),
+                    z(1))
 
 
 @kernel
@@ -299,10 +301,14 @@ def actuate(P, act, X, k, dt, LWk, AW):
     """Saturation and lag (after allocation in actuator mode) of ``LWk.f_cmd`` into
     ``LWk.lagged``; the lag starts at the first saturated command (a steady start)."""
     if act.mode == ACTUATOR_MODE:
-        allocate(P, LWk.x_hat, air_density(P, X), LWk.f_cmd, act.grouping, act.weights, act.gamma, act.nu_low,
-                 act.nu_high, LWk.B, LWk.u_cmd, LWk.alloc_error, AW)
-        if k > 0:
-            hold_idle_tilts(P, LWk.u_cmd, LWk.lagged)
+        if LWk.direct[0] == 0.0:
+            allocate(P, LWk.x_hat, air_density(P, X), LWk.f_cmd, act.grouping, act.weights, act.gamma, act.nu_low,
+                     act.nu_high, LWk.B, LWk.u_cmd, LWk.alloc_error, AW)
+            if k > 0:
+                hold_idle_tilts(P, LWk.u_cmd, LWk.lagged)
+        else:  # the ten actuators commanded from outside: nothing to allocate
+            for i in range(6):
+                LWk.alloc_error[i] = 0.0
         copy_into(LWk.u_cmd, LWk.command)
     else:
         copy_into(LWk.f_cmd, LWk.command)
@@ -445,12 +451,16 @@ def start_outside(P, mission, sensing, X, wind, dt, rec, LWk, FW):
 @entry
 def step_outside(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading, rec, W, LWk, LW, FW, AW,
                  max_airspeed, max_rate):
-    """Step ``k`` with the wrench a law outside the loop put in ``LWk.f_cmd``: record its
-    errors, advance, and observe step ``k + 1``.  Returns the heading and 0 (running or done),
-    1 (diverged) or 2 (the wrench is not finite: nothing done)."""
-    for i in range(6):
-        if not math.isfinite(LWk.f_cmd[i]):
+    """Step ``k`` with the wrench a law outside the loop put in ``LWk.f_cmd`` (or, with
+    ``LWk.direct``, the ten actuator commands in ``LWk.u_cmd``, whose wrench on the true state is
+    recorded as the command): record its errors, advance, and observe step ``k + 1``.  Returns
+    the heading and 0 (running or done), 1 (diverged) or 2 (the command is not finite: nothing done)."""
+    command = LWk.u_cmd if LWk.direct[0] != 0.0 else LWk.f_cmd
+    for i in range(command.shape[0]):
+        if not math.isfinite(command[i]):
             return heading, 2
+    if LWk.direct[0] != 0.0:
+        actuator_wrench(P, X[0:6], air_density(P, X), LWk.u_cmd, W.B, W.nu, LWk.f_cmd)
     errors_for_record(G, LWk)
     diverged = advance(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading, rec, W, LWk, LW, AW,
                        max_airspeed, max_rate)

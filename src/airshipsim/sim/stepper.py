@@ -21,6 +21,7 @@ import xarray as xr
 
 from airshipsim.io.errors import InputError
 from airshipsim.sim import closed_loop as cl
+from airshipsim.sim.integrate import MODES
 from airshipsim.sim.open_loop import divergence_message
 from airshipsim.sim.result import ExitStatus, labelled_result
 from airshipsim.sim.scenario import Scenario
@@ -76,18 +77,28 @@ class Simulator:
         self._step = _compiled(cl.step_outside, (*self._args, 0, 0.0, *self._rest))
         return self._measurement()
 
-    def step(self, wrench) -> tuple[Measurement, str]:
-        """Hold ``wrench`` (6 values, N and N m) over one step; returns the next measurement and
-        the status: ``running``, ``completed`` (the scenario's duration is flown) or ``diverged``."""
+    def step(self, command) -> tuple[Measurement, str]:
+        """Hold ``command`` over one step: the wrench (6 values, N and N m, through the scenario's
+        actuation), or in actuator mode the ten actuator commands (``delta_e, delta_r`` rad,
+        ``delta_1..4`` N, ``delta_v1..4`` rad: saturation and lag, no allocation).  Returns the next
+        measurement and the status: ``running``, ``completed`` (the scenario's duration is flown)
+        or ``diverged``."""
         if self.loop is None or self.status != RUNNING:
             raise RuntimeError("call reset() first (and again after the run ended)")
+        LWk = self.loop.args[11]
         try:
-            self._f[:] = wrench
+            values = np.asarray(command, dtype=float).ravel()
         except (ValueError, TypeError):
-            raise ValueError(f"a law must return 6 values Fx, Fy, Fz, Mx, My, Mz; got {wrench!r}") from None
+            values = np.empty(0)
+        if values.size == 10 and self.loop.mode == MODES["actuator"]:
+            LWk.u_cmd[:], LWk.direct[0] = values, 1.0
+        elif values.size == 6:
+            self._f[:], LWk.direct[0] = values, 0.0
+        else:
+            raise ValueError(f"a law must return 6 values Fx, Fy, Fz, Mx, My, Mz{self._or_actuators}; got {command!r}")
         self.heading, code = self._step(*self._args, self.k, self.heading, *self._rest)
         if code == 2:
-            raise ValueError(f"a law must return 6 finite values Fx, Fy, Fz, Mx, My, Mz; got {wrench!r}")
+            raise ValueError(f"a law must return finite values; got {command!r}")
         if code == 1:
             self.status = DIVERGED
             self.k += 1
@@ -96,6 +107,10 @@ class Simulator:
         else:
             self.k += 1
         return self._measurement(), self.status
+
+    @property
+    def _or_actuators(self) -> str:
+        return " (or the 10 actuator commands)" if self.loop.mode == MODES["actuator"] else ""
 
     def _measurement(self) -> Measurement:
         LWk = self.loop.args[11]

@@ -1,0 +1,33 @@
+"""The paper's law (Table 2, eq. ``imple:13``) as a law of the step API's contract ``law(t, m)``.
+
+The same compiled :func:`airshipsim.control.airship_law.airship_law` the loop runs, called from
+Python on the measurement: a policy for the Gymnasium environments (``airshipsim.envs``), a
+reference for your own laws, and a check of the contract (flown through the step API it gives the
+built-in loop's flight bit for bit).
+"""
+
+import numpy as np
+
+from airshipsim.control.airship_law import airship_law, make_law_work
+from airshipsim.model.atmosphere import isa_density
+
+
+class PaperLaw:
+    """The unified law ``controller`` (``bs``, ``smc``, ``bsmc``, ``bsmc1``) with the scenario's
+    gains and the law's model (``controller.model_error``): ``law(t, m)`` returns the wrench (6,)."""
+
+    def __init__(self, scenario, controller: str = "bsmc"):
+        from airshipsim.sim.simulate import prepare
+
+        prep = prepare(scenario, controller)
+        self.__name__ = controller
+        self.Pc, self.G = prep.Pc, prep.G
+        self.f = np.zeros(6)
+        self.errors = [np.zeros(7) for _ in range(4)]  # z1, z1_dot, z2, sigma
+        self.LW = make_law_work()
+
+    def __call__(self, t, m) -> np.ndarray:
+        rho = isa_density(-m.eta_hat[2], self.Pc.temperature_offset)
+        airship_law(self.Pc, self.G, m.x_hat, m.eta_hat, m.wind_hat, m.eta_d, m.eta_d_dot, m.eta_d_ddot, rho, self.f,
+                    *self.errors, self.LW)
+        return self.f

@@ -1,0 +1,105 @@
+"""Gymnasium environments on the step API."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import airshipsim
+import airshipsim.envs  # noqa: F401 - registers the environments
+from airshipsim.envs import TASKS
+from airshipsim.sim.paper_law import PaperLaw
+from airshipsim.sim.simulate import resolve_scenario
+from airshipsim.sim.stepper import Measurement
+
+
+@pytest.mark.parametrize("name", sorted(TASKS))
+def test_the_gymnasium_checker_passes(name):
+    env = gym.make(f"airshipsim/{name}")
+    check_env(env.unwrapped, skip_render_check=True)
+    assert env.observation_space.shape == (23,) and env.action_space.shape == (6,)
+
+
+def test_the_actuator_action_passes_the_checker_and_moves_the_actuators():
+    env = gym.make("airshipsim/Positioning-v0", action="actuators", randomization=None)
+    check_env(env.unwrapped, skip_render_check=True)
+    env.reset(seed=3)
+    action = np.zeros(10, dtype=np.float32)
+    action[2:6] = 1.0  # full thrust, tilts at mid-range (0 rad), surfaces centred
+    for _ in range(20):
+        env.step(action)
+    ds = env.unwrapped.result()
+    np.testing.assert_allclose(ds.actuator_cmd.values[5, 2:6], env.unwrapped.u_high[2:6])
+    assert ds.actuator.values[-2, 2] > 0.9 * env.unwrapped.u_high[2]  # the lag followed (the last row is not flown yet)
+    assert float(ds.u[-1]) > float(ds.u[0]) + 0.5  # and the thrust accelerated the airship
+
+
+def test_reset_with_a_seed_is_reproducible_and_randomises_the_conditions():
+    env = gym.make("airshipsim/Positioning-v0")
+    a, info_a = env.reset(seed=5)
+    b, info_b = env.reset(seed=5)
+    c, info_c = env.reset(seed=6)
+    np.testing.assert_array_equal(a, b)
+    assert info_a["scenario"] == info_b["scenario"]
+    assert info_c["scenario"].wind.speed != info_a["scenario"].wind.speed
+    assert info_c["scenario"].airship_changes != info_a["scenario"].airship_changes  # the payload differs
+
+
+def test_leaving_the_region_terminates_and_the_missions_end_truncates():
+    env = gym.make("airshipsim/Positioning-v0", max_distance=72.0, randomization=None, frame_skip=50)
+    env.reset(seed=1)
+    terminated = False
+    for _ in range(100):  # full thrust away from the target (it starts 70.7 m away)
+        _, reward, terminated, truncated, info = env.step(np.array([-1.0, 0, 0, 0, 0, 0], dtype=np.float32))
+        assert reward <= 0.0
+        if terminated or truncated:
+            break
+    assert terminated and info["status"] == "left the region"
+    short = gym.make("airshipsim/Positioning-v0", randomization=None, frame_skip=10,
+                     overrides={"simulation__duration": 1.0})
+    short.reset(seed=1)
+    ends = [short.step(np.zeros(6, dtype=np.float32))[2:4] for _ in range(11)]  # 101 periods: 0 s to 1 s
+    assert ends[-1] == (False, True) and all(e == (False, False) for e in ends[:-1])
+
+
+def test_the_bsmc_law_as_a_policy_reaches_the_target():
+    """The paper's BSMC (the loop's own compiled law, sampled every step) flies the environment to
+    the virtual circle: within 3 m of it at the end of 200 s."""
+    env = gym.make("airshipsim/Positioning-v0", frame_skip=1, randomization=None,
+                   overrides={"simulation__duration": 200.0})
+    base = env.unwrapped.base
+    law = PaperLaw(base, "bsmc")
+    obs, _ = env.reset(seed=2)
+    steps, done = 0, False
+    while not done:
+        m = env.unwrapped.m
+        action = law(m.t, m) / env.unwrapped.wrench_max
+        obs, reward, terminated, truncated, _ = env.step(action.astype(np.float32))
+        done, steps = terminated or truncated, steps + 1
+    assert truncated and not terminated and steps == 20001  # periods from 0 s to 200 s
+    ds = env.unwrapped.result()
+    distance = np.hypot(ds.N.values[-1], ds.E.values[-1])
+    assert distance < base.mission.radius + 3.0
+    assert np.linalg.norm(obs[0:3]) < 3.0
+
+
+def test_the_paper_law_through_the_step_api_is_the_built_in_loop_bit_for_bit():
+    scenario = resolve_scenario("positioning-actual", overrides={"simulation__duration": 20.0})
+    builtin = airshipsim.simulate(scenario, "bsmc")
+    stepped = airshipsim.simulate(scenario, controller=PaperLaw(scenario, "bsmc"))
+    for name in ("N", "E", "D", "force", "force_cmd", "sigma"):
+        np.testing.assert_array_equal(stepped[name].values, builtin[name].values, err_msg=name)
+
+
+def test_a_vector_environment_runs():
+    envs = gym.vector.SyncVectorEnv([lambda: gym.make("airshipsim/Positioning-v0") for _ in range(2)])
+    obs, _ = envs.reset(seed=[1, 2])
+    assert obs.shape == (2, 23) and not np.array_equal(obs[0], obs[1])
+    for _ in range(5):
+        obs, rewards, terminated, truncated, _ = envs.step(envs.action_space.sample())
+    assert rewards.shape == (2,) and np.all(rewards <= 0)
+    envs.close()
+
+
+def test_measurement_fields_are_the_contracts():
+    assert Measurement._fields == ("t", "x_hat", "eta_hat", "wind_hat", "eta_d", "eta_d_dot", "eta_d_ddot")
