@@ -3,9 +3,10 @@
     python benchmarks/bench_step_api.py
 
 Prints microseconds per step of: the compiled closed loop (the paper's law inside), the step API
-with a constant wrench (the loop's own cost from Python), and a Python law (the tutorial's PD)
-through ``airshipsim.simulate(..., controller=law)``; and the ratios to the compiled loop.
-Target for the step API: at most 20 us per step.
+with a constant wrench (the loop's own cost from Python), the tutorial's PD compiled with Numba
+(run inside the compiled loop) and the same PD in Python, through ``airshipsim.simulate(...,
+controller=law)``; and the ratios to the compiled loop.  Targets: the step API at most 20 us per
+step; a compiled user law within 10 % of the built-in one.
 """
 
 import sys
@@ -20,7 +21,7 @@ import airshipsim  # noqa: E402
 from airshipsim.sim.scenario import load_scenario  # noqa: E402
 from airshipsim.sim.simulate import build_loop  # noqa: E402
 from airshipsim.sim.stepper import Simulator  # noqa: E402
-from test_step_api import pd_law  # noqa: E402
+from test_step_api import pd_array, pd_law  # noqa: E402
 
 
 def per_step(function, steps, repeats=3):
@@ -50,9 +51,23 @@ def main():
     step_api()
     stepped = per_step(step_api, steps)
     python_law = per_step(lambda: airshipsim.simulate(scenario, controller=pd_law), steps, repeats=1)
+    import numba
+
+    pd_compiled = numba.njit(pd_array)
+    airshipsim.simulate(scenario, controller=pd_compiled)  # compile it
+    user_compiled = per_step(lambda: airshipsim.simulate(scenario, controller=pd_compiled), steps)
+    hover = numba.njit(lambda t, m: np.zeros(6))  # the contract's own cost: a law that does nothing
+    airshipsim.simulate(scenario, controller=hover)
+    contract = per_step(lambda: airshipsim.simulate(scenario, controller=hover), steps)
+    flight = per_step(lambda: build_loop(scenario, "bsmc").fly(), steps)
     print(f"positioning-actual, {steps} steps, us per step (best of runs)")
     print(f"compiled loop, paper's law   {compiled:7.2f}")
     print(f"step API, constant wrench    {stepped:7.2f}  ({stepped / compiled:5.1f} x compiled; target <= 20 us)")
+    print(f"built-in law, simulate()     {flight:7.2f}  (the run with its set-up)")
+    print(f"compiled empty law, run      {contract:7.2f}  ({contract / flight:5.2f} x the built-in law's run: the "
+          "contract's own cost; target <= 1.10)")
+    print(f"compiled user law (PD), run  {user_compiled:7.2f}  ({user_compiled / flight:5.2f} x; the PD allocates "
+          "its arrays each step)")
     print(f"Python law (tutorial PD)     {python_law:7.2f}  ({python_law / compiled:5.1f} x compiled)")
 
 

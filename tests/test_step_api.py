@@ -196,3 +196,54 @@ def test_a_result_carries_its_airship_s_limits_and_the_figures_draw_them():
     stopped.reset()
     stopped.step(np.zeros(6))
     assert stopped.result().attrs["status"] == "stopped"
+
+
+def pd_array(t, m):
+    """The tutorial's PD as Numba compiles it (an array out; the same law as :func:`pd_law`)."""
+    q0, q1, q2, q3 = m.eta_hat[3], m.eta_hat[4], m.eta_hat[5], m.eta_hat[6]
+    S = np.array([[q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2 * (q1 * q2 + q0 * q3), 2 * (q1 * q3 - q0 * q2)],
+                  [2 * (q1 * q2 - q0 * q3), q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3, 2 * (q2 * q3 + q0 * q1)],
+                  [2 * (q1 * q3 + q0 * q2), 2 * (q2 * q3 - q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3]])
+    v_ground = S.T @ m.x_hat[:3] + m.wind_hat
+    force = S @ (-8.0 * (m.eta_hat[:3] - m.eta_d[:3]) - 40.0 * (v_ground - m.eta_d_dot[:3]))
+    phi = math.atan2(2 * (q0 * q1 + q2 * q3), 1 - 2 * (q1 * q1 + q2 * q2))
+    theta = math.asin(max(-1.0, min(1.0, 2 * (q0 * q2 - q3 * q1))))
+    psi = math.atan2(2 * (q0 * q3 + q1 * q2), 1 - 2 * (q2 * q2 + q3 * q3))
+    yaw_error = (psi - 2 * math.atan2(m.eta_d[6], m.eta_d[3]) + math.pi) % (2 * math.pi) - math.pi
+    f = np.empty(6)
+    f[0:3] = force
+    f[3] = -20.0 * phi - 40.0 * m.x_hat[3]
+    f[4] = -200.0 * theta - 400.0 * m.x_hat[4]
+    f[5] = -60.0 * yaw_error - 200.0 * m.x_hat[5]
+    return f
+
+
+def test_a_numba_law_flies_inside_the_compiled_loop_as_the_same_law_in_python():
+    import numba
+
+    compiled = numba.njit(pd_array)
+    fast = airshipsim.simulate("positioning-actual", controller=compiled, simulation__duration=60.0)
+    slow = airshipsim.simulate("positioning-actual", controller=pd_array, simulation__duration=60.0)
+    python = airshipsim.simulate("positioning-actual", controller=pd_law, simulation__duration=60.0)
+    assert fast.attrs["status"] == "completed" and fast.attrs["controller"] == "pd_array"
+    for name in ("N", "E", "D", "force_cmd", "force"):
+        np.testing.assert_allclose(fast[name].values, slow[name].values, rtol=0, atol=1e-9, err_msg=name)
+        np.testing.assert_allclose(python[name].values, slow[name].values, rtol=0, atol=1e-9, err_msg=name)
+
+
+def test_a_numba_law_that_diverges_or_returns_nan_is_reported():
+    import numba
+
+    @numba.njit
+    def pushes(t, m):
+        return np.array([1e6, 0.0, 0.0, 0.0, 0.0, 0.0])
+
+    @numba.njit
+    def nan_after_a_second(t, m):
+        return np.full(6, np.nan) if t > 1.0 else np.zeros(6)
+
+    ds = airshipsim.simulate("positioning-actual", controller=pushes, config="ideal", configuration__control="sampled",
+                             simulation__duration=10.0)
+    assert ds.attrs["status"] == "diverged" and "diverged at t = " in ds.attrs["message"]
+    with pytest.raises(ValueError, match="not finite at t = 1.01 s"):
+        airshipsim.simulate("positioning-actual", controller=nan_after_a_second, simulation__duration=5.0)

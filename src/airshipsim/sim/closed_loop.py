@@ -448,8 +448,16 @@ def start_outside(P, mission, sensing, X, wind, dt, rec, LWk, FW):
     return observe(P, mission, sensing, X, wind, dt, 0, 0.0, rec, LWk, FW)
 
 
-@entry
+@kernel
 def step_outside(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading, rec, W, LWk, LW, FW, AW,
+                 max_airspeed, max_rate):
+    """The step API's step (:func:`outside_step`), compiled without reference counting."""
+    return outside_step(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading, rec, W, LWk, LW, FW, AW,
+                        max_airspeed, max_rate)
+
+
+@block
+def outside_step(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading, rec, W, LWk, LW, FW, AW,
                  max_airspeed, max_rate):
     """Step ``k`` with the wrench a law outside the loop put in ``LWk.f_cmd`` (or, with
     ``LWk.direct``, the ten actuator commands in ``LWk.u_cmd``, whose wrench on the true state is

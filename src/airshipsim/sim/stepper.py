@@ -16,6 +16,7 @@ reference are the scenario's.  A law from outside is sampled: each wrench is hel
 from typing import NamedTuple
 
 import numba
+from numba.core.registry import CPUDispatcher
 import numpy as np
 import xarray as xr
 
@@ -135,10 +136,42 @@ def _compiled(dispatcher, args):
 
 
 def fly_law(scenario: Scenario, law) -> xr.Dataset:
-    """Fly ``law(t, m)`` (a Python callable returning the 6 wrench values) through the step API."""
+    """Fly ``law(t, m)`` returning the 6 wrench values: a Numba function inside the compiled loop
+    (:func:`fly_compiled_law`), any other callable through the step API, one call per period."""
+    if isinstance(law, CPUDispatcher):
+        return fly_compiled_law(scenario, law)
     sim = Simulator(scenario, label=getattr(law, "__name__", "user"))
     m = sim.reset()
     status = RUNNING
     while status == RUNNING:
         m, status = sim.step(law(m.t, m))
     return sim.result()
+
+
+def fly_compiled_law(scenario: Scenario, law) -> xr.Dataset:
+    """Fly a Numba-compiled ``law(t, m)`` with no Python per step: the loop of the step API
+    (observe, the law, advance) compiled around it (compiled once per law and process)."""
+    sim = Simulator(scenario, label=law.__name__)
+    sim.reset()
+    done, code = _fly_with_law(law, *sim._args, sim.heading, *sim._rest, sim.loop.t)
+    if code == 2:
+        raise ValueError(f"the law {law.__name__} returned a wrench that is not finite at t = {sim.loop.t[done]:.2f} s")
+    sim.k, sim.status = (done + 1, DIVERGED) if code == 1 else (done, COMPLETED)
+    return sim.result()
+
+
+@numba.njit  # not cached: the cache's index would name the user's module, unimportable in another program
+def _fly_with_law(law, P, Pc, G, mission, sensing, act, X, wind, dt, n, heading, rec, W, LWk, LW, FW, AW,
+                  max_airspeed, max_rate, t):
+    """Steps 0..n with ``law``'s wrench (the step API's step, :func:`cl.outside_step`, inlined: no call
+    per step beyond the law's); returns the last step and its code."""
+    for k in range(n + 1):
+        f = law(t[k], Measurement(t[k], LWk.x_hat, LWk.eta_hat, LWk.wind_hat, LWk.eta_d, LWk.eta_d_dot,
+                                  LWk.eta_d_ddot))
+        for i in range(6):
+            LWk.f_cmd[i] = f[i]
+        heading, code = cl.step_outside(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading, rec, W, LWk,
+                                        LW, FW, AW, max_airspeed, max_rate)
+        if code != 0:
+            return k, code
+    return n, 0
