@@ -1,5 +1,9 @@
+import subprocess
+import sys
+
 import numpy as np
 import pytest
+import xarray as xr
 
 from airshipsim.model.airship import load_airship
 
@@ -17,3 +21,14 @@ def P(airship):
 @pytest.fixture
 def rng():
     return np.random.default_rng(20261212)
+
+
+@pytest.fixture(scope="session")
+def quick(tmp_path_factory):
+    """``airshipsim reproduce --quick`` run once: ``(folder, stdout, {case: dataset})``."""
+    out = tmp_path_factory.mktemp("reproduce")
+    run = subprocess.run([sys.executable, "-m", "airshipsim.cli", "reproduce", "--quick", "--out", str(out),
+                          "--workers", "2"], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr[-3000:]
+    runs = {p.stem: xr.load_dataset(p) for p in (out / "runs").glob("*.nc")}
+    return out, run.stdout, runs

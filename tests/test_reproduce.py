@@ -21,16 +21,6 @@ from airshipsim.reproduce.metrics import run_metrics
 from airshipsim.reproduce.statistics import VERDICTS
 
 
-@pytest.fixture(scope="module")
-def quick(tmp_path_factory):
-    out = tmp_path_factory.mktemp("reproduce")
-    run = subprocess.run([sys.executable, "-m", "airshipsim.cli", "reproduce", "--quick", "--out", str(out),
-                          "--workers", "2"], capture_output=True, text=True)
-    assert run.returncode == 0, run.stderr[-3000:]
-    runs = {p.stem: xr.load_dataset(p) for p in (out / "runs").glob("*.nc")}
-    return out, run.stdout, runs
-
-
 def test_every_output_is_written(quick):
     out, stdout, runs = quick
     cases = all_cases(quick=True)
@@ -59,9 +49,11 @@ def test_every_output_is_written(quick):
         assert 0.0 <= float(row["share_holds"]) <= 1.0
         assert float(row["ci_low"]) <= float(row["effect"]) <= float(row["ci_high"])
     html = (out / "report.html").read_text()
-    assert html.count("data:image/png;base64,") == len(F.FIGURES)
+    assert html.count("<img src='data:image/png;base64,") == len(F.FIGURES)
+    assert not re.search(r"<script[^>]*\bsrc\s*=", html)  # plotly's JavaScript is inline
     outside_images = re.sub(r"data:image/png;base64,[A-Za-z0-9+/=]+", "", html)
-    assert not re.search(r"(src|href)\s*=\s*['\"]?https?:|url\(", outside_images)  # self-contained: nothing to fetch
+    markup = re.sub(r"<script[^>]*>.*?</script>", "", outside_images, flags=re.S)  # the inline library's code
+    assert not re.search(r"(src|href)\s*=\s*['\"]?https?:|url\(", markup)  # self-contained: nothing to fetch
     counts = {v: sum(r["verdict"] == v for r in claims) for v in VERDICTS}
     assert (f"{counts['holds']} of 24 claims hold, {counts['indeterminate']} indeterminate, "
             f"{counts['contradicted']} contradicted (over {QUICK_SEEDS} seeds)") in stdout

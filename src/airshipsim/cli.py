@@ -236,6 +236,22 @@ def _export(args):
     print(f"wrote {out} ({ds.sizes['time']} samples)")
 
 
+def _plot(args):
+    from airshipsim.io.outputs import check_output_file, save_figure
+    from airshipsim.plots.run import FIGURES
+    from airshipsim.sim.files import open_result
+
+    ds = open_result(args.result)
+    out = check_output_file(args.out or Path(args.result).with_name(f"{Path(args.result).stem}-{args.kind}.png"),
+                            "figure")
+    try:
+        fig = FIGURES[args.kind](ds)
+    except (KeyError, ValueError) as exc:
+        raise InputError(f"{args.result}: cannot draw '{args.kind}': {exc}") from None
+    save_figure(fig, out)
+    print(f"wrote {out}")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="airshipsim", description=__doc__.strip() + " " +
                                      "Robotic-airship simulation and unified BS/SMC/BSMC control.")
@@ -300,6 +316,16 @@ def build_parser() -> argparse.ArgumentParser:
                         "MATLAB and Simulink); parquet: for data tools, units in the file's metadata")
     export.add_argument("--out", help="output file (default: RESULT with the format's suffix)")
     export.set_defaults(run=_export)
+
+    plot = sub.add_parser("plot", help="the standard figures of any run (a result file: .nc, .parquet, .mat, .csv)")
+    plot.add_argument("result", help="a result file written by 'airshipsim simulate' (or exported)")
+    plot.add_argument("--kind", choices=("path", "path3d", "responses", "forces", "phase", "lyapunov"),
+                      default="path", help="path: North-East with the reference (and the virtual circle); path3d; "
+                      "responses: N, E, altitude and attitude against time; forces: the six wrench axes, commanded "
+                      "and acting, with the run's limits; phase: the North error plane with the sliding line "
+                      "z2 = 0; lyapunov: V and dV/dt (default: path)")
+    plot.add_argument("--out", help="image file, its format from the suffix (default RESULT-KIND.png)")
+    plot.set_defaults(run=_plot)
 
     ship = sub.add_parser("airship", help="print the airship's derived quantities (mass, CG, inertia, M, ...) "
                           "or its static aerodynamic coefficients")

@@ -304,9 +304,7 @@ def _c18(runs, m):
 
 
 def _shift_time(ds):
-    import tomllib
-
-    return tomllib.loads(ds.attrs["scenario"])["wind"]["shift"]["time"]
+    return float(ds.attrs["shift_time"])
 
 
 @claim(19, "IV.B", "All three controllers reject the wind shift and return to the target",

@@ -9,11 +9,10 @@ import numpy as np
 
 from airshipsim.io.outputs import save_figure
 from airshipsim.model.airship import WRENCH_NAMES
+from airshipsim.plots.run import north_phase, sliding_line
 from airshipsim.plots.style import COLORS, COLUMN_WIDTH_IN, LABELS, LIMIT_STYLE, figure, trace
 from airshipsim.reproduce.cases import BASELINES, CONTROLLERS, EPSILONS
 
-K1_DEFAULT = 0.2
-K1_INCREASED = 2.0
 ANGLES = ("phi", "theta", "psi", "alpha", "beta")  # drawn in degrees, unwrapped
 
 
@@ -52,11 +51,9 @@ def _band(ax, bands, case, variable, controller, sign=1.0):
 
 def _mean_wind(ds, after_shift=False):
     """``(speed m/s, from deg)`` of the scenario's mean wind (its shifted wind with ``after_shift``)."""
-    import tomllib
-
-    wind = tomllib.loads(ds.attrs["scenario"]).get("wind", {})
-    wind = wind.get("shift", wind) if after_shift else wind
-    return float(wind.get("speed", 0.0)), float(wind.get("from_deg", 0.0))
+    if after_shift and np.isfinite(ds.attrs["shift_time"]):
+        return float(ds.attrs["shift_speed"]), float(ds.attrs["shift_from_deg"])
+    return float(ds.attrs["wind_speed"]), float(ds.attrs["wind_from_deg"])
 
 
 def _wind_arrow(ax, ds, after_shift=False, at=(0.85, 0.2)):
@@ -72,25 +69,21 @@ def _wind_arrow(ax, ds, after_shift=False, at=(0.85, 0.2)):
     ax.text(x, y - 0.14, f"wind {speed:g} m/s", transform=ax.transAxes, ha="center", fontsize=5, color="0.2")
 
 
-def _phase_plane(ax, runs, group, k1, zoom=False):
+def _phase_plane(ax, runs, group, zoom=False):
     """True North error z1 = N - N_ref against its rate for the three controllers, with the
-    sliding line z1_dot + K1 z1 = 0 (the law's own z1 carries the sensor noise in the actual runs)."""
+    sliding line z1_dot + K1 z1 = 0 of the runs' K1 (the law's own z1 carries the sensor noise in
+    the actual runs)."""
     for c in CONTROLLERS:
-        ds = runs[f"{group}-{c}"]
-        z1 = ds.N.values - ds.N_ref.values
-        z1_dot = (ds.v_ground - ds.v_ref).sel(ned="N").values
-        trace(ax, z1, z1_dot, c)
-    lim = np.array(ax.get_xlim())
-    ax.plot(lim, -k1 * lim, "k:", lw=0.8, label="z2 = 0")
-    ax.set_xlabel("z1 = N error (m)")
-    ax.set_ylabel("dz1/dt (m/s)")
+        trace(ax, *north_phase(runs[f"{group}-{c}"]), c)
+    k1 = runs[f"{group}-bsmc"].attrs["K1"][0]
+    lim = sliding_line(ax, k1)
     if zoom:
         from matplotlib.ticker import MaxNLocator
 
         inset = ax.inset_axes([0.24, 0.13, 0.36, 0.3])  # under the curves: the data stays clear
         for line in ax.lines[:3]:
             inset.plot(line.get_xdata(), line.get_ydata(), color=line.get_color(), lw=0.6)
-        inset.plot(lim, -k1 * lim, "k:", lw=0.6)
+        inset.plot(lim, -k1 * lim, "k:", lw=0.6)  # the sliding line again
         inset.set_xlim(-0.6, 0.1)
         inset.set_ylim(-0.1, 0.25)
         inset.tick_params(labelsize=4.5, pad=1, length=2)
@@ -107,19 +100,17 @@ def ideal_trajectory(runs):
     path.set_xlabel("East (m)")
     path.set_ylabel("North (m)")
     path.set_aspect("equal", adjustable="datalim")
-    _phase_plane(phase, runs, "ideal", K1_DEFAULT, zoom=True)
+    _phase_plane(phase, runs, "ideal", zoom=True)
     _wind_arrow(path, ds)
     _legend(phase, ncol=2)
     return fig
 
 
 def _circle(ds):
-    import tomllib
-
     import matplotlib.patches as patches
 
-    m = tomllib.loads(ds.attrs["scenario"])["mission"]
-    return patches.Circle((m["target"][1], m["target"][0]), m["radius"], fill=False, ls="--", color="0.5")
+    north, east, _ = ds.attrs["target_ned"]
+    return patches.Circle((east, north), ds.attrs["radius"], fill=False, ls="--", color="0.5")
 
 
 def ideal_responses(runs):
@@ -176,7 +167,7 @@ def ideal_forces(runs):
 def ideal_gains(runs):
     fig, axes = figure(1, 2, 2.0)
     for ax, group, title in zip(axes, ("gains-a", "gains-b"), ("(a) Lambda1 default", "(b) Lambda1 = 0.25 (N, E, D)")):
-        _phase_plane(ax, runs, group, K1_INCREASED)
+        _phase_plane(ax, runs, group)
         ax.set_title(title)
     fig.suptitle("K1 = 2.0 I", fontsize=7)
     fig.legend(*axes[0].get_legend_handles_labels(), loc="lower center", ncol=4, frameon=False)
@@ -217,13 +208,11 @@ def actual_forces(runs):
 
 
 def windshift(runs):
-    import tomllib
-
     fig, (path, phase) = figure(1, 2, 2.2)
     for c in _compared(runs, "windshift"):
         ds = runs[f"windshift-{c}"]
         trace(path, ds.E.values, ds.N.values, c, **{"lw": 0.7, **_style(c)})
-        shift = ds.sel(time=tomllib.loads(ds.attrs["scenario"])["wind"]["shift"]["time"], method="nearest")
+        shift = ds.sel(time=ds.attrs["shift_time"], method="nearest")
         path.plot(float(shift.E), float(shift.N), "o", ms=3, mfc="none", color=COLORS[c],
                   label="at the shift" if c == CONTROLLERS[-1] else None)
     path.add_patch(_circle(runs["windshift-bsmc"]))
@@ -231,7 +220,7 @@ def windshift(runs):
     path.set_ylabel("North (m)")
     path.set_aspect("equal", adjustable="datalim")
     _wind_arrow(path, runs["windshift-bsmc"], after_shift=True, at=(0.88, 0.86))
-    _phase_plane(phase, runs, "windshift", K1_DEFAULT)
+    _phase_plane(phase, runs, "windshift")
     fig.legend(*path.get_legend_handles_labels(), loc="outside upper center", ncol=4, frameon=False)
     return fig
 

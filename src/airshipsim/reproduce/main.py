@@ -13,6 +13,7 @@ import numpy as np
 from airshipsim.io.outputs import check_output_folder, write_csv
 from airshipsim.jit import COMPILING, is_compiled
 from airshipsim.reproduce.figures import BANDED, WITH_BASELINES, save_all
+from airshipsim.plots.interactive import trajectory_3d
 from airshipsim.reproduce.report import write_report
 from airshipsim.reproduce.cases import CONTROLLERS, DETERMINISTIC, Draw, all_cases, draw_cases, turbulent_groups
 from airshipsim.reproduce.claims import CLAIMS
@@ -167,7 +168,10 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
     write_csv(out / "claims.csv", claims)
     start = time.perf_counter()
     medians = {d.group: d.seed for d in figure_draws}
-    figures = save_all(load_runs(runs_dir), out / "figures", seed_bands(results, groups, seed_list), progress)
+    runs = load_runs(runs_dir)
+    figures = save_all(runs, out / "figures", seed_bands(results, groups, seed_list), progress)
+    mission = {name: ds for name, ds in runs.items() if name.startswith("mission-")}
+    interactive = trajectory_3d(mission, "3-D mission (results.tex), median seed") if mission else None
     figures_s = time.perf_counter() - start
     counts = {v: sum(r["verdict"] == v for r in claims) for v in ("holds", "indeterminate", "contradicted")}
     summary = (f"{sum(len(c) for _, c, _ in jobs + figure_jobs)} flights{' (quick: shortened runs)' if quick else ''}: "
@@ -183,7 +187,7 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
     if sensitivity:
         summary += (f" Sensitivity: {len(SENSITIVITIES)} variants with {len(sensitivity_seeds)} seeds each, "
                     f"{sensitivity_s:.1f} s.")
-    write_report(out / "report.html", figures, metrics, claims, summary, notes, table)
+    write_report(out / "report.html", figures, metrics, claims, summary, notes, table, interactive)
     return {"counts": counts, "claims": claims, "summary": summary, "compile_s": compile_s, "flights_s": flights_s,
             "statistics_s": statistics_s, "figures_s": figures_s, "sensitivity_s": sensitivity_s,
             "seeds": len(seed_list)}

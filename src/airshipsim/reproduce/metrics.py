@@ -11,14 +11,10 @@ SLIDING_BAND = 0.01  # m/s: |sigma_N| below this is "on the sliding surface"
 
 
 def _positioning_target(ds):
-    import tomllib
-
-    scenario = tomllib.loads(ds.attrs["scenario"])
-    mission = scenario["mission"]
-    if mission["kind"] != "positioning":
+    """``(target NED, radius)`` of a positioning run (the result's attributes), else ``(None, None)``."""
+    if ds.attrs["mission_kind"] != "positioning":
         return None, None
-    north, east, altitude = mission["target"]
-    return np.array([north, east, -altitude]), mission["radius"]
+    return np.asarray(ds.attrs["target_ned"], dtype=float), float(ds.attrs["radius"])
 
 
 def distance_to_reference(ds):

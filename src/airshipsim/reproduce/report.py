@@ -50,9 +50,11 @@ def _sensitivity_table(rows: list[dict]) -> list[dict]:
 
 
 def write_report(path: Path, figures: dict, metrics_rows: list[dict], claim_rows: list[dict], summary: str,
-                 figure_notes: dict | None = None, sensitivity_rows: list[dict] | None = None):
+                 figure_notes: dict | None = None, sensitivity_rows: list[dict] | None = None,
+                 interactive: str | None = None):
     """The page; ``figure_notes`` adds a sentence to a figure's caption (which seed it draws);
-    ``sensitivity_rows`` (sensitivity.csv) adds the table of one change at a time."""
+    ``sensitivity_rows`` (sensitivity.csv) adds the table of one change at a time; ``interactive``
+    (an HTML div, :func:`airshipsim.plots.interactive.trajectory_3d`) the 3-D mission to turn around."""
     counts = {v: sum(r["verdict"] == v for r in claim_rows) for v in ("holds", "indeterminate", "contradicted")}
     parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>airshipsim: reproduction</title>"
              f"<style>{STYLE}</style></head><body>",
@@ -67,6 +69,9 @@ def write_report(path: Path, figures: dict, metrics_rows: list[dict], claim_rows
         caption = f"{caption} {(figure_notes or {}).get(name, '')}".strip()
         parts.append(f"<figure><img src='{image_uri(png)}' alt='{name}'><figcaption><b>{name}</b> "
                      f"({html.escape(label)}): {html.escape(caption)}</figcaption></figure>")
+    if interactive:
+        parts.append("<h2>The 3-D mission, interactive</h2><p>Drag to turn, scroll to zoom; the cones point the "
+                     "airship's nose along each path (median seed).</p>" + interactive)
     parts.append("<h2>Claims</h2>")
     parts.append(table_html(claim_rows, CLAIM_COLUMNS))
     if sensitivity_rows:

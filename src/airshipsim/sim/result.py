@@ -1,5 +1,6 @@
 """The result of a flight: the compiled loop's record as a labelled ``xarray.Dataset``."""
 
+import math
 from enum import Enum
 
 import numpy as np
@@ -44,7 +45,8 @@ def labelled_result(scenario, controller, airship, t, wind, rec, done, mode, mes
              "airshipsim_version": __version__, "scenario": scenario_toml(scenario),
              "scenario_name": scenario.name,
              "status": (status or (ExitStatus.COMPLETED if message == "completed" else ExitStatus.DIVERGED)).value,
-             "message": message, "airship": airship.name, "wrench_limits": [float(v) for v in airship.params.wrench_max]}
+             "message": message, "airship": airship.name, "wrench_limits": [float(v) for v in airship.params.wrench_max],
+             **reader_attributes(scenario)}
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
@@ -68,3 +70,15 @@ def result_values(rec, k, wind) -> dict:
     values["pitot_innovation"], values["innovation_var"] = values["innovation"][:, 0], values["innovation"][:, 1]
     return values
 
+
+
+def reader_attributes(scenario) -> dict:
+    """What the result's readers need without parsing the scenario: the mission's kind, target
+    (NED, m) and virtual circle's radius (m), the mean wind (m/s, deg from) and its shift (time s,
+    speed, from; NaN without one), and the law's gains (diagonals)."""
+    m, c, w = scenario.mission, scenario.controller, scenario.wind
+    shift = (w.shift.time, w.shift.speed, w.shift.from_deg) if w.shift is not None else (math.nan,) * 3
+    return {"mission_kind": m.kind, "wind_speed": float(w.speed), "wind_from_deg": float(w.from_deg),
+            "shift_time": float(shift[0]), "shift_speed": float(shift[1]), "shift_from_deg": float(shift[2]), "target_ned": [float(m.target[0]), float(m.target[1]), -float(m.target[2])],
+            "radius": float(m.radius), "K1": list(c.K1), "Lambda1": list(c.Lambda1), "Lambda2": list(c.Lambda2),
+            "Lambda_s": list(c.Lambda_s), "epsilon": float(c.epsilon)}

@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 
 from airshipsim.io.outputs import atomic_output, save_figure
+from airshipsim.plots.interactive import trajectory_3d
 from airshipsim.plots.style import COLORS, LABELS, plt
 from airshipsim.reproduce.report import STYLE, image_uri, table_html
 from airshipsim.studies.spec import SEED_KEY, SweepSpec
@@ -84,6 +85,26 @@ def worst_rows(table: pd.DataFrame, spec: SweepSpec) -> list[dict]:
     return rows
 
 
+def worst_flights(table: pd.DataFrame, spec: SweepSpec, base, worst: list[dict]) -> dict:
+    """``{label: dataset}``: the worst run of each controller (the first of its rows in ``worst``)
+    flown again; a run that raises is left out."""
+    from airshipsim.studies.flights import fly
+    from airshipsim.studies.spec import expand, run_scenario
+
+    runs = {r.run_id: r for r in expand(spec)}
+    flown, seen = {}, set()
+    for row in worst:
+        if row["controller"] in seen:
+            continue
+        seen.add(row["controller"])
+        run = runs[row["run_id"]]
+        try:
+            flown[f"run {run.run_id} ({run.controller})"] = fly(run_scenario(base, run), run.controller)
+        except Exception:  # noqa: BLE001 - the table already says why it failed
+            continue
+    return flown
+
+
 def distributions_figure(table: pd.DataFrame, spec: SweepSpec, metrics: list[str], path: Path) -> Path:
     """Box plots of each metric per controller (completed runs), small multiples."""
     cols = 4
@@ -128,10 +149,16 @@ def write_report(path: Path, spec: SweepSpec, table: pd.DataFrame, base) -> Path
                   "beyond).</figcaption></figure>",
                   "<h2>Summary</h2><p>median / 90th percentile / largest, completed runs.</p>",
                   table_html(summary_rows(table, spec, metrics), ["metric", *spec.controllers])]
+    worst = worst_rows(table, spec)
     parts += ["<h2>Worst runs</h2><p>Per controller, the runs that did not complete, then the largest "
               f"{RANKED_BY}; each command flies the run alone.</p>",
-              table_html(worst_rows(table, spec), ["run_id", "controller", "status", RANKED_BY, "command"]),
-              "</body></html>"]
+              table_html(worst, ["run_id", "controller", "status", RANKED_BY, "command"])]
+    flown = worst_flights(table, spec, base, worst)
+    if flown:
+        parts += ["<h2>The worst run of each controller, interactive</h2><p>Flown again from its row; drag to turn, "
+                  "scroll to zoom; the cones point the airship's nose.</p>",
+                  trajectory_3d(flown, f"{spec.name}: the worst run of each controller")]
+    parts.append("</body></html>")
     with atomic_output(path) as tmp:
         tmp.write_text("\n".join(parts), encoding="utf-8")
     return path
