@@ -108,17 +108,23 @@ def _trim(args):
     import numpy as np
 
     from airshipsim.analysis.trim import trim
-    from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES, load_airship
+    from airshipsim.model.airship import WRENCH_NAMES, load_airship
 
     point = trim(airspeed=args.airspeed, wind_speed=args.wind, wind_from_deg=args.wind_from,
                  mode=args.mode, airship=load_airship(args.airship), configuration=args.configuration)
     theta = np.degrees(2 * np.arcsin(point.X[11]))
-    print(f"trim: airspeed {point.airspeed:.3f} m/s, pitch {theta:.3f} deg, residual {point.residual:.2e}")
-    for name, value in zip(WRENCH_NAMES, point.wrench):
-        print(f"  {name:3s} {value:10.4f}")
+    ground = point.airspeed - args.wind  # nose into the wind
+    flight = "hover" if args.airspeed is None else "level flight"
+    print(f"{point.airship.name} trim, {flight} into the wind ({args.wind:g} m/s from {args.wind_from:g} deg): airspeed "
+          f"{point.airspeed:.2f} m/s, ground speed {abs(ground):.2f} m/s, pitch {theta:.2f} deg, altitude "
+          f"{-point.X[8]:.0f} m; residual {point.residual:.1e} (N, N m)")
+    print("wrench:    " + "  ".join(f"{n} {v:8.3f} {'N' if i < 3 else 'N m'}"
+                                    for i, (n, v) in enumerate(zip(WRENCH_NAMES, point.wrench))))
     if point.actuators is not None:
-        for name, value in zip(ACTUATOR_NAMES, point.actuators):
-            print(f"  {name:8s} {value:10.4f}")
+        u = point.actuators
+        print(f"surfaces:  delta_e {np.degrees(u[0]):7.2f} deg  delta_r {np.degrees(u[1]):7.2f} deg")
+        print("thrust:    " + "  ".join(f"delta_{i + 1} {u[2 + i]:6.2f} N" for i in range(4)))
+        print("tilt:      " + "  ".join(f"delta_v{i + 1} {np.degrees(u[6 + i]):6.1f} deg" for i in range(4)))
 
 
 def _airship(args):
@@ -252,17 +258,28 @@ def _plot(args):
     print(f"wrote {out}")
 
 
+def _described(add_parser):
+    """``add_parser`` whose command's own ``--help`` opens with its one-line help."""
+    def add(name, **kw):
+        kw.setdefault("description", kw.get("help"))
+        return add_parser(name, **kw)
+
+    return add
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="airshipsim", description=__doc__.strip() + " " +
                                      "Robotic-airship simulation and unified BS/SMC/BSMC control.")
     parser.add_argument("--version", action="version", version=f"airshipsim {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
+    sub.add_parser = _described(sub.add_parser)
 
     modes = sub.add_parser("modes", help="eigenvalues of the linearised airship over airspeed, with a plot")
     modes.add_argument("--out", default="results", help="output folder (default: results)")
     modes.add_argument("--max-airspeed", type=number(float, 0.0), default=15.0, help="m/s (default 15)")
     modes.add_argument("--step", type=number(float, 0.0, strict=True), default=0.5, help="airspeed step, m/s (default 0.5)")
-    modes.add_argument("--mode", choices=("wrench", "actuator"), default="wrench")
+    modes.add_argument("--mode", choices=("wrench", "actuator"), default="wrench",
+                       help="inputs: the wrench Fx..Mz (N, N m) or the ten actuators (rad, N) (default: wrench)")
     modes.add_argument("--airship", help="airship parameter file (default: bundled NOAMAY)")
     modes.set_defaults(run=_modes)
 
@@ -286,7 +303,7 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("scenario", help="a bundled scenario name (see 'airshipsim scenarios') or a TOML file")
     simulate.add_argument("--controller", choices=("bs", "smc", "bsmc", "bsmc1", "pid", "lqr"),
                           default="bsmc", help="the paper's laws, or the baselines: cascaded PID ([controller.pid]) "
-                          "and gain-scheduled LQR ([controller.lqr])")
+                          "and gain-scheduled LQR ([controller.lqr]) (default: bsmc)")
     simulate.add_argument("--config", choices=("ideal", "actual"), help="override the scenario's configuration")
     simulate.add_argument("--seed", type=number(int, 0), help="override the scenario's seed")
     simulate.add_argument("--set", action="append", metavar="KEY=VALUE",
@@ -340,19 +357,21 @@ def build_parser() -> argparse.ArgumentParser:
     lin = sub.add_parser("linearize", help="the linear model at a trim point: its modes, and A, B, C, D to a file")
     lin.add_argument("--airspeed", type=number(float, 0.0), default=None, help="m/s (default: hover in the wind)")
     lin.add_argument("--wind", type=number(float, 0.0), default=0.0, help="wind speed, m/s (default 0)")
-    lin.add_argument("--wind-from", type=number(float), default=0.0, help="direction the wind blows from, deg")
+    lin.add_argument("--wind-from", type=number(float), default=0.0, help="direction the wind blows from, deg (default 0)")
     lin.add_argument("--mode", choices=("wrench", "actuator"), default="wrench",
-                     help="inputs: the wrench Fx..Mz (N, N m) or the ten actuators (rad, N)")
+                     help="inputs: the wrench Fx..Mz (N, N m) or the ten actuators (rad, N) (default: wrench)")
     lin.add_argument("--airship", help="airship parameter file (default: bundled NOAMAY)")
     lin.add_argument("--out", help="a .npz (NumPy) or .mat (MATLAB) file for A, B, C, D and the names")
     lin.set_defaults(run=_linearize)
 
     trim = sub.add_parser("trim", help="trim for level flight or hover and print the inputs")
     trim.add_argument("--airspeed", type=number(float, 0.0), default=None, help="m/s (default: hover in the wind)")
-    trim.add_argument("--wind", type=number(float, 0.0), default=0.0, help="wind speed, m/s")
-    trim.add_argument("--wind-from", type=number(float), default=0.0, help="direction the wind blows from, deg")
-    trim.add_argument("--mode", choices=("wrench", "actuator"), default="wrench")
-    trim.add_argument("--configuration", default="independent",
+    trim.add_argument("--wind", type=number(float, 0.0), default=0.0, help="wind speed, m/s (default 0)")
+    trim.add_argument("--wind-from", type=number(float), default=0.0, help="direction the wind blows from, deg (default 0)")
+    trim.add_argument("--mode", choices=("wrench", "actuator"), default="wrench",
+                      help="solve for the wrench (N, N m) or for the ten actuators and the pitch (default: wrench)")
+    trim.add_argument("--configuration", default="independent", help="actuator mode: how the four thrusters are "
+                      "grouped in the allocation (default: independent)",
                       choices=("collective", "longitudinal", "lateral", "independent"))
     trim.add_argument("--airship", help="airship parameter file (default: bundled NOAMAY)")
     trim.set_defaults(run=_trim)
