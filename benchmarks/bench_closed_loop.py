@@ -1,12 +1,16 @@
 """Closed-loop speed: the whole loop (sensors, estimator, law, lag, plant RK4) on mission-3d in the
 actual configuration, beside the open-loop plant and JSBSim's ZLT-NT stepped in the same run.
 
-Target: at most 3 us per closed-loop step, i.e. a 350 s mission in about 0.1 s once compiled.
+Target: at most 3 us per closed-loop step, i.e. a 350 s mission in about 0.1 s once compiled; and
+``airshipsim.simulate`` end to end at least 10 times faster than JSBSim's open loop for the same
+simulated time.
 
     pip install ".[bench]" && python benchmarks/bench_closed_loop.py
 """
 
 import time
+
+import airshipsim
 
 from bench_plant import airshipsim_seconds, best_of, jsbsim_seconds
 
@@ -44,6 +48,10 @@ def main():
     per_sim_s = jsb / 300.0
     print(f"JSBSim ZLT-NT open loop: {jsb / m * 1e6:.2f} us/step; JSBSim / airshipsim closed loop per simulated "
           f"second: {per_sim_s / (seconds / simulated):.1f}x")
+    end_to_end = best_of(3, lambda: airshipsim.simulate("mission-3d", controller="bsmc", config="actual"))
+    print(f"airshipsim.simulate('mission-3d', 'bsmc', 'actual') end to end (scenario, inputs, flight, labelled "
+          f"result): {end_to_end:.3f} s for {simulated:.0f} s; JSBSim's open loop for the same simulated time "
+          f"{per_sim_s * simulated:.3f} s: {per_sim_s * simulated / end_to_end:.1f}x faster (target >= 10x)")
 
 
 if __name__ == "__main__":

@@ -26,7 +26,7 @@ def test_the_paper_law_flown_from_outside_is_the_built_in_flight_bit_for_bit():
     inside = airshipsim.simulate(scenario, controller="bsmc")
     sim = Simulator(scenario, label="bsmc")
     m, status = sim.reset(), "running"
-    Pc, G, LWk, LW = sim.loop.args[1], sim.loop.args[2], sim.loop.args[11], sim.loop.args[12]
+    Pc, G, LWk, LW = sim.loop.spec.Pc, sim.loop.spec.G, sim.loop.spec.LWk, sim.loop.spec.LW
     while status == "running":
         _paper_law(Pc, G, LWk, LW)
         m, status = sim.step(LWk.f_cmd.copy())

@@ -110,6 +110,28 @@ class LoopWork(NamedTuple):
     direct: np.ndarray  # (1,) 1: the actuator command u_cmd comes from outside (step API), not from the allocation
 
 
+class LoopSpec(NamedTuple):
+    """The arguments of the compiled loop (:func:`fly_closed_loop` after the state ``X``), by name."""
+
+    P: object  # PlantParams: the plant
+    Pc: object  # PlantParams: the plant as the law believes it (controller.model_error)
+    G: object  # LawGains
+    mission: Mission
+    sensing: Sensing
+    act: object  # Actuation
+    wind: np.ndarray  # (n+1, 6) wind table: wind and air-mass velocity at each step boundary
+    dt: float
+    n: int
+    rec: object  # Record
+    W: object  # Workspace of the plant
+    LWk: LoopWork
+    LW: object  # LawWork
+    FW: object  # the wind filter's work
+    AW: object  # the allocation's work
+    max_airspeed: float
+    max_rate: float
+
+
 def make_loop_work(n_input: int) -> LoopWork:
     z = np.zeros
     return LoopWork(z(6), z(7), z(3), z(3), z((3, 3)), z(6), z(7), z(7), z(7), z(7), z(7), z(7), z(7), z(7),

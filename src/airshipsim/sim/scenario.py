@@ -20,7 +20,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from airshipsim.control.framework import PAPER_GAINS
 from airshipsim.io.errors import InputError, read_toml, validate
@@ -261,6 +261,25 @@ class Actuation(Strict):
         "does not tip the airship (closed_loop.attitude_priority)")
 
 
+class ResolvedConfiguration(Strict):
+    """The configuration a run flies: every key of :class:`Configuration` set, from the preset of
+    ``config`` and the scenario's own keys."""
+
+    control: Literal["continuous", "sampled"]
+    sensing: Literal["ideal", "measured"]
+    saturation: bool
+    lag: bool
+    switching: Literal["sign", "sat", "none"]
+    estimator: bool
+
+    @model_validator(mode="after")
+    def _continuous_sees_the_truth(self):
+        if self.control == "continuous" and self.sensing != "ideal":
+            raise ValueError("continuous control needs sensing = 'ideal' (the law sees the true state at every "
+                             "RK4 stage)")
+        return self
+
+
 class Scenario(Strict):
     name: str = key(..., "", "the scenario's name")
     description: str = key("", "", "what it flies")
@@ -280,11 +299,16 @@ class Scenario(Strict):
         default_factory=dict, description="dotted keys of the airship file and their new values, e.g. "
         "{'aerodynamics.munk_efficiency' = 0.3} (model/airship.py::load_airship)", json_schema_extra={"unit": ""})
 
-    def resolved_configuration(self) -> dict:
-        """The preset of ``config`` with the scenario's own ``[configuration]`` keys on top."""
+    def resolved_configuration(self) -> "ResolvedConfiguration":
+        """The preset of ``config`` with the scenario's own ``[configuration]`` keys on top, typed
+        and checked (:class:`ResolvedConfiguration`)."""
         resolved = dict(CONFIG_PRESETS[self.config])
         resolved.update({k: v for k, v in self.configuration.model_dump().items() if v is not None})
-        return resolved
+        try:
+            return ResolvedConfiguration.model_validate(resolved)
+        except ValidationError as exc:
+            raise InputError(f"scenario {self.name}: key 'configuration.control': "
+                             f"{exc.errors()[0]['msg'].removeprefix('Value error, ')}") from None
 
 
 def bundled_scenarios() -> dict[str, Path]:
@@ -347,7 +371,7 @@ def load_scenario(name_or_path, overrides: dict | None = None) -> Scenario:
 def scenario_toml(scenario: Scenario) -> str:
     """The fully resolved scenario as TOML text (enough to rerun it)."""
     data = scenario.model_dump(exclude_none=True)
-    data["configuration"] = scenario.resolved_configuration()
+    data["configuration"] = scenario.resolved_configuration().model_dump()
     return dump_toml(data)
 
 

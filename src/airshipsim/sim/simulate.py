@@ -25,7 +25,7 @@ from airshipsim.sim.integrate import MODES, lag_decay, periodic_channels, wind_t
 from airshipsim.sim.open_loop import MAX_AIRSPEED, MAX_RATE, divergence_message, initial_state
 from airshipsim.sim.record import Record, make_record, record_bytes_per_step
 from airshipsim.sim.result import labelled_result
-from airshipsim.sim.scenario import Scenario, apply_overrides, load_scenario
+from airshipsim.sim.scenario import ResolvedConfiguration, Scenario, apply_overrides, load_scenario
 from airshipsim.wind import DrydenTurbulence, MeanWind, WindShift
 from airshipsim.wind.estimator import WindFilter, make_filter_work
 
@@ -65,7 +65,7 @@ def baseline(name: str, scenario: Scenario):
 def sampled(scenario: Scenario) -> Scenario:
     """The scenario with a law from outside the loop: sampled (the ideal preset's continuous law is
     the paper's, evaluated at each RK4 stage); the recorded scenario says so."""
-    if scenario.resolved_configuration()["control"] != "continuous":
+    if scenario.resolved_configuration().control != "continuous":
         return scenario
     configuration = scenario.configuration.model_copy(update={"control": "sampled"})
     return scenario.model_copy(update={"configuration": configuration})
@@ -122,20 +122,19 @@ class Loop:
 
     scenario: Scenario
     controller: str
-    config: dict
+    config: ResolvedConfiguration
     airship: object
     t: np.ndarray
     wind: np.ndarray
-    args: tuple  # the arguments of closed_loop.fly_closed_loop after X
+    spec: cl.LoopSpec  # the arguments of closed_loop.fly_closed_loop after X
     X0: np.ndarray
     record: Record
     mode: int
 
     def fly(self) -> int:
         """Run the compiled loop from ``X0`` (fills ``record``); returns the steps completed."""
-        P, Pc, G, mission, sensing, act = self.args[:6]
-        rest = self.args[6:]
-        return cl.fly_closed_loop(P, Pc, G, mission, sensing, act, self.X0.copy(), *rest)
+        s = self.spec
+        return cl.fly_closed_loop(s.P, s.Pc, s.G, s.mission, s.sensing, s.act, self.X0.copy(), *s[6:])
 
 
 @dataclass
@@ -148,7 +147,7 @@ class Prepared:
     airship: object
     P: object
     Pc: object
-    cfg: dict
+    cfg: ResolvedConfiguration
     dt: float
     n: int
     t: np.ndarray
@@ -162,9 +161,6 @@ def prepare(scenario: Scenario, controller: str) -> Prepared:
     airship = load_airship(scenario.airship, scenario.airship_changes)
     P = airship.plant()
     cfg = scenario.resolved_configuration()
-    if cfg["control"] == "continuous" and cfg["sensing"] != "ideal":
-        raise InputError(f"scenario {scenario.name}: key 'configuration.control': continuous control needs "
-                         "sensing = 'ideal' (the law sees the true state at every RK4 stage)")
     dt = scenario.simulation.dt
     n = int(round(scenario.simulation.duration / dt))
     _check_size(scenario, n)
@@ -194,11 +190,11 @@ def draw(prep: Prepared, seed: int) -> Loop:
     LWk.P_cov[:, :] = np.eye(3) * scenario.estimator.initial_sigma**2
     if scenario.estimator.initial == "mean-wind":
         LWk.w_est[:] = MeanWind(scenario.wind.speed, scenario.wind.from_deg).sample(t[:1])[0]
-    LWk.crab_wind[:] = LWk.w_est if cfg["estimator"] else wind[0, 0:3]
-    args = (P, prep.Pc, prep.G, mission, _sensing(scenario, cfg, dt, n, streams[1]),
-            act, wind, dt, n, rec, make_workspace(), LWk, make_law_work(), make_filter_work(), make_allocation_work(),
-            MAX_AIRSPEED, MAX_RATE)
-    return Loop(scenario, prep.controller, cfg, airship, t, wind, args, X0, rec, act.mode)
+    LWk.crab_wind[:] = LWk.w_est if cfg.estimator else wind[0, 0:3]
+    spec = cl.LoopSpec(P, prep.Pc, prep.G, mission, _sensing(scenario, cfg, dt, n, streams[1]), act, wind, dt, n, rec,
+                       make_workspace(), LWk, make_law_work(), make_filter_work(), make_allocation_work(),
+                       MAX_AIRSPEED, MAX_RATE)
+    return Loop(scenario, prep.controller, cfg, airship, t, wind, spec, X0, rec, act.mode)
 
 
 def run(scenario: Scenario, controller: str) -> xr.Dataset:
@@ -264,7 +260,7 @@ def _reference_velocity(mission, m):
 
 def _gains(scenario, cfg):
     c = scenario.controller
-    switching = {"sign": SwitchingLaw.SIGN, "sat": SwitchingLaw.SAT, "none": SwitchingLaw.NONE}[cfg["switching"]]
+    switching = {"sign": SwitchingLaw.SIGN, "sat": SwitchingLaw.SAT, "none": SwitchingLaw.NONE}[cfg.switching]
     return Gains(K1=np.array(c.K1), Lambda1=np.array(c.Lambda1), Lambda2=np.array(c.Lambda2),
                  Lambda_s=np.array(c.Lambda_s), switching=switching, epsilon=c.epsilon,
                  variable_gain=c.variable_gain, rho0=c.rho0)
@@ -321,14 +317,14 @@ def _sensing(scenario, cfg, dt, n, rng):
     s, e = scenario.sensors, scenario.estimator
     q_h, q_v = (e.q_air_data, e.q_air_data) if s.air_data else (e.q_horizontal, e.q_vertical)
     filt = WindFilter(q_h, q_v, s.pitot_noise**2 + s.gps_velocity_noise**2, e.r_vertical, int(s.air_data))
-    if cfg["sensing"] == "ideal":
+    if cfg.sensing == "ideal":
         z3, z6 = np.zeros((1, 3)), np.zeros((1, 6))
         return cl.Sensing(1, 1, 1, z6, z3, z3, z3, 0, filt, 0)
     m = n + 1
     gps = rng.standard_normal((m, 6)) * np.array([s.gps_position_noise] * 3 + [s.gps_velocity_noise] * 3)
     return cl.Sensing(0, _every(s.gps_rate, dt), _every(s.pitot_rate, dt), gps, rng.standard_normal((m, 3)) * s.pitot_noise,
                       rng.standard_normal((m, 3)) * math.radians(s.attitude_noise_deg),
-                      rng.standard_normal((m, 3)) * s.gyro_noise, int(cfg["estimator"]), filt, int(s.air_data))
+                      rng.standard_normal((m, 3)) * s.gyro_noise, int(cfg.estimator), filt, int(s.air_data))
 
 
 def _actuation(P, scenario, cfg, dt):
@@ -337,13 +333,13 @@ def _actuation(P, scenario, cfg, dt):
         low, high, tau = -P.wrench_max, P.wrench_max.copy(), P.wrench_tau.copy()
     else:
         low, high, tau = P.u_min.copy(), P.u_max.copy(), P.actuator_tau.copy()
-    if not cfg["saturation"] and mode == MODES["wrench"]:
+    if not cfg.saturation and mode == MODES["wrench"]:
         low, high = np.full(6, -np.inf), np.full(6, np.inf)
-    if not cfg["lag"]:
+    if not cfg.lag:
         tau = np.zeros_like(tau)
     G = grouping_matrix(scenario.actuation.thrust_configuration)
     nu_low, nu_high = grouped_bounds(P, G)
-    continuous = int(cfg["control"] == "continuous")
+    continuous = int(cfg.control == "continuous")
     if continuous and mode != MODES["wrench"]:
         raise InputError(f"scenario {scenario.name}: continuous control is only available in wrench mode")
     return cl.Actuation(mode, continuous, np.ascontiguousarray(low), high, lag_decay(tau, dt),

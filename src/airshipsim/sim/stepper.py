@@ -65,7 +65,7 @@ class Simulator:
             data["simulation"]["seed"] = int(seed)
             scenario = Scenario.model_validate(data)
         self.loop = build_loop(scenario, self.gains_of)
-        P, Pc, G, mission, sensing, act, wind, dt, n, rec, W, LWk, LW, FW, AW, vmax, wmax = self.loop.args
+        P, Pc, G, mission, sensing, act, wind, dt, n, rec, W, LWk, LW, FW, AW, vmax, wmax = self.loop.spec
         if act.continuous:
             raise InputError(f"scenario {scenario.name}: key 'configuration.control' = 'continuous': a law from "
                              "outside the loop is sampled; set it to 'sampled' (or use config = 'actual')")
@@ -86,7 +86,7 @@ class Simulator:
         or ``diverged``."""
         if self.loop is None or self.status != RUNNING:
             raise RuntimeError("call reset() first (and again after the run ended)")
-        LWk = self.loop.args[11]
+        LWk = self.loop.spec.LWk
         try:
             values = np.asarray(command, dtype=float).ravel()
         except (ValueError, TypeError):
@@ -114,7 +114,7 @@ class Simulator:
         return " (or the 10 actuator commands)" if self.loop.mode == MODES["actuator"] else ""
 
     def _measurement(self) -> Measurement:
-        LWk = self.loop.args[11]
+        LWk = self.loop.spec.LWk
         return Measurement(float(self.loop.t[self.k]), LWk.x_hat, LWk.eta_hat, LWk.wind_hat, LWk.eta_d, LWk.eta_d_dot,
                            LWk.eta_d_ddot)
 
