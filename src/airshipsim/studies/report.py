@@ -132,7 +132,8 @@ def distributions_figure(table: pd.DataFrame, spec: SweepSpec, metrics: list[str
 def write_report(path: Path, spec: SweepSpec, table: pd.DataFrame, base) -> Path:
     """The page, self-contained (its figure embedded), beside ``distributions.png``."""
     metrics = metric_columns(table, spec)
-    figure = distributions_figure(table, spec, metrics, path.with_name("distributions.png")) if metrics else None
+    varying = [m for m in metrics if np.nanmax(table[m].to_numpy(dtype=float)) > np.nanmin(table[m].to_numpy(dtype=float))]
+    figure = distributions_figure(table, spec, varying, path.with_name("distributions.png")) if varying else None
     parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>airshipsim sweep: {html.escape(spec.name)}"
              f"</title><style>{STYLE}</style></head><body>",
              f"<h1>Sweep {html.escape(spec.name)}</h1>",
@@ -145,8 +146,8 @@ def write_report(path: Path, spec: SweepSpec, table: pd.DataFrame, base) -> Path
     if figure is not None:
         parts += ["<h2>Distributions</h2>",
                   f"<figure style='width:100%'><img src='{image_uri(figure)}' alt='distributions'><figcaption>Each "
-                  "metric of the completed runs per controller (box: quartiles; whiskers: 1.5 IQR; points: "
-                  "beyond).</figcaption></figure>",
+                  "metric that varies, over the completed runs of each controller (box: quartiles; whiskers: 1.5 "
+                  "IQR; points: beyond); the summary below lists every metric.</figcaption></figure>",
                   "<h2>Summary</h2><p>median / 90th percentile / largest, completed runs.</p>",
                   table_html(summary_rows(table, spec, metrics), ["metric", *spec.controllers])]
     worst = worst_rows(table, spec)
