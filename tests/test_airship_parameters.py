@@ -1,8 +1,5 @@
 """Parameter file, derived quantities, atmosphere and the user-facing errors."""
 
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 
@@ -85,12 +82,13 @@ def test_negative_value_is_refused(tmp_path):
         load_airship(_write(tmp_path, text))
 
 
-def test_cli_reports_a_bad_file_without_a_traceback(tmp_path):
+def test_cli_reports_a_bad_file_without_a_traceback(tmp_path, capsys):
+    from airshipsim.cli import main
+
     path = _write(tmp_path, "name = 'broken'\n[hull\n")
-    run = subprocess.run([sys.executable, "-m", "airshipsim.cli", "trim", "--airship", str(path)],
-                         capture_output=True, text=True)
-    assert run.returncode == 2
-    assert str(path) in run.stderr and "Traceback" not in run.stderr
+    assert main(["trim", "--airship", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert str(path) in err and "Traceback" not in err
 
 
 def test_another_airship_is_another_file(tmp_path):

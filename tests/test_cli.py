@@ -7,21 +7,21 @@ import sys
 import pytest
 
 import airshipsim
+from airshipsim.cli import main
 
 
-def _run(*args):
-    return subprocess.run([sys.executable, "-m", "airshipsim.cli", *args], capture_output=True, text=True)
+def test_help_and_version(capsys):
+    assert main(["--help"]) == 0 and "modes" in capsys.readouterr().out
+    assert main(["--version"]) == 0 and airshipsim.__version__ in capsys.readouterr().out
 
 
-def test_help_and_version():
-    assert "modes" in _run("--help").stdout
-    version = _run("--version")
-    assert version.returncode == 0 and airshipsim.__version__ in version.stdout
+def test_the_installed_command_answers(tmp_path):
+    run = subprocess.run([sys.executable, "-m", "airshipsim.cli", "--version"], capture_output=True, text=True)
+    assert run.returncode == 0 and airshipsim.__version__ in run.stdout
 
 
 def test_modes_writes_a_table_and_a_plot(tmp_path):
-    run = _run("modes", "--out", str(tmp_path), "--step", "7.5")
-    assert run.returncode == 0, run.stderr
+    assert main(["modes", "--out", str(tmp_path), "--step", "7.5"]) == 0
     rows = list(csv.DictReader(open(tmp_path / "modes.csv")))
     assert {r["airspeed_m_s"] for r in rows} == {"0.0", "7.5", "15.0"}
     assert any(r["mode"] == "roll pendulum" for r in rows)

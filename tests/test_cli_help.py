@@ -25,7 +25,7 @@ def test_every_option_says_what_it_is_and_its_default(name, capsys):
         if has_default:
             assert "default" in action.help, f"{name} {action.option_strings}: the default is not said"
     with pytest.raises(SystemExit):
-        main_help = build_parser().parse_args([name, "--help"])  # noqa: F841 - prints the help
+        build_parser().parse_args([name, "--help"])  # prints the help
     assert command.description.split()[0] in capsys.readouterr().out
 
 

@@ -152,21 +152,20 @@ def test_ground_velocity_and_airspeed_are_consistent(ideal_runs):
     assert np.abs(np.hypot(ds.u, np.hypot(ds.v, ds.w)).values[0]) < 1e-12
 
 
-def test_simulate_command_writes_netcdf_and_reports_bad_keys(tmp_path):
-    import subprocess
-    import sys
-
+def test_simulate_command_writes_netcdf_and_reports_bad_keys(tmp_path, capsys):
     import xarray as xr
 
+    from airshipsim.cli import main
+
     out = tmp_path / "run.nc"
-    run = subprocess.run([sys.executable, "-m", "airshipsim.cli", "simulate", "positioning-ideal", "--controller",
-                          "bs", "--set", "simulation.duration=5", "--out", str(out)], capture_output=True, text=True)
-    assert run.returncode == 0, run.stderr
+    assert main(["simulate", "positioning-ideal", "--controller", "bs", "--set", "simulation.duration=5",
+                 "--out", str(out)]) == 0
     ds = xr.open_dataset(out)
     assert ds.attrs["controller"] == "bs" and float(ds.time[-1]) == pytest.approx(5.0)
-    bad = subprocess.run([sys.executable, "-m", "airshipsim.cli", "simulate", "positioning-ideal", "--set",
-                          "controller.epsilon=-1"], capture_output=True, text=True)
-    assert bad.returncode == 2 and "controller.epsilon" in bad.stderr and "Traceback" not in bad.stderr
+    capsys.readouterr()
+    assert main(["simulate", "positioning-ideal", "--set", "controller.epsilon=-1"]) == 2
+    err = capsys.readouterr().err
+    assert "controller.epsilon" in err and "Traceback" not in err
 
 
 def test_overrides_of_a_scenario_object_keep_the_other_keys():
@@ -186,13 +185,13 @@ def test_diagnostics_off_drops_only_the_lyapunov_outputs():
     assert np.array_equal(full.N.values, lean.N.values) and np.array_equal(full.force.values, lean.force.values)
 
 
-def test_scenarios_lists_the_bundled_ones():
-    import subprocess
-    import sys
+def test_scenarios_lists_the_bundled_ones(capsys):
+    from airshipsim.cli import main
 
-    run = subprocess.run([sys.executable, "-m", "airshipsim.cli", "scenarios"], capture_output=True, text=True)
+    assert main(["scenarios"]) == 0
+    out = capsys.readouterr().out
     for name in ("positioning-ideal", "positioning-actual", "windshift", "mission-3d", "velocity-tracking"):
-        assert name in run.stdout
+        assert name in out
 
 
 def test_uncompiled_run_gives_the_same_flight():
@@ -211,20 +210,18 @@ def test_uncompiled_run_gives_the_same_flight():
     assert N == pytest.approx(float(ds.N[-1]), abs=1e-9) and Fy == pytest.approx(float(ds.force[-1, 1]), abs=1e-7)
 
 
-def test_a_diverging_flight_stops_with_time_and_state_and_keeps_its_data(tmp_path):
+def test_a_diverging_flight_stops_with_time_and_state_and_keeps_its_data(tmp_path, capsys):
     """Gains far beyond what a 0.01 s step can integrate: the run stops, says when and where,
     the command exits 1 and the file holds what was computed."""
-    import subprocess
-    import sys
-
     import xarray as xr
 
+    from airshipsim.cli import main
+
     out = tmp_path / "diverged.nc"
-    run = subprocess.run([sys.executable, "-m", "airshipsim.cli", "simulate", "positioning-ideal", "--controller", "bs",
-                          "--set", "controller.K1=40.0", "--set", "controller.Lambda2=40.0", "--out", str(out)],
-                         capture_output=True, text=True)
-    assert run.returncode == 1 and "Traceback" not in run.stderr
-    assert "diverged at t =" in run.stdout and "u_a=" in run.stdout
+    assert main(["simulate", "positioning-ideal", "--controller", "bs", "--set", "controller.K1=40.0",
+                 "--set", "controller.Lambda2=40.0", "--out", str(out)]) == 1
+    printed = capsys.readouterr()
+    assert "Traceback" not in printed.err and "diverged at t =" in printed.out and "u_a=" in printed.out
     ds = xr.open_dataset(out)
     assert ds.attrs["status"] == "diverged" and 1 <= ds.sizes["time"] < 8001
 

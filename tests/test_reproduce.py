@@ -9,7 +9,6 @@ import sys
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
-import xarray as xr
 
 from airshipsim.model.airship import load_airship
 from airshipsim.reproduce import figures as F
