@@ -241,14 +241,31 @@ def test_a_killed_simulation_leaves_the_previous_result_intact(tmp_path):
     assert [p.name for p in tmp_path.iterdir() if not p.name.startswith(".")] == ["r.nc"]
 
 
+def _read_until(stream, text: str, timeout: float) -> str:
+    """What ``stream`` gives until ``text`` appears (or the time is up)."""
+    import select
+
+    seen, deadline = "", time.monotonic() + timeout
+    while text not in seen and time.monotonic() < deadline:
+        ready, _, _ = select.select([stream], [], [], 0.5)
+        if ready:
+            chunk = os.read(stream.fileno(), 4096).decode(errors="replace")
+            if not chunk:
+                break
+            seen += chunk
+    return seen
+
+
 def test_ctrl_c_and_sigterm_exit_130_and_143_with_one_line(tmp_path):
     for sig, status in ((signal.SIGINT, 130), (signal.SIGTERM, 143)):
         process = subprocess.Popen([sys.executable, "-m", "airshipsim.cli", "reproduce", "--quick", "--out",
                                     str(tmp_path / sig.name), "--workers", "2"], stdout=subprocess.PIPE,
                                    stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONUNBUFFERED": "1"})
-        time.sleep(6.0)
+        seen = _read_until(process.stderr, "flights", timeout=180)  # flying (a cold cache compiles first)
+        time.sleep(1.0)
         process.send_signal(sig)
-        _, err = process.communicate(timeout=60)
+        _, rest = process.communicate(timeout=60)
+        err = seen + rest
         assert process.returncode == status, err[-2000:]
         assert "stopped by" in err and "Traceback" not in err
         assert not list((tmp_path / sig.name).rglob("*.partial*"))

@@ -15,6 +15,7 @@ vertical phases, blended during the accelerations.
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
@@ -111,9 +112,12 @@ def _wrap(angle):
     return (angle + math.pi) % (2 * math.pi) - math.pi
 
 
+@lru_cache(maxsize=8)
 def mission_3d(dt: float, wind_from_deg: float, geometry: MissionGeometry = MissionGeometry(),
                t_end: float | None = None) -> SampledReference:
     """The sampled 3-D mission reference (every ``dt/2`` up to ``t_end``, default its duration).
+    Kept for the last few arguments (the heading's smoothing costs about 0.16 s): the same arrays are
+    returned again, so no caller may write to them (the loop only reads them).
 
     Its heading keeps the nose on the path in cruise (the paper's reference: the sideslip then
     varies around the oval with the wind); the crab heading is computed in the loop instead
