@@ -48,10 +48,19 @@ def main():
     per_sim_s = jsb / 300.0
     print(f"JSBSim ZLT-NT open loop: {jsb / m * 1e6:.2f} us/step; JSBSim / airshipsim closed loop per simulated "
           f"second: {per_sim_s / (seconds / simulated):.1f}x")
-    end_to_end = best_of(3, lambda: airshipsim.simulate("mission-3d", controller="bsmc", config="actual"))
-    print(f"airshipsim.simulate('mission-3d', 'bsmc', 'actual') end to end (scenario, inputs, flight, labelled "
-          f"result): {end_to_end:.3f} s for {simulated:.0f} s; JSBSim's open loop for the same simulated time "
-          f"{per_sim_s * simulated:.3f} s: {per_sim_s * simulated / end_to_end:.1f}x faster (target >= 10x)")
+    from airshipsim.guidance.mission import mission_3d
+
+    def fresh():  # as a first call: the 3-D reference built anew
+        mission_3d.cache_clear()
+        airshipsim.simulate("mission-3d", controller="bsmc", config="actual")
+
+    end_to_end = best_of(3, fresh)
+    again = best_of(3, lambda: airshipsim.simulate("mission-3d", controller="bsmc", config="actual"))
+    jsb_same = per_sim_s * simulated
+    print(f"airshipsim.simulate('mission-3d', 'bsmc', 'actual') end to end (scenario, reference, inputs, flight, "
+          f"labelled result): {end_to_end:.3f} s for {simulated:.0f} s ({again:.3f} s called again, the reference "
+          f"kept); JSBSim's open loop for the same simulated time {jsb_same:.3f} s: {jsb_same / end_to_end:.1f}x "
+          f"faster ({jsb_same / again:.1f}x called again; target >= 10x)")
 
 
 if __name__ == "__main__":
