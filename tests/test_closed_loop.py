@@ -232,7 +232,8 @@ def test_ideal_record_holds_the_wrench_that_acts_over_each_step():
     matches the plant's derivative under the recorded wrench, pitch row included (the first
     stage's wrench alone misses it by the switching amplitude, about 200 N m)."""
     from airshipsim.model.dynamics import make_workspace
-    from airshipsim.sim.integrate import WRENCH_MODE, held_input_derivative, stage_wind
+    from airshipsim.model.inputs import WRENCH_MODE, held_input_derivative
+    from airshipsim.sim.integrate import stage_wind
     from airshipsim.sim.simulate import build_loop
 
     loop = build_loop(airshipsim.load_scenario("positioning-ideal"), "smc")

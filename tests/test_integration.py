@@ -2,7 +2,8 @@
 
 import numpy as np
 
-from airshipsim.sim.integrate import ACTUATOR_MODE, WRENCH_MODE, reference_solution
+from airshipsim.model.inputs import ACTUATOR_MODE, WRENCH_MODE
+from airshipsim.sim.integrate import reference_solution
 from airshipsim.sim.open_loop import fly, initial_state
 from airshipsim.wind import DrydenTurbulence, wind_vector
 

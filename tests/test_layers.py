@@ -68,3 +68,11 @@ def test_no_module_imports_the_package_init():
             elif isinstance(node, ast.Import) and any(a.name == "airshipsim" for a in node.names):
                 offenders.append(str(path.relative_to(PACKAGE)))
     assert not offenders, offenders
+
+
+def test_the_analysis_takes_its_plant_functions_from_the_model():
+    """Trim, linearisation and the python-control system use the plant's own functions (model),
+    not the simulation's integrators or loop."""
+    for path in sorted((PACKAGE / "analysis").glob("*.py")):
+        loops = {m for m in _imports(path) if m.startswith("airshipsim.sim")}
+        assert not loops, (path.name, loops)

@@ -10,7 +10,8 @@ from airshipsim.model.atmosphere import isa_density
 from airshipsim.model.dynamics import make_workspace, plant_derivative
 from airshipsim.model.frames import earth_to_body
 from airshipsim.model.kinodynamics import gravity_wrench, kinetic_energy
-from airshipsim.sim.integrate import WRENCH_MODE, fly_open_loop
+from airshipsim.model.inputs import WRENCH_MODE
+from airshipsim.sim.integrate import fly_open_loop
 from airshipsim.sim.open_loop import initial_state
 
 

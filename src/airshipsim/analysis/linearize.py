@@ -13,7 +13,7 @@ import control
 from airshipsim.analysis.trim import TrimPoint, trim
 from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES
 from airshipsim.model.dynamics import make_workspace
-from airshipsim.sim.integrate import MODES, held_input_derivative
+from airshipsim.model.inputs import MODES, held_input_derivative
 
 EULER_STATE_NAMES = ("u_a", "v_a", "w_a", "p", "q", "r", "N", "E", "D", "phi", "theta", "psi")  # the 12 states of the linear model (Euler angles for the quaternion)
 

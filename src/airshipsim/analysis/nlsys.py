@@ -15,7 +15,7 @@ import numpy as np
 
 from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES, load_airship
 from airshipsim.model.dynamics import STATE_NAMES, make_workspace
-from airshipsim.sim.integrate import MODES, held_input_derivative
+from airshipsim.model.inputs import MODES, held_input_derivative
 
 WIND_PARAMETERS = ("wind_N", "wind_E", "wind_D")
 

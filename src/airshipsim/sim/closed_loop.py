@@ -29,8 +29,9 @@ from airshipsim.model.dynamics import air_density, plant_derivative
 from airshipsim.model.frames import earth_to_body, normalize_quaternion, quaternion_rate
 from airshipsim.model.kinodynamics import D_Omega7_C_x
 from airshipsim.model.propulsion import actuator_wrench
-from airshipsim.sim.integrate import (ACTUATOR_MODE, copy_into, held_input_derivative, is_diverged, lag_step,
-                                      rk4_combine, rk4_step, saturate, stage_state, stage_wind, wrap_angle)
+from airshipsim.model.inputs import ACTUATOR_MODE, held_input_derivative
+from airshipsim.sim.integrate import (copy_into, is_diverged, lag_step, rk4_combine, rk4_step, saturate, stage_state,
+                                      stage_wind, wrap_angle)
 from airshipsim.wind.estimator import wind_predict, wind_update
 
 POSITIONING, SAMPLED_PATH = 0, 1

@@ -17,12 +17,10 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from airshipsim.jit import entry, kernel
-from airshipsim.model.dynamics import N_STATE, air_density, make_workspace, plant_derivative
+from airshipsim.model.dynamics import N_STATE, make_workspace
 from airshipsim.model.frames import normalize_quaternion
-from airshipsim.model.propulsion import actuator_wrench
+from airshipsim.model.inputs import ACTUATOR_MODE, held_input_derivative
 
-WRENCH_MODE, ACTUATOR_MODE = 0, 1
-MODES = {"wrench": WRENCH_MODE, "actuator": ACTUATOR_MODE}
 GUST_FORMS = ("frozen", "air-mass")
 
 
@@ -32,17 +30,6 @@ def wind_table(wind_ned, air_mass_ned=None) -> np.ndarray:
     wind = np.asarray(wind_ned, dtype=float)
     air_mass = np.zeros_like(wind) if air_mass_ned is None else np.asarray(air_mass_ned, dtype=float)
     return np.ascontiguousarray(np.hstack([wind, air_mass]))
-
-
-@kernel
-def held_input_derivative(P, X, held, mode, W, Xdot):
-    """Plant derivative with the held input (the wrench itself, or ``f(u, x)`` in actuator
-    mode) in the stage wind ``W.wind, W.wind_rate, W.air_mass_rate`` (:func:`stage_wind`)."""
-    if mode == ACTUATOR_MODE:
-        actuator_wrench(P, X[0:6], air_density(P, X), held, W.B, W.nu, W.f_stage)
-        plant_derivative(P, X, W.f_stage, W.wind, W.wind_rate, W.air_mass_rate, Xdot, W)
-    else:
-        plant_derivative(P, X, held, W.wind, W.wind_rate, W.air_mass_rate, Xdot, W)
 
 
 @kernel

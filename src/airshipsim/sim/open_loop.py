@@ -8,7 +8,8 @@ import numpy as np
 from airshipsim.model.airship import Airship, load_airship
 from airshipsim.model.dynamics import STATE_NAMES, make_workspace
 from airshipsim.model.frames import earth_to_body, quaternion_from_euler
-from airshipsim.sim.integrate import GUST_FORMS, MODES, fly_open_loop, lag_decay, periodic_channels, wind_table
+from airshipsim.model.inputs import MODES
+from airshipsim.sim.integrate import GUST_FORMS, fly_open_loop, lag_decay, periodic_channels, wind_table
 
 MAX_AIRSPEED = 100.0  # m/s: beyond this the state is declared diverged
 MAX_RATE = 20.0  # rad/s

@@ -8,7 +8,7 @@ import xarray as xr
 
 from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES
 from airshipsim.model.frames import earth_to_body_history, euler_angles
-from airshipsim.sim.integrate import MODES
+from airshipsim.model.inputs import MODES
 from airshipsim.sim.record import RESULT_VARIABLES
 from airshipsim.sim.scenario import scenario_toml
 from airshipsim.version import __version__

@@ -21,7 +21,8 @@ from airshipsim.model.airship import load_airship, model_params
 from airshipsim.model.allocation import ALLOCATION_GAMMA, grouped_bounds, grouping_matrix, make_allocation_work
 from airshipsim.model.dynamics import make_workspace
 from airshipsim.sim import closed_loop as cl
-from airshipsim.sim.integrate import MODES, lag_decay, periodic_channels, wind_table
+from airshipsim.model.inputs import MODES
+from airshipsim.sim.integrate import lag_decay, periodic_channels, wind_table
 from airshipsim.sim.open_loop import MAX_AIRSPEED, MAX_RATE, divergence_message, initial_state
 from airshipsim.sim.record import Record, make_record, record_bytes_per_step
 from airshipsim.sim.result import labelled_result

@@ -22,7 +22,7 @@ import xarray as xr
 
 from airshipsim.io.errors import InputError
 from airshipsim.sim import closed_loop as cl
-from airshipsim.sim.integrate import MODES
+from airshipsim.model.inputs import MODES
 from airshipsim.sim.open_loop import divergence_message
 from airshipsim.sim.result import ExitStatus, labelled_result
 from airshipsim.sim.scenario import Scenario
