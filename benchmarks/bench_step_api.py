@@ -21,7 +21,7 @@ import airshipsim  # noqa: E402
 from airshipsim.sim.scenario import load_scenario  # noqa: E402
 from airshipsim.sim.simulate import build_loop  # noqa: E402
 from airshipsim.sim.stepper import Simulator  # noqa: E402
-from test_step_api import pd_array, pd_law  # noqa: E402
+from test_step_api import pd_law  # noqa: E402
 
 
 def per_step(function, steps, repeats=3):
@@ -53,7 +53,7 @@ def main():
     python_law = per_step(lambda: airshipsim.simulate(scenario, controller=pd_law), steps, repeats=1)
     import numba
 
-    pd_compiled = numba.njit(pd_array)
+    pd_compiled = numba.njit(pd_law)
     airshipsim.simulate(scenario, controller=pd_compiled)  # compile it
     user_compiled = per_step(lambda: airshipsim.simulate(scenario, controller=pd_compiled), steps)
     hover = numba.njit(lambda t, m: np.zeros(6))  # the contract's own cost: a law that does nothing

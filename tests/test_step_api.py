@@ -36,22 +36,6 @@ def test_the_paper_law_flown_from_outside_is_the_built_in_flight_bit_for_bit():
         np.testing.assert_array_equal(outside[name].values, inside[name].values)
 
 
-def pd_law(t, m):
-    """A cascaded PD of the tutorial: NED position error to a body-axis force, attitude held level."""
-    q0, q1, q2, q3 = m.eta_hat[3:7]
-    S = np.array([[q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2 * (q1 * q2 + q0 * q3), 2 * (q1 * q3 - q0 * q2)],
-                  [2 * (q1 * q2 - q0 * q3), q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3, 2 * (q2 * q3 + q0 * q1)],
-                  [2 * (q1 * q3 + q0 * q2), 2 * (q2 * q3 - q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3]])
-    v_ground = S.T @ m.x_hat[:3] + m.wind_hat
-    force = S @ (-8.0 * (m.eta_hat[:3] - m.eta_d[:3]) - 40.0 * (v_ground - m.eta_d_dot[:3]))
-    phi = math.atan2(2 * (q0 * q1 + q2 * q3), 1 - 2 * (q1 * q1 + q2 * q2))
-    theta = math.asin(max(-1.0, min(1.0, 2 * (q0 * q2 - q3 * q1))))
-    psi = math.atan2(2 * (q0 * q3 + q1 * q2), 1 - 2 * (q2 * q2 + q3 * q3))
-    yaw_error = (psi - 2 * math.atan2(m.eta_d[6], m.eta_d[3]) + math.pi) % (2 * math.pi) - math.pi
-    p, q, r = m.x_hat[3:6]
-    return [*force, -20.0 * phi - 40.0 * p, -200.0 * theta - 400.0 * q, -60.0 * yaw_error - 200.0 * r]
-
-
 def test_a_python_law_flies_the_positioning_through_the_scenarios_actuation():
     ds = airshipsim.simulate("positioning-actual", controller=pd_law)
     assert ds.attrs["status"] == "completed" and ds.attrs["controller"] == "pd_law"
@@ -198,8 +182,9 @@ def test_a_result_carries_its_airship_s_limits_and_the_figures_draw_them():
     assert stopped.result().attrs["status"] == "stopped"
 
 
-def pd_array(t, m):
-    """The tutorial's PD as Numba compiles it (an array out; the same law as :func:`pd_law`)."""
+def pd_law(t, m):
+    """A cascaded PD of the tutorial: NED position error to a body-axis force, attitude held level
+    (written so that Numba compiles it too: an array out)."""
     q0, q1, q2, q3 = m.eta_hat[3], m.eta_hat[4], m.eta_hat[5], m.eta_hat[6]
     S = np.array([[q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2 * (q1 * q2 + q0 * q3), 2 * (q1 * q3 - q0 * q2)],
                   [2 * (q1 * q2 - q0 * q3), q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3, 2 * (q2 * q3 + q0 * q1)],
@@ -221,14 +206,12 @@ def pd_array(t, m):
 def test_a_numba_law_flies_inside_the_compiled_loop_as_the_same_law_in_python():
     import numba
 
-    compiled = numba.njit(pd_array)
+    compiled = numba.njit(pd_law)
     fast = airshipsim.simulate("positioning-actual", controller=compiled, simulation__duration=60.0)
-    slow = airshipsim.simulate("positioning-actual", controller=pd_array, simulation__duration=60.0)
     python = airshipsim.simulate("positioning-actual", controller=pd_law, simulation__duration=60.0)
-    assert fast.attrs["status"] == "completed" and fast.attrs["controller"] == "pd_array"
+    assert fast.attrs["status"] == "completed" and fast.attrs["controller"] == "pd_law"
     for name in ("N", "E", "D", "force_cmd", "force"):
-        np.testing.assert_allclose(fast[name].values, slow[name].values, rtol=0, atol=1e-9, err_msg=name)
-        np.testing.assert_allclose(python[name].values, slow[name].values, rtol=0, atol=1e-9, err_msg=name)
+        np.testing.assert_allclose(fast[name].values, python[name].values, rtol=0, atol=1e-9, err_msg=name)
 
 
 def test_a_numba_law_that_diverges_or_returns_nan_is_reported():

@@ -258,6 +258,16 @@ def _plot(args):
     print(f"wrote {out}")
 
 
+def _trim_point_arguments(parser, mode_help: str):
+    """The flight condition of a trim point: airspeed, wind, input mode, airship file."""
+    parser.add_argument("--airspeed", type=number(float, 0.0), default=None, help="m/s (default: hover in the wind)")
+    parser.add_argument("--wind", type=number(float, 0.0), default=0.0, help="wind speed, m/s (default 0)")
+    parser.add_argument("--wind-from", type=number(float), default=0.0,
+                        help="direction the wind blows from, deg (default 0)")
+    parser.add_argument("--mode", choices=("wrench", "actuator"), default="wrench", help=mode_help)
+    parser.add_argument("--airship", help="airship parameter file (default: bundled NOAMAY)")
+
+
 def _described(add_parser):
     """``add_parser`` whose command's own ``--help`` opens with its one-line help."""
     def add(name, **kw):
@@ -355,25 +365,16 @@ def build_parser() -> argparse.ArgumentParser:
     ship.set_defaults(run=_airship)
 
     lin = sub.add_parser("linearize", help="the linear model at a trim point: its modes, and A, B, C, D to a file")
-    lin.add_argument("--airspeed", type=number(float, 0.0), default=None, help="m/s (default: hover in the wind)")
-    lin.add_argument("--wind", type=number(float, 0.0), default=0.0, help="wind speed, m/s (default 0)")
-    lin.add_argument("--wind-from", type=number(float), default=0.0, help="direction the wind blows from, deg (default 0)")
-    lin.add_argument("--mode", choices=("wrench", "actuator"), default="wrench",
-                     help="inputs: the wrench Fx..Mz (N, N m) or the ten actuators (rad, N) (default: wrench)")
-    lin.add_argument("--airship", help="airship parameter file (default: bundled NOAMAY)")
+    _trim_point_arguments(lin, "inputs: the wrench Fx..Mz (N, N m) or the ten actuators (rad, N) (default: wrench)")
     lin.add_argument("--out", help="a .npz (NumPy) or .mat (MATLAB) file for A, B, C, D and the names")
     lin.set_defaults(run=_linearize)
 
     trim = sub.add_parser("trim", help="trim for level flight or hover and print the inputs")
-    trim.add_argument("--airspeed", type=number(float, 0.0), default=None, help="m/s (default: hover in the wind)")
-    trim.add_argument("--wind", type=number(float, 0.0), default=0.0, help="wind speed, m/s (default 0)")
-    trim.add_argument("--wind-from", type=number(float), default=0.0, help="direction the wind blows from, deg (default 0)")
-    trim.add_argument("--mode", choices=("wrench", "actuator"), default="wrench",
-                      help="solve for the wrench (N, N m) or for the ten actuators and the pitch (default: wrench)")
+    _trim_point_arguments(trim, "solve for the wrench (N, N m) or for the ten actuators and the pitch "
+                          "(default: wrench)")
     trim.add_argument("--configuration", default="independent", help="actuator mode: how the four thrusters are "
                       "grouped in the allocation (default: independent)",
                       choices=("collective", "longitudinal", "lateral", "independent"))
-    trim.add_argument("--airship", help="airship parameter file (default: bundled NOAMAY)")
     trim.set_defaults(run=_trim)
     return parser
 
