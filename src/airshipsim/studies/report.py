@@ -147,8 +147,9 @@ def write_report(path: Path, spec: SweepSpec, table: pd.DataFrame, base) -> Path
         parts += ["<h2>Distributions</h2>",
                   f"<figure style='width:100%'><img src='{image_uri(figure)}' alt='distributions'><figcaption>Each "
                   "metric that varies, over the completed runs of each controller (box: quartiles; whiskers: 1.5 "
-                  "IQR; points: beyond); the summary below lists every metric.</figcaption></figure>",
-                  "<h2>Summary</h2><p>median / 90th percentile / largest, completed runs.</p>",
+                  "IQR; points: beyond); the summary below lists every metric.</figcaption></figure>"]
+    if metrics:
+        parts += ["<h2>Summary</h2><p>median / 90th percentile / largest, completed runs.</p>",
                   table_html(summary_rows(table, spec, metrics), ["metric", *spec.controllers])]
     worst = worst_rows(table, spec)
     parts += ["<h2>Worst runs</h2><p>Per controller, the runs that did not complete, then the largest "
