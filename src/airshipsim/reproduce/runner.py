@@ -7,7 +7,6 @@ worker unless the draw is kept for the figures, whose runs go to ``DIR/runs``.
 
 import os
 import signal
-import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from multiprocessing import get_context
@@ -111,10 +110,12 @@ def fly_draws(jobs: list[tuple[Draw, list[Case], str | None]], workers: int | No
 
 
 def worker_signals():
-    """In a worker: Ctrl-C is the parent's to handle; SIGTERM exits through the cleanup of any
-    output being written (its temporary file is removed)."""
+    """In a worker: Ctrl-C is the parent's to handle; SIGTERM (the parent stopping the pool) ends
+    the worker at once and silently, wherever it is (an exception raised there could land inside
+    Numba's compiler callbacks and print a traceback); the parent removes any temporary file it
+    left (:func:`fly_draws`), and a sweep's readers ignore them."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(143))
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 def stop_pool(pool: ProcessPoolExecutor):
