@@ -120,7 +120,7 @@ def test_tilt_lag_turns_along_the_short_arc_across_180_deg():
 
 def test_idle_thrusters_hold_their_tilt():
     """Hysteresis: a thruster commanded below the hold thrust keeps the tilt it has."""
-    from airshipsim.sim.closed_loop import hold_idle_tilts
+    from airshipsim.sim.blocks.actuation import hold_idle_tilts
 
     P = load_airship().params
     u_cmd = np.array([0, 0, 0.1, 20.0, 0.0, 5.0, 2.5, 0.3, -1.0, 1.0])

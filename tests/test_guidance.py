@@ -74,12 +74,12 @@ def test_every_bundled_reference_turns_slower_than_1_rad_s_and_ends_facing_the_w
     the 3-D mission lands with the nose into the wind (its heading 2 pi from the start: the same
     attitude, a quaternion of opposite sign)."""
     from airshipsim.sim.scenario import bundled_scenarios, load_scenario
-    from airshipsim.sim.simulate import _mission
+    from airshipsim.sim.blocks.reference import make_reference
 
     for name in bundled_scenarios():
         scenario = load_scenario(name)
         dt = scenario.simulation.dt
-        m = _mission(scenario, dt, int(round(scenario.simulation.duration / dt)), load_airship())
+        m = make_reference(scenario, dt, int(round(scenario.simulation.duration / dt)), load_airship())
         assert np.abs(m.eta_dot[:, 3:]).max() * 2 < 1.0, name  # |q_dot| = |psi_dot| / 2 for a level reference
     ref = mission_3d(0.01, wind_from_deg=30.0)
     q_start, q_end = ref.eta[0, 3:], ref.eta[-1, 3:]

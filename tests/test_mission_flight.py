@@ -8,15 +8,16 @@ import pytest
 
 import airshipsim
 from airshipsim.reproduce.metrics import distance_to_path
-from airshipsim.sim import closed_loop as cl
+from airshipsim.sim.blocks import reference as ref
+from airshipsim.sim.blocks.actuation import attitude_priority, priority_matrix
+from airshipsim.sim.blocks.signals import make_signals
 from airshipsim.sim.integrate import saturate
-from airshipsim.sim.simulate import _priority, sideslip_gain
 
 
 def _angular_acceleration_change(M, priority, f, low, high):
     """``M^-1 (f_applied - f)``: how the body's accelerations differ from the law's request."""
     command = f.copy()
-    cl.attitude_priority(priority, low, high, command)
+    attitude_priority(priority, low, high, command)
     applied = np.empty(6)
     saturate(command, low, high, applied)
     return np.linalg.solve(M, applied - f)
@@ -27,15 +28,15 @@ def test_attitude_priority_delivers_the_commanded_angular_acceleration(P):
     acceleration the law asked for; per-axis clipping changes it (the CG offset couples them)."""
     M, high = P.M, P.wrench_max
     f = np.array([20.0, 40.0, -40.0, 0.5, 3.0, -2.0])  # Fy and Fz beyond their limits
-    change = _angular_acceleration_change(M, _priority(M, True), f, -high, high)
+    change = _angular_acceleration_change(M, priority_matrix(M, True), f, -high, high)
     assert np.abs(change[3:]).max() < 1e-12  # the corrected moments stay within their limits here
     clipped = np.array([0.0, 30.0 - 40.0, -35.0 + 40.0])
     np.testing.assert_allclose(change[:3], np.linalg.solve(M[:3, :3], clipped), rtol=1e-12, atol=1e-15)
-    per_axis = _angular_acceleration_change(M, _priority(M, False), f, -high, high)
+    per_axis = _angular_acceleration_change(M, priority_matrix(M, False), f, -high, high)
     assert np.abs(per_axis[3]) > 1e-2  # rad/s^2: the roll the lost side force leaves behind
     within = np.array([20.0, 10.0, -5.0, 0.5, 3.0, -2.0])
     command = within.copy()
-    cl.attitude_priority(_priority(M, True), -high, high, command)
+    attitude_priority(priority_matrix(M, True), -high, high, command)
     assert np.array_equal(command, within)
 
 
@@ -60,15 +61,15 @@ def test_calm_mission_keeps_roll_authority_only_with_attitude_priority(P):
 def _crab_case(wind_east, gain):
     """A northbound reference at 5 m/s, nose north, in a wind blowing toward the east."""
     empty = np.zeros((1, 7))
-    mission = cl.Mission(cl.SAMPLED_PATH, np.zeros(3), 0.0, empty, empty, empty, cl.HEADING_LEAST_CRAB, 0.0,
-                         0.0, gain)
-    LWk = cl.make_loop_work(6)
-    LWk.eta_d[3] = 1.0
-    LWk.eta_d_dot[0] = 5.0
-    LWk.eta_d_dot[5] = 0.01  # a yaw rate the path heading keeps and a set point drops
-    LWk.crab_wind[1] = wind_east
-    cl.crab_heading(mission, LWk)
-    return 2.0 * math.atan2(LWk.eta_d[6], LWk.eta_d[3]), LWk.eta_d_dot[5]
+    reference = ref.ReferenceParams(ref.SAMPLED_PATH, np.zeros(3), 0.0, empty, empty, empty, ref.HEADING_LEAST_CRAB,
+                                    0.0, 0.0, gain)
+    bus, RW = make_signals(), ref.ReferenceWork(np.zeros(3))
+    bus.eta_d[3] = 1.0
+    bus.eta_d_dot[0] = 5.0
+    bus.eta_d_dot[5] = 0.01  # a yaw rate the path heading keeps and a set point drops
+    RW.crab_wind[1] = wind_east
+    ref.crab_heading(reference, bus, RW)
+    return 2.0 * math.atan2(bus.eta_d[6], bus.eta_d[3]), bus.eta_d_dot[5]
 
 
 def test_least_crab_keeps_the_path_heading_until_the_sideslip_limit():
@@ -83,7 +84,7 @@ def test_least_crab_keeps_the_path_heading_until_the_sideslip_limit():
 def test_sideslip_limit_takes_the_stated_share_of_fy(airship):
     """At the limit the linear side force ``2 (potential_area + fin_lift) qbar beta`` is the share."""
     share, speed = 0.5, 6.0
-    beta_max = sideslip_gain(airship, share) / speed**2
+    beta_max = ref.sideslip_gain(airship, share) / speed**2
     P = airship.params
     side_force = 2.0 * (P.potential_area + P.fin_lift) * 0.5 * airship.rho_ref * speed**2 * beta_max
     assert side_force == pytest.approx(share * P.wrench_max[1], rel=1e-12)

@@ -50,3 +50,52 @@ def test_derived_variables_agree_with_the_state():
     body = np.sqrt(ds.u**2 + ds.v**2 + ds.w**2).values
     ned = np.linalg.norm(ds.v_ground.values, axis=1)
     np.testing.assert_allclose(body, ned, rtol=1e-12, atol=1e-12)
+
+
+ARCHITECTURE = Path(__file__).resolve().parents[1] / "docs" / "architecture.md"
+
+
+def test_the_architecture_table_names_each_blocks_record_fields():
+    """docs/architecture.md's blocks table lists, per block, exactly the fields that block records."""
+    from airshipsim.sim.record import fields_of
+
+    text = ARCHITECTURE.read_text()
+    table = re.search(r"<!-- blocks table: begin -->\n(.*?)\n<!-- blocks table: end -->", text, re.S)
+    assert table is not None, "docs/architecture.md lost its blocks table"
+    rows = [line.split("|")[1:-1] for line in table.group(1).splitlines()[2:]]
+    documented = {cells[0].strip(): set(re.findall(r"`(\w+)`", cells[-1])) for cells in rows}
+    assert set(documented) == {f.block for f in RECORD_FIELDS}
+    for block, names in documented.items():
+        assert names == set(fields_of(block)), block
+
+
+def _written(record_function, *args):
+    """The record fields a block's ``record_*`` function fills at step 1 (signals and work all 1)."""
+    rec = make_record(3)
+    record_function(*args, rec)
+    return {name for name, array in zip(Record._fields, rec) if not np.isnan(array[1]).all()}
+
+
+def test_each_block_records_exactly_its_declared_fields():
+    from airshipsim.model.inputs import MODES
+    from airshipsim.sim.blocks import actuation, estimator, reference, sensors
+    from airshipsim.sim.blocks.signals import make_signals
+    from airshipsim.sim.closed_loop import record_law
+    from airshipsim.sim.record import fields_of
+    from airshipsim.wind.estimator import make_filter_work
+
+    bus = make_signals()
+    for array in bus:
+        array[...] = 1.0
+    EW = estimator.EstimatorWork(np.ones(3), np.ones((3, 3)), np.ones(2), make_filter_work())
+    AWk = actuation.make_actuation_work(MODES["actuator"])
+    for array in AWk[:-1]:
+        array[...] = 1.0
+    scenario = airshipsim.load_scenario("positioning-actual", {"actuation.mode": "actuator"})
+    P = airshipsim.load_airship().plant()
+    Ap = actuation.make_actuation(P, scenario, scenario.resolved_configuration(), 0.1)
+    assert _written(sensors.record_sensors, 1, bus) == set(fields_of("sensors"))
+    assert _written(estimator.record_estimator, 1, bus, EW) == set(fields_of("estimator"))
+    assert _written(reference.record_reference, 1, bus) == set(fields_of("reference"))
+    assert _written(record_law, 1, bus) == set(fields_of("law"))
+    assert _written(actuation.record_actuation, Ap, 1, bus, AWk) == set(fields_of("actuation"))

@@ -15,8 +15,8 @@ from airshipsim.sim.stepper import COMPLETED, DIVERGED, Simulator
 
 
 @numba.njit
-def _paper_law(Pc, G, LWk, LW):
-    cl.unified_law(Pc, G, LWk, LW)
+def _paper_law(spec):
+    cl.unified_law(spec)
 
 
 def test_the_paper_law_flown_from_outside_is_the_built_in_flight_bit_for_bit():
@@ -26,10 +26,9 @@ def test_the_paper_law_flown_from_outside_is_the_built_in_flight_bit_for_bit():
     inside = airshipsim.simulate(scenario, controller="bsmc")
     sim = Simulator(scenario, label="bsmc")
     m, status = sim.reset(), "running"
-    Pc, G, LWk, LW = sim.loop.spec.Pc, sim.loop.spec.G, sim.loop.spec.LWk, sim.loop.spec.LW
     while status == "running":
-        _paper_law(Pc, G, LWk, LW)
-        m, status = sim.step(LWk.f_cmd.copy())
+        _paper_law(sim.loop.spec)
+        m, status = sim.step(sim.loop.spec.bus.f_cmd.copy())
     outside = sim.result()
     assert status == COMPLETED
     for name in ("N", "E", "D", "force", "force_cmd", "wind_est", "lyapunov"):

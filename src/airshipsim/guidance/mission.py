@@ -121,7 +121,7 @@ def mission_3d(dt: float, wind_from_deg: float, geometry: MissionGeometry = Miss
 
     Its heading keeps the nose on the path in cruise (the paper's reference: the sideslip then
     varies around the oval with the wind); the crab heading is computed in the loop instead
-    (:func:`airshipsim.sim.closed_loop.crab_heading`)."""
+    (:func:`airshipsim.sim.blocks.reference.crab_heading`)."""
     g = geometry
     t_end = g.duration if t_end is None else t_end
     t = half_step_times(dt, max(t_end, g.duration))  # the whole mission: a shorter run is its beginning

@@ -17,32 +17,38 @@ class RecordField(NamedTuple):
     name: str
     width: int  # columns per step (0: one value per step)
     kept: str  # "always", "diagnostics" (simulation.diagnostics) or "actuator" (actuator mode)
+    block: str  # the block of the loop that records it (sim/blocks, docs/architecture.md)
     meaning: str
 
 
 RECORD_FIELDS = (
-    RecordField("X", 13, "always", "true state x = (u_a, v_a, w_a, p, q, r, N, E, D, q0..q3)"),
-    RecordField("f_cmd", 6, "always", "the law's wrench"),
-    RecordField("f", 6, "always", "wrench acting on the airship"),
-    RecordField("z1", 7, "always", "backstepping error z1"),
-    RecordField("z2", 7, "always", "backstepping error z2"),
-    RecordField("sigma", 7, "always", "sliding variable"),
-    RecordField("V", 0, "diagnostics", "Lyapunov function (true state)"),
-    RecordField("V_dot", 0, "diagnostics", "its rate along the flight"),
-    RecordField("wind_est", 3, "always", "wind the law used"),
-    RecordField("innovation", 2, "always", "Pitot innovation and its variance"),
-    RecordField("P_diag", 3, "always", "Kalman covariance diagonal"),
-    RecordField("eta_ref", 7, "always", "reference eta_d"),
-    RecordField("v_ref", 3, "always", "reference ground velocity"),
-    RecordField("u_cmd", 10, "actuator", "allocated actuator commands"),
-    RecordField("u", 10, "actuator", "lagged actuators"),
-    RecordField("alloc_error", 6, "actuator", "desired minus allocated wrench"),
-    RecordField("x_hat", 6, "always", "what the law saw: air-relative velocity and rates"),
-    RecordField("eta_hat", 7, "always", "what the law saw: position and attitude"),
+    RecordField("X", 13, "always", "plant", "true state x = (u_a, v_a, w_a, p, q, r, N, E, D, q0..q3)"),
+    RecordField("f_cmd", 6, "always", "law", "the law's wrench"),
+    RecordField("f", 6, "always", "actuation", "wrench acting on the airship"),
+    RecordField("z1", 7, "always", "law", "backstepping error z1"),
+    RecordField("z2", 7, "always", "law", "backstepping error z2"),
+    RecordField("sigma", 7, "always", "law", "sliding variable"),
+    RecordField("V", 0, "diagnostics", "diagnostics", "Lyapunov function (true state)"),
+    RecordField("V_dot", 0, "diagnostics", "diagnostics", "its rate along the flight"),
+    RecordField("wind_est", 3, "always", "estimator", "wind the law used"),
+    RecordField("innovation", 2, "always", "estimator", "Pitot innovation and its variance"),
+    RecordField("P_diag", 3, "always", "estimator", "Kalman covariance diagonal"),
+    RecordField("eta_ref", 7, "always", "reference", "reference eta_d"),
+    RecordField("v_ref", 3, "always", "reference", "reference ground velocity"),
+    RecordField("u_cmd", 10, "actuator", "actuation", "allocated actuator commands"),
+    RecordField("u", 10, "actuator", "actuation", "lagged actuators"),
+    RecordField("alloc_error", 6, "actuator", "actuation", "desired minus allocated wrench"),
+    RecordField("x_hat", 6, "always", "sensors", "what the law saw: air-relative velocity and rates"),
+    RecordField("eta_hat", 7, "always", "sensors", "what the law saw: position and attitude"),
 )
 
 Record = namedtuple("Record", [f.name for f in RECORD_FIELDS])
 Record.__doc__ = "The compiled loop's preallocated outputs (:data:`RECORD_FIELDS`), one row per step boundary."
+
+
+def fields_of(block: str) -> tuple[str, ...]:
+    """The names of the record fields the loop's block ``block`` writes."""
+    return tuple(f.name for f in RECORD_FIELDS if f.block == block)
 
 
 def record_shapes(n: int, diagnostics: bool = True, actuator: bool = True) -> list[tuple]:

@@ -258,7 +258,7 @@ class Actuation(Strict):
     saturation: Literal["attitude-priority", "per-axis"] = key(
         "attitude-priority", "", "wrench mode: 'per-axis' clips each axis (the paper); 'attitude-priority' also "
         "takes off the moments the part the mass matrix couples to the force lost, so that a saturated force "
-        "does not tip the airship (closed_loop.attitude_priority)")
+        "does not tip the airship (sim/blocks/actuation.py::attitude_priority)")
 
 
 class ResolvedConfiguration(Strict):

@@ -14,28 +14,27 @@ import xarray as xr
 
 from airshipsim.control.framework import Gains, SwitchingLaw, law_gains
 from airshipsim.control.airship_law import make_law_work
-from airshipsim.guidance.mission import MissionGeometry, mission_3d
-from airshipsim.guidance.paths import hold_point, straight_line
 from airshipsim.io.errors import InputError, validate
 from airshipsim.model.airship import load_airship, model_params
-from airshipsim.model.allocation import ALLOCATION_GAMMA, grouped_bounds, grouping_matrix, make_allocation_work
 from airshipsim.model.dynamics import make_workspace
-from airshipsim.sim import closed_loop as cl
 from airshipsim.model.inputs import MODES
-from airshipsim.sim.integrate import lag_decay, periodic_channels, wind_table
+from airshipsim.sim import closed_loop as cl
+from airshipsim.sim.blocks.actuation import make_actuation, make_actuation_work
+from airshipsim.sim.blocks.estimator import make_estimator
+from airshipsim.sim.blocks.reference import ReferenceWork, make_reference, reference_velocity
+from airshipsim.sim.blocks.sensors import make_sensor_work, make_sensors
+from airshipsim.sim.blocks.signals import make_signals
+from airshipsim.sim.integrate import wind_table
 from airshipsim.sim.open_loop import MAX_AIRSPEED, MAX_RATE, divergence_message, initial_state
 from airshipsim.sim.record import Record, make_record, record_bytes_per_step
 from airshipsim.sim.result import labelled_result
 from airshipsim.sim.scenario import ResolvedConfiguration, Scenario, apply_overrides, load_scenario
 from airshipsim.wind import DrydenTurbulence, MeanWind, WindShift
-from airshipsim.wind.estimator import WindFilter, make_filter_work
 
-HEADINGS = {"path": cl.HEADING_PATH, "crab": cl.HEADING_CRAB, "least-crab": cl.HEADING_LEAST_CRAB}
 BASELINES = {  # name -> "module:factory" of a baseline (airshipsim.baselines), imported when flown
     "pid": "airshipsim.baselines.pid:law",
     "lqr": "airshipsim.baselines.lqr:law",
 }
-CRAB_WIND_TIME_CONSTANT = 5.0  # s: the crab heading follows the wind estimate low-passed over this time
 
 
 def simulate(scenario, controller="bsmc", config: str | None = None, seed: int | None = None,
@@ -127,15 +126,14 @@ class Loop:
     airship: object
     t: np.ndarray
     wind: np.ndarray
-    spec: cl.LoopSpec  # the arguments of closed_loop.fly_closed_loop after X
+    spec: cl.LoopSpec  # what closed_loop.fly_closed_loop reads besides the state
     X0: np.ndarray
     record: Record
     mode: int
 
     def fly(self) -> int:
         """Run the compiled loop from ``X0`` (fills ``record``); returns the steps completed."""
-        s = self.spec
-        return cl.fly_closed_loop(s.P, s.Pc, s.G, s.mission, s.sensing, s.act, self.X0.copy(), *s[6:])
+        return cl.fly_closed_loop(self.spec, self.X0.copy())
 
 
 @dataclass
@@ -152,9 +150,9 @@ class Prepared:
     dt: float
     n: int
     t: np.ndarray
-    mission: object
+    reference: object  # ReferenceParams
     G: object
-    act: object
+    act: object  # ActuationParams
 
 
 def prepare(scenario: Scenario, controller: str) -> Prepared:
@@ -167,7 +165,8 @@ def prepare(scenario: Scenario, controller: str) -> Prepared:
     _check_size(scenario, n)
     G = law_gains(_gains(scenario, cfg), controller, scenario.controller.reference_acceleration)
     return Prepared(scenario, controller, airship, P, law_model(airship, scenario), cfg, dt, n,
-                    dt * np.arange(n + 1), _mission(scenario, dt, n, airship), G, _actuation(P, scenario, cfg, dt))
+                    dt * np.arange(n + 1), make_reference(scenario, dt, n, airship), G,
+                    make_actuation(P, scenario, cfg, dt))
 
 
 def build_loop(scenario: Scenario, controller: str) -> Loop:
@@ -180,20 +179,19 @@ def draw(prep: Prepared, seed: int) -> Loop:
     scenario = prep.scenario
     if seed != scenario.simulation.seed:
         scenario = scenario.model_copy(update={"simulation": scenario.simulation.model_copy(update={"seed": seed})})
-    airship, P, cfg, dt, n, t, mission, act = prep.airship, prep.P, prep.cfg, prep.dt, prep.n, prep.t, prep.mission, prep.act
+    airship, P, cfg, dt, n, t, reference, act = (prep.airship, prep.P, prep.cfg, prep.dt, prep.n, prep.t, prep.reference,
+                                                 prep.act)
     streams = np.random.default_rng(seed).spawn(2)
-    wind = _wind(scenario, mission, t, dt, streams[0])
+    wind = _wind(scenario, reference, t, dt, streams[0])
     ini = scenario.initial
     X0 = initial_state(ini.north, ini.east, ini.altitude, math.radians(ini.roll_deg), math.radians(ini.pitch_deg),
                        math.radians(ini.yaw_deg), ini.ground_velocity, wind_ned=wind[0, 0:3])
     rec = make_record(n, scenario.simulation.diagnostics, act.mode == MODES["actuator"])
-    LWk = cl.make_loop_work(10 if act.mode == MODES["actuator"] else 6)
-    LWk.P_cov[:, :] = np.eye(3) * scenario.estimator.initial_sigma**2
-    if scenario.estimator.initial == "mean-wind":
-        LWk.w_est[:] = MeanWind(scenario.wind.speed, scenario.wind.from_deg).sample(t[:1])[0]
-    LWk.crab_wind[:] = LWk.w_est if cfg.estimator else wind[0, 0:3]
-    spec = cl.LoopSpec(P, prep.Pc, prep.G, mission, _sensing(scenario, cfg, dt, n, streams[1]), act, wind, dt, n, rec,
-                       make_workspace(), LWk, make_law_work(), make_filter_work(), make_allocation_work(),
+    sensors = make_sensors(scenario, cfg.sensing, dt, n, streams[1])
+    estimator, EW = make_estimator(scenario, cfg.estimator, sensors.kind, dt)
+    RW = ReferenceWork(EW.w_est.copy() if cfg.estimator else wind[0, 0:3].copy())
+    spec = cl.LoopSpec(P, prep.Pc, prep.G, reference, sensors, estimator, act, wind, dt, n, rec, make_signals(),
+                       make_workspace(), make_sensor_work(), EW, RW, make_actuation_work(act.mode), make_law_work(),
                        MAX_AIRSPEED, MAX_RATE)
     return Loop(scenario, prep.controller, cfg, airship, t, wind, spec, X0, rec, act.mode)
 
@@ -235,7 +233,7 @@ def law_model(airship, scenario):
         raise InputError(f"scenario {scenario.name}: key 'controller.model_error': {exc}") from None
 
 
-def _wind(scenario, mission, t, dt, rng):
+def _wind(scenario, reference, t, dt, rng):
     """Wind table (:func:`airshipsim.sim.integrate.wind_table`) of the scenario: the mean wind
     (an air mass: its shift accelerates the air as a whole unless ``form = 'frozen'``) plus the
     Dryden gusts (a frozen field) convected at the reference airspeed ``|v_d - v_w|``."""
@@ -247,16 +245,9 @@ def _wind(scenario, mission, t, dt, rng):
     if w.turbulence is not None and w.turbulence.sigma > 0:
         tb = w.turbulence
         dryden = DrydenTurbulence.at_altitude(tb.altitude, sigma=tb.sigma, convection_speed=tb.convection_speed)
-        airspeed = np.linalg.norm(_reference_velocity(mission, len(t)) - mean, axis=1)
+        airspeed = np.linalg.norm(reference_velocity(reference, len(t)) - mean, axis=1)
         wind = mean + dryden.sample(len(t), dt, rng, mean_from_deg=w.from_deg, airspeed=airspeed)
     return wind_table(wind, air_mass)
-
-
-def _reference_velocity(mission, m):
-    """Reference ground velocity ``v_d`` (m/s, NED) at the ``m`` step boundaries (0 for positioning)."""
-    if mission.kind == cl.POSITIONING:
-        return np.zeros((m, 3))
-    return mission.eta_dot[::2, 0:3][:m]
 
 
 def _gains(scenario, cfg):
@@ -265,91 +256,3 @@ def _gains(scenario, cfg):
     return Gains(K1=np.array(c.K1), Lambda1=np.array(c.Lambda1), Lambda2=np.array(c.Lambda2),
                  Lambda_s=np.array(c.Lambda_s), switching=switching, epsilon=c.epsilon,
                  variable_gain=c.variable_gain, rho0=c.rho0)
-
-
-def side_force_slope(airship) -> float:
-    """``1/2 rho dY/dbeta`` (N per rad per (m/s)^2): the side force per radian of sideslip and unit
-    ``qbar`` is ``2 (potential_area + fin_lift)`` (hull potential flow and the two vertical fins,
-    linear terms of :func:`airshipsim.model.aerodynamics.aerodynamic_wrench`)."""
-    P = airship.params
-    return float(0.5 * airship.rho_ref * 2.0 * (P.potential_area + P.fin_lift))
-
-
-def turn_gain(airship) -> float:
-    """``M_yy / (1/2 rho dY/dbeta)`` (m) of the crab heading's turn sideslip."""
-    return float(airship.params.M[1, 1] / side_force_slope(airship))
-
-
-def sideslip_gain(airship, share) -> float:
-    """``share Fy_max / (1/2 rho dY/dbeta)`` (m^2/s^2): the least-crab heading's largest sideslip
-    times ``|v_a|^2``, where the linear side force is ``share`` of the Fy limit."""
-    return float(share * airship.params.wrench_max[1] / side_force_slope(airship))
-
-
-def _mission(scenario, dt, n, airship):
-    m = scenario.mission
-    target = np.array([m.target[0], m.target[1], -m.target[2]])
-    duration = n * dt
-    crab = (HEADINGS[m.heading], math.exp(-dt / CRAB_WIND_TIME_CONSTANT), turn_gain(airship),
-            sideslip_gain(airship, m.sideslip_force_share))
-    if m.kind == "positioning":
-        empty = np.zeros((1, 7))
-        return cl.Mission(cl.POSITIONING, target, m.radius, empty, empty, empty, 0, *crab[1:])
-    if m.kind == "mission-3d":
-        geometry = MissionGeometry(radius=m.turn_radius)
-        if duration < geometry.duration - 0.5 * dt and not m.partial:
-            raise InputError(f"scenario {scenario.name}: key 'simulation.duration' = {duration:g} s stops the 3-D "
-                             f"mission ({geometry.duration:.1f} s) mid-flight; fly at least that long or set "
-                             "mission.partial = true")
-        ref = mission_3d(dt, scenario.wind.from_deg, geometry, t_end=duration)
-    elif m.kind == "velocity":
-        ref = straight_line(dt, duration, target, m.velocity)
-    else:
-        ref = hold_point(dt, duration, target, math.radians(m.heading_deg))
-    return cl.Mission(cl.SAMPLED_PATH, target, m.radius, np.ascontiguousarray(ref.eta),
-                      np.ascontiguousarray(ref.eta_dot), np.ascontiguousarray(ref.eta_ddot), *crab)
-
-
-def _every(rate_hz, dt):
-    return max(1, int(round(1.0 / (rate_hz * dt))))
-
-
-def _sensing(scenario, cfg, dt, n, rng):
-    s, e = scenario.sensors, scenario.estimator
-    q_h, q_v = (e.q_air_data, e.q_air_data) if s.air_data else (e.q_horizontal, e.q_vertical)
-    filt = WindFilter(q_h, q_v, s.pitot_noise**2 + s.gps_velocity_noise**2, e.r_vertical, int(s.air_data))
-    if cfg.sensing == "ideal":
-        z3, z6 = np.zeros((1, 3)), np.zeros((1, 6))
-        return cl.Sensing(1, 1, 1, z6, z3, z3, z3, 0, filt, 0)
-    m = n + 1
-    gps = rng.standard_normal((m, 6)) * np.array([s.gps_position_noise] * 3 + [s.gps_velocity_noise] * 3)
-    return cl.Sensing(0, _every(s.gps_rate, dt), _every(s.pitot_rate, dt), gps, rng.standard_normal((m, 3)) * s.pitot_noise,
-                      rng.standard_normal((m, 3)) * math.radians(s.attitude_noise_deg),
-                      rng.standard_normal((m, 3)) * s.gyro_noise, int(cfg.estimator), filt, int(s.air_data))
-
-
-def _actuation(P, scenario, cfg, dt):
-    mode = MODES[scenario.actuation.mode]
-    if mode == MODES["wrench"]:
-        low, high, tau = -P.wrench_max, P.wrench_max.copy(), P.wrench_tau.copy()
-    else:
-        low, high, tau = P.u_min.copy(), P.u_max.copy(), P.actuator_tau.copy()
-    if not cfg.saturation and mode == MODES["wrench"]:
-        low, high = np.full(6, -np.inf), np.full(6, np.inf)
-    if not cfg.lag:
-        tau = np.zeros_like(tau)
-    G = grouping_matrix(scenario.actuation.thrust_configuration)
-    nu_low, nu_high = grouped_bounds(P, G)
-    continuous = int(cfg.control == "continuous")
-    if continuous and mode != MODES["wrench"]:
-        raise InputError(f"scenario {scenario.name}: continuous control is only available in wrench mode")
-    return cl.Actuation(mode, continuous, np.ascontiguousarray(low), high, lag_decay(tau, dt),
-                        periodic_channels(P, mode), G, nu_low, nu_high, np.ones(6), ALLOCATION_GAMMA,
-                        _priority(P.M, scenario.actuation.saturation == "attitude-priority"))
-
-
-def _priority(M, on):
-    """``M_rt M_tt^-1`` (3, 3) of :func:`airshipsim.sim.closed_loop.attitude_priority`, or zeros."""
-    if not on:
-        return np.zeros((3, 3))
-    return np.ascontiguousarray(np.linalg.solve(M[0:3, 0:3].T, M[3:6, 0:3].T).T)

@@ -65,17 +65,14 @@ class Simulator:
             data["simulation"]["seed"] = int(seed)
             scenario = Scenario.model_validate(data)
         self.loop = build_loop(scenario, self.gains_of)
-        P, Pc, G, mission, sensing, act, wind, dt, n, rec, W, LWk, LW, FW, AW, vmax, wmax = self.loop.spec
-        if act.continuous:
+        spec = self.loop.spec
+        if spec.act.continuous:
             raise InputError(f"scenario {scenario.name}: key 'configuration.control' = 'continuous': a law from "
                              "outside the loop is sampled; set it to 'sampled' (or use config = 'actual')")
         self.X = self.loop.X0.copy()
         self.k, self.status = 0, RUNNING
-        self.heading = cl.start_outside(P, mission, sensing, self.X, wind, dt, rec, LWk, FW)
-        self._args = (P, Pc, G, mission, sensing, act, self.X, wind, dt, n)
-        self._rest = (rec, W, LWk, LW, FW, AW, vmax, wmax)
-        self._f, self._n = LWk.f_cmd, n
-        self._step = _compiled(cl.step_outside, (*self._args, 0, 0.0, *self._rest))
+        self.heading = cl.start_outside(spec, self.X)
+        self._step = _compiled(cl.step_outside, (spec, self.X, 0, 0.0))
         return self._measurement()
 
     def step(self, command) -> tuple[Measurement, str]:
@@ -86,24 +83,24 @@ class Simulator:
         or ``diverged``."""
         if self.loop is None or self.status != RUNNING:
             raise RuntimeError("call reset() first (and again after the run ended)")
-        LWk = self.loop.spec.LWk
+        spec = self.loop.spec
         try:
             values = np.asarray(command, dtype=float).ravel()
         except (ValueError, TypeError):
             values = np.empty(0)
         if values.size == 10 and self.loop.mode == MODES["actuator"]:
-            LWk.u_cmd[:], LWk.direct[0] = values, 1.0
+            spec.AWk.u_cmd[:], spec.AWk.direct[0] = values, 1.0
         elif values.size == 6:
-            self._f[:], LWk.direct[0] = values, 0.0
+            spec.bus.f_cmd[:], spec.AWk.direct[0] = values, 0.0
         else:
             raise ValueError(f"a law must return 6 values Fx, Fy, Fz, Mx, My, Mz{self._or_actuators}; got {command!r}")
-        self.heading, code = self._step(*self._args, self.k, self.heading, *self._rest)
+        self.heading, code = self._step(spec, self.X, self.k, self.heading)
         if code == 2:
             raise ValueError(f"a law must return finite values; got {command!r}")
         if code == 1:
             self.status = DIVERGED
             self.k += 1
-        elif self.k == self._n:
+        elif self.k == spec.n:
             self.status = COMPLETED
         else:
             self.k += 1
@@ -114,9 +111,9 @@ class Simulator:
         return " (or the 10 actuator commands)" if self.loop.mode == MODES["actuator"] else ""
 
     def _measurement(self) -> Measurement:
-        LWk = self.loop.spec.LWk
-        return Measurement(float(self.loop.t[self.k]), LWk.x_hat, LWk.eta_hat, LWk.wind_hat, LWk.eta_d, LWk.eta_d_dot,
-                           LWk.eta_d_ddot)
+        bus = self.loop.spec.bus
+        return Measurement(float(self.loop.t[self.k]), bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot,
+                           bus.eta_d_ddot)
 
     def result(self) -> xr.Dataset:
         """The labelled result of what was flown so far (as :func:`airshipsim.simulate`)."""
@@ -153,7 +150,7 @@ def fly_compiled_law(scenario: Scenario, law) -> xr.Dataset:
     (observe, the law, advance) compiled around it (compiled once per law and process)."""
     sim = Simulator(scenario, label=law.__name__)
     sim.reset()
-    done, code = _fly_with_law(law, *sim._args, sim.heading, *sim._rest, sim.loop.t)
+    done, code = _fly_with_law(law, sim.loop.spec, sim.X, sim.heading, sim.loop.t)
     if code == 2:
         raise ValueError(f"the law {law.__name__} returned a wrench that is not finite at t = {sim.loop.t[done]:.2f} s")
     sim.k, sim.status = (done + 1, DIVERGED) if code == 1 else (done, COMPLETED)
@@ -161,17 +158,16 @@ def fly_compiled_law(scenario: Scenario, law) -> xr.Dataset:
 
 
 @numba.njit  # not cached: the cache's index would name the user's module, unimportable in another program
-def _fly_with_law(law, P, Pc, G, mission, sensing, act, X, wind, dt, n, heading, rec, W, LWk, LW, FW, AW,
-                  max_airspeed, max_rate, t):
+def _fly_with_law(law, s, X, heading, t):
     """Steps 0..n with ``law``'s wrench (the step API's step, :func:`cl.outside_step`, inlined: no call
     per step beyond the law's); returns the last step and its code."""
-    for k in range(n + 1):
-        f = law(t[k], Measurement(t[k], LWk.x_hat, LWk.eta_hat, LWk.wind_hat, LWk.eta_d, LWk.eta_d_dot,
-                                  LWk.eta_d_ddot))
+    bus = s.bus
+    for k in range(s.n + 1):
+        f = law(t[k], Measurement(t[k], bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot,
+                                  bus.eta_d_ddot))
         for i in range(6):
-            LWk.f_cmd[i] = f[i]
-        heading, code = cl.step_outside(P, Pc, G, mission, sensing, act, X, wind, dt, n, k, heading, rec, W, LWk,
-                                        LW, FW, AW, max_airspeed, max_rate)
+            bus.f_cmd[i] = f[i]
+        heading, code = cl.step_outside(s, X, k, heading)
         if code != 0:
             return k, code
-    return n, 0
+    return s.n, 0

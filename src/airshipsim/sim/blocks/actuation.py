@@ -1,0 +1,174 @@
+"""The actuation block: what the law's command becomes before it acts on the airship.
+
+Kinds (``actuation.mode``, :data:`airshipsim.model.inputs.MODES`):
+
+* ``wrench`` (:data:`WRENCH_MODE`): the wrench itself, with the attitude priority (or per-axis
+  clipping), saturation at the wrench limits and a first-order lag per axis;
+* ``actuator`` (:data:`ACTUATOR_MODE`): the wrench allocated to the ten actuators
+  (:func:`airshipsim.model.allocation.allocate`; or ten actuator commands from outside the loop),
+  with the tilt hold of idle thrusters, saturation and the actuators' lags; the wrench acting is
+  the actuators' on the true state.
+
+Contract: :func:`actuate` reads ``f_cmd`` (and ``x_hat`` for the allocation) of the
+:class:`~airshipsim.sim.blocks.signals.Signals` and writes the lagged input ``AWk.lagged`` and
+``f_acting``; :func:`held_input` is what the plant integrates.  Records ``f``, and in actuator
+mode ``u_cmd``, ``u`` and ``alloc_error`` (:func:`record_actuation`).  The ideal configuration's continuous law bypasses it
+(no saturation, no lag).
+"""
+
+from typing import NamedTuple
+
+import numpy as np
+
+from airshipsim.io.errors import InputError
+from airshipsim.jit import block, kernel
+from airshipsim.model.allocation import (ALLOCATION_GAMMA, AllocationWork, allocate, grouped_bounds, grouping_matrix,
+                                         make_allocation_work)
+from airshipsim.model.dynamics import air_density
+from airshipsim.model.inputs import ACTUATOR_MODE, MODES, WRENCH_MODE
+from airshipsim.model.propulsion import actuator_wrench
+from airshipsim.sim.integrate import copy_into, lag_decay, lag_step, periodic_channels, saturate
+
+
+class ActuationParams(NamedTuple):
+    mode: int  # WRENCH_MODE or ACTUATOR_MODE (the kind)
+    continuous: int  # 1: law evaluated at each RK4 stage (no saturation, no lag): the block is bypassed
+    low: np.ndarray  # saturation (6 wrench or 10 actuators)
+    high: np.ndarray
+    decay: np.ndarray  # exp(-dt / tau) of the lag (0: none)
+    periodic: np.ndarray  # int, 1: an angle lagged along the shortest arc (full-circle tilts)
+    grouping: np.ndarray  # (10, n_g) allocation grouping matrix
+    nu_low: np.ndarray  # (n_g,)
+    nu_high: np.ndarray
+    weights: np.ndarray  # (6,) wrench-axis weights
+    gamma: float
+    priority: np.ndarray  # (3, 3) M_rt M_tt^-1 of the attitude priority (zeros: per-axis clipping)
+
+
+class ActuationWork(NamedTuple):
+    command: np.ndarray  # (6,) or (10,) what enters saturation and lag
+    lagged: np.ndarray  # (6,) or (10,) the lag's state: the input held over the step
+    u_cmd: np.ndarray  # (10,) actuator commands (allocated, or from outside with ``direct``)
+    alloc_error: np.ndarray  # (6,) desired minus allocated wrench
+    B: np.ndarray  # (6, 10) effectiveness of the allocation (at the measured state)
+    B_true: np.ndarray  # (6, 10) and of the wrench acting (at the true state)
+    nu: np.ndarray  # (10,)
+    direct: np.ndarray  # (1,) 1: u_cmd comes from outside (step API), not from the allocation
+    AW: AllocationWork
+
+
+def make_actuation_work(mode: int) -> ActuationWork:
+    n_input = 10 if mode == ACTUATOR_MODE else 6
+    z = np.zeros
+    return ActuationWork(z(n_input), z(n_input), z(10), z(6), z((6, 10)), z((6, 10)), z(10), z(1),
+                         make_allocation_work())
+
+
+def make_actuation(P, scenario, cfg, dt) -> ActuationParams:
+    """The actuation of ``scenario`` (``cfg`` its resolved configuration: saturation, lag, control)."""
+    mode = MODES[scenario.actuation.mode]
+    if mode == WRENCH_MODE:
+        low, high, tau = -P.wrench_max, P.wrench_max.copy(), P.wrench_tau.copy()
+    else:
+        low, high, tau = P.u_min.copy(), P.u_max.copy(), P.actuator_tau.copy()
+    if not cfg.saturation and mode == WRENCH_MODE:
+        low, high = np.full(6, -np.inf), np.full(6, np.inf)
+    if not cfg.lag:
+        tau = np.zeros_like(tau)
+    G = grouping_matrix(scenario.actuation.thrust_configuration)
+    nu_low, nu_high = grouped_bounds(P, G)
+    continuous = int(cfg.control == "continuous")
+    if continuous and mode != WRENCH_MODE:
+        raise InputError(f"scenario {scenario.name}: continuous control is only available in wrench mode")
+    return ActuationParams(mode, continuous, np.ascontiguousarray(low), high, lag_decay(tau, dt),
+                           periodic_channels(P, mode), G, nu_low, nu_high, np.ones(6), ALLOCATION_GAMMA,
+                           priority_matrix(P.M, scenario.actuation.saturation == "attitude-priority"))
+
+
+def priority_matrix(M, on):
+    """``M_rt M_tt^-1`` (3, 3) of :func:`attitude_priority`, or zeros."""
+    if not on:
+        return np.zeros((3, 3))
+    return np.ascontiguousarray(np.linalg.solve(M[0:3, 0:3].T, M[3:6, 0:3].T).T)
+
+
+@kernel
+def hold_idle_tilts(P, u_cmd, lagged):
+    """Tilt hysteresis: a thruster commanded below ``P.tilt_hold_thrust`` has no defined thrust
+    direction (``atan2`` of a near-zero vector), so its tilt servo holds the angle it has."""
+    for i in range(4):
+        if u_cmd[2 + i] < P.tilt_hold_thrust:
+            u_cmd[6 + i] = lagged[6 + i]
+
+
+@kernel
+def attitude_priority(priority, low, high, f):
+    """Give the attitude priority over a saturated force, in place on the wrench ``f`` (6,).
+
+    The law asks ``f = M a + h`` for the accelerations ``a`` (eq. ``imple:13``).  When clipping
+    takes ``Delta`` off the forces, a rigid body with mass matrix ``M`` gets the translational
+    acceleration ``a_t + M_tt^-1 Delta``, and its angular acceleration changes too unless the
+    moments change by ``M_rt M_tt^-1 Delta`` (``priority``): the coupling through the CG offset
+    (``m z_g``) would otherwise apply the moment that goes with an acceleration the forces no longer
+    deliver, and tip the airship (with the CG 0.8 m below the CV a lateral command beyond the 30 N
+    Fy limit fills the 10 N m Mx limit by itself).  Clipping of the moments follows as usual."""
+    d0 = min(max(f[0], low[0]), high[0]) - f[0]
+    d1 = min(max(f[1], low[1]), high[1]) - f[1]
+    d2 = min(max(f[2], low[2]), high[2]) - f[2]
+    for i in range(3):
+        f[3 + i] += priority[i, 0] * d0 + priority[i, 1] * d1 + priority[i, 2] * d2
+
+
+@kernel
+def allocated_command(Ap, P, X, k, bus, AWk):
+    """:data:`ACTUATOR_MODE`: the ten actuator commands into ``AWk.command``."""
+    if AWk.direct[0] == 0.0:
+        allocate(P, bus.x_hat, air_density(P, X), bus.f_cmd, Ap.grouping, Ap.weights, Ap.gamma, Ap.nu_low,
+                 Ap.nu_high, AWk.B, AWk.u_cmd, AWk.alloc_error, AWk.AW)
+        if k > 0:
+            hold_idle_tilts(P, AWk.u_cmd, AWk.lagged)
+    else:  # the ten actuators commanded from outside: nothing to allocate
+        for i in range(6):
+            AWk.alloc_error[i] = 0.0
+    copy_into(AWk.u_cmd, AWk.command)
+
+
+@block
+def actuate(Ap, P, X, k, bus, AWk):
+    """Saturation and lag (after allocation in actuator mode) of ``bus.f_cmd`` into
+    ``AWk.lagged`` and the wrench acting on the true state ``X`` into ``bus.f_acting``; the lag
+    starts at the first saturated command (a steady start)."""
+    if Ap.mode == ACTUATOR_MODE:
+        allocated_command(Ap, P, X, k, bus, AWk)
+    elif Ap.mode == WRENCH_MODE:
+        copy_into(bus.f_cmd, AWk.command)
+        attitude_priority(Ap.priority, Ap.low, Ap.high, AWk.command)
+    if k == 0:
+        saturate(AWk.command, Ap.low, Ap.high, AWk.lagged)
+    lag_step(AWk.lagged, AWk.command, Ap.low, Ap.high, Ap.decay, Ap.periodic)
+    acting_wrench(Ap, P, X, bus, AWk)
+
+
+@block
+def acting_wrench(Ap, P, X, bus, AWk):
+    """``bus.f_acting``: the lagged wrench, or the lagged actuators' wrench on the state ``X``."""
+    if Ap.mode == ACTUATOR_MODE:
+        actuator_wrench(P, X[0:6], air_density(P, X), AWk.lagged, AWk.B_true, AWk.nu, bus.f_acting)
+    else:
+        copy_into(AWk.lagged, bus.f_acting)
+
+
+@block
+def held_input(Ap, bus, AWk):
+    """The input the plant holds over the step: the actuators in actuator mode, else the wrench."""
+    return AWk.lagged if Ap.mode == ACTUATOR_MODE else bus.f_acting
+
+
+@block
+def record_actuation(Ap, k, bus, AWk, rec):
+    """The actuation's record fields at step ``k``."""
+    copy_into(bus.f_acting, rec.f[k])
+    if Ap.mode == ACTUATOR_MODE:
+        copy_into(AWk.u_cmd, rec.u_cmd[k])
+        copy_into(AWk.lagged, rec.u[k])
+        copy_into(AWk.alloc_error, rec.alloc_error[k])

@@ -1,0 +1,85 @@
+"""The estimator block: the wind the law uses, and the air velocity it sees.
+
+Kinds (``configuration.estimator``):
+
+* ``false`` (:data:`TRUE_WIND`): the law is given the true wind;
+* ``true`` (:data:`KALMAN`): the Kalman wind filter of :mod:`airshipsim.wind.estimator`, a
+  random-walk prediction every step and the Pitot (or air-data) update every ``update_every``
+  steps, from the sensors' fix, measured rotation and air velocity.
+
+Contract: :func:`estimate` reads the :class:`~airshipsim.sim.blocks.sensors.SensorWork` and
+writes ``wind_hat`` and the law's air velocity ``x_hat[0:3]`` of the
+:class:`~airshipsim.sim.blocks.signals.Signals`: the measured one with an air-data probe (or the
+true state), else ``S (v_g - w_hat)`` from the fix and the estimate.  Records ``wind_est``,
+``P_diag`` and ``innovation`` (:func:`record_estimator`).
+"""
+
+from typing import NamedTuple
+
+import numpy as np
+
+from airshipsim.jit import block
+from airshipsim.sim.blocks.sensors import TRUE_STATE, every
+from airshipsim.sim.integrate import copy_into
+from airshipsim.wind.estimator import FilterWork, WindFilter, make_filter_work, wind_predict, wind_update
+from airshipsim.wind.mean import MeanWind
+
+TRUE_WIND, KALMAN = 0, 1
+KINDS = {False: TRUE_WIND, True: KALMAN}  # configuration.estimator -> kind (the registry)
+
+
+class EstimatorParams(NamedTuple):
+    kind: int  # TRUE_WIND or KALMAN
+    update_every: int  # steps between Pitot (air-data) updates
+    wind_filter: WindFilter
+
+
+class EstimatorWork(NamedTuple):
+    w_est: np.ndarray  # (3,) Kalman estimate, NED (m/s)
+    P_cov: np.ndarray  # (3, 3) its covariance, (m/s)^2
+    innovation: np.ndarray  # (2,) Pitot innovation (m/s) and its variance of the last update
+    FW: FilterWork
+
+
+def make_estimator(scenario, on: bool, sensing_kind: int, dt: float) -> tuple[EstimatorParams, EstimatorWork]:
+    """The estimator of ``scenario`` (``on``: its resolved ``configuration.estimator``; a law that
+    sees the true state, ``sensing_kind`` 0, is given the true wind) and its initial state."""
+    s, e = scenario.sensors, scenario.estimator
+    q_h, q_v = (e.q_air_data, e.q_air_data) if s.air_data else (e.q_horizontal, e.q_vertical)
+    filt = WindFilter(q_h, q_v, s.pitot_noise**2 + s.gps_velocity_noise**2, e.r_vertical, int(s.air_data))
+    kind = TRUE_WIND if sensing_kind == TRUE_STATE else KINDS[bool(on)]
+    work = EstimatorWork(np.zeros(3), np.eye(3) * e.initial_sigma**2, np.zeros(2), make_filter_work())
+    if e.initial == "mean-wind":
+        work.w_est[:] = MeanWind(scenario.wind.speed, scenario.wind.from_deg).sample(np.zeros(1))[0]
+    return EstimatorParams(kind, every(s.pitot_rate, dt), filt), work
+
+
+@block
+def estimate(Ep, Sp, k, dt, wind_true, bus, SW, EW):
+    """The wind estimate ``bus.wind_hat`` and the law's air velocity ``bus.x_hat[0:3]`` at step
+    ``k`` from the sensors' measurements (``Sp.air_data``: theirs is the law's air velocity)."""
+    if Ep.kind == KALMAN:
+        wind_predict(EW.P_cov, Ep.wind_filter, dt)
+        if k % Ep.update_every == 0:
+            wind_update(EW.w_est, EW.P_cov, Ep.wind_filter, SW.S, SW.gps[3:6], SW.air, EW.innovation, EW.FW)
+        for i in range(3):
+            bus.wind_hat[i] = EW.w_est[i]
+    elif Ep.kind == TRUE_WIND:
+        for i in range(3):
+            bus.wind_hat[i] = wind_true[i]
+    S, gps = SW.S, SW.gps
+    for i in range(3):
+        if Sp.air_data:  # the paper's x: measured air velocity
+            bus.x_hat[i] = SW.air[i]
+        else:  # v_a = S (v_g - w_hat)
+            bus.x_hat[i] = (S[i, 0] * (gps[3] - bus.wind_hat[0]) + S[i, 1] * (gps[4] - bus.wind_hat[1])
+                            + S[i, 2] * (gps[5] - bus.wind_hat[2]))
+
+
+@block
+def record_estimator(k, bus, EW, rec):
+    """The estimator's record fields at step ``k``."""
+    copy_into(bus.wind_hat, rec.wind_est[k])
+    copy_into(EW.innovation, rec.innovation[k])
+    for i in range(3):
+        rec.P_diag[k, i] = EW.P_cov[i, i]

@@ -1,0 +1,175 @@
+"""The reference block: the desired position and attitude ``eta_d`` and its derivatives.
+
+Kinds (``mission.kind``):
+
+* ``positioning`` (:data:`CIRCLE`): the nearest point of the virtual circle around the target,
+  the nose towards it (:func:`airshipsim.guidance.positioning.circle_reference`), at rest;
+* ``mission-3d``, ``velocity``, ``hold`` (:data:`SAMPLED_PATH`): a reference sampled before the
+  flight at half steps (:mod:`airshipsim.guidance`), with a heading law (``mission.heading``):
+  the path's own, the crab or the least crab (:func:`crab_heading`).
+
+Contract: :func:`reference_at` writes ``eta_d``, ``eta_d_dot``, ``eta_d_ddot`` of the
+:class:`~airshipsim.sim.blocks.signals.Signals` from the measured (or, within continuous RK4
+stages, the true) pose; :func:`follow_wind` keeps the crab heading's low-passed wind in
+:class:`ReferenceWork`.  Records ``eta_ref`` and ``v_ref`` (:func:`record_reference`).
+"""
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from airshipsim.guidance.mission import MissionGeometry, mission_3d
+from airshipsim.guidance.paths import hold_point, straight_line
+from airshipsim.guidance.positioning import circle_reference
+from airshipsim.io.errors import InputError
+from airshipsim.jit import block, kernel
+from airshipsim.sim.integrate import copy_into, wrap_angle
+
+CIRCLE, SAMPLED_PATH = 0, 1
+HEADING_PATH, HEADING_CRAB, HEADING_LEAST_CRAB = 0, 1, 2  # ReferenceParams.crab
+HEADINGS = {"path": HEADING_PATH, "crab": HEADING_CRAB, "least-crab": HEADING_LEAST_CRAB}  # mission.heading
+CRAB_WIND_TIME_CONSTANT = 5.0  # s: the crab heading follows the wind estimate low-passed over this time
+MAX_TURN_SIDESLIP = 0.26  # rad (15 deg): the turn sideslip of the crab heading is clipped here
+
+
+class ReferenceParams(NamedTuple):
+    kind: int  # CIRCLE or SAMPLED_PATH
+    target: np.ndarray  # (3,) NED point of interest (positioning)
+    radius: float  # m, virtual circle
+    eta: np.ndarray  # (2n + 1, 7) sampled reference at half steps (path tracking)
+    eta_dot: np.ndarray
+    eta_ddot: np.ndarray
+    crab: int  # HEADING_PATH, HEADING_CRAB or HEADING_LEAST_CRAB of a sampled path (crab_heading)
+    crab_decay: float  # exp(-dt / tau) of the low-pass filter on the wind the crab heading uses
+    turn_gain: float  # M_yy / (1/2 rho dY/dbeta), m: turn sideslip = turn_gain a_lat / |v_a|^2 (rad)
+    sideslip_gain: float  # share Fy_max / (1/2 rho dY/dbeta), m^2/s^2: least-crab sideslip limit |v_a|^-2 (rad)
+
+
+class ReferenceWork(NamedTuple):
+    crab_wind: np.ndarray  # (3,) low-passed wind estimate of the crab heading, NED (m/s)
+
+
+def side_force_slope(airship) -> float:
+    """``1/2 rho dY/dbeta`` (N per rad per (m/s)^2): the side force per radian of sideslip and unit
+    ``qbar`` is ``2 (potential_area + fin_lift)`` (hull potential flow and the two vertical fins,
+    linear terms of :func:`airshipsim.model.aerodynamics.aerodynamic_wrench`)."""
+    P = airship.params
+    return float(0.5 * airship.rho_ref * 2.0 * (P.potential_area + P.fin_lift))
+
+
+def turn_gain(airship) -> float:
+    """``M_yy / (1/2 rho dY/dbeta)`` (m) of the crab heading's turn sideslip."""
+    return float(airship.params.M[1, 1] / side_force_slope(airship))
+
+
+def sideslip_gain(airship, share) -> float:
+    """``share Fy_max / (1/2 rho dY/dbeta)`` (m^2/s^2): the least-crab heading's largest sideslip
+    times ``|v_a|^2``, where the linear side force is ``share`` of the Fy limit."""
+    return float(share * airship.params.wrench_max[1] / side_force_slope(airship))
+
+
+def make_reference(scenario, dt: float, n: int, airship) -> ReferenceParams:
+    """The reference of ``scenario``'s mission over ``n`` steps of ``dt`` seconds (sampled once)."""
+    m = scenario.mission
+    target = np.array([m.target[0], m.target[1], -m.target[2]])
+    duration = n * dt
+    crab = (HEADINGS[m.heading], math.exp(-dt / CRAB_WIND_TIME_CONSTANT), turn_gain(airship),
+            sideslip_gain(airship, m.sideslip_force_share))
+    if m.kind == "positioning":
+        empty = np.zeros((1, 7))
+        return ReferenceParams(CIRCLE, target, m.radius, empty, empty, empty, 0, *crab[1:])
+    if m.kind == "mission-3d":
+        geometry = MissionGeometry(radius=m.turn_radius)
+        if duration < geometry.duration - 0.5 * dt and not m.partial:
+            raise InputError(f"scenario {scenario.name}: key 'simulation.duration' = {duration:g} s stops the 3-D "
+                             f"mission ({geometry.duration:.1f} s) mid-flight; fly at least that long or set "
+                             "mission.partial = true")
+        ref = mission_3d(dt, scenario.wind.from_deg, geometry, t_end=duration)
+    elif m.kind == "velocity":
+        ref = straight_line(dt, duration, target, m.velocity)
+    else:
+        ref = hold_point(dt, duration, target, math.radians(m.heading_deg))
+    return ReferenceParams(SAMPLED_PATH, target, m.radius, np.ascontiguousarray(ref.eta),
+                           np.ascontiguousarray(ref.eta_dot), np.ascontiguousarray(ref.eta_ddot), *crab)
+
+
+def reference_velocity(Rp: ReferenceParams, m: int) -> np.ndarray:
+    """Reference ground velocity ``v_d`` (m/s, NED) at the ``m`` step boundaries (0 for positioning)."""
+    if Rp.kind == CIRCLE:
+        return np.zeros((m, 3))
+    return Rp.eta_dot[::2, 0:3][:m]
+
+
+@block
+def reference_at(Rp, half_index, eta, heading, bus, RW):
+    """Fill the reference at half-step ``half_index`` for the pose ``eta``; returns the heading
+    (rad: the circle's, held near the target)."""
+    if Rp.kind == CIRCLE:
+        for i in range(7):
+            bus.eta_d_dot[i] = 0.0
+            bus.eta_d_ddot[i] = 0.0
+        return circle_reference(Rp.target, Rp.radius, eta, heading, bus.eta_d)
+    elif Rp.kind == SAMPLED_PATH:
+        for i in range(7):
+            bus.eta_d[i] = Rp.eta[half_index, i]
+            bus.eta_d_dot[i] = Rp.eta_dot[half_index, i]
+            bus.eta_d_ddot[i] = Rp.eta_ddot[half_index, i]
+        if Rp.crab:
+            crab_heading(Rp, bus, RW)
+    return heading
+
+
+@block
+def follow_wind(Rp, bus, RW):
+    """Low-pass the wind estimate into ``RW.crab_wind`` (time constant
+    :data:`CRAB_WIND_TIME_CONSTANT`), for the crab headings."""
+    if Rp.crab:
+        for i in range(3):
+            RW.crab_wind[i] = bus.wind_hat[i] + Rp.crab_decay * (RW.crab_wind[i] - bus.wind_hat[i])
+
+
+@kernel
+def crab_heading(Rp, bus, RW):
+    """Crab: a level attitude whose nose points along the reference air velocity ``v_a = v_d -
+    w_hat`` (horizontal; ``w_hat`` the wind estimate low-passed in ``RW.crab_wind``), so that the
+    wind met, mean and slow gusts, needs no side force, turned into the turn by the sideslip
+    ``delta = turn_gain a_lat / |v_a|^2`` whose hull and fin side force gives the reference's
+    lateral acceleration ``a_lat`` (a coordinated turn; clipped at :data:`MAX_TURN_SIDESLIP`).
+
+    Least crab: the nose stays on the path (the paper's reference, the turns flown on Fy) unless
+    its sideslip from ``v_a``, ``psi_path - psi_a``, exceeds ``beta_max = sideslip_gain / |v_a|^2``,
+    the sideslip whose linear hull and fin side force is the stated share of the Fy limit; beyond,
+    the nose turns into the wind just enough to keep ``beta_max``.
+
+    Off the path heading the reference attitude is a slowly moving set point (its rates are left
+    at 0).  Below 1 m/s of reference air velocity the sampled heading is kept."""
+    va_n = bus.eta_d_dot[0] - RW.crab_wind[0]
+    va_e = bus.eta_d_dot[1] - RW.crab_wind[1]
+    speed2 = va_n * va_n + va_e * va_e
+    if speed2 < 1.0:
+        return
+    psi_a = math.atan2(va_e, va_n)
+    if Rp.crab == HEADING_LEAST_CRAB:
+        beta = wrap_angle(2.0 * math.atan2(bus.eta_d[6], bus.eta_d[3]) - psi_a)
+        beta_max = Rp.sideslip_gain / speed2
+        if abs(beta) <= beta_max:
+            return
+        psi = psi_a + math.copysign(beta_max, beta)
+    else:
+        a_lat = -math.sin(psi_a) * bus.eta_d_ddot[0] + math.cos(psi_a) * bus.eta_d_ddot[1]
+        psi = psi_a + min(max(Rp.turn_gain * a_lat / speed2, -MAX_TURN_SIDESLIP), MAX_TURN_SIDESLIP)
+    bus.eta_d[3] = math.cos(0.5 * psi)
+    bus.eta_d[4] = 0.0
+    bus.eta_d[5] = 0.0
+    bus.eta_d[6] = math.sin(0.5 * psi)
+    for i in range(3, 7):
+        bus.eta_d_dot[i] = 0.0
+        bus.eta_d_ddot[i] = 0.0
+
+
+@block
+def record_reference(k, bus, rec):
+    """The reference's record fields at step ``k``."""
+    copy_into(bus.eta_d, rec.eta_ref[k])
+    copy_into(bus.eta_d_dot[0:3], rec.v_ref[k])
