@@ -139,7 +139,8 @@ class Loop:
 @dataclass
 class Prepared:
     """What a scenario flown with a controller needs that does not depend on the seed: the airship,
-    the law's model and gains, the configuration, the sampled reference, the actuation."""
+    the law's model and gains, the configuration, the sampled reference, the actuation, the wind's
+    mean and forming filters."""
 
     scenario: Scenario
     controller: str
@@ -153,6 +154,7 @@ class Prepared:
     reference: object  # ReferenceParams
     G: object
     act: object  # ActuationParams
+    wind: "WindPlan"
 
 
 def prepare(scenario: Scenario, controller: str) -> Prepared:
@@ -164,9 +166,10 @@ def prepare(scenario: Scenario, controller: str) -> Prepared:
     n = int(round(scenario.simulation.duration / dt))
     _check_size(scenario, n)
     G = law_gains(_gains(scenario, cfg), controller, scenario.controller.reference_acceleration)
-    return Prepared(scenario, controller, airship, P, law_model(airship, scenario), cfg, dt, n,
-                    dt * np.arange(n + 1), make_reference(scenario, dt, n, airship), G,
-                    make_actuation(P, scenario, cfg, dt))
+    t = dt * np.arange(n + 1)
+    reference = make_reference(scenario, dt, n, airship)
+    return Prepared(scenario, controller, airship, P, law_model(airship, scenario), cfg, dt, n, t, reference, G,
+                    make_actuation(P, scenario, cfg, dt), wind_plan(scenario, reference, t, dt))
 
 
 def build_loop(scenario: Scenario, controller: str) -> Loop:
@@ -182,7 +185,7 @@ def draw(prep: Prepared, seed: int) -> Loop:
     airship, P, cfg, dt, n, t, reference, act = (prep.airship, prep.P, prep.cfg, prep.dt, prep.n, prep.t, prep.reference,
                                                  prep.act)
     streams = np.random.default_rng(seed).spawn(2)
-    wind = _wind(scenario, reference, t, dt, streams[0])
+    wind = prep.wind.table(streams[0])
     ini = scenario.initial
     X0 = initial_state(ini.north, ini.east, ini.altitude, math.radians(ini.roll_deg), math.radians(ini.pitch_deg),
                        math.radians(ini.yaw_deg), ini.ground_velocity, wind_ned=wind[0, 0:3])
@@ -233,21 +236,40 @@ def law_model(airship, scenario):
         raise InputError(f"scenario {scenario.name}: key 'controller.model_error': {exc}") from None
 
 
-def _wind(scenario, reference, t, dt, rng):
-    """Wind table (:func:`airshipsim.sim.integrate.wind_table`) of the scenario: the mean wind
-    (an air mass: its shift accelerates the air as a whole unless ``form = 'frozen'``) plus the
-    Dryden gusts (a frozen field) convected at the reference airspeed ``|v_d - v_w|``."""
+@dataclass
+class WindPlan:
+    """What a scenario's wind table needs besides the seed: the mean wind (an air mass: its shift
+    accelerates the air as a whole unless ``form = 'frozen'``) and the Dryden gusts' forming
+    filters, convected at the reference airspeed ``|v_d - v_w|`` (:mod:`airshipsim.wind.dryden`)."""
+
+    mean: np.ndarray  # (n + 1, 3) NED, m/s
+    air_mass: np.ndarray | None  # (n + 1, 3) the part that is an air mass accelerating as a whole
+    dryden: DrydenTurbulence | None
+    filters: tuple  # DrydenTurbulence.forming_filters
+    from_deg: float
+    dt: float
+
+    def table(self, rng) -> np.ndarray:
+        """The wind table (:func:`airshipsim.sim.integrate.wind_table`) with the gusts of ``rng``."""
+        wind = self.mean
+        if self.dryden is not None:
+            wind = self.mean + self.dryden.sample(len(self.mean), self.dt, rng, mean_from_deg=self.from_deg,
+                                                  filters=self.filters)
+        return wind_table(wind, self.air_mass)
+
+
+def wind_plan(scenario, reference, t, dt) -> WindPlan:
+    """The :class:`WindPlan` of ``scenario`` over the times ``t`` (s)."""
     w = scenario.wind
     shift = WindShift(w.shift.time, w.shift.speed, w.shift.from_deg, w.shift.duration) if w.shift else None
     mean = MeanWind(w.speed, w.from_deg, shift).sample(t)
     air_mass = None if w.shift is not None and w.shift.form == "frozen" else mean
-    wind = mean
-    if w.turbulence is not None and w.turbulence.sigma > 0:
-        tb = w.turbulence
-        dryden = DrydenTurbulence.at_altitude(tb.altitude, sigma=tb.sigma, convection_speed=tb.convection_speed)
-        airspeed = np.linalg.norm(reference_velocity(reference, len(t)) - mean, axis=1)
-        wind = mean + dryden.sample(len(t), dt, rng, mean_from_deg=w.from_deg, airspeed=airspeed)
-    return wind_table(wind, air_mass)
+    if w.turbulence is None or not w.turbulence.sigma > 0:
+        return WindPlan(mean, air_mass, None, (), w.from_deg, dt)
+    tb = w.turbulence
+    dryden = DrydenTurbulence.at_altitude(tb.altitude, sigma=tb.sigma, convection_speed=tb.convection_speed)
+    airspeed = np.linalg.norm(reference_velocity(reference, len(t)) - mean, axis=1)
+    return WindPlan(mean, air_mass, dryden, dryden.forming_filters(len(t), dt, airspeed), w.from_deg, dt)
 
 
 def _gains(scenario, cfg):

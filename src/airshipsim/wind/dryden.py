@@ -10,7 +10,7 @@ hypothesis) convected past the aircraft at its *airspeed* ``V``: the spectra are
 ``Phi(Omega)`` with ``Omega`` in rad/m, and the corner frequency of the gusts met is ``V / L``.
 The field is therefore generated in space, along the distance flown through the air
 ``s_k = sum V_k dt``, with the convection speed ``V_k`` given per step (the airspeed of the
-reference motion, see :func:`airshipsim.sim.simulate.build_loop`) and floored at
+reference motion, see :func:`airshipsim.sim.simulate.wind_plan`) and floored at
 :data:`CONVECTION_SPEED_FLOOR` for hover, where Taylor's hypothesis has no airspeed to work with
 (physics.md 3, "airship caveats").  Each step of ``ds_k = V_k dt`` is discretised exactly in closed
 form (transition ``exp(A ds / L)``, noise covariance ``P - Ad P Ad^T`` of the stationary state
@@ -113,23 +113,32 @@ class DrydenTurbulence:
         V = np.broadcast_to(np.asarray(0.0 if airspeed is None else airspeed, dtype=float), (n,))
         return np.maximum(V, CONVECTION_SPEED_FLOOR)
 
-    def sample(self, n: int, dt: float, rng: np.random.Generator, mean_from_deg: float = 0.0,
-               airspeed=None) -> np.ndarray:
-        """``n`` gust samples (m/s, NED, shape ``(n, 3)``) at step ``dt``, met along an air path
-        flown at ``airspeed`` (m/s, a scalar or one per sample; see :meth:`speeds`), started in the
-        stationary distribution.  ``u_g`` lies along the mean wind blowing from ``mean_from_deg``."""
+    def forming_filters(self, n: int, dt: float, airspeed=None) -> tuple:
+        """The exact steps of the three forming filters over ``n`` samples flown at ``airspeed``
+        (see :meth:`speeds`): per axis ``(Ad, Lq, c)``, the transitions, the Cholesky factors of
+        the step noise and the output row.  No randomness: a batch of seeds computes them once."""
         ds = self.speeds(n, airspeed) * dt
-        gusts = np.empty((n, 3))
+        filters = []
         for axis, (sigma, L) in enumerate(zip(self.sigma, self.L)):
             h = ds / L
-            Ad, Lq = _first_order_steps(h) if axis == 0 else _second_order_steps(h)
-            m = Ad.shape[1]
             if axis == 0:
-                c, state0 = np.array([sigma]), rng.standard_normal(1)
+                filters.append((*_first_order_steps(h), np.array([sigma])))
             else:
-                c, state0 = sigma * np.array([1.0, math.sqrt(3.0)]), 0.5 * rng.standard_normal(2)
-            noise = np.einsum("kij,kj->ki", Lq, rng.standard_normal((n, m)))
-            _run_filter(Ad, c, state0, noise, gusts[:, axis])
+                filters.append((*_second_order_steps(h), sigma * np.array([1.0, math.sqrt(3.0)])))
+        return tuple(filters)
+
+    def sample(self, n: int, dt: float, rng: np.random.Generator, mean_from_deg: float = 0.0,
+               airspeed=None, filters=None) -> np.ndarray:
+        """``n`` gust samples (m/s, NED, shape ``(n, 3)``) at step ``dt``, met along an air path
+        flown at ``airspeed`` (m/s, a scalar or one per sample; see :meth:`speeds`), started in the
+        stationary distribution.  ``u_g`` lies along the mean wind blowing from ``mean_from_deg``.
+        ``filters`` are :meth:`forming_filters` of the same arguments, if already computed."""
+        filters = self.forming_filters(n, dt, airspeed) if filters is None else filters
+        gusts = np.empty((n, 3))
+        for axis, (Ad, Lq, c) in enumerate(filters):
+            m = Ad.shape[1]
+            state0 = rng.standard_normal(1) if m == 1 else 0.5 * rng.standard_normal(2)
+            _run_filter(Ad, Lq, c, state0, rng.standard_normal((n, m)), gusts[:, axis])
         psi = math.radians(mean_from_deg + 180.0)  # direction the mean wind blows towards
         cos_psi, sin_psi = math.cos(psi), math.sin(psi)
         ned = np.empty_like(gusts)
@@ -140,8 +149,9 @@ class DrydenTurbulence:
 
 
 @entry
-def _run_filter(Ad, c, state, noise, out):
-    """``out[k] = c . s_k``, ``s_{k+1} = Ad_k s_k + noise_k`` (``Ad`` one matrix per step)."""
+def _run_filter(Ad, Lq, c, state, white, out):
+    """``out[k] = c . s_k``, ``s_{k+1} = Ad_k s_k + Lq_k n_k`` (one matrix of each per step; ``n_k``
+    the unit white noise ``white[k]``)."""
     m = state.shape[0]
     s = state.copy()
     nxt = np.empty(m)
@@ -151,7 +161,9 @@ def _run_filter(Ad, c, state, noise, out):
             acc += c[i] * s[i]
         out[k] = acc
         for i in range(m):
-            v = noise[k, i]
+            v = 0.0
+            for j in range(m):
+                v += Lq[k, i, j] * white[k, j]
             for j in range(m):
                 v += Ad[k, i, j] * s[j]
             nxt[i] = v
