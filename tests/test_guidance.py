@@ -103,3 +103,18 @@ def test_the_turn_radius_sets_the_curvature_of_the_oval():
         cruising = np.abs(np.hypot(ref.eta_dot[:, 0], ref.eta_dot[:, 1]) - 5.0) < 1e-6  # off the speed ramps
         lateral = np.hypot(ref.eta_ddot[cruising, 0], ref.eta_ddot[cruising, 1])
         assert lateral.max() == pytest.approx(25.0 / radius, rel=1e-6)
+
+
+def test_the_heading_smoothing_is_scipys_gaussian_filter():
+    """The FFT overlap-add smoothing of the 3-D mission's heading is ``gaussian_filter1d`` with
+    ``mode="nearest"`` to round-off, ends included (a step, a ramp and a random walk)."""
+    from scipy.ndimage import gaussian_filter1d
+
+    from airshipsim.guidance.mission import gaussian_smooth
+
+    t = np.linspace(0.0, 1.0, 20001)
+    walk = np.cumsum(np.random.default_rng(3).standard_normal(t.size)) * 0.01
+    for x in (np.where(t < 0.3, 0.0, 2.0), 5.0 * t - 1.0, walk):
+        for sigma in (3.0, 400.0):
+            expected = gaussian_filter1d(x, sigma, mode="nearest")
+            np.testing.assert_allclose(gaussian_smooth(x, sigma), expected, rtol=0, atol=1e-13 * np.abs(x).max())

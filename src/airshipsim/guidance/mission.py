@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from scipy.ndimage import gaussian_filter1d
+from scipy.signal import oaconvolve
 
 from airshipsim.guidance.paths import SampledReference, smooth_step_derivatives, assemble, half_step_times, smooth_step
 
@@ -116,8 +116,8 @@ def _wrap(angle):
 def mission_3d(dt: float, wind_from_deg: float, geometry: MissionGeometry = MissionGeometry(),
                t_end: float | None = None) -> SampledReference:
     """The sampled 3-D mission reference (every ``dt/2`` up to ``t_end``, default its duration).
-    Kept for the last few arguments (the heading's smoothing costs about 0.16 s): the same arrays are
-    returned again, so no caller may write to them (the loop only reads them).
+    Kept for the last few arguments: the same arrays are returned again, so no caller may write to
+    them (the loop only reads them).
 
     Its heading keeps the nose on the path in cruise (the paper's reference: the sideslip then
     varies around the oval with the wind); the crab heading is computed in the loop instead
@@ -143,6 +143,18 @@ def mission_3d(dt: float, wind_from_deg: float, geometry: MissionGeometry = Miss
     return assemble(*(x[:n] for x in (t, p, p_dot, p_ddot, psi, psi_dot, psi_ddot)))
 
 
+def gaussian_smooth(x, sigma, truncate=4.0):
+    """``x`` convolved with a normalised Gaussian of ``sigma`` samples, cut at ``truncate`` sigmas,
+    the ends extended with their values: :func:`scipy.ndimage.gaussian_filter1d` with
+    ``mode="nearest"``, computed by FFT overlap-add (the same sums in another order: equal to a
+    few ulp, 1e-14 rad on the mission's heading; 20 times faster at the 400-sample sigma of a
+    0.01 s mission, where the direct sums took 0.1 to 0.16 s)."""
+    radius = int(truncate * sigma + 0.5)
+    k = np.arange(-radius, radius + 1)
+    weights = np.exp(-0.5 / sigma**2 * k**2)
+    return oaconvolve(np.pad(x, radius, mode="edge"), weights / weights.sum(), mode="valid")
+
+
 def _heading(t, tangent, v_h, in_cruise, psi_wind, g: MissionGeometry):
     """Yaw reference: into the wind, blended with the cruise speed towards the path tangent.
 
@@ -163,6 +175,6 @@ def _heading(t, tangent, v_h, in_cruise, psi_wind, g: MissionGeometry):
     blend = np.clip(v_h / g.cruise_speed, 0.0, 1.0)
     second_half = in_cruise & (t > 0.5 * (t[first] + t[last]))
     target = psi_wind + np.where(in_cruise, blend * (relative - np.where(second_half, turns, 0.0)), 0.0)
-    psi = gaussian_filter1d(np.unwrap(target), HEADING_SMOOTHING / (t[1] - t[0]), mode="nearest")
+    psi = gaussian_smooth(np.unwrap(target), HEADING_SMOOTHING / (t[1] - t[0]))
     psi_dot = np.gradient(psi, t)
     return psi, psi_dot, np.gradient(psi_dot, t)
