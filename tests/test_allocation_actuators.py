@@ -7,7 +7,7 @@ import pytest
 from scipy.optimize import lsq_linear
 
 from airshipsim.model.airship import load_airship
-from airshipsim.model.allocation import (CONFIGURATIONS, allocate_wrench, bounded_least_squares, grouping_matrix,
+from airshipsim.model.allocation import (GROUPINGS, allocate_wrench, bounded_least_squares, grouping_matrix,
                                          make_allocation_work)
 from airshipsim.model.propulsion import actuator_wrench, effectiveness_matrix
 from airshipsim.sim.open_loop import fly, initial_state
@@ -26,8 +26,8 @@ def test_active_set_matches_scipy_bounded_least_squares(rng):
         np.testing.assert_allclose(x, ref, atol=1e-9)
 
 
-def _allocate(P, f, configuration="independent", x=CRUISE):
-    return allocate_wrench(P, x, 1.2, f, configuration)
+def _allocate(P, f, grouping="independent", x=CRUISE):
+    return allocate_wrench(P, x, 1.2, f, grouping)
 
 
 def _wrench(P, u, x=CRUISE):
@@ -57,14 +57,14 @@ def test_infeasible_request_reports_the_residual_and_respects_the_limits(P):
     assert abs(error_cruise[5]) < 2.0 < abs(error_cruise[1])  # at 5 m/s the rudder yaws, with side force
 
 
-def test_differential_thrust_configurations_add_authority(P):
+def test_differential_thrust_groupings_add_authority(P):
     B = np.zeros((6, 10))
     effectiveness_matrix(P, np.zeros(6), 1.2, B)  # hover: tail surfaces have no effect
-    ranks = [np.linalg.matrix_rank(B @ grouping_matrix(c)) for c in CONFIGURATIONS]
+    ranks = [np.linalg.matrix_rank(B @ grouping_matrix(c)) for c in GROUPINGS]
     # hover, no air on the tail: collective gives Fx and Fz (its My is tied to Fx), front/rear adds
     # My, right/left adds Mx and Mz instead, independent gives all but Fy
     assert ranks == [2, 3, 4, 5]
-    with pytest.raises(ValueError, match="unknown thrust configuration"):
+    with pytest.raises(ValueError, match="unknown thrust grouping"):
         grouping_matrix("diagonal")
 
 

@@ -67,6 +67,7 @@ SCENARIO_CASES = [
     ("configuration-value", ["configuration.switching='tanh'"], "", "configuration.switching"),
     ("actuation-mode", ["actuation.mode='rockets'"], "", "actuation.mode"),
     ("saturation-option", ["actuation.saturation='soft'"], "", "actuation.saturation"),
+    ("renamed-key", ["actuation.thrust_configuration='lateral'"], "", "is now 'thrust_grouping'"),
     ("unknown-key", ["wind.speeed=3"], "", "wind.speeed"),
     ("unknown-table", ["weather.rain=1"], "", "weather"),
     ("value-not-table", ["mission.kind.x=1"], "", "--set mission.kind.x"),

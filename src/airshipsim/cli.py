@@ -111,7 +111,7 @@ def _trim(args):
     from airshipsim.model.airship import WRENCH_NAMES, load_airship
 
     point = trim(airspeed=args.airspeed, wind_speed=args.wind, wind_from_deg=args.wind_from,
-                 mode=args.mode, airship=load_airship(args.airship), configuration=args.configuration)
+                 mode=args.mode, airship=load_airship(args.airship), grouping=args.grouping)
     theta = np.degrees(2 * np.arcsin(point.X[11]))
     ground = point.airspeed - args.wind  # nose into the wind
     flight = "hover" if args.airspeed is None else "level flight"
@@ -314,7 +314,8 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--controller", choices=("bs", "smc", "bsmc", "bsmc1", "pid", "lqr"),
                           default="bsmc", help="the paper's laws, or the baselines: cascaded PID ([controller.pid]) "
                           "and gain-scheduled LQR ([controller.lqr]) (default: bsmc)")
-    simulate.add_argument("--config", choices=("ideal", "actual"), help="override the scenario's configuration")
+    simulate.add_argument("--config", choices=("ideal", "actual"),
+                          help="override the scenario's configuration preset (its [configuration] keys still win)")
     simulate.add_argument("--seed", type=number(int, 0), help="override the scenario's seed")
     simulate.add_argument("--set", action="append", metavar="KEY=VALUE",
                           help="override a scenario key by its dotted path (repeatable), e.g. wind.speed=3")
@@ -372,7 +373,7 @@ def build_parser() -> argparse.ArgumentParser:
     trim = sub.add_parser("trim", help="trim for level flight or hover and print the inputs")
     _trim_point_arguments(trim, "solve for the wrench (N, N m) or for the ten actuators and the pitch "
                           "(default: wrench)")
-    trim.add_argument("--configuration", default="independent", help="actuator mode: how the four thrusters are "
+    trim.add_argument("--grouping", default="independent", help="actuator mode: how the four thrusters are "
                       "grouped in the allocation (default: independent)",
                       choices=("collective", "longitudinal", "lateral", "independent"))
     trim.set_defaults(run=_trim)

@@ -74,7 +74,7 @@ def jacobians(point: TrimPoint, step: float = 1e-6):
 
 def linearize(airspeed: float | None = 5.0, wind_speed: float = 0.0, wind_from_deg: float = 0.0,
               mode: str = "wrench", altitude: float | None = None, airship=None,
-              configuration: str = "independent", wind: float | None = None) -> control.StateSpace:
+              grouping: str = "independent", wind: float | None = None) -> control.StateSpace:
     """Linear model at the trim point of :func:`airshipsim.trim` (same keywords).
 
     ``wind`` is a synonym of ``wind_speed``; ``airspeed=None`` linearises the hover in that wind.
@@ -83,7 +83,7 @@ def linearize(airspeed: float | None = 5.0, wind_speed: float = 0.0, wind_from_d
     if wind is not None:
         wind_speed = wind
     point = trim(airspeed=airspeed, wind_speed=wind_speed, wind_from_deg=wind_from_deg,
-                 altitude=altitude, mode=mode, airship=airship, configuration=configuration)
+                 altitude=altitude, mode=mode, airship=airship, grouping=grouping)
     return linearize_at(point)
 
 

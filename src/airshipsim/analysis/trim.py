@@ -68,7 +68,7 @@ def _residual(P, X, f, wind_ned):
 
 def trim(airspeed: float | None = None, wind_speed: float = 0.0, wind_from_deg: float = 0.0,
          altitude: float | None = None, mode: str = "wrench", airship: Airship | None = None,
-         configuration: str = "independent") -> TrimPoint:
+         grouping: str = "independent") -> TrimPoint:
     """Trim the airship; see the module docstring for the flight condition."""
     airship = airship or load_airship()
     P = airship.plant()
@@ -88,7 +88,7 @@ def trim(airspeed: float | None = None, wind_speed: float = 0.0, wind_from_deg: 
 
     def allocated(theta):
         X = _state(V, theta, psi, altitude)
-        u, error = allocate_wrench(P, X[0:6], air_density(P, X), required_wrench(P, X, wind), configuration,
+        u, error = allocate_wrench(P, X[0:6], air_density(P, X), required_wrench(P, X, wind), grouping,
                                    ALLOCATION_GAMMA)
         return X, u, error
 

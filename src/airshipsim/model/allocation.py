@@ -6,8 +6,8 @@ virtual inputs ``nu``; a weighted least-squares problem with bounds (Haerkegaard
     min ||W_v (B G nu_g - f)||^2 + gamma ||nu_g / nu_max||^2   s.t.  nu_min <= nu_g <= nu_max
 
 is solved by a compiled active-set method (:func:`bounded_least_squares`), tested against
-``scipy.optimize.lsq_linear``.  ``G`` expands the grouped inputs of the differential-thrust
-configuration to the four thrusters:
+``scipy.optimize.lsq_linear``.  ``G`` expands the grouped inputs of the thrust grouping (the
+thrusters commanded alike) to the four thrusters:
 
 * ``"collective"``: all four thrusters alike (one ``X, Z`` pair);
 * ``"longitudinal"``: front pair and rear pair (two pairs: adds pitch);
@@ -29,7 +29,7 @@ from airshipsim.model.propulsion import actuator_inputs, effectiveness_matrix
 
 ALLOCATION_GAMMA = 1e-6  # gamma: the input penalty of the allocation (damps idle thrusters' tilts; trim residual ~1e-10 N)
 
-CONFIGURATIONS = ("collective", "longitudinal", "lateral", "independent")
+GROUPINGS = ("collective", "longitudinal", "lateral", "independent")  # thrust groupings
 # thruster order: front-right, front-left, rear-right, rear-left (airships/noamay.toml)
 _THRUSTER_GROUPS = {
     "collective": (0, 0, 0, 0),
@@ -39,11 +39,12 @@ _THRUSTER_GROUPS = {
 }
 
 
-def grouping_matrix(configuration: str) -> np.ndarray:
-    """``G`` (10, 2 + 2 n_groups) mapping grouped virtual inputs to ``nu``."""
-    if configuration not in _THRUSTER_GROUPS:
-        raise ValueError(f"unknown thrust configuration {configuration!r}; expected one of {CONFIGURATIONS}")
-    groups = _THRUSTER_GROUPS[configuration]
+def grouping_matrix(grouping: str) -> np.ndarray:
+    """``G`` (10, 2 + 2 n_groups) mapping the grouped virtual inputs of the thrust ``grouping``
+    (one of :data:`GROUPINGS`) to ``nu``."""
+    if grouping not in _THRUSTER_GROUPS:
+        raise ValueError(f"unknown thrust grouping {grouping!r}; expected one of {GROUPINGS}")
+    groups = _THRUSTER_GROUPS[grouping]
     n_groups = max(groups) + 1
     G = np.zeros((10, 2 + 2 * n_groups))
     G[0, 0] = G[1, 1] = 1.0
@@ -222,9 +223,9 @@ def allocate(P, x, rho, f_desired, G, weights, gamma, lower, upper, B, u_out, er
         error_out[i] = f_desired[i] - acc
 
 
-def allocate_wrench(P, x, rho, f_desired, configuration="independent", gamma=ALLOCATION_GAMMA, weights=None):
+def allocate_wrench(P, x, rho, f_desired, grouping="independent", gamma=ALLOCATION_GAMMA, weights=None):
     """Python convenience: ``(u, error)`` for the desired wrench at state ``x``."""
-    G = grouping_matrix(configuration)
+    G = grouping_matrix(grouping)
     lower, upper = grouped_bounds(P, G)
     u, error = np.zeros(10), np.zeros(6)
     allocate(P, np.asarray(x, float), rho, np.asarray(f_desired, float), G,

@@ -253,12 +253,21 @@ class Estimator(Strict):
 class Actuation(Strict):
     mode: Literal["wrench", "actuator"] = key("wrench", "", "the law's wrench acts directly (limits, lag), or is "
                                               "allocated to the ten actuators")
-    thrust_configuration: Literal["collective", "longitudinal", "lateral", "independent"] = key(
-        "independent", "", "actuator mode: how the four thrusters are grouped in the allocation")
+    thrust_grouping: Literal["collective", "longitudinal", "lateral", "independent"] = key(
+        "independent", "", "actuator mode: how the four thrusters are grouped in the allocation (the thrusters "
+        "of a group are commanded alike)")
     saturation: Literal["attitude-priority", "per-axis"] = key(
         "attitude-priority", "", "wrench mode: 'per-axis' clips each axis (the paper); 'attitude-priority' also "
         "takes off the moments the part the mass matrix couples to the force lost, so that a saturated force "
         "does not tip the airship (sim/blocks/actuation.py::attitude_priority)")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _renamed(cls, data):
+        if isinstance(data, dict) and "thrust_configuration" in data:
+            raise ValueError("'thrust_configuration' is now 'thrust_grouping' (the same values): 'config' names the "
+                             "preset, [configuration] its settings, and the thrusters are grouped")
+        return data
 
 
 class ResolvedConfiguration(Strict):

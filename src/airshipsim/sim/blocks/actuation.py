@@ -75,7 +75,7 @@ def make_actuation(P, scenario, cfg, dt) -> ActuationParams:
         low, high = np.full(6, -np.inf), np.full(6, np.inf)
     if not cfg.lag:
         tau = np.zeros_like(tau)
-    G = grouping_matrix(scenario.actuation.thrust_configuration)
+    G = grouping_matrix(scenario.actuation.thrust_grouping)
     nu_low, nu_high = grouped_bounds(P, G)
     continuous = int(cfg.control == "continuous")
     if continuous and mode != WRENCH_MODE:

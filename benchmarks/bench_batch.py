@@ -1,0 +1,53 @@
+"""A member of a prepared batch: what a run costs beside its flight once the scenario is prepared.
+
+Prepares `mission-3d` (actual, BSMC) once, then for each of ten seeds draws the member's wind,
+turbulence and sensor noise (`draw`), flies it (`Loop.fly`) and labels the result
+(`labelled_result`), timing each part; then ten members of `airshipsim.batch` against ten
+`airshipsim.simulate` calls.  Target (issue 11): at most 10 ms of overhead per member.
+
+    python benchmarks/bench_batch.py
+"""
+
+import time
+
+import numpy as np
+
+import airshipsim
+from airshipsim.sim.result import labelled_result
+from airshipsim.sim.simulate import draw, prepare, resolve_scenario
+
+SEEDS = range(1, 11)
+TARGET_MS = 10.0
+
+
+def timed(function):
+    start = time.perf_counter()
+    value = function()
+    return value, time.perf_counter() - start
+
+
+def main():
+    scenario = resolve_scenario("mission-3d", "actual")
+    airshipsim.simulate(scenario, "bsmc", simulation__duration=1.0, mission__partial=True)  # compile or load
+    prep, prepare_s = timed(lambda: prepare(scenario, "bsmc"))
+    parts = []
+    for seed in SEEDS:
+        loop, draw_s = timed(lambda: draw(prep, seed))
+        done, fly_s = timed(loop.fly)
+        _, label_s = timed(lambda: labelled_result(loop.scenario, "bsmc", loop.airship, loop.t, loop.wind[:, 0:3],
+                                                   loop.record, done, loop.mode, "completed"))
+        parts.append((draw_s, fly_s, label_s))
+    draw_s, fly_s, label_s = np.median(parts, axis=0)
+    overhead_ms = (draw_s + label_s) * 1e3
+    print(f"mission-3d ({prep.n} steps): prepared once in {prepare_s * 1e3:.0f} ms; per member (median of "
+          f"{len(SEEDS)}): draw {draw_s * 1e3:.1f} ms, flight {fly_s * 1e3:.1f} ms, labelling {label_s * 1e3:.1f} ms")
+    print(f"overhead beside the flight: {overhead_ms:.1f} ms per member ({overhead_ms / TARGET_MS:.1f} x the "
+          f"target of {TARGET_MS:g} ms)")
+    _, batch_s = timed(lambda: airshipsim.batch(scenario, "bsmc", seeds=SEEDS))
+    _, single_s = timed(lambda: [airshipsim.simulate(scenario, "bsmc", seed=s) for s in SEEDS])
+    print(f"{len(SEEDS)} members: airshipsim.batch {batch_s:.2f} s, {len(SEEDS)} airshipsim.simulate calls "
+          f"{single_s:.2f} s ({single_s / batch_s:.2f} x)")
+
+
+if __name__ == "__main__":
+    main()
