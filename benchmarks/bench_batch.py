@@ -1,8 +1,8 @@
 """A member of a prepared batch: what a run costs beside its flight once the scenario is prepared.
 
 Prepares `mission-3d` (actual, BSMC) once, then for each of ten seeds draws the member's wind,
-turbulence and sensor noise (`draw`), flies it (`Loop.fly`) and labels the result
-(`labelled_result`), timing each part; then ten members of `airshipsim.batch` against ten
+turbulence and sensor noise (`draw`, into the record of the member before, as `airshipsim.batch`
+does), flies it (`Loop.fly`) and labels the result (`labelled_result`), timing each part; then ten members of `airshipsim.batch` against ten
 `airshipsim.simulate` calls.  Target (issue 11): at most 10 ms of overhead per member.
 
     python benchmarks/bench_batch.py
@@ -30,9 +30,10 @@ def main():
     scenario = resolve_scenario("mission-3d", "actual")
     airshipsim.simulate(scenario, "bsmc", simulation__duration=1.0, mission__partial=True)  # compile or load
     prep, prepare_s = timed(lambda: prepare(scenario, "bsmc"))
-    parts = []
+    parts, record = [], None
     for seed in SEEDS:
-        loop, draw_s = timed(lambda: draw(prep, seed))
+        loop, draw_s = timed(lambda: draw(prep, seed, record))  # into the last member's record, as batch does
+        record = loop.record
         done, fly_s = timed(loop.fly)
         _, label_s = timed(lambda: labelled_result(loop.scenario, "bsmc", loop.airship, loop.t, loop.wind[:, 0:3],
                                                    loop.record, done, loop.mode, "completed"))

@@ -100,10 +100,31 @@ def test_a_batch_member_is_the_run_of_its_seed_and_members_stack():
     assert stacked.sizes["member"] == 2 and list(stacked.seed.values) == [3, 8]
     for i, seed in enumerate((3, 8)):
         single = airshipsim.simulate(scenario, controller="smc", seed=seed)
-        for name in ("N", "force", "wind", "lyapunov"):
-            np.testing.assert_array_equal(stacked[name].values[i], single[name].values)
+        for name in single.data_vars:  # the second member flew into the first one's record
+            np.testing.assert_array_equal(stacked[name].values[i], single[name].values, err_msg=name)
     assert list(stacked.status.values) == ["completed", "completed"]
     assert not np.array_equal(stacked.N.values[0], stacked.N.values[1])
+
+
+def test_a_reused_record_gives_a_diverged_run_as_a_fresh_one():
+    """A record flown into again (a batch's next member) holds the earlier flight's values; after a
+    divergence the rows the loop did not reach must read NaN as in a fresh record."""
+    from airshipsim.sim.simulate import draw, fly_loop, prepare
+
+    scenario = load_scenario("positioning-actual", {"configuration.saturation": False, "configuration.lag": False,
+                                                    "controller.K1": [1000.0] * 7, "initial.north": -20.0,
+                                                    "simulation.duration": 5.0})
+    prep = prepare(scenario, "bsmc")
+    fresh = fly_loop(draw(prep, 4))
+    used = draw(prep, 4)
+    for values in used.record:
+        values[...] = 7.0
+    reused = fly_loop(draw(prep, 4, used.record))
+    assert fresh.attrs["status"] == DIVERGED and fresh.sizes["time"] < 50
+    for name in fresh.data_vars:
+        np.testing.assert_array_equal(reused[name].values, fresh[name].values, err_msg=name)
+    end = fresh.sizes["time"]  # the state's rows reached, one more than the law's
+    assert np.isnan(used.record.f_cmd[end - 1:]).all() and not np.isnan(used.record.X[:end]).any()
 
 
 @pytest.mark.parametrize("baseline", ["pid", "lqr"])

@@ -86,34 +86,58 @@ def resolve_scenario(scenario, config=None, seed=None, overrides=None) -> Scenar
 
 def batch(scenario, controller: str = "bsmc", seeds=range(1, 11), config: str | None = None,
           **overrides) -> xr.Dataset:
-    """Fly the scenario once per seed: what no seed changes (airship, gains, reference, actuation)
-    is prepared once, then each member draws its wind, turbulence and noise and flies.  The
-    results are stacked on a ``member`` dimension (coordinate ``seed``); ``status`` and
-    ``message`` are per member, and a member that diverged is NaN after its end."""
+    """Fly the scenario once per seed: what no seed changes (airship, gains, reference, actuation,
+    the wind's mean and forming filters) is prepared once, then each member draws its wind,
+    turbulence and noise and flies into the same record, copied out to the stack before the next
+    flight.  The results are stacked on a ``member`` dimension (coordinate ``seed``) over the
+    scenario's time; ``status`` and ``message`` are per member, and a member that diverged is NaN
+    after its end."""
     prep = prepare(resolve_scenario(scenario, config, None, overrides), controller)
     seeds = [int(s) for s in seeds]
-    members = [fly_loop(draw(prep, s)) for s in seeds]
-    return stack_members(members, "seed", seeds)
+    stack, loop = None, None
+    for i, seed in enumerate(seeds):
+        loop = draw(prep, seed, None if loop is None else loop.record)
+        member = fly_loop(loop)
+        stack = stack or MemberStack(member, len(seeds), prep.t)
+        stack.add(i, member)
+    return stack.dataset("seed", seeds)
 
 
 def _same(a, b) -> bool:
     return bool(np.array_equal(a, b)) if isinstance(a, np.ndarray) or isinstance(b, np.ndarray) else a == b
 
 
+class MemberStack:
+    """Results written one after another into arrays on a ``member`` dimension, over the time
+    ``t`` (s; default the template's), NaN after a shorter member's end; the attributes kept are
+    those every member shares, ``status`` and ``message`` become per-member variables."""
+
+    def __init__(self, template: xr.Dataset, count: int, t=None):
+        t = template["time"].values if t is None else np.asarray(t)
+        self.data = {name: (("member", *var.dims), np.full((count, len(t), *var.shape[1:]), np.nan), var.attrs)
+                     for name, var in template.data_vars.items()}
+        self.coords = {**template.coords, "time": ("time", t, template["time"].attrs)}
+        self.attrs = dict(template.attrs)
+        self.status, self.message = [""] * count, [""] * count
+
+    def add(self, i: int, member: xr.Dataset):
+        for name, (_, values, _) in self.data.items():
+            values[i, : member.sizes["time"]] = member[name].values
+        self.attrs = {k: v for k, v in self.attrs.items() if _same(member.attrs.get(k), v)}
+        self.status[i], self.message[i] = member.attrs["status"], member.attrs["message"]
+
+    def dataset(self, label: str, labels: list) -> xr.Dataset:
+        stacked = xr.Dataset(self.data, coords={**self.coords, label: ("member", labels)}, attrs=self.attrs)
+        return stacked.assign(status=("member", self.status), message=("member", self.message))
+
+
 def stack_members(members: list, label: str, labels: list) -> xr.Dataset:
     """Members on a ``member`` dimension labelled by the coordinate ``label`` (``labels``), on the
-    longest member's time (NaN after a shorter end); ``status`` and ``message`` per member."""
-    longest = max(members, key=lambda m: m.sizes["time"])
-    data = {}
-    for name, var in longest.data_vars.items():
-        values = np.full((len(members), *var.shape), np.nan)
-        for i, member in enumerate(members):
-            values[i, : member.sizes["time"]] = member[name].values
-        data[name] = (("member", *var.dims), values, var.attrs)
-    attrs = {k: v for k, v in longest.attrs.items() if all(_same(m.attrs.get(k), v) for m in members)}
-    stacked = xr.Dataset(data, coords={**longest.coords, label: ("member", labels)}, attrs=attrs)
-    return stacked.assign(status=("member", [m.attrs["status"] for m in members]),
-                          message=("member", [m.attrs["message"] for m in members]))
+    longest member's time (:class:`MemberStack`)."""
+    stack = MemberStack(max(members, key=lambda m: m.sizes["time"]), len(members))
+    for i, member in enumerate(members):
+        stack.add(i, member)
+    return stack.dataset(label, labels)
 
 
 @dataclass
@@ -132,8 +156,13 @@ class Loop:
     mode: int
 
     def fly(self) -> int:
-        """Run the compiled loop from ``X0`` (fills ``record``); returns the steps completed."""
-        return cl.fly_closed_loop(self.spec, self.X0.copy())
+        """Run the compiled loop from ``X0`` (fills ``record``); returns the steps completed.  After a
+        divergence the rows the loop did not reach are NaN (a record may be reused, :func:`draw`)."""
+        done = cl.fly_closed_loop(self.spec, self.X0.copy())
+        if done < len(self.t) - 1:
+            for name, values in zip(self.record._fields, self.record):
+                values[done + (name == "X"):] = np.nan
+        return done
 
 
 @dataclass
@@ -177,8 +206,10 @@ def build_loop(scenario: Scenario, controller: str) -> Loop:
     return draw(prepare(scenario, controller), scenario.simulation.seed)
 
 
-def draw(prep: Prepared, seed: int) -> Loop:
-    """Draw the seed's wind, turbulence and sensor noise and allocate the loop's arrays."""
+def draw(prep: Prepared, seed: int, record: Record | None = None) -> Loop:
+    """Draw the seed's wind, turbulence and sensor noise and allocate the loop's arrays (the
+    ``record`` of an earlier member of ``prep`` is flown into again if given: the loop writes every
+    row it reaches)."""
     scenario = prep.scenario
     if seed != scenario.simulation.seed:
         scenario = scenario.model_copy(update={"simulation": scenario.simulation.model_copy(update={"seed": seed})})
@@ -189,7 +220,8 @@ def draw(prep: Prepared, seed: int) -> Loop:
     ini = scenario.initial
     X0 = initial_state(ini.north, ini.east, ini.altitude, math.radians(ini.roll_deg), math.radians(ini.pitch_deg),
                        math.radians(ini.yaw_deg), ini.ground_velocity, wind_ned=wind[0, 0:3])
-    rec = make_record(n, scenario.simulation.diagnostics, act.mode == MODES["actuator"])
+    rec = record if record is not None else make_record(n, scenario.simulation.diagnostics,
+                                                        act.mode == MODES["actuator"])
     sensors = make_sensors(scenario, cfg.sensing, dt, n, streams[1])
     estimator, EW = make_estimator(scenario, cfg.estimator, sensors.kind, dt)
     RW = ReferenceWork(EW.w_est.copy() if cfg.estimator else wind[0, 0:3].copy())
