@@ -24,6 +24,9 @@ from airshipsim.sim.stepper import Simulator  # noqa: E402
 from test_step_api import pd_law  # noqa: E402
 
 
+HOVER = np.zeros(6)  # N, N m: the empty law's wrench (a constant array, frozen into the compiled law)
+
+
 def per_step(function, steps, repeats=3):
     best = np.inf
     for _ in range(repeats):
@@ -56,14 +59,14 @@ def main():
     pd_compiled = numba.njit(pd_law)
     airshipsim.simulate(scenario, controller=pd_compiled)  # compile it
     user_compiled = per_step(lambda: airshipsim.simulate(scenario, controller=pd_compiled), steps)
-    hover = numba.njit(lambda t, m: np.zeros(6))  # the contract's own cost: a law that does nothing
+    hover = numba.njit(lambda t, m: HOVER)  # the contract's own cost: a law that does nothing, allocates nothing
     airshipsim.simulate(scenario, controller=hover)
     contract = per_step(lambda: airshipsim.simulate(scenario, controller=hover), steps)
-    flight = per_step(lambda: build_loop(scenario, "bsmc").fly(), steps)
+    flight = per_step(lambda: airshipsim.simulate(scenario, controller="bsmc"), steps)
     print(f"positioning-actual, {steps} steps, us per step (best of runs)")
     print(f"compiled loop, paper's law   {compiled:7.2f}")
     print(f"step API, constant wrench    {stepped:7.2f}  ({stepped / compiled:5.1f} x compiled; target <= 20 us)")
-    print(f"built-in law, simulate()     {flight:7.2f}  (the run with its set-up)")
+    print(f"built-in law, simulate()     {flight:7.2f}  (the run with its set-up and labelled result)")
     print(f"compiled empty law, run      {contract:7.2f}  ({contract / flight:5.2f} x the built-in law's run: the "
           "contract's own cost; target <= 1.10)")
     print(f"compiled user law (PD), run  {user_compiled:7.2f}  ({user_compiled / flight:5.2f} x; the PD allocates "
