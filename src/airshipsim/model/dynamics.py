@@ -26,7 +26,7 @@ assumed constant or slowly varying with altitude").
 from typing import NamedTuple
 
 import numpy as np
-from airshipsim.jit import kernel
+from airshipsim.jit import block, kernel
 
 from airshipsim.model.aerodynamics import aerodynamic_wrench
 from airshipsim.model.atmosphere import isa_density
@@ -69,7 +69,7 @@ def air_density(P, X):
     return isa_density(-X[8], P.temperature_offset)
 
 
-@kernel
+@block
 def plant_derivative(P, X, f, wind_ned, wind_rate_ned, air_mass_rate_ned, Xdot, W):
     """``Xdot`` (13,) of the state ``X`` under the control wrench ``f`` (6,), in the wind
     ``wind_ned`` (m/s) met at the rate ``wind_rate_ned`` (m/s^2), of which ``air_mass_rate_ned``

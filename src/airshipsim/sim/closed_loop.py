@@ -70,7 +70,7 @@ def law_on_true_state(Pc, G, X, wind, bus, LW):
                 bus.f_cmd, bus.z1, bus.z1_dot, bus.z2, bus.sigma, LW)
 
 
-@kernel
+@block
 def _continuous_stage(s, X, k, frac, weight, heading, Xdot):
     """One RK4 stage of continuous control; adds ``weight`` times the stage's wrench to ``bus.f_acting``."""
     W, bus = s.W, s.bus
@@ -90,16 +90,21 @@ def rk4_step_continuous(s, X, k, heading):
     ``(f1 + 2 f2 + 2 f3 + f4) / 6`` of the stages' wrenches (the state advances by exactly the
     same weights), not the first stage's, which with sign switching chatters between stages."""
     W, dt = s.W, s.dt
-    Xs = W.X_stage
     for i in range(6):
         s.bus.f_acting[i] = 0.0
-    _continuous_stage(s, X, k, 0.0, 1.0 / 6.0, heading, W.k1)
-    stage_state(X, W.k1, 0.5 * dt, Xs)
-    _continuous_stage(s, Xs, k, 0.5, 1.0 / 3.0, heading, W.k2)
-    stage_state(X, W.k2, 0.5 * dt, Xs)
-    _continuous_stage(s, Xs, k, 0.5, 1.0 / 3.0, heading, W.k3)
-    stage_state(X, W.k3, dt, Xs)
-    _continuous_stage(s, Xs, k, 1.0, 1.0 / 6.0, heading, W.k4)
+    for stage in range(4):  # one loop around one (inlined) stage, as in rk4_step
+        if stage == 0:
+            at, Xdot, frac, weight = X, W.k1, 0.0, 1.0 / 6.0
+        elif stage == 1:
+            stage_state(X, W.k1, 0.5 * dt, W.X_stage)
+            at, Xdot, frac, weight = W.X_stage, W.k2, 0.5, 1.0 / 3.0
+        elif stage == 2:
+            stage_state(X, W.k2, 0.5 * dt, W.X_stage)
+            at, Xdot, frac, weight = W.X_stage, W.k3, 0.5, 1.0 / 3.0
+        else:
+            stage_state(X, W.k3, dt, W.X_stage)
+            at, Xdot, frac, weight = W.X_stage, W.k4, 1.0, 1.0 / 6.0
+        _continuous_stage(s, at, k, frac, weight, heading, Xdot)
     rk4_combine(X, dt, W)
 
 

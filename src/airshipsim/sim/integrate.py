@@ -16,7 +16,7 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from airshipsim.jit import entry, kernel
+from airshipsim.jit import block, entry, kernel
 from airshipsim.model.dynamics import N_STATE, make_workspace
 from airshipsim.model.frames import normalize_quaternion
 from airshipsim.model.inputs import ACTUATOR_MODE, held_input_derivative
@@ -42,7 +42,7 @@ def stage_wind(wind0, wind1, frac, dt, W):
         W.air_mass_rate[i] = (wind1[3 + i] - wind0[3 + i]) / dt
 
 
-@kernel
+@block
 def _stage(P, X, held, mode, wind0, wind1, frac, dt, Xdot, W):
     stage_wind(wind0, wind1, frac, dt, W)
     held_input_derivative(P, X, held, mode, W, Xdot)
@@ -65,15 +65,23 @@ def rk4_combine(X, dt, W):
 
 @kernel
 def rk4_step(P, X, held, mode, wind0, wind1, dt, W):
-    """Advance ``X`` in place by one RK4 step of ``dt`` seconds (wind ``wind0 -> wind1``)."""
-    Xs = W.X_stage
-    _stage(P, X, held, mode, wind0, wind1, 0.0, dt, W.k1, W)
-    stage_state(X, W.k1, 0.5 * dt, Xs)
-    _stage(P, Xs, held, mode, wind0, wind1, 0.5, dt, W.k2, W)
-    stage_state(X, W.k2, 0.5 * dt, Xs)
-    _stage(P, Xs, held, mode, wind0, wind1, 0.5, dt, W.k3, W)
-    stage_state(X, W.k3, dt, Xs)
-    _stage(P, Xs, held, mode, wind0, wind1, 1.0, dt, W.k4, W)
+    """Advance ``X`` in place by one RK4 step of ``dt`` seconds (wind ``wind0 -> wind1``).
+
+    The four stages are one loop around one (inlined) evaluation of the plant, so the compiled
+    step holds the plant once and calls nothing per stage."""
+    for stage in range(4):
+        if stage == 0:
+            at, k, frac = X, W.k1, 0.0
+        elif stage == 1:
+            stage_state(X, W.k1, 0.5 * dt, W.X_stage)
+            at, k, frac = W.X_stage, W.k2, 0.5
+        elif stage == 2:
+            stage_state(X, W.k2, 0.5 * dt, W.X_stage)
+            at, k, frac = W.X_stage, W.k3, 0.5
+        else:
+            stage_state(X, W.k3, dt, W.X_stage)
+            at, k, frac = W.X_stage, W.k4, 1.0
+        _stage(P, at, held, mode, wind0, wind1, frac, dt, k, W)
     rk4_combine(X, dt, W)
 
 
