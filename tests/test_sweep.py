@@ -291,3 +291,19 @@ def test_keep_series_writes_each_chunks_runs_and_they_match_the_table(tmp_path):
     distance = np.sqrt(((series.N - series.N_ref) ** 2 + (series.E - series.E_ref) ** 2
                         + (series.D - series.D_ref) ** 2).mean("time"))
     np.testing.assert_allclose(distance.values, table.rms_distance_m.values, rtol=1e-12)
+
+
+def test_runs_flown_into_one_record_give_the_rows_of_runs_flown_alone():
+    """Without kept series a worker flies each run into the record of the one before (same
+    preparation); every row, metrics included, is the one a fresh record gives."""
+    from airshipsim.studies.flights import fly_chunk, fly_run
+    from airshipsim.studies.spec import Random, SweepSpec
+
+    spec = SweepSpec(name="reuse", scenario="positioning-actual", controllers=["smc"], seed=5,
+                     set={"simulation.duration": 20.0}, random=Random(count=3))
+    base = base_scenario(spec, "test")
+    runs = expand(spec)
+    chunk = pd.DataFrame(fly_chunk(base, runs))
+    alone = pd.DataFrame([fly_run(base, run, reuse=False)[0] for run in runs])
+    assert chunk.rms_distance_m.nunique() == 3  # three different flights (seeds)
+    pd.testing.assert_frame_equal(chunk, alone)

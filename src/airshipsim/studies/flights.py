@@ -21,7 +21,7 @@ from airshipsim.studies.store import write_durably
 
 ERROR = "error"  # status of a run that raised (its message says what)
 CRASHED = "crashed"  # status of a run whose worker process died every time it was flown
-_PREPARED = {}  # per worker: (controller, scenario without its seed) -> Prepared
+_PREPARED = {}  # per worker: (controller, scenario without its seed) -> [Prepared, record of its last flight]
 _PREPARED_KEPT = 16
 
 
@@ -45,27 +45,32 @@ def user_law(reference: str):
         raise ValueError(f"controller {reference!r}: cannot import it ({exc})") from None
 
 
-def fly(scenario: Scenario, controller: str):
+def fly(scenario: Scenario, controller: str, reuse: bool = False):
     """The result of one flight: the framework's laws from a prepared loop kept per worker (what
-    no seed changes is built once), the baselines and user laws through ``simulate``."""
+    no seed changes is built once), the baselines and user laws through ``simulate``.  With
+    ``reuse`` the flight goes into the record of the last one of the same preparation, so the
+    result before it must no longer be needed (the sweep keeps only its metrics)."""
     if controller not in VARIANTS:
         law = controller if ":" not in controller else user_law(controller)
         return simulate(scenario, controller=law)
     unseeded = scenario.model_copy(update={"simulation": scenario.simulation.model_copy(update={"seed": 0})})
     key = (controller, unseeded.model_dump_json())
-    prep = _PREPARED.get(key)
-    if prep is None:
+    if key not in _PREPARED:
         if len(_PREPARED) >= _PREPARED_KEPT:
             _PREPARED.pop(next(iter(_PREPARED)))
-        prep = _PREPARED[key] = prepare(scenario, controller)
-    return fly_loop(draw(prep, scenario.simulation.seed))
+        _PREPARED[key] = [prepare(scenario, controller), None]
+    kept = _PREPARED[key]  # the preparation and the record of its last flight
+    loop = draw(kept[0], scenario.simulation.seed, kept[1] if reuse else None)
+    kept[1] = loop.record
+    return fly_loop(loop)
 
 
-def fly_run(base: Scenario, run: Run):
+def fly_run(base: Scenario, run: Run, reuse: bool = False):
     """One run's row (its values, exit status and message, and every metric of
-    :func:`airshipsim.reproduce.metrics.run_metrics`) and its result (None if it raised)."""
+    :func:`airshipsim.reproduce.metrics.run_metrics`) and its result (None if it raised; with
+    ``reuse``, see :func:`fly`, valid until the next run)."""
     try:
-        result = fly(run_scenario(base, run), run.controller)
+        result = fly(run_scenario(base, run), run.controller, reuse)
         row = run_row(run, result.attrs["status"], result.attrs["message"])
         row.update(run_metrics(result, np.asarray(result.attrs["wrench_limits"])))
         return row, result
@@ -79,7 +84,7 @@ def fly_chunk(base: Scenario, runs: list[Run], series: Path | None = None) -> li
     that raised has none), before the rows are returned."""
     rows, results = [], []
     for run in runs:
-        row, result = fly_run(base, run)
+        row, result = fly_run(base, run, reuse=series is None)
         rows.append(row)
         if series is not None and result is not None:
             results.append((run.run_id, result))
