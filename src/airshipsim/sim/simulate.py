@@ -98,7 +98,8 @@ def batch(scenario, controller: str = "bsmc", seeds=range(1, 11), config: str | 
     for i, seed in enumerate(seeds):
         loop = draw(prep, seed, None if loop is None else loop.record)
         member = fly_loop(loop)
-        stack = stack or MemberStack(member, len(seeds), prep.t)
+        if stack is None:
+            stack = MemberStack(member, len(seeds), prep.t)
         stack.add(i, member)
     return stack.dataset("seed", seeds)
 
