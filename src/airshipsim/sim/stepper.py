@@ -127,8 +127,8 @@ class Simulator:
 
 def _compiled(dispatcher, args):
     """The compiled entry point of ``dispatcher`` for these arguments (compiled or loaded from the
-    cache once): calling it skips Numba's per-call type dispatch, about 24 us of a step's 42 with
-    the loop's twenty arguments."""
+    cache once): calling it skips Numba's per-call type dispatch, which would type the whole
+    LoopSpec (a hundred arrays) at every step (it cost 24 us of a step's 42 when measured)."""
     return dispatcher.compile(tuple(numba.typeof(a) for a in args))
 
 
