@@ -99,3 +99,22 @@ def test_each_block_records_exactly_its_declared_fields():
     assert _written(reference.record_reference, 1, bus) == set(fields_of("reference"))
     assert _written(record_law, 1, bus) == set(fields_of("law"))
     assert _written(actuation.record_actuation, Ap, 1, bus, AWk) == set(fields_of("actuation"))
+
+
+def test_each_blocks_registry_names_exactly_the_scenarios_choices():
+    """A kind added to a block's registry (or a choice added to the schema) without the other is
+    caught here: the registries and the scenario keys that select them list the same names."""
+    import typing
+
+    from airshipsim.model.inputs import MODES
+    from airshipsim.sim.blocks import reference, sensors
+    from airshipsim.sim.scenario import Actuation, Mission, ResolvedConfiguration
+
+    def choices(model, key):
+        annotation = model.model_fields[key].annotation
+        return set(typing.get_args(annotation))
+
+    assert set(sensors.KINDS) == choices(ResolvedConfiguration, "sensing")
+    assert set(reference.HEADINGS) == choices(Mission, "heading")
+    assert set(MODES) == choices(Actuation, "mode")
+    assert {"positioning", *reference.SAMPLED_MISSIONS} == choices(Mission, "kind")

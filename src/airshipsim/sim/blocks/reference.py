@@ -69,27 +69,38 @@ def sideslip_gain(airship, share) -> float:
     return float(share * airship.params.wrench_max[1] / side_force_slope(airship))
 
 
+def _mission_3d(scenario, target, dt, duration):
+    geometry = MissionGeometry(radius=scenario.mission.turn_radius)
+    if duration < geometry.duration - 0.5 * dt and not scenario.mission.partial:
+        raise InputError(f"scenario {scenario.name}: key 'simulation.duration' = {duration:g} s stops the 3-D "
+                         f"mission ({geometry.duration:.1f} s) mid-flight; fly at least that long or set "
+                         "mission.partial = true")
+    return mission_3d(dt, scenario.wind.from_deg, geometry, t_end=duration)
+
+
+def _velocity(scenario, target, dt, duration):
+    return straight_line(dt, duration, target, scenario.mission.velocity)
+
+
+def _hold(scenario, target, dt, duration):
+    return hold_point(dt, duration, target, math.radians(scenario.mission.heading_deg))
+
+
+# mission.kind -> its reference sampled before the flight, (scenario, target NED, dt, duration) -> SampledReference
+# (the registry of sampled missions; "positioning" is the CIRCLE computed in flight)
+SAMPLED_MISSIONS = {"mission-3d": _mission_3d, "velocity": _velocity, "hold": _hold}
+
+
 def make_reference(scenario, dt: float, n: int, airship) -> ReferenceParams:
     """The reference of ``scenario``'s mission over ``n`` steps of ``dt`` seconds (sampled once)."""
     m = scenario.mission
     target = np.array([m.target[0], m.target[1], -m.target[2]])
-    duration = n * dt
     crab = (HEADINGS[m.heading], math.exp(-dt / CRAB_WIND_TIME_CONSTANT), turn_gain(airship),
             sideslip_gain(airship, m.sideslip_force_share))
     if m.kind == "positioning":
         empty = np.zeros((1, 7))
         return ReferenceParams(CIRCLE, target, m.radius, empty, empty, empty, 0, *crab[1:])
-    if m.kind == "mission-3d":
-        geometry = MissionGeometry(radius=m.turn_radius)
-        if duration < geometry.duration - 0.5 * dt and not m.partial:
-            raise InputError(f"scenario {scenario.name}: key 'simulation.duration' = {duration:g} s stops the 3-D "
-                             f"mission ({geometry.duration:.1f} s) mid-flight; fly at least that long or set "
-                             "mission.partial = true")
-        ref = mission_3d(dt, scenario.wind.from_deg, geometry, t_end=duration)
-    elif m.kind == "velocity":
-        ref = straight_line(dt, duration, target, m.velocity)
-    else:
-        ref = hold_point(dt, duration, target, math.radians(m.heading_deg))
+    ref = SAMPLED_MISSIONS[m.kind](scenario, target, dt, n * dt)
     return ReferenceParams(SAMPLED_PATH, target, m.radius, np.ascontiguousarray(ref.eta),
                            np.ascontiguousarray(ref.eta_dot), np.ascontiguousarray(ref.eta_ddot), *crab)
 
