@@ -61,7 +61,7 @@ def test_the_lqr_designs_on_the_laws_model():
 
     exact = law(load_scenario("positioning-actual"))
     wrong = law(load_scenario("positioning-actual", {"controller.model_error.mass_scale": 1.5}))
-    assert not np.allclose(exact.K, wrong.K)
+    assert not np.allclose(exact.params.K, wrong.params.K)
 
 
 def test_a_model_beyond_the_buoyancys_reach_is_refused_with_its_key():

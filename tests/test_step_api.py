@@ -151,22 +151,24 @@ def test_each_baseline_flies_every_bundled_scenario_with_its_default_gains(basel
 
 
 def test_the_pid_velocity_loop_and_its_anti_windup():
-    from airshipsim.baselines.pid import PIDLaw
+    from airshipsim.baselines.pid import pid_params, pid_wrench, velocity_command
     from airshipsim.sim.scenario import PIDGains
     from airshipsim.sim.stepper import Measurement
 
     g = PIDGains()
-    law = PIDLaw(g, 0.01)
+    p = pid_params(g, 0.01)
     level = np.array([0.0, 0.0, -50.0, 1.0, 0.0, 0.0, 0.0])
     m = Measurement(0.0, np.array([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]), level, np.zeros(3), level.copy(), np.zeros(7),
                     np.zeros(7))
-    f = law(0.0, m)  # at the reference, moving north at 1 m/s in calm air, nose north
+    f = pid_wrench(0.0, m, p)  # at the reference, moving north at 1 m/s in calm air, nose north
     assert f[0] == pytest.approx(-g.velocity_gain * 1.0 - g.velocity_integral * 0.01) and abs(f[1]) < 1e-12
     for _ in range(100_000):
-        law(0.0, m)
-    assert np.abs(law.integral).max() * g.velocity_integral == pytest.approx(g.integral_limit)  # bounded
+        pid_wrench(0.0, m, p)
+    assert np.abs(p.integral).max() * g.velocity_integral == pytest.approx(g.integral_limit)  # bounded
     far = m._replace(eta_d=np.array([1000.0, 0.0, -50.0, 1.0, 0.0, 0.0, 0.0]))
-    assert np.hypot(*law.velocity_command(far)[:2]) == pytest.approx(g.max_speed)
+    v = np.empty(3)
+    velocity_command(far, p, v)
+    assert np.hypot(*v[:2]) == pytest.approx(g.max_speed)
 
 
 def test_the_lqr_schedule_stabilises_the_linearised_airship_at_every_airspeed(airship):

@@ -22,6 +22,7 @@ _PUBLIC = {
     "simulate": "airshipsim.sim.simulate",
     "batch": "airshipsim.sim.simulate",
     "Simulator": "airshipsim.sim.stepper",
+    "CompiledLaw": "airshipsim.sim.stepper",
     "sweep": "airshipsim.studies.engine",
 }
 

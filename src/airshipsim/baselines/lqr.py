@@ -1,4 +1,5 @@
-"""LQR baseline, gain-scheduled on the reference airspeed, through the law contract ``law(t, m)``.
+"""LQR baseline, gain-scheduled on the reference airspeed, through the compiled law contract
+``function(t, m, params)`` of :class:`airshipsim.sim.stepper.CompiledLaw`.
 
 At each airspeed of ``[controller.lqr] airspeeds`` the airship is trimmed in level flight and
 linearised (:func:`airshipsim.linearize`: states ``u_a .. r, N, E, D, phi, theta, psi``, inputs
@@ -12,13 +13,16 @@ with the position error turned into the reference heading's frame (the linearisa
 """
 
 import math
+from typing import NamedTuple
 
 import control
 import numpy as np
 
 from airshipsim.analysis.linearize import linearize
 from airshipsim.analysis.trim import trim
+from airshipsim.jit import entry
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
+from airshipsim.sim.stepper import CompiledLaw
 
 
 def schedule(airship, gains):
@@ -35,37 +39,48 @@ def schedule(airship, gains):
     return np.array(gains.airspeeds, dtype=float), np.array(K), np.array(f_trim)
 
 
-class LQRLaw:
-    """One flight's LQR on a precomputed schedule (see :func:`schedule`)."""
+class LQRParams(NamedTuple):
+    """A schedule (:func:`schedule`) and the law's scratch."""
 
-    __name__ = "lqr"
-
-    def __init__(self, airspeeds, K, f_trim):
-        self.airspeeds, self.K, self.f_trim = airspeeds, K, f_trim
-        self.S = np.empty((3, 3))
-        self.dx = np.empty(12)
-
-    def __call__(self, t, m):
-        S, dx = self.S, self.dx
-        earth_to_body(m.eta_hat[3:7], S)
-        air_ref = m.eta_d_dot[:3] - m.wind_hat
-        i = int(np.argmin(np.abs(self.airspeeds - math.hypot(air_ref[0], air_ref[1]))))
-        psi_d = 2.0 * math.atan2(m.eta_d[6], m.eta_d[3])
-        c, s = math.cos(psi_d), math.sin(psi_d)
-        e = m.eta_hat[:3] - m.eta_d[:3]
-        phi, theta, psi = euler_from_quaternion(m.eta_hat[3:7])
-        dx[0:3] = m.x_hat[:3] - S @ air_ref
-        dx[3:6] = m.x_hat[3:6]
-        dx[6:9] = (c * e[0] + s * e[1], -s * e[0] + c * e[1], e[2])
-        dx[9:12] = (phi, theta, (psi - psi_d + math.pi) % (2.0 * math.pi) - math.pi)
-        return self.f_trim[i] - self.K[i] @ dx
+    airspeeds: np.ndarray  # (n,) m/s
+    K: np.ndarray  # (n, 6, 12)
+    f_trim: np.ndarray  # (n, 6) N, N m
+    S: np.ndarray  # (3, 3)
+    dx: np.ndarray  # (12,) the state's deviation from the trim
+    out: np.ndarray  # (6,) the wrench
 
 
-def law(scenario) -> LQRLaw:
+@entry
+def lqr_wrench(t, m, p):
+    """The scheduled LQR's wrench (6,: N, N m) for the measurement ``m``."""
+    S, dx, out = p.S, p.dx, p.out
+    earth_to_body(m.eta_hat[3:7], S)
+    a0, a1, a2 = m.eta_d_dot[0] - m.wind_hat[0], m.eta_d_dot[1] - m.wind_hat[1], m.eta_d_dot[2] - m.wind_hat[2]
+    i = np.argmin(np.abs(p.airspeeds - math.hypot(a0, a1)))
+    psi_d = 2.0 * math.atan2(m.eta_d[6], m.eta_d[3])
+    c, s = math.cos(psi_d), math.sin(psi_d)
+    e0, e1, e2 = m.eta_hat[0] - m.eta_d[0], m.eta_hat[1] - m.eta_d[1], m.eta_hat[2] - m.eta_d[2]
+    phi, theta, psi = euler_from_quaternion(m.eta_hat[3:7])
+    for j in range(3):
+        dx[j] = m.x_hat[j] - (S[j, 0] * a0 + S[j, 1] * a1 + S[j, 2] * a2)
+        dx[3 + j] = m.x_hat[3 + j]
+    dx[6], dx[7], dx[8] = c * e0 + s * e1, -s * e0 + c * e1, e2
+    dx[9], dx[10], dx[11] = phi, theta, (psi - psi_d + math.pi) % (2.0 * math.pi) - math.pi
+    for row in range(6):
+        acc = 0.0
+        for j in range(12):
+            acc += p.K[i, row, j] * dx[j]
+        out[row] = p.f_trim[i, row] - acc
+    return out
+
+
+def law(scenario) -> CompiledLaw:
     """The registry's factory: an LQR scheduled for the scenario's airship as the law's model
     believes it (``controller.model_error``) and ``[controller.lqr]``."""
     from airshipsim.model.airship import load_airship
     from airshipsim.sim.simulate import law_model
 
     airship = load_airship(scenario.airship, scenario.airship_changes)
-    return LQRLaw(*schedule(airship.with_params(law_model(airship, scenario)), scenario.controller.lqr))
+    airspeeds, K, f_trim = schedule(airship.with_params(law_model(airship, scenario)), scenario.controller.lqr)
+    return CompiledLaw(lqr_wrench, LQRParams(airspeeds, np.ascontiguousarray(K), np.ascontiguousarray(f_trim),
+                                             np.empty((3, 3)), np.empty(12), np.empty(6)), "lqr")

@@ -1,5 +1,6 @@
 """Cascaded PID baseline: position to velocity to force, attitude PD (the structure ArduPilot's
-Blimp firmware flies), through the law contract ``law(t, m)`` of :mod:`airshipsim.sim.stepper`.
+Blimp firmware flies), through the compiled law contract ``function(t, m, params)`` of
+:class:`airshipsim.sim.stepper.CompiledLaw` (it flies inside the compiled loop).
 
     v_cmd = v_d - K_p (p - p_d)                  (NED; clipped at max_speed, max_climb)
     F     = S [ -K_v (v_g - v_cmd) - K_i int (v_g - v_cmd) dt ]     (body axes; v_g = S' v_a + w_hat)
@@ -10,46 +11,74 @@ are the scenario's ``[controller.pid]`` table.
 """
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
+from airshipsim.jit import entry, kernel
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
+from airshipsim.sim.stepper import CompiledLaw
 
 
-class PIDLaw:
-    """One flight's PID (it keeps the velocity integral); ``gains`` a ``PIDGains``, ``dt`` in s."""
+class PIDParams(NamedTuple):
+    """The gains (``PIDGains``), the step ``dt`` (s), the integral's state and scratch."""
 
-    __name__ = "pid"
-
-    def __init__(self, gains, dt: float):
-        self.g, self.dt = gains, dt
-        self.integral = np.zeros(3)
-        self.S = np.empty((3, 3))
-        self.limit = gains.integral_limit / gains.velocity_integral if gains.velocity_integral > 0 else 0.0
-
-    def velocity_command(self, m) -> np.ndarray:
-        """Reference velocity plus the position loop, clipped horizontally and vertically (m/s)."""
-        g = self.g
-        v = m.eta_d_dot[:3] - g.position_gain * (m.eta_hat[:3] - m.eta_d[:3])
-        horizontal = math.hypot(v[0], v[1])
-        if horizontal > g.max_speed:
-            v[:2] *= g.max_speed / horizontal
-        v[2] = min(max(v[2], -g.max_climb), g.max_climb)
-        return v
-
-    def __call__(self, t, m):
-        g, S = self.g, self.S
-        earth_to_body(m.eta_hat[3:7], S)
-        error = S.T @ m.x_hat[:3] + m.wind_hat - self.velocity_command(m)
-        self.integral = np.clip(self.integral + error * self.dt, -self.limit, self.limit)
-        force = S @ (-g.velocity_gain * error - g.velocity_integral * self.integral)
-        phi, theta, psi = euler_from_quaternion(m.eta_hat[3:7])
-        yaw_error = (psi - 2.0 * math.atan2(m.eta_d[6], m.eta_d[3]) + math.pi) % (2.0 * math.pi) - math.pi
-        angles = np.array([phi, theta, yaw_error])
-        moment = -np.asarray(g.attitude_gain) * angles - np.asarray(g.rate_gain) * m.x_hat[3:6]
-        return np.concatenate([force, moment])
+    position_gain: float  # 1/s
+    max_speed: float  # m/s
+    max_climb: float  # m/s
+    velocity_gain: float  # N s/m
+    velocity_integral: float  # N/m
+    limit: float  # m: bound of the velocity-error integral (integral_limit / velocity_integral)
+    dt: float
+    attitude_gain: np.ndarray  # (3,) N m/rad
+    rate_gain: np.ndarray  # (3,) N m s/rad
+    integral: np.ndarray  # (3,) the integral of the velocity error (m), NED: the state
+    S: np.ndarray  # (3, 3)
+    v: np.ndarray  # (3,) velocity command, then error
+    out: np.ndarray  # (6,) the wrench
 
 
-def law(scenario) -> PIDLaw:
+def pid_params(gains, dt: float) -> PIDParams:
+    """One flight's PID (a zero integral) with ``gains`` (``PIDGains``) at step ``dt`` (s)."""
+    limit = gains.integral_limit / gains.velocity_integral if gains.velocity_integral > 0 else 0.0
+    return PIDParams(gains.position_gain, gains.max_speed, gains.max_climb, gains.velocity_gain,
+                     gains.velocity_integral, limit, dt, np.array(gains.attitude_gain, dtype=float),
+                     np.array(gains.rate_gain, dtype=float), np.zeros(3), np.empty((3, 3)), np.empty(3), np.empty(6))
+
+
+@kernel
+def velocity_command(m, p, v):
+    """Reference velocity plus the position loop, clipped horizontally and vertically (m/s), into ``v``."""
+    for i in range(3):
+        v[i] = m.eta_d_dot[i] - p.position_gain * (m.eta_hat[i] - m.eta_d[i])
+    horizontal = math.hypot(v[0], v[1])
+    if horizontal > p.max_speed:
+        v[0] *= p.max_speed / horizontal
+        v[1] *= p.max_speed / horizontal
+    v[2] = min(max(v[2], -p.max_climb), p.max_climb)
+
+
+@entry
+def pid_wrench(t, m, p):
+    """The PID's wrench (6,: N, N m) for the measurement ``m``; advances the integral."""
+    S, v, out = p.S, p.v, p.out
+    earth_to_body(m.eta_hat[3:7], S)
+    velocity_command(m, p, v)
+    for i in range(3):  # the velocity error v_g - v_cmd, v_g = S' v_a + w_hat
+        v[i] = S[0, i] * m.x_hat[0] + S[1, i] * m.x_hat[1] + S[2, i] * m.x_hat[2] + m.wind_hat[i] - v[i]
+        p.integral[i] = min(max(p.integral[i] + v[i] * p.dt, -p.limit), p.limit)
+    for i in range(3):
+        out[i] = 0.0
+        for j in range(3):
+            out[i] += S[i, j] * (-p.velocity_gain * v[j] - p.velocity_integral * p.integral[j])
+    phi, theta, psi = euler_from_quaternion(m.eta_hat[3:7])
+    yaw_error = (psi - 2.0 * math.atan2(m.eta_d[6], m.eta_d[3]) + math.pi) % (2.0 * math.pi) - math.pi
+    out[3] = -p.attitude_gain[0] * phi - p.rate_gain[0] * m.x_hat[3]
+    out[4] = -p.attitude_gain[1] * theta - p.rate_gain[1] * m.x_hat[4]
+    out[5] = -p.attitude_gain[2] * yaw_error - p.rate_gain[2] * m.x_hat[5]
+    return out
+
+
+def law(scenario) -> CompiledLaw:
     """The registry's factory: a PID with the scenario's ``[controller.pid]`` gains."""
-    return PIDLaw(scenario.controller.pid, scenario.simulation.dt)
+    return CompiledLaw(pid_wrench, pid_params(scenario.controller.pid, scenario.simulation.dt), "pid")

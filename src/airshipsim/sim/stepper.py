@@ -16,7 +16,9 @@ reference are the scenario's.  A law from outside is sampled: each wrench is hel
 from typing import NamedTuple
 
 import numba
+from numba.core import types
 from numba.core.registry import CPUDispatcher
+from numba.extending import overload
 import numpy as np
 import xarray as xr
 
@@ -41,6 +43,17 @@ class Measurement(NamedTuple):
     eta_d: np.ndarray  # (7,) reference position and attitude
     eta_d_dot: np.ndarray  # (7,)
     eta_d_ddot: np.ndarray  # (7,)
+
+
+class CompiledLaw(NamedTuple):
+    """A Numba-compiled law with parameters, flown inside the compiled loop like a compiled
+    ``law(t, m)``: ``function(t, m, params)`` returns the wrench (6,) and may keep its state in
+    ``params``' arrays (an integrator, say).  One compiled ``function`` serves every ``params`` of
+    the same types: gains designed per run (the LQR baseline's) cost no compilation."""
+
+    function: object  # a numba.njit function
+    params: tuple  # a named tuple of numbers and arrays
+    name: str  # the result's controller attribute
 
 
 class Simulator:
@@ -133,9 +146,10 @@ def _compiled(dispatcher, args):
 
 
 def fly_law(scenario: Scenario, law) -> xr.Dataset:
-    """Fly ``law(t, m)`` returning the 6 wrench values: a Numba function inside the compiled loop
-    (:func:`fly_compiled_law`), any other callable through the step API, one call per period."""
-    if isinstance(law, CPUDispatcher):
+    """Fly ``law(t, m)`` returning the 6 wrench values: a Numba function (or a :class:`CompiledLaw`)
+    inside the compiled loop (:func:`fly_compiled_law`), any other callable through the step API,
+    one call per period."""
+    if isinstance(law, (CPUDispatcher, CompiledLaw)):
         return fly_compiled_law(scenario, law)
     sim = Simulator(scenario, label=getattr(law, "__name__", "user"))
     m = sim.reset()
@@ -146,25 +160,38 @@ def fly_law(scenario: Scenario, law) -> xr.Dataset:
 
 
 def fly_compiled_law(scenario: Scenario, law) -> xr.Dataset:
-    """Fly a Numba-compiled ``law(t, m)`` with no Python per step: the loop of the step API
-    (observe, the law, advance) compiled around it (compiled once per law and process)."""
-    sim = Simulator(scenario, label=law.__name__)
+    """Fly a Numba-compiled ``law(t, m)`` or a :class:`CompiledLaw` with no Python per step: the
+    loop of the step API (observe, the law, advance) compiled around it (once per law and process)."""
+    function, params, name = (law if isinstance(law, CompiledLaw) else (law, None, law.__name__))
+    sim = Simulator(scenario, label=name)
     sim.reset()
-    done, code = _fly_with_law(law, sim.loop.spec, sim.X, sim.heading, sim.loop.t)
+    done, code = _fly_with_law(function, params, sim.loop.spec, sim.X, sim.heading, sim.loop.t)
     if code == 2:
-        raise ValueError(f"the law {law.__name__} returned a wrench that is not finite at t = {sim.loop.t[done]:.2f} s")
+        raise ValueError(f"the law {name} returned a wrench that is not finite at t = {sim.loop.t[done]:.2f} s")
     sim.k, sim.status = (done + 1, DIVERGED) if code == 1 else (done, COMPLETED)
     return sim.result()
 
 
+def _call(law, t, m, params):
+    """``law(t, m)``, or ``law(t, m, params)`` when there are parameters (chosen when compiled)."""
+    return law(t, m) if params is None else law(t, m, params)
+
+
+@overload(_call)
+def _call_compiled(law, t, m, params):
+    if isinstance(params, (types.NoneType, types.Omitted)):
+        return lambda law, t, m, params: law(t, m)
+    return lambda law, t, m, params: law(t, m, params)
+
+
 @numba.njit  # not cached: the cache's index would name the user's module, unimportable in another program
-def _fly_with_law(law, s, X, heading, t):
-    """Steps 0..n with ``law``'s wrench (the step API's step, :func:`cl.outside_step`, inlined: no call
-    per step beyond the law's); returns the last step and its code."""
+def _fly_with_law(law, params, s, X, heading, t):
+    """Steps 0..n with the wrench of ``law(t, m)`` (or ``law(t, m, params)``), then the step API's
+    step (:func:`cl.step_outside`); returns the last step and its code."""
     bus = s.bus
     for k in range(s.n + 1):
-        f = law(t[k], Measurement(t[k], bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot,
-                                  bus.eta_d_ddot))
+        f = _call(law, t[k], Measurement(t[k], bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot,
+                                         bus.eta_d_ddot), params)
         for i in range(6):
             bus.f_cmd[i] = f[i]
         heading, code = cl.step_outside(s, X, k, heading)
