@@ -4,8 +4,8 @@
 
 Prints microseconds per step of: the compiled closed loop (the paper's law inside), the step API
 with a constant wrench (the loop's own cost from Python), the tutorial's PD compiled with Numba
-(run inside the compiled loop) and the same PD in Python, through ``airshipsim.simulate(...,
-controller=law)``; and the ratios to the compiled loop.  Targets: the step API at most 20 us per
+(run inside the compiled loop), the PID baseline (a ``CompiledLaw``) and the same PD in Python,
+through ``airshipsim.simulate(..., controller=law)``; and the ratios to the compiled loop.  Targets: the step API at most 20 us per
 step; a compiled user law within 10 % of the built-in one.
 """
 
@@ -63,6 +63,8 @@ def main():
     airshipsim.simulate(scenario, controller=hover)
     contract = per_step(lambda: airshipsim.simulate(scenario, controller=hover), steps)
     flight = per_step(lambda: airshipsim.simulate(scenario, controller="bsmc"), steps)
+    airshipsim.simulate(scenario, controller="pid")  # compile its loop
+    baseline = per_step(lambda: airshipsim.simulate(scenario, controller="pid"), steps)
     print(f"positioning-actual, {steps} steps, us per step (best of runs)")
     print(f"compiled loop, paper's law   {compiled:7.2f}")
     print(f"step API, constant wrench    {stepped:7.2f}  ({stepped / compiled:5.1f} x compiled; target <= 20 us)")
@@ -71,6 +73,7 @@ def main():
           "contract's own cost; target <= 1.10)")
     print(f"compiled user law (PD), run  {user_compiled:7.2f}  ({user_compiled / flight:5.2f} x; the PD allocates "
           "its arrays each step)")
+    print(f"PID baseline (CompiledLaw)   {baseline:7.2f}  ({baseline / flight:5.2f} x the built-in law's run)")
     print(f"Python law (tutorial PD)     {python_law:7.2f}  ({python_law / compiled:5.1f} x compiled)")
 
 

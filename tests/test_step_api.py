@@ -252,3 +252,34 @@ def test_a_numba_law_that_diverges_or_returns_nan_is_reported():
     assert ds.attrs["status"] == "diverged" and "diverged at t = " in ds.attrs["message"]
     with pytest.raises(ValueError, match="not finite at t = 1.01 s"):
         airshipsim.simulate("positioning-actual", controller=nan_after_a_second, simulation__duration=5.0)
+
+
+@numba.njit
+def _gained_pd(t, m, params):
+    """A PD on the position and the yaw whose gains are parameters (a ``CompiledLaw``)."""
+    f = params.out
+    for i in range(3):
+        f[i] = -params.gain * (m.eta_hat[i] - m.eta_d[i]) - 5.0 * params.gain * m.x_hat[i]
+    yaw = 2.0 * math.atan2(m.eta_hat[6], m.eta_hat[3]) - 2.0 * math.atan2(m.eta_d[6], m.eta_d[3])
+    f[3], f[4] = -40.0 * m.x_hat[3], -400.0 * m.x_hat[4]
+    f[5] = -60.0 * ((yaw + math.pi) % (2.0 * math.pi) - math.pi) - 200.0 * m.x_hat[5]
+    return f
+
+
+def test_a_compiled_law_with_parameters_is_a_controller_of_simulate():
+    """``simulate(s, controller=CompiledLaw(function, params, name))`` flies it inside the compiled
+    loop with those parameters; a baseline given so is the baseline named."""
+    from collections import namedtuple
+
+    from airshipsim.baselines import pid
+    from airshipsim.sim.stepper import CompiledLaw
+
+    scenario = load_scenario("positioning-actual", {"simulation.duration": 30.0})
+    Gains = namedtuple("Gains", "gain out")
+    soft, firm = (airshipsim.simulate(scenario, controller=CompiledLaw(_gained_pd, Gains(g, np.zeros(6)), "pd"))
+                  for g in (1.0, 4.0))
+    assert soft.attrs["controller"] == "pd" and soft.attrs["status"] == COMPLETED
+    assert abs(firm.force_cmd.values[0, 0]) > 3.0 * abs(soft.force_cmd.values[0, 0]) > 0.0  # the gain acts
+    given = airshipsim.simulate(scenario, controller=pid.law(scenario))
+    named = airshipsim.simulate(scenario, controller="pid")
+    np.testing.assert_array_equal(given.N.values, named.N.values)

@@ -40,20 +40,21 @@ BASELINES = {  # name -> "module:factory" of a baseline (airshipsim.baselines), 
 def simulate(scenario, controller="bsmc", config: str | None = None, seed: int | None = None,
              **overrides) -> xr.Dataset:
     """Fly a scenario (bundled name, TOML path or :class:`Scenario`) with a controller of the
-    unified framework (``bs``, ``smc``, ``bsmc``, ``bsmc1``) or your own law: a callable
-    ``law(t, m)`` returning the 6 wrench values (N, N m) from the measurement ``m``
-    (:class:`airshipsim.sim.stepper.Measurement`), flown through the step API.
+    unified framework (``bs``, ``smc``, ``bsmc``, ``bsmc1``), a baseline (``pid``, ``lqr``) or your
+    own law: a callable ``law(t, m)`` returning the 6 wrench values (N, N m) from the measurement
+    ``m`` (:class:`airshipsim.sim.stepper.Measurement`), flown through the step API (inside the
+    compiled loop if it is a Numba function), or a :class:`airshipsim.sim.stepper.CompiledLaw`.
 
     ``config`` (``ideal`` or ``actual``) and ``seed`` override the scenario's; further keyword
     overrides use ``__`` for the dots of a key path: ``wind__speed=3.0``.
     """
     scenario = resolve_scenario(scenario, config, seed, overrides)
-    if callable(controller) or controller in BASELINES:
-        from airshipsim.sim.stepper import fly_law
+    if isinstance(controller, str) and controller not in BASELINES:
+        return run(scenario, controller)
+    from airshipsim.sim.stepper import fly_law
 
-        scenario = sampled(scenario)
-        return fly_law(scenario, controller if callable(controller) else baseline(controller, scenario))
-    return run(scenario, controller)
+    scenario = sampled(scenario)
+    return fly_law(scenario, baseline(controller, scenario) if isinstance(controller, str) else controller)
 
 
 def baseline(name: str, scenario: Scenario):
