@@ -290,3 +290,15 @@ def test_the_record_keeps_what_the_law_saw(ideal_runs):
     actual = airshipsim.simulate("positioning-actual", controller="bsmc", simulation__duration=20.0)
     error = actual.eta_hat.sel(eta="N").values - actual.N.values
     assert 0.05 < np.sqrt(np.mean(error**2)) < 1.0  # 0.3 m GPS noise, dead-reckoned between fixes
+
+
+def test_sensor_noise_tables_are_the_generators_normals_scaled():
+    """The compiled draw of a noise table gives ``rng.standard_normal((m, k)) * scale`` value for
+    value, and leaves the generator where NumPy's draw would (the next table follows on)."""
+    from airshipsim.sim.blocks.sensors import noise_table
+
+    scale = np.array([0.3, 0.3, 0.5, 0.1, 0.1, 0.2])
+    compiled, numpy_rng = np.random.default_rng(7), np.random.default_rng(7)
+    for m in (1, 25, 20001):
+        np.testing.assert_array_equal(noise_table(compiled, scale, m), numpy_rng.standard_normal((m, 6)) * scale)
+    assert compiled.standard_normal() == numpy_rng.standard_normal()

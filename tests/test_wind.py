@@ -100,3 +100,25 @@ def test_same_seed_gives_identical_gusts_and_a_floor_for_hover():
     b = turbulence.sample(1000, 0.01, np.random.default_rng(5))
     c = turbulence.sample(1000, 0.01, np.random.default_rng(6))
     assert np.array_equal(a, b) and not np.array_equal(a, c)
+
+
+def test_gusts_drawn_as_they_go_are_those_of_the_white_noise_table():
+    """The forming filters draw their white noise from the generator step by step (compiled); the
+    gusts are those of ``rng.standard_normal((n, m))`` drawn whole and run through the same exact
+    steps, value for value."""
+    dryden = DrydenTurbulence.at_altitude(30.0, sigma=1.0)
+    n, dt, airspeed = 3000, 0.01, np.linspace(2.0, 8.0, 3000)
+    filters = dryden.forming_filters(n, dt, airspeed)
+    gusts = dryden.sample(n, dt, np.random.default_rng(11), mean_from_deg=0.0, filters=filters)
+    rng, expected = np.random.default_rng(11), np.empty((n, 3))
+    for axis, (Ad, Lq, c) in enumerate(filters):
+        m = Ad.shape[1]
+        s = rng.standard_normal(1) if m == 1 else 0.5 * rng.standard_normal(2)
+        white = rng.standard_normal((n, m))
+        for k in range(n):
+            expected[k, axis] = c @ s
+            s = Lq[k] @ white[k] + Ad[k] @ s
+    psi = math.radians(180.0)
+    north = math.cos(psi) * expected[:, 0] - math.sin(psi) * expected[:, 1]
+    np.testing.assert_allclose(gusts[:, 0], north, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(gusts[:, 2], expected[:, 2], rtol=0, atol=1e-12)

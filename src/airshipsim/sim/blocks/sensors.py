@@ -20,7 +20,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from airshipsim.jit import block, kernel
+from airshipsim.jit import block, entry, kernel
 from airshipsim.model.frames import earth_to_body, normalize_quaternion
 from airshipsim.sim.integrate import copy_into
 
@@ -57,11 +57,23 @@ def make_sensors(scenario, kind: str, dt: float, n: int, rng) -> SensorParams:
         z3, z6 = np.zeros((1, 3)), np.zeros((1, 6))
         return SensorParams(TRUE_STATE, 1, 1, z6, z3, z3, z3)
     m = n + 1
-    gps = rng.standard_normal((m, 6)) * np.array([s.gps_position_noise] * 3 + [s.gps_velocity_noise] * 3)
+    gps = noise_table(rng, np.array([s.gps_position_noise] * 3 + [s.gps_velocity_noise] * 3), m)
     return SensorParams(NAVIGATION, int(s.air_data), every(s.gps_rate, dt), gps,
-                        rng.standard_normal((m, 3)) * s.pitot_noise,
-                        rng.standard_normal((m, 3)) * math.radians(s.attitude_noise_deg),
-                        rng.standard_normal((m, 3)) * s.gyro_noise)
+                        noise_table(rng, np.full(3, s.pitot_noise), m),
+                        noise_table(rng, np.full(3, math.radians(s.attitude_noise_deg)), m),
+                        noise_table(rng, np.full(3, s.gyro_noise), m))
+
+
+@entry
+def noise_table(rng, scale, m):
+    """``(m, len(scale))`` noise, column ``j`` of standard deviation ``scale[j]``: the values of
+    ``rng.standard_normal((m, len(scale))) * scale``, drawn compiled from the same stream (Numba's
+    ``Generator`` is NumPy's ziggurat; about half the time of NumPy's own fill here)."""
+    out = np.empty((m, scale.shape[0]))
+    for k in range(m):
+        for j in range(scale.shape[0]):
+            out[k, j] = rng.standard_normal() * scale[j]
+    return out
 
 
 def every(rate_hz: float, dt: float) -> int:
