@@ -156,7 +156,9 @@ def test_the_table_has_one_row_per_run_with_values_status_and_metrics(small_tabl
 
 
 def test_a_run_is_the_simulation_it_names(small_table):
-    """A row's metrics are those of ``simulate`` with the row's values (the rerun command's run)."""
+    """A row's metrics are those of ``simulate`` with the row's values (the rerun command's run),
+    every one value for value: a sweep computes them from the loop's record, without the labelled
+    result the reproduction reads them from."""
     from airshipsim.reproduce.metrics import run_metrics
 
     _, table = small_table
@@ -166,7 +168,10 @@ def test_a_run_is_the_simulation_it_names(small_table):
     ds = airshipsim.simulate("positioning-actual", controller=row.controller, simulation__duration=10.0,
                              simulation__diagnostics=False, **overrides,
                              controller__model_error__cg_offset=[0.0, 0.0, row["controller.model_error.cg_offset.2"]])
-    assert run_metrics(ds, np.asarray(ds.attrs["wrench_limits"]))["rms_distance_m"] == row.rms_distance_m
+    metrics = run_metrics(ds, np.asarray(ds.attrs["wrench_limits"]))
+    assert metrics["rms_distance_m"] > 0
+    for name, value in metrics.items():
+        assert value == row[name] or (np.isnan(value) and np.isnan(row[name])), name
 
 
 def test_the_table_is_the_same_on_two_workers_and_on_a_dask_cluster(small_table, tmp_path):
@@ -295,7 +300,8 @@ def test_keep_series_writes_each_chunks_runs_and_they_match_the_table(tmp_path):
 
 def test_runs_flown_into_one_record_give_the_rows_of_runs_flown_alone():
     """Without kept series a worker flies each run into the record of the one before (same
-    preparation); every row, metrics included, is the one a fresh record gives."""
+    preparation) and reads the metrics from it; every row, metrics included, is the one a fresh
+    record and its labelled result give."""
     from airshipsim.studies.flights import fly_chunk, fly_run
     from airshipsim.studies.spec import Random, SweepSpec
 
@@ -304,6 +310,6 @@ def test_runs_flown_into_one_record_give_the_rows_of_runs_flown_alone():
     base = base_scenario(spec, "test")
     runs = expand(spec)
     chunk = pd.DataFrame(fly_chunk(base, runs))
-    alone = pd.DataFrame([fly_run(base, run, reuse=False)[0] for run in runs])
+    alone = pd.DataFrame([fly_run(base, run, keep=True)[0] for run in runs])
     assert chunk.rms_distance_m.nunique() == 3  # three different flights (seeds)
     pd.testing.assert_frame_equal(chunk, alone)

@@ -141,17 +141,15 @@ def quaternion_from_euler(phi, theta, psi):
 
 
 def euler_angles(q_history):
-    """Vectorised roll, pitch, yaw (rad) of an ``(n, 4)`` array of unit quaternions."""
-    q0, q1, q2, q3 = np.asarray(q_history).T
-    phi = np.arctan2(2 * (q0 * q1 + q2 * q3), 1 - 2 * (q1**2 + q2**2))
-    theta = np.arcsin(np.clip(2 * (q0 * q2 - q3 * q1), -1.0, 1.0))
-    psi = np.arctan2(2 * (q0 * q3 + q1 * q2), 1 - 2 * (q2**2 + q3**2))
-    return phi, theta, psi
-
+    """Roll, pitch, yaw (rad; three ``(n,)`` arrays) of an ``(n, 4)`` array of unit quaternions
+    (:func:`euler_from_quaternion` of each row)."""
+    angles = np.empty((3, len(q_history)))
+    euler_history(np.asarray(q_history, dtype=float), angles)
+    return angles[0], angles[1], angles[2]
 
 
 @kernel
-def earth_to_body_history(q_history, S):
-    """``S(q)`` (:func:`earth_to_body`) of each row of an ``(n, 4)`` array of unit quaternions, into ``S`` (n, 3, 3)."""
+def euler_history(q_history, out):
+    """:func:`euler_from_quaternion` of each row of an ``(n, 4)`` array, into the columns of ``out`` (3, n)."""
     for i in range(q_history.shape[0]):
-        earth_to_body(q_history[i], S[i])
+        out[0, i], out[1, i], out[2, i] = euler_from_quaternion(q_history[i])

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from airshipsim.reproduce.cases import CONTROLLERS, EPSILONS
-from airshipsim.reproduce.metrics import SLIDING_BAND, held_from, horizontal_distance_to_target
+from airshipsim.reproduce.metrics import SLIDING_BAND, flown, held_from, horizontal_distance_to_target
 
 AXES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 APPROACH_SHARE = 0.25  # claim 15: Fy at its limit for at least this share of the approach
@@ -316,7 +316,7 @@ def _c19(runs, m):
     for c in CONTROLLERS:
         ds = runs[f"windshift-{c}"]
         t = ds.time.values
-        d[c] = float(np.mean(horizontal_distance_to_target(ds)[t >= t[-1] - FINAL_WINDOW_S]))
+        d[c] = float(np.mean(horizontal_distance_to_target(flown(ds))[t >= t[-1] - FINAL_WINDOW_S]))
     return d, {c: 3.5 - v for c, v in d.items()}
 
 
@@ -327,7 +327,7 @@ def _c20(runs, m):
     d = {}
     for c in CONTROLLERS:
         ds = runs[f"windshift-{c}"]
-        d[c] = float(horizontal_distance_to_target(ds)[ds.time.values >= _shift_time(ds)].max())
+        d[c] = float(horizontal_distance_to_target(flown(ds))[ds.time.values >= _shift_time(ds)].max())
     return d, {"smc_largest": d["smc"] - _others_max(d, "smc")}
 
 

@@ -1,8 +1,14 @@
-"""Metrics of one run, computed from its dataset (one row of ``metrics.csv``)."""
+"""Metrics of one run (one row of ``metrics.csv`` and of a sweep's table), computed from what the
+metrics read of its flight (:class:`Flown`): taken from a labelled result (:func:`flown`) or
+straight from the compiled loop's record (:func:`flown_from_record`, a sweep's run: no labelled
+result is built), the same values either way."""
 
 import math
+from typing import NamedTuple
 
 import numpy as np
+
+from airshipsim.sim.result import airspeed, ground_velocities, reader_attributes
 
 AXES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 POSITION_AXES = ("N", "E", "D")
@@ -10,15 +16,54 @@ OVERSHOOT_THRESHOLD = 0.05  # m: beyond the target by more than this counts as o
 SLIDING_BAND = 0.01  # m/s: |sigma_N| below this is "on the sliding surface"
 
 
-def _positioning_target(ds):
-    """``(target NED, radius)`` of a positioning run (the result's attributes), else ``(None, None)``."""
-    if ds.attrs["mission_kind"] != "positioning":
+class Flown(NamedTuple):
+    """What the metrics read of a flight, over its time (docs/results.md names the variables)."""
+
+    t: np.ndarray  # (k,) s
+    position: tuple  # N, E, D (m), three (k,) arrays
+    position_ref: tuple  # N_ref, E_ref, D_ref (m)
+    v_ground: np.ndarray  # (k, 3) NED, m/s
+    v_ref: np.ndarray  # (k, 3) NED, m/s
+    force: np.ndarray  # (k, 6) acting wrench, N and N m
+    force_cmd: np.ndarray  # (k, 6) the law's wrench
+    sigma_N: np.ndarray  # (k,) sliding variable, N component (m/s)
+    z1_N: np.ndarray  # (k,) backstepping error, N component (m)
+    airspeed: np.ndarray  # (k,) m/s
+    mission_kind: str
+    target_ned: list  # m (the result's attribute)
+    radius: float  # m
+    wrench_limits: np.ndarray  # (6,) the airship's, N and N m
+
+
+def flown(ds) -> Flown:
+    """What the metrics read of a labelled result."""
+    return Flown(ds.time.values, tuple(ds[a].values for a in POSITION_AXES),
+                 tuple(ds[f"{a}_ref"].values for a in POSITION_AXES), ds.v_ground.values, ds.v_ref.values,
+                 ds.force.values, ds.force_cmd.values, ds.sigma.sel(eta="N").values, ds.z1.sel(eta="N").values,
+                 ds.airspeed.values, ds.attrs["mission_kind"], ds.attrs["target_ned"], float(ds.attrs["radius"]),
+                 np.asarray(ds.attrs["wrench_limits"], dtype=float))
+
+
+def flown_from_record(scenario, airship, t, wind, rec, k) -> Flown:
+    """What the metrics read of the first ``k`` rows of a compiled loop's record ``rec`` flown in
+    ``wind`` (k, 3, NED) at times ``t`` (s): the values :func:`flown` reads of its labelled result."""
+    X = rec.X[:k]
+    attrs = reader_attributes(scenario)
+    return Flown(t[:k], tuple(X[:, 6 + i] for i in range(3)), tuple(rec.eta_ref[:k, i] for i in range(3)),
+                 ground_velocities(X, wind[:k])[1], rec.v_ref[:k], rec.f[:k], rec.f_cmd[:k], rec.sigma[:k, 0],
+                 rec.z1[:k, 0], airspeed(X), attrs["mission_kind"],
+                 attrs["target_ned"], float(attrs["radius"]), airship.params.wrench_max)
+
+
+def _positioning_target(run: Flown):
+    """``(target NED, radius)`` of a positioning run, else ``(None, None)``."""
+    if run.mission_kind != "positioning":
         return None, None
-    return np.asarray(ds.attrs["target_ned"], dtype=float), float(ds.attrs["radius"])
+    return np.asarray(run.target_ned, dtype=float), run.radius
 
 
-def distance_to_reference(ds):
-    return np.sqrt(sum((ds[a].values - ds[f"{a}_ref"].values) ** 2 for a in POSITION_AXES))
+def distance_to_reference(run: Flown):
+    return np.sqrt(sum((x - x_ref) ** 2 for x, x_ref in zip(run.position, run.position_ref)))
 
 
 def distance_to_path(ds):
@@ -31,9 +76,9 @@ def distance_to_path(ds):
     return distance
 
 
-def horizontal_distance_to_target(ds):
-    target, _ = _positioning_target(ds)
-    return np.hypot(ds.N.values - target[0], ds.E.values - target[1])
+def horizontal_distance_to_target(run: Flown):
+    target, _ = _positioning_target(run)
+    return np.hypot(run.position[0] - target[0], run.position[1] - target[1])
 
 
 def held_from(values, band):
@@ -59,50 +104,50 @@ def overshoot(t, error):
     return float(max(beyond.max(), 0.0)), float(np.sum(beyond > OVERSHOOT_THRESHOLD) * dt)
 
 
-def chattering_index(ds, limits):
+def chattering_index(force_cmd, limits):
     """Roughness of the commanded wrench: the mean over steps and axes of its second difference
     ``|f[k+1] - 2 f[k] + f[k-1]|``, relative to the axis limit.  A smooth command, however large
     its transients, scores about ``dt^2 |f''|`` (near 0); switching from step to step scores
     the size of the switch."""
-    f = ds.force_cmd.values
-    return float(np.mean(np.abs(np.diff(f, n=2, axis=0)) / limits))
+    return float(np.mean(np.abs(np.diff(force_cmd, n=2, axis=0)) / limits))
 
 
 def run_metrics(ds, limits) -> dict:
-    """Every metric of ``metrics.csv`` for one run."""
-    t = ds.time.values
+    """Every metric of ``metrics.csv`` for one run: its labelled result ``ds`` or :class:`Flown`."""
+    run = ds if isinstance(ds, Flown) else flown(ds)
+    t = run.t
     dt = t[1] - t[0]
-    d = distance_to_reference(ds)
+    d = distance_to_reference(run)
     row = {"rms_distance_m": float(np.sqrt(np.mean(d**2))), "max_distance_m": float(d.max()),
            "final_distance_m": float(d[-1])}
-    target, radius = _positioning_target(ds)
-    reference_end = np.array([ds[f"{a}_ref"].values[-1] for a in POSITION_AXES])
+    target, radius = _positioning_target(run)
+    reference_end = np.array([x_ref[-1] for x_ref in run.position_ref])
     goal = target if target is not None else reference_end
-    for axis, g in zip(POSITION_AXES, goal):
-        o, o_t = overshoot(t, ds[axis].values - g) if target is not None else (math.nan, math.nan)
+    for axis, x, g in zip(POSITION_AXES, run.position, goal):
+        o, o_t = overshoot(t, x - g) if target is not None else (math.nan, math.nan)
         row[f"overshoot_{axis}_m"], row[f"overshoot_{axis}_s"] = o, o_t
     if target is not None:
-        h = horizontal_distance_to_target(ds)
+        h = horizontal_distance_to_target(run)
         to_circle = np.maximum(h - radius, 0.0)  # the virtual circle is the target
-        row["rise_time_s"] = rise_time(t, np.hypot(to_circle, ds.D.values - target[2]))
+        row["rise_time_s"] = rise_time(t, np.hypot(to_circle, run.position[2] - target[2]))
         inside = held_from(to_circle, 0.1)
         row["settling_time_s"] = float(t[inside]) if inside < len(t) else math.nan
     else:
         row["rise_time_s"] = row["settling_time_s"] = math.nan
     tail = t >= 0.8 * t[-1]
-    row["steady_altitude_error_m"] = float(np.mean(-(ds.D.values - ds.D_ref.values)[tail]))
-    v_error = ds.v_ground.values - ds.v_ref.values
+    row["steady_altitude_error_m"] = float(np.mean(-(run.position[2] - run.position_ref[2])[tail]))
+    v_error = run.v_ground - run.v_ref
     row["rms_velocity_error_m_s"] = float(np.sqrt(np.mean(np.sum(v_error**2, axis=1))))
-    force = ds.force.values
+    force = run.force
     for i, axis in enumerate(AXES):
         row[f"effort_{axis}"] = float(np.sum(np.abs(force[:, i])) * dt)
     row["effort_over_limits_s"] = float(np.sum(np.abs(force) / limits) * dt)
     for i, axis in enumerate(AXES):
         row[f"saturated_{axis}_s"] = float(np.sum(np.abs(force[:, i]) >= 0.999 * limits[i]) * dt)
-    row["chattering_index"] = chattering_index(ds, limits)
-    reach = held_from(ds.sigma.sel(eta="N").values, SLIDING_BAND)
+    row["chattering_index"] = chattering_index(run.force_cmd, limits)
+    reach = held_from(run.sigma_N, SLIDING_BAND)
     row["sliding_reached_s"] = float(t[reach]) if reach < len(t) else math.nan
-    row["distance_at_sliding_m"] = float(np.abs(ds.z1.sel(eta="N").values[reach])) if reach < len(t) else math.nan
-    row["max_airspeed_m_s"] = float(ds.airspeed.max())
-    row["min_airspeed_m_s"] = float(ds.airspeed.min())
+    row["distance_at_sliding_m"] = float(np.abs(run.z1_N[reach])) if reach < len(t) else math.nan
+    row["max_airspeed_m_s"] = float(run.airspeed.max())
+    row["min_airspeed_m_s"] = float(run.airspeed.min())
     return row

@@ -7,7 +7,8 @@ import numpy as np
 import xarray as xr
 
 from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES
-from airshipsim.model.frames import earth_to_body_history, euler_angles
+from airshipsim.jit import kernel
+from airshipsim.model.frames import earth_to_body, euler_angles
 from airshipsim.model.inputs import MODES
 from airshipsim.sim.record import RESULT_VARIABLES
 from airshipsim.sim.scenario import scenario_toml
@@ -16,9 +17,14 @@ from airshipsim.version import __version__
 ETA_NAMES = ("N", "E", "D", "q0", "q1", "q2", "q3")
 
 
+def airspeed(X):
+    """True airspeed ``V_t = |v_a|`` (m/s) of each state row of ``X`` (k, 13)."""
+    return np.sqrt(X[:, 0] ** 2 + X[:, 1] ** 2 + X[:, 2] ** 2)
+
+
 def _air_data(X):
     u, v, w = X[:, 0], X[:, 1], X[:, 2]
-    V_t = np.sqrt(u**2 + v**2 + w**2)
+    V_t = airspeed(X)
     return V_t, np.arctan2(w, u), np.arcsin(np.divide(v, V_t, out=np.zeros_like(v), where=V_t > 0))
 
 
@@ -28,6 +34,11 @@ class ExitStatus(str, Enum):
     COMPLETED = "completed"  # the scenario's duration was flown
     DIVERGED = "diverged"  # the state left the plant's validity (message: time, variable, value)
     STOPPED = "stopped"  # a step-API caller stopped before the end
+
+
+def exit_status(message: str) -> ExitStatus:
+    """The status of a flight of the closed loop that ended with ``message``."""
+    return ExitStatus.COMPLETED if message == "completed" else ExitStatus.DIVERGED
 
 
 def labelled_result(scenario, controller, airship, t, wind, rec, done, mode, message,
@@ -44,7 +55,7 @@ def labelled_result(scenario, controller, airship, t, wind, rec, done, mode, mes
     attrs = {"controller": controller, "config": scenario.config, "seed": scenario.simulation.seed,
              "airshipsim_version": __version__, "scenario": scenario_toml(scenario),
              "scenario_name": scenario.name,
-             "status": (status or (ExitStatus.COMPLETED if message == "completed" else ExitStatus.DIVERGED)).value,
+             "status": (status or exit_status(message)).value,
              "message": message, "airship": airship.name, "wrench_limits": [float(v) for v in airship.params.wrench_max],
              **reader_attributes(scenario)}
     return xr.Dataset(data, coords=coords, attrs=attrs)
@@ -56,20 +67,34 @@ def result_values(rec, k, wind) -> dict:
     velocity, air data; named apart from the record's fields)."""
     values = {name: getattr(rec, name)[:k] for name in rec._fields}
     X = values["X"]
-    S = np.empty((k, 3, 3))
-    earth_to_body_history(np.ascontiguousarray(X[:, 9:13]), S)
-    ground_body = X[:, 0:3] + np.einsum("kij,kj->ki", S, wind)
+    ground_body, values["v_ground"] = ground_velocities(X, wind)
     values["phi"], values["theta"], values["psi"] = euler_angles(X[:, 9:13])
     values.update(zip(("u_ground", "v_ground_body", "w_ground"), ground_body.T))
     values.update(zip(("p", "q", "r", "N", "E", "D"), X[:, 3:9].T))
     values["airspeed"], values["alpha"], values["beta"] = _air_data(X)
     values.update(zip(("N_ref", "E_ref", "D_ref"), values["eta_ref"][:, 0:3].T))
     values["psi_ref"] = euler_angles(values["eta_ref"][:, 3:7])[2]
-    values["v_ground"] = np.einsum("kji,kj->ki", S, ground_body)
     values["wind"] = wind
     values["pitot_innovation"], values["innovation_var"] = values["innovation"][:, 0], values["innovation"][:, 1]
     return values
 
+
+def ground_velocities(X, wind):
+    """Ground velocity in body axes ``v_a + S w`` and in NED ``S^T (v_a + S w)`` (m/s, two
+    ``(k, 3)`` arrays) of the states ``X`` (k, 13) in the winds ``wind`` (k, 3, NED)."""
+    body, ned = np.empty((len(X), 3)), np.empty((len(X), 3))
+    _ground_velocities(np.ascontiguousarray(X), np.ascontiguousarray(wind), np.empty((3, 3)), body, ned)
+    return body, ned
+
+
+@kernel
+def _ground_velocities(X, wind, S, body, ned):
+    for k in range(X.shape[0]):
+        earth_to_body(X[k, 9:13], S)
+        for i in range(3):
+            body[k, i] = X[k, i] + (S[i, 0] * wind[k, 0] + S[i, 1] * wind[k, 1] + S[i, 2] * wind[k, 2])
+        for i in range(3):
+            ned[k, i] = S[0, i] * body[k, 0] + S[1, i] * body[k, 1] + S[2, i] * body[k, 2]
 
 
 def reader_attributes(scenario) -> dict:

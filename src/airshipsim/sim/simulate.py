@@ -240,12 +240,19 @@ def run(scenario: Scenario, controller: str) -> xr.Dataset:
 
 def fly_loop(loop: Loop) -> xr.Dataset:
     """Fly a drawn loop and label the result."""
-    scenario, controller = loop.scenario, loop.controller
     done = loop.fly()
-    n = len(loop.t) - 1
-    message = "completed" if done == n else divergence_message(loop.t[done], loop.record.X[done])
-    return labelled_result(scenario, controller, loop.airship, loop.t[: done + 1], loop.wind[: done + 1, 0:3],
-                           loop.record, done, loop.mode, message)
+    return label(loop, done, flight_message(loop, done))
+
+
+def flight_message(loop: Loop, done: int) -> str:
+    """``completed``, or where and how the flight of ``loop`` that completed ``done`` steps diverged."""
+    return "completed" if done == len(loop.t) - 1 else divergence_message(loop.t[done], loop.record.X[done])
+
+
+def label(loop: Loop, done: int, message: str) -> xr.Dataset:
+    """The labelled result of the first ``done`` steps of ``loop``'s flight."""
+    return labelled_result(loop.scenario, loop.controller, loop.airship, loop.t[: done + 1],
+                           loop.wind[: done + 1, 0:3], loop.record, done, loop.mode, message)
 
 
 MAX_MEMORY_BYTES = 2 * 1024**3  # the arrays of one run (records, wind, noise, references)

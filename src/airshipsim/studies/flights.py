@@ -9,13 +9,13 @@ import json
 from importlib import import_module
 from pathlib import Path
 
-import numpy as np
 
 from airshipsim.control.framework import VARIANTS
-from airshipsim.reproduce.metrics import run_metrics
+from airshipsim.reproduce.metrics import flown, flown_from_record, run_metrics
 from airshipsim.sim.files import compressed
 from airshipsim.sim.scenario import Scenario
-from airshipsim.sim.simulate import draw, fly_loop, prepare, simulate, stack_members
+from airshipsim.sim.result import exit_status
+from airshipsim.sim.simulate import draw, flight_message, label, prepare, simulate, stack_members
 from airshipsim.studies.spec import Run, run_scenario
 from airshipsim.studies.store import write_durably
 
@@ -45,34 +45,46 @@ def user_law(reference: str):
         raise ValueError(f"controller {reference!r}: cannot import it ({exc})") from None
 
 
-def fly(scenario: Scenario, controller: str, reuse: bool = False):
-    """The result of one flight: the framework's laws from a prepared loop kept per worker (what
-    no seed changes is built once), the baselines and user laws through ``simulate``.  With
-    ``reuse`` the flight goes into the record of the last one of the same preparation, so the
-    result before it must no longer be needed (the sweep keeps only its metrics)."""
+def fly(scenario: Scenario, controller: str, keep: bool = True):
+    """One flight: what its metrics read (:class:`~airshipsim.reproduce.metrics.Flown`), its
+    status and message, and with ``keep`` its labelled result (else None).  The framework's laws
+    fly from a prepared loop kept per worker (what no seed changes is built once); without
+    ``keep`` into the record of the last flight of the same preparation, and the metrics read the
+    record itself (no labelled result is built).  The baselines and user laws go through ``simulate``."""
     if controller not in VARIANTS:
-        law = controller if ":" not in controller else user_law(controller)
-        return simulate(scenario, controller=law)
+        result = simulate(scenario, controller=controller if ":" not in controller else user_law(controller))
+        return flown(result), result.attrs["status"], result.attrs["message"], result
+    kept = _prepared(scenario, controller)  # the preparation and the record of its last flight
+    loop = draw(kept[0], scenario.simulation.seed, None if keep else kept[1])
+    kept[1] = loop.record
+    done = loop.fly()
+    message = flight_message(loop, done)
+    if keep:
+        result = label(loop, done, message)
+        return flown(result), result.attrs["status"], message, result
+    run = flown_from_record(loop.scenario, loop.airship, loop.t, loop.wind[:, 0:3], loop.record, done + 1)
+    return run, exit_status(message).value, message, None
+
+
+def _prepared(scenario: Scenario, controller: str) -> list:
+    """``[Prepared, record of its last flight]`` of ``scenario`` without its seed, kept per worker."""
     unseeded = scenario.model_copy(update={"simulation": scenario.simulation.model_copy(update={"seed": 0})})
     key = (controller, unseeded.model_dump_json())
     if key not in _PREPARED:
         if len(_PREPARED) >= _PREPARED_KEPT:
             _PREPARED.pop(next(iter(_PREPARED)))
         _PREPARED[key] = [prepare(scenario, controller), None]
-    kept = _PREPARED[key]  # the preparation and the record of its last flight
-    loop = draw(kept[0], scenario.simulation.seed, kept[1] if reuse else None)
-    kept[1] = loop.record
-    return fly_loop(loop)
+    return _PREPARED[key]
 
 
-def fly_run(base: Scenario, run: Run, reuse: bool = False):
+def fly_run(base: Scenario, run: Run, keep: bool = True):
     """One run's row (its values, exit status and message, and every metric of
-    :func:`airshipsim.reproduce.metrics.run_metrics`) and its result (None if it raised; with
-    ``reuse``, see :func:`fly`, valid until the next run)."""
+    :func:`airshipsim.reproduce.metrics.run_metrics`) and, with ``keep``, its labelled result
+    (None without, or if it raised)."""
     try:
-        result = fly(run_scenario(base, run), run.controller, reuse)
-        row = run_row(run, result.attrs["status"], result.attrs["message"])
-        row.update(run_metrics(result, np.asarray(result.attrs["wrench_limits"])))
+        flight, status, message, result = fly(run_scenario(base, run), run.controller, keep)
+        row = run_row(run, status, message)
+        row.update(run_metrics(flight, flight.wrench_limits))
         return row, result
     except Exception as exc:  # noqa: BLE001 - any failure of one run is recorded, and the sweep goes on
         return run_row(run, ERROR, f"{type(exc).__name__}: {exc}"), None
@@ -84,7 +96,7 @@ def fly_chunk(base: Scenario, runs: list[Run], series: Path | None = None) -> li
     that raised has none), before the rows are returned."""
     rows, results = [], []
     for run in runs:
-        row, result = fly_run(base, run, reuse=series is None)
+        row, result = fly_run(base, run, keep=series is not None)
         rows.append(row)
         if series is not None and result is not None:
             results.append((run.run_id, result))

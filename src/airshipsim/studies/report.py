@@ -99,7 +99,7 @@ def worst_flights(table: pd.DataFrame, spec: SweepSpec, base, worst: list[dict])
         seen.add(row["controller"])
         run = runs[row["run_id"]]
         try:
-            flown[f"run {run.run_id} ({run.controller})"] = fly(run_scenario(base, run), run.controller)
+            flown[f"run {run.run_id} ({run.controller})"] = fly(run_scenario(base, run), run.controller)[3]
         except Exception:  # noqa: BLE001 - the table already says why it failed
             continue
     return flown
