@@ -48,10 +48,11 @@ def main():
     per_sim_s = jsb / 300.0
     print(f"JSBSim ZLT-NT open loop: {jsb / m * 1e6:.2f} us/step; JSBSim / airshipsim closed loop per simulated "
           f"second: {per_sim_s / (seconds / simulated):.1f}x")
-    from airshipsim.guidance.mission import mission_3d
+    from airshipsim.guidance.mission import _mission_path, mission_3d
 
     def fresh():  # as a first call: the 3-D reference built anew
         mission_3d.cache_clear()
+        _mission_path.cache_clear()
         airshipsim.simulate("mission-3d", controller="bsmc", config="actual")
 
     end_to_end = best_of(3, fresh)

@@ -298,15 +298,16 @@ def test_keep_series_writes_each_chunks_runs_and_they_match_the_table(tmp_path):
     np.testing.assert_allclose(distance.values, table.rms_distance_m.values, rtol=1e-12)
 
 
-def test_runs_flown_into_one_record_give_the_rows_of_runs_flown_alone():
-    """Without kept series a worker flies each run into the record of the one before (same
-    preparation) and reads the metrics from it; every row, metrics included, is the one a fresh
-    record and its labelled result give."""
+@pytest.mark.parametrize("keys", [{}, {"wind.speed": {"uniform": [0.0, 3.0]}}], ids=["seeds", "winds"])
+def test_runs_flown_into_one_record_give_the_rows_of_runs_flown_alone(keys):
+    """Without kept series a worker flies each run into the record of the one before (of the same
+    preparation, or of another one of the same size) and reads the metrics from it; every row,
+    metrics included, is the one a fresh record and its labelled result give."""
     from airshipsim.studies.flights import fly_chunk, fly_run
     from airshipsim.studies.spec import Random, SweepSpec
 
     spec = SweepSpec(name="reuse", scenario="positioning-actual", controllers=["smc"], seed=5,
-                     set={"simulation.duration": 20.0}, random=Random(count=3))
+                     set={"simulation.duration": 20.0}, random=Random(count=3, keys=keys))
     base = base_scenario(spec, "test")
     runs = expand(spec)
     chunk = pd.DataFrame(fly_chunk(base, runs))

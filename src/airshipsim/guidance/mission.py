@@ -124,7 +124,19 @@ def mission_3d(dt: float, wind_from_deg: float, geometry: MissionGeometry = Miss
     (:func:`airshipsim.sim.blocks.reference.crab_heading`)."""
     g = geometry
     t_end = g.duration if t_end is None else t_end
-    t = half_step_times(dt, max(t_end, g.duration))  # the whole mission: a shorter run is its beginning
+    t, p, p_dot, p_ddot, tangent, v_h, in_cruise = _mission_path(dt, g, max(t_end, g.duration))
+    psi, psi_dot, psi_ddot = _heading(t, tangent, v_h, in_cruise, math.radians(wind_from_deg), g)
+    n = len(half_step_times(dt, t_end))
+    return assemble(*(x[:n] for x in (t, p, p_dot, p_ddot, psi, psi_dot, psi_ddot)))
+
+
+@lru_cache(maxsize=4)
+def _mission_path(dt: float, g: MissionGeometry, span: float):
+    """What the wind does not change, at every ``dt/2`` over ``span`` seconds (at least the whole
+    mission: a shorter run is its beginning): times (s), position, velocity, acceleration (NED),
+    the path's tangent, the horizontal speed (m/s) and where it cruises.  Kept, like
+    :func:`mission_3d`, read only."""
+    t = half_step_times(dt, span)
     t_climb, t_hover1, t_cruise, t_hover2, t_land, _ = g.phase_times()
     climb_dur = t_hover1 - t_climb
     v_up, a_up = _speed_profile(t, t_climb, climb_dur, g.climb_speed, g.ramp_vertical)
@@ -138,9 +150,7 @@ def mission_3d(dt: float, wind_from_deg: float, geometry: MissionGeometry = Miss
     p_dot = np.column_stack([tangent * v_h[:, None], -(v_up - v_down + bump1 * v_h)])
     p_ddot = np.column_stack([curvature * (v_h**2)[:, None] + tangent * a_h[:, None],
                               -(a_up - a_down + bump2 * v_h**2 + bump1 * a_h)])
-    psi, psi_dot, psi_ddot = _heading(t, tangent, v_h, (t > t_cruise) & (t < t_hover2), math.radians(wind_from_deg), g)
-    n = len(half_step_times(dt, t_end))
-    return assemble(*(x[:n] for x in (t, p, p_dot, p_ddot, psi, psi_dot, psi_ddot)))
+    return t, p, p_dot, p_ddot, tangent, v_h, (t > t_cruise) & (t < t_hover2)
 
 
 def gaussian_smooth(x, sigma, truncate=4.0):

@@ -21,8 +21,9 @@ from airshipsim.studies.store import write_durably
 
 ERROR = "error"  # status of a run that raised (its message says what)
 CRASHED = "crashed"  # status of a run whose worker process died every time it was flown
-_PREPARED = {}  # per worker: (controller, scenario without its seed) -> [Prepared, record of its last flight]
+_PREPARED = {}  # per worker: (controller, scenario without its seed) -> Prepared
 _PREPARED_KEPT = 16
+_RECORDS = {}  # per worker: (steps, diagnostics, actuation mode) -> the record of the last flight whose series are not kept
 
 
 def cell(value):
@@ -49,14 +50,16 @@ def fly(scenario: Scenario, controller: str, keep: bool = True):
     """One flight: what its metrics read (:class:`~airshipsim.reproduce.metrics.Flown`), its
     status and message, and with ``keep`` its labelled result (else None).  The framework's laws
     fly from a prepared loop kept per worker (what no seed changes is built once); without
-    ``keep`` into the record of the last flight of the same preparation, and the metrics read the
-    record itself (no labelled result is built).  The baselines and user laws go through ``simulate``."""
+    ``keep`` into the record of the worker's last flight of the same size (whatever its scenario),
+    and the metrics read the record itself (no labelled result is built).  The baselines and user laws go through ``simulate``."""
     if controller not in VARIANTS:
         result = simulate(scenario, controller=controller if ":" not in controller else user_law(controller))
         return flown(result), result.attrs["status"], result.attrs["message"], result
-    kept = _prepared(scenario, controller)  # the preparation and the record of its last flight
-    loop = draw(kept[0], scenario.simulation.seed, None if keep else kept[1])
-    kept[1] = loop.record
+    prep = _prepared(scenario, controller)
+    shape = (prep.n, scenario.simulation.diagnostics, prep.act.mode)  # what the record's arrays depend on
+    loop = draw(prep, scenario.simulation.seed, None if keep else _RECORDS.get(shape))
+    if not keep:
+        _RECORDS[shape] = loop.record
     done = loop.fly()
     message = flight_message(loop, done)
     if keep:
@@ -66,14 +69,14 @@ def fly(scenario: Scenario, controller: str, keep: bool = True):
     return run, exit_status(message).value, message, None
 
 
-def _prepared(scenario: Scenario, controller: str) -> list:
-    """``[Prepared, record of its last flight]`` of ``scenario`` without its seed, kept per worker."""
+def _prepared(scenario: Scenario, controller: str):
+    """The :class:`~airshipsim.sim.simulate.Prepared` loop of ``scenario`` without its seed, kept per worker."""
     unseeded = scenario.model_copy(update={"simulation": scenario.simulation.model_copy(update={"seed": 0})})
     key = (controller, unseeded.model_dump_json())
     if key not in _PREPARED:
         if len(_PREPARED) >= _PREPARED_KEPT:
             _PREPARED.pop(next(iter(_PREPARED)))
-        _PREPARED[key] = [prepare(scenario, controller), None]
+        _PREPARED[key] = prepare(scenario, controller)
     return _PREPARED[key]
 
 
