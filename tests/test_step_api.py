@@ -127,6 +127,28 @@ def test_a_reused_record_gives_a_diverged_run_as_a_fresh_one():
     assert np.isnan(used.record.f_cmd[end - 1:]).all() and not np.isnan(used.record.X[:end]).any()
 
 
+def test_stacked_members_read_nan_after_their_end_and_where_none_was_added():
+    """A member shorter than the stack (it diverged) reads NaN after its last row, one never added
+    reads NaN throughout: the stack's arrays are not filled before the members are written."""
+    from airshipsim.sim.simulate import MemberStack
+
+    short = airshipsim.simulate("positioning-actual", controller="bsmc", configuration__saturation=False,
+                                configuration__lag=False, controller__K1=[1000.0] * 7, initial__north=-20.0,
+                                simulation__duration=5.0)
+    whole = airshipsim.simulate("positioning-actual", controller="bsmc", simulation__duration=5.0)
+    assert short.attrs["status"] == DIVERGED and short.sizes["time"] < whole.sizes["time"]
+    stack = MemberStack(whole, 3)
+    stack.add(0, whole)
+    stack.add(2, short)
+    stacked = stack.dataset("case", ["whole", "none", "short"])
+    end = short.sizes["time"]
+    for name in whole.data_vars:
+        np.testing.assert_array_equal(stacked[name].values[0], whole[name].values, err_msg=name)
+        np.testing.assert_array_equal(stacked[name].values[2, :end], short[name].values, err_msg=name)
+        assert np.isnan(stacked[name].values[2, end:]).all() and np.isnan(stacked[name].values[1]).all(), name
+    assert list(stacked.status.values) == ["completed", "", DIVERGED]
+
+
 @pytest.mark.parametrize("baseline", ["pid", "lqr"])
 def test_each_baseline_flies_every_bundled_scenario_with_its_default_gains(baseline):
     """``controller="pid"`` or ``"lqr"``: positioning ends on the circle, the wind shift is

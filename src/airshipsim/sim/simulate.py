@@ -116,19 +116,25 @@ class MemberStack:
 
     def __init__(self, template: xr.Dataset, count: int, t=None):
         t = template["time"].values if t is None else np.asarray(t)
-        self.data = {name: (("member", *var.dims), np.full((count, len(t), *var.shape[1:]), np.nan), var.attrs)
+        # not filled: each member's rows are written by add (a NaN fill first cost 50 ms a member)
+        self.data = {name: (("member", *var.dims), np.empty((count, len(t), *var.shape[1:])), var.attrs)
                      for name, var in template.data_vars.items()}
         self.coords = {**template.coords, "time": ("time", t, template["time"].attrs)}
         self.attrs = dict(template.attrs)
         self.status, self.message = [""] * count, [""] * count
+        self.added = np.zeros(count, dtype=bool)
 
     def add(self, i: int, member: xr.Dataset):
         for name, (_, values, _) in self.data.items():
             values[i, : member.sizes["time"]] = member[name].values
+            values[i, member.sizes["time"]:] = np.nan
         self.attrs = {k: v for k, v in self.attrs.items() if _same(member.attrs.get(k), v)}
         self.status[i], self.message[i] = member.attrs["status"], member.attrs["message"]
+        self.added[i] = True
 
     def dataset(self, label: str, labels: list) -> xr.Dataset:
+        for _, values, _ in self.data.values():
+            values[~self.added] = np.nan
         stacked = xr.Dataset(self.data, coords={**self.coords, label: ("member", labels)}, attrs=self.attrs)
         return stacked.assign(status=("member", self.status), message=("member", self.message))
 
