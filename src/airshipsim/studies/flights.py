@@ -9,7 +9,6 @@ import json
 from importlib import import_module
 from pathlib import Path
 
-
 from airshipsim.control.framework import VARIANTS
 from airshipsim.reproduce.metrics import flown, flown_from_record, run_metrics
 from airshipsim.sim.files import compressed
@@ -23,7 +22,7 @@ ERROR = "error"  # status of a run that raised (its message says what)
 CRASHED = "crashed"  # status of a run whose worker process died every time it was flown
 _PREPARED = {}  # per worker: (controller, scenario without its seed) -> Prepared
 _PREPARED_KEPT = 16
-_RECORDS = {}  # per worker: (steps, diagnostics, actuation mode) -> the record of the last flight whose series are not kept
+_RECORDS = {}  # per worker: (steps, diagnostics, actuation mode) -> record of its last flight not kept
 
 
 def cell(value):
@@ -51,7 +50,8 @@ def fly(scenario: Scenario, controller: str, keep: bool = True):
     status and message, and with ``keep`` its labelled result (else None).  The framework's laws
     fly from a prepared loop kept per worker (what no seed changes is built once); without
     ``keep`` into the record of the worker's last flight of the same size (whatever its scenario),
-    and the metrics read the record itself (no labelled result is built).  The baselines and user laws go through ``simulate``."""
+    and the metrics read the record itself (no labelled result is built).  The baselines and user
+    laws go through ``simulate``."""
     if controller not in VARIANTS:
         result = simulate(scenario, controller=controller if ":" not in controller else user_law(controller))
         return flown(result), result.attrs["status"], result.attrs["message"], result
