@@ -174,6 +174,29 @@ def test_a_run_is_the_simulation_it_names(small_table):
         assert value == row[name] or (np.isnan(value) and np.isnan(row[name])), name
 
 
+def test_baseline_runs_are_the_simulations_they_name():
+    """The baselines fly in a worker from the kept preparation and record, as the paper's laws do:
+    every metric of their rows is that of ``simulate`` and ``run_metrics``, value for value."""
+    from airshipsim.reproduce.metrics import run_metrics
+    from airshipsim.studies.flights import fly_chunk
+    from airshipsim.studies.spec import Random, SweepSpec
+
+    spec = SweepSpec(name="baselines", scenario="positioning-actual", controllers=["pid", "lqr"], seed=3,
+                     set={"simulation.duration": 10.0, "simulation.diagnostics": False},
+                     random=Random(count=2, keys={"wind.speed": {"uniform": [0.0, 2.0]}}))
+    base = base_scenario(spec, "test")
+    runs = expand(spec)
+    rows = pd.DataFrame(fly_chunk(base, runs))
+    assert list(rows.controller) == ["pid", "lqr", "pid", "lqr"] and rows.rms_distance_m.nunique() == 4
+    for run, (_, row) in zip(runs, rows.iterrows()):
+        ds = airshipsim.simulate("positioning-actual", controller=run.controller, simulation__duration=10.0,
+                                 simulation__diagnostics=False, wind__speed=run.values["wind.speed"],
+                                 seed=run.values[SEED_KEY])
+        assert row.status == ds.attrs["status"] and row.message == ds.attrs["message"]
+        for name, value in run_metrics(ds, np.asarray(ds.attrs["wrench_limits"])).items():
+            assert value == row[name] or (np.isnan(value) and np.isnan(row[name])), (run.controller, name)
+
+
 def test_the_table_is_the_same_on_two_workers_and_on_a_dask_cluster(small_table, tmp_path):
     spec_path, table = small_table
     two = airshipsim.sweep(spec_path, out=tmp_path / "two", workers=2, progress=False, report=False)

@@ -77,11 +77,16 @@ class Simulator:
             data = scenario.model_dump(exclude_none=True)
             data["simulation"]["seed"] = int(seed)
             scenario = Scenario.model_validate(data)
-        self.loop = build_loop(scenario, self.gains_of)
-        spec = self.loop.spec
+        return self.start(build_loop(scenario, self.gains_of))
+
+    def start(self, loop) -> Measurement:
+        """Start flying ``loop``, drawn for this simulator's scenario with the gains of ``gains_of``
+        (:func:`airshipsim.sim.simulate.draw`); returns the first measurement."""
+        spec = loop.spec
         if spec.act.continuous:
-            raise InputError(f"scenario {scenario.name}: key 'configuration.control' = 'continuous': a law from "
-                             "outside the loop is sampled; set it to 'sampled' (or use config = 'actual')")
+            raise InputError(f"scenario {loop.scenario.name}: key 'configuration.control' = 'continuous': a law "
+                             "from outside the loop is sampled; set it to 'sampled' (or use config = 'actual')")
+        self.loop = loop
         self.X = self.loop.X0.copy()
         self.k, self.status = 0, RUNNING
         self.heading = cl.start_outside(spec, self.X)
@@ -128,12 +133,17 @@ class Simulator:
         return Measurement(float(self.loop.t[self.k]), bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot,
                            bus.eta_d_ddot)
 
-    def result(self) -> xr.Dataset:
-        """The labelled result of what was flown so far (as :func:`airshipsim.simulate`)."""
+    def outcome(self) -> tuple[str, ExitStatus]:
+        """The message and exit status of what was flown so far (the last step is ``self.k``)."""
         loop, done = self.loop, self.k
         message = divergence_message(loop.t[done], loop.record.X[done]) if self.status == DIVERGED else (
             "completed" if self.status == COMPLETED else f"stopped at t = {loop.t[done]:.2f} s by the caller")
-        status = ExitStatus.STOPPED if self.status == RUNNING else ExitStatus(self.status)
+        return message, ExitStatus.STOPPED if self.status == RUNNING else ExitStatus(self.status)
+
+    def result(self) -> xr.Dataset:
+        """The labelled result of what was flown so far (as :func:`airshipsim.simulate`)."""
+        loop, done = self.loop, self.k
+        message, status = self.outcome()
         return labelled_result(loop.scenario, self.label, loop.airship, loop.t[: done + 1], loop.wind[: done + 1, 0:3],
                                loop.record, done, loop.mode, message, status)
 
@@ -162,14 +172,26 @@ def fly_law(scenario: Scenario, law) -> xr.Dataset:
 def fly_compiled_law(scenario: Scenario, law) -> xr.Dataset:
     """Fly a Numba-compiled ``law(t, m)`` or a :class:`CompiledLaw` with no Python per step: the
     loop of the step API (observe, the law, advance) compiled around it (once per law and process)."""
-    function, params, name = (law if isinstance(law, CompiledLaw) else (law, None, law.__name__))
-    sim = Simulator(scenario, label=name)
+    sim = Simulator(scenario, label=law_name(law))
     sim.reset()
+    fly_to_the_end(sim, law)
+    return sim.result()
+
+
+def law_name(law) -> str:
+    """The name a compiled law gives its results."""
+    return law.name if isinstance(law, CompiledLaw) else law.__name__
+
+
+def fly_to_the_end(sim: Simulator, law):
+    """Fly the started ``sim`` to its end (or divergence) with a Numba-compiled ``law(t, m)`` or a
+    :class:`CompiledLaw`, inside the compiled loop; a wrench that is not finite raises."""
+    function, params = (law.function, law.params) if isinstance(law, CompiledLaw) else (law, None)
     done, code = _fly_with_law(function, params, sim.loop.spec, sim.X, sim.heading, sim.loop.t)
     if code == 2:
-        raise ValueError(f"the law {name} returned a wrench that is not finite at t = {sim.loop.t[done]:.2f} s")
+        raise ValueError(f"the law {law_name(law)} returned a wrench that is not finite at "
+                         f"t = {sim.loop.t[done]:.2f} s")
     sim.k, sim.status = (done + 1, DIVERGED) if code == 1 else (done, COMPLETED)
-    return sim.result()
 
 
 def _call(law, t, m, params):

@@ -14,7 +14,9 @@ from airshipsim.reproduce.metrics import flown, flown_from_record, run_metrics
 from airshipsim.sim.files import compressed
 from airshipsim.sim.scenario import Scenario
 from airshipsim.sim.result import exit_status
-from airshipsim.sim.simulate import draw, flight_message, label, prepare, simulate, stack_members
+from airshipsim.sim.simulate import (BASELINES, baseline, draw, flight_message, label, prepare, sampled, simulate,
+                                     stack_members)
+from airshipsim.sim.stepper import Simulator, fly_to_the_end, law_name
 from airshipsim.studies.spec import Run, run_scenario
 from airshipsim.studies.store import write_durably
 
@@ -48,25 +50,42 @@ def user_law(reference: str):
 def fly(scenario: Scenario, controller: str, keep: bool = True):
     """One flight: what its metrics read (:class:`~airshipsim.reproduce.metrics.Flown`), its
     status and message, and with ``keep`` its labelled result (else None).  The framework's laws
-    fly from a prepared loop kept per worker (what no seed changes is built once); without
-    ``keep`` into the record of the worker's last flight of the same size (whatever its scenario),
-    and the metrics read the record itself (no labelled result is built).  The baselines and user
-    laws go through ``simulate``."""
-    if controller not in VARIANTS:
-        result = simulate(scenario, controller=controller if ":" not in controller else user_law(controller))
+    and the baselines fly from a prepared loop kept per worker (what no seed changes is built
+    once; a baseline's is that of the gains it records, BSMC's); without ``keep`` into the record
+    of the worker's last flight of the same size (whatever its scenario), and the metrics read the
+    record itself (no labelled result is built).  User laws go through ``simulate``."""
+    if controller in VARIANTS:
+        loop = _drawn(scenario, controller, keep)
+        done = loop.fly()
+        message = flight_message(loop, done)
+        status = exit_status(message)
+        result = label(loop, done, message) if keep else None
+    elif controller in BASELINES:
+        scenario = sampled(scenario)
+        law = baseline(controller, scenario)
+        sim = Simulator(scenario, label=law_name(law))
+        sim.start(_drawn(scenario, sim.gains_of, keep))
+        fly_to_the_end(sim, law)
+        loop, done, (message, status) = sim.loop, sim.k, sim.outcome()
+        result = sim.result() if keep else None
+    else:
+        result = simulate(scenario, controller=user_law(controller))
         return flown(result), result.attrs["status"], result.attrs["message"], result
+    if result is not None:
+        return flown(result), status.value, message, result
+    run = flown_from_record(loop.scenario, loop.airship, loop.t, loop.wind[:, 0:3], loop.record, done + 1)
+    return run, status.value, message, None
+
+
+def _drawn(scenario: Scenario, controller: str, keep: bool):
+    """The loop of ``scenario`` with the gains of ``controller``, drawn from its kept
+    preparation; without ``keep`` into the worker's last record of the same size."""
     prep = _prepared(scenario, controller)
     shape = (prep.n, scenario.simulation.diagnostics, prep.act.mode)  # what the record's arrays depend on
     loop = draw(prep, scenario.simulation.seed, None if keep else _RECORDS.get(shape))
     if not keep:
         _RECORDS[shape] = loop.record
-    done = loop.fly()
-    message = flight_message(loop, done)
-    if keep:
-        result = label(loop, done, message)
-        return flown(result), result.attrs["status"], message, result
-    run = flown_from_record(loop.scenario, loop.airship, loop.t, loop.wind[:, 0:3], loop.record, done + 1)
-    return run, exit_status(message).value, message, None
+    return loop
 
 
 def _prepared(scenario: Scenario, controller: str):
