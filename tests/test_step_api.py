@@ -149,6 +149,22 @@ def test_stacked_members_read_nan_after_their_end_and_where_none_was_added():
     assert list(stacked.status.values) == ["completed", "", DIVERGED]
 
 
+@pytest.mark.parametrize("name", ["pid", "lqr"])
+def test_a_baselines_cached_loop_flies_as_the_generic_one(name):
+    """A baseline carries its own cached loop (compiled once for every process); it flies the run
+    the generic loop compiled around any law flies, value for value."""
+    from airshipsim.sim.simulate import baseline
+
+    scenario = load_scenario("positioning-actual", {"simulation.duration": 10.0})
+    cached = baseline(name, scenario)  # each law anew: the PID's integral is state
+    assert cached.loop is not None
+    generic = baseline(name, scenario)._replace(loop=None)
+    flown, again = airshipsim.simulate(scenario, controller=cached), airshipsim.simulate(scenario, controller=generic)
+    assert flown.attrs["status"] == "completed" and flown.attrs["controller"] == name
+    for variable in flown.data_vars:
+        np.testing.assert_array_equal(flown[variable].values, again[variable].values, err_msg=variable)
+
+
 @pytest.mark.parametrize("baseline", ["pid", "lqr"])
 def test_each_baseline_flies_every_bundled_scenario_with_its_default_gains(baseline):
     """``controller="pid"`` or ``"lqr"``: positioning ends on the circle, the wind shift is

@@ -22,7 +22,7 @@ from airshipsim.analysis.linearize import linearize
 from airshipsim.analysis.trim import trim
 from airshipsim.jit import entry
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
-from airshipsim.sim.stepper import CompiledLaw
+from airshipsim.sim.stepper import CompiledLaw, measurement, wrench_step
 
 
 def schedule(airship, gains):
@@ -74,6 +74,17 @@ def lqr_wrench(t, m, p):
     return out
 
 
+@entry
+def fly_lqr(params, s, X, heading, t):
+    """A whole run with :func:`lqr_wrench` (the loop of ``stepper._fly_with_law`` with the law named,
+    so that it is cached like the rest of the core, not compiled again in every process)."""
+    for k in range(s.n + 1):
+        heading, code = wrench_step(s, X, k, heading, lqr_wrench(t[k], measurement(s, t[k]), params))
+        if code != 0:
+            return k, code
+    return s.n, 0
+
+
 def law(scenario) -> CompiledLaw:
     """The registry's factory: an LQR scheduled for the scenario's airship as the law's model
     believes it (``controller.model_error``) and ``[controller.lqr]``."""
@@ -83,4 +94,4 @@ def law(scenario) -> CompiledLaw:
     airship = load_airship(scenario.airship, scenario.airship_changes)
     airspeeds, K, f_trim = schedule(airship.with_params(law_model(airship, scenario)), scenario.controller.lqr)
     return CompiledLaw(lqr_wrench, LQRParams(airspeeds, np.ascontiguousarray(K), np.ascontiguousarray(f_trim),
-                                             np.empty((3, 3)), np.empty(12), np.empty(6)), "lqr")
+                                             np.empty((3, 3)), np.empty(12), np.empty(6)), "lqr", fly_lqr)

@@ -17,7 +17,7 @@ import numpy as np
 
 from airshipsim.jit import entry, kernel
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
-from airshipsim.sim.stepper import CompiledLaw
+from airshipsim.sim.stepper import CompiledLaw, measurement, wrench_step
 
 
 class PIDParams(NamedTuple):
@@ -79,6 +79,17 @@ def pid_wrench(t, m, p):
     return out
 
 
+@entry
+def fly_pid(params, s, X, heading, t):
+    """A whole run with :func:`pid_wrench` (the loop of ``stepper._fly_with_law`` with the law named,
+    so that it is cached like the rest of the core, not compiled again in every process)."""
+    for k in range(s.n + 1):
+        heading, code = wrench_step(s, X, k, heading, pid_wrench(t[k], measurement(s, t[k]), params))
+        if code != 0:
+            return k, code
+    return s.n, 0
+
+
 def law(scenario) -> CompiledLaw:
     """The registry's factory: a PID with the scenario's ``[controller.pid]`` gains."""
-    return CompiledLaw(pid_wrench, pid_params(scenario.controller.pid, scenario.simulation.dt), "pid")
+    return CompiledLaw(pid_wrench, pid_params(scenario.controller.pid, scenario.simulation.dt), "pid", fly_pid)

@@ -23,6 +23,7 @@ import numpy as np
 import xarray as xr
 
 from airshipsim.io.errors import InputError
+from airshipsim.jit import block
 from airshipsim.sim import closed_loop as cl
 from airshipsim.model.inputs import MODES
 from airshipsim.sim.open_loop import divergence_message
@@ -54,6 +55,7 @@ class CompiledLaw(NamedTuple):
     function: object  # a numba.njit function
     params: tuple  # a named tuple of numbers and arrays
     name: str  # the result's controller attribute
+    loop: object = None  # a cached loop(params, s, X, heading, t) flying ``function`` (see fly_to_the_end)
 
 
 class Simulator:
@@ -187,7 +189,10 @@ def fly_to_the_end(sim: Simulator, law):
     """Fly the started ``sim`` to its end (or divergence) with a Numba-compiled ``law(t, m)`` or a
     :class:`CompiledLaw`, inside the compiled loop; a wrench that is not finite raises."""
     function, params = (law.function, law.params) if isinstance(law, CompiledLaw) else (law, None)
-    done, code = _fly_with_law(function, params, sim.loop.spec, sim.X, sim.heading, sim.loop.t)
+    if isinstance(law, CompiledLaw) and law.loop is not None:
+        done, code = law.loop(params, sim.loop.spec, sim.X, sim.heading, sim.loop.t)
+    else:
+        done, code = _fly_with_law(function, params, sim.loop.spec, sim.X, sim.heading, sim.loop.t)
     if code == 2:
         raise ValueError(f"the law {law_name(law)} returned a wrench that is not finite at "
                          f"t = {sim.loop.t[done]:.2f} s")
@@ -208,15 +213,27 @@ def _call_compiled(law, t, m, params):
 
 @numba.njit  # not cached: the cache's index would name the user's module, unimportable in another program
 def _fly_with_law(law, params, s, X, heading, t):
-    """Steps 0..n with the wrench of ``law(t, m)`` (or ``law(t, m, params)``), then the step API's
-    step (:func:`cl.step_outside`); returns the last step and its code."""
-    bus = s.bus
+    """Steps 0..n with the wrench of ``law(t, m)`` (or ``law(t, m, params)``), each through
+    :func:`wrench_step`; returns the last step and its code.  A law of this package has its own
+    cached loop instead (:attr:`CompiledLaw.loop`, written like this one with the law named)."""
     for k in range(s.n + 1):
-        f = _call(law, t[k], Measurement(t[k], bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot,
-                                         bus.eta_d_ddot), params)
-        for i in range(6):
-            bus.f_cmd[i] = f[i]
-        heading, code = cl.step_outside(s, X, k, heading)
+        heading, code = wrench_step(s, X, k, heading, _call(law, t[k], measurement(s, t[k]), params))
         if code != 0:
             return k, code
     return s.n, 0
+
+
+@block
+def measurement(s, t):
+    """What the law sees at time ``t`` (s), from the loop's signals."""
+    bus = s.bus
+    return Measurement(t, bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot, bus.eta_d_ddot)
+
+
+@block
+def wrench_step(s, X, k, heading, f):
+    """Step ``k`` with the law's wrench ``f`` (6,): the step API's step (:func:`cl.step_outside`);
+    returns the heading and its code."""
+    for i in range(6):
+        s.bus.f_cmd[i] = f[i]
+    return cl.step_outside(s, X, k, heading)
