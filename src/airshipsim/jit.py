@@ -63,14 +63,14 @@ COMPILING = "compiling the simulation core, once, about a minute (later runs loa
 
 def kernel(function):
     """Compile an allocation-free function of the simulation's inner loop."""
-    return njit(cache=True, _nrt=False)(function)
+    return njit(cache=True, _nrt=False, error_model="numpy")(function)
 
 
 def block(function):
     """A block of the loop's step (observe, law, advance): compiled like :func:`kernel` and inlined
     into its caller at Numba's IR level, so that splitting the step costs nothing (called as
     separate functions, the loop's NamedTuples were passed by value: +1 us a step)."""
-    return njit(cache=True, _nrt=False, inline="always")(function)
+    return njit(cache=True, _nrt=False, inline="always", error_model="numpy")(function)
 
 
 def entry(function):

@@ -74,11 +74,16 @@ def plant_derivative(P, X, f, wind_ned, wind_rate_ned, air_mass_rate_ned, Xdot, 
     """``Xdot`` (13,) of the state ``X`` under the control wrench ``f`` (6,), in the wind
     ``wind_ned`` (m/s) met at the rate ``wind_rate_ned`` (m/s^2), of which ``air_mass_rate_ned``
     is the acceleration of the air mass as a whole and the rest a frozen field (NED)."""
+    derivative_at_density(P, X, air_density(P, X), f, wind_ned, wind_rate_ned, air_mass_rate_ned, Xdot, W)
+
+
+@block
+def derivative_at_density(P, X, rho, f, wind_ned, wind_rate_ned, air_mass_rate_ned, Xdot, W):
+    """:func:`plant_derivative` at the air density ``rho = air_density(P, X)`` (kg/m^3) already known."""
     x = X[0:6]
     q = X[9:13]
     S, total, term, g_eff = W.S, W.wrench, W.term, W.g_eff
     earth_to_body(q, S)
-    rho = air_density(P, X)
     omega6_M_x(P.M, x, term)
     for i in range(6):
         total[i] = f[i] - term[i]

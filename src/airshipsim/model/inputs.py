@@ -2,8 +2,8 @@
 actuators on the current state (actuator mode), for the integrators, the loop and the analysis."""
 
 from airshipsim.jit import block
-from airshipsim.model.dynamics import air_density, plant_derivative
-from airshipsim.model.propulsion import actuator_wrench
+from airshipsim.model.dynamics import air_density, derivative_at_density
+from airshipsim.model.propulsion import virtual_inputs, virtual_wrench
 
 WRENCH_MODE, ACTUATOR_MODE = 0, 1
 MODES = {"wrench": WRENCH_MODE, "actuator": ACTUATOR_MODE}
@@ -14,8 +14,24 @@ def held_input_derivative(P, X, held, mode, W, Xdot):
     """Plant derivative with the held input (the wrench itself, or ``f(u, x)`` in actuator
     mode) in the wind ``W.wind, W.wind_rate, W.air_mass_rate``
     (:func:`airshipsim.sim.integrate.stage_wind`)."""
+    held_virtual_inputs(held, mode, W)
+    held_virtual_derivative(P, X, held, mode, W, Xdot)
+
+
+@block
+def held_virtual_inputs(held, mode, W):
+    """In actuator mode, the virtual inputs ``W.nu`` of the held actuators (fixed while they are held)."""
+    if mode == ACTUATOR_MODE:
+        virtual_inputs(held, W.nu)
+
+
+@block
+def held_virtual_derivative(P, X, held, mode, W, Xdot):
+    """:func:`held_input_derivative` once :func:`held_virtual_inputs` has put the held actuators'
+    virtual inputs in ``W.nu``: what an integrator's stages call, the inputs held over the step."""
+    rho = air_density(P, X)
     f = held
     if mode == ACTUATOR_MODE:
-        actuator_wrench(P, X[0:6], air_density(P, X), held, W.B, W.nu, W.f_stage)
+        virtual_wrench(P, X[0:6], rho, W.nu, W.B, W.f_stage)
         f = W.f_stage
-    plant_derivative(P, X, f, W.wind, W.wind_rate, W.air_mass_rate, Xdot, W)
+    derivative_at_density(P, X, rho, f, W.wind, W.wind_rate, W.air_mass_rate, Xdot, W)

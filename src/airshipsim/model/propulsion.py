@@ -51,12 +51,18 @@ def actuator_inputs(nu, u):
 
 
 @kernel
-def actuator_wrench(P, x, rho, u, B, nu, out):
-    """Wrench ``f(u)`` (6,) of thrusters and tail surfaces; ``B`` (6, 10), ``nu`` (10,) scratch."""
+def virtual_wrench(P, x, rho, nu, B, out):
+    """Wrench ``f = B(x) nu`` (6,) of the virtual inputs ``nu`` (10,); ``B`` (6, 10) scratch."""
     effectiveness_matrix(P, x, rho, B)
-    virtual_inputs(u, nu)
     for i in range(6):
         acc = 0.0
         for j in range(10):
             acc += B[i, j] * nu[j]
         out[i] = acc
+
+
+@kernel
+def actuator_wrench(P, x, rho, u, B, nu, out):
+    """Wrench ``f(u)`` (6,) of thrusters and tail surfaces; ``B`` (6, 10), ``nu`` (10,) scratch."""
+    virtual_inputs(u, nu)
+    virtual_wrench(P, x, rho, nu, B, out)

@@ -35,7 +35,8 @@ from airshipsim.sim.blocks.actuation import actuate, held_input, record_actuatio
 from airshipsim.sim.blocks.estimator import estimate, record_estimator
 from airshipsim.sim.blocks.reference import follow_wind, record_reference, reference_at
 from airshipsim.sim.blocks.sensors import record_sensors, sense
-from airshipsim.sim.integrate import copy_into, is_diverged, rk4_combine, rk4_step, stage_state, stage_wind
+from airshipsim.sim.integrate import (copy_into, is_diverged, rk4_combine, rk4_step, stage_state, stage_wind,
+                                      wind_at, wind_rates)
 
 
 class LoopSpec(NamedTuple):
@@ -74,7 +75,7 @@ def law_on_true_state(Pc, G, X, wind, bus, LW):
 def _continuous_stage(s, X, k, frac, weight, heading, Xdot):
     """One RK4 stage of continuous control; adds ``weight`` times the stage's wrench to ``bus.f_acting``."""
     W, bus = s.W, s.bus
-    stage_wind(s.wind[k], s.wind[k + 1], frac, s.dt, W)
+    wind_at(s.wind[k], s.wind[k + 1], frac, W)
     reference_at(s.reference, 2 * k + int(2 * frac), X[6:13], heading, bus, s.RW)
     law_on_true_state(s.Pc, s.G, X, W.wind, bus, s.LW)
     plant_derivative(s.P, X, bus.f_cmd, W.wind, W.wind_rate, W.air_mass_rate, Xdot, W)
@@ -92,6 +93,7 @@ def rk4_step_continuous(s, X, k, heading):
     W, dt = s.W, s.dt
     for i in range(6):
         s.bus.f_acting[i] = 0.0
+    wind_rates(s.wind[k], s.wind[k + 1], dt, W)
     for stage in range(4):  # one loop around one (inlined) stage, as in rk4_step
         if stage == 0:
             at, Xdot, frac, weight = X, W.k1, 0.0, 1.0 / 6.0
@@ -190,7 +192,7 @@ def advance(s, X, k, heading):
     return diverged
 
 
-@kernel
+@block
 def closed_loop_step(s, X, k, heading):
     """Step ``k`` of the loop with the paper's law: observe, law, advance.  Returns the
     reference heading and whether the state diverged."""
@@ -209,20 +211,27 @@ def errors_for_record(s):
                     bus.z2, bus.sigma)
 
 
-@entry
-def fly_closed_loop(s, X):
-    """Fly ``s.n`` steps from ``X`` (in place); fills ``s.rec``; returns the number of steps
-    completed (fewer on divergence).
-
-    ``s.P`` is the plant, ``s.Pc`` the model the law believes (the same, or with model errors).
-    The body of the loop is a kernel: attribute access to the NamedTuples costs nothing there.
-    """
+@kernel
+def fly_steps(s, X):
+    """The steps of :func:`fly_closed_loop`, with every block inlined into one kernel: no
+    reference counting, and the loop's tuples are passed once per flight, not once per step
+    (a step called as a function of its own cost 20 % more)."""
     heading = 0.0
     for k in range(s.n + 1):
         heading, diverged = closed_loop_step(s, X, k, heading)
         if diverged:
             return k + 1
     return s.n
+
+
+@entry
+def fly_closed_loop(s, X):
+    """Fly ``s.n`` steps from ``X`` (in place); fills ``s.rec``; returns the number of steps
+    completed (fewer on divergence).
+
+    ``s.P`` is the plant, ``s.Pc`` the model the law believes (the same, or with model errors).
+    """
+    return fly_steps(s, X)
 
 
 @entry

@@ -19,7 +19,7 @@ from scipy.integrate import solve_ivp
 from airshipsim.jit import block, entry, kernel
 from airshipsim.model.dynamics import N_STATE, make_workspace
 from airshipsim.model.frames import normalize_quaternion
-from airshipsim.model.inputs import ACTUATOR_MODE, held_input_derivative
+from airshipsim.model.inputs import ACTUATOR_MODE, held_input_derivative, held_virtual_derivative, held_virtual_inputs
 
 GUST_FORMS = ("frozen", "air-mass")
 
@@ -33,19 +33,32 @@ def wind_table(wind_ned, air_mass_ned=None) -> np.ndarray:
 
 
 @kernel
-def stage_wind(wind0, wind1, frac, dt, W):
-    """Wind at fraction ``frac`` of the step (linear inside a step) and its rates, into ``W``,
-    from two rows of a wind table (:func:`wind_table`)."""
+def wind_rates(wind0, wind1, dt, W):
+    """Rates over the step (constant inside it) of the wind met and of the air mass, into
+    ``W.wind_rate`` and ``W.air_mass_rate``, from two rows of a wind table (:func:`wind_table`)."""
     for i in range(3):
-        W.wind[i] = wind0[i] + frac * (wind1[i] - wind0[i])
         W.wind_rate[i] = (wind1[i] - wind0[i]) / dt
         W.air_mass_rate[i] = (wind1[3 + i] - wind0[3 + i]) / dt
 
 
+@kernel
+def wind_at(wind0, wind1, frac, W):
+    """Wind met at fraction ``frac`` of the step (linear inside a step), into ``W.wind``."""
+    for i in range(3):
+        W.wind[i] = wind0[i] + frac * (wind1[i] - wind0[i])
+
+
+@kernel
+def stage_wind(wind0, wind1, frac, dt, W):
+    """Wind at fraction ``frac`` of the step and its rates, into ``W``."""
+    wind_at(wind0, wind1, frac, W)
+    wind_rates(wind0, wind1, dt, W)
+
+
 @block
-def _stage(P, X, held, mode, wind0, wind1, frac, dt, Xdot, W):
-    stage_wind(wind0, wind1, frac, dt, W)
-    held_input_derivative(P, X, held, mode, W, Xdot)
+def _stage(P, X, held, mode, wind0, wind1, frac, Xdot, W):
+    wind_at(wind0, wind1, frac, W)
+    held_virtual_derivative(P, X, held, mode, W, Xdot)
 
 
 @kernel
@@ -68,7 +81,11 @@ def rk4_step(P, X, held, mode, wind0, wind1, dt, W):
     """Advance ``X`` in place by one RK4 step of ``dt`` seconds (wind ``wind0 -> wind1``).
 
     The four stages are one loop around one (inlined) evaluation of the plant, so the compiled
-    step holds the plant once and calls nothing per stage."""
+    step holds the plant once and calls nothing per stage.  What the held input and the wind
+    table fix for the whole step (the wind's rates, the virtual inputs of held actuators) is
+    computed once, before the stages."""
+    wind_rates(wind0, wind1, dt, W)
+    held_virtual_inputs(held, mode, W)
     for stage in range(4):
         if stage == 0:
             at, k, frac = X, W.k1, 0.0
@@ -81,7 +98,7 @@ def rk4_step(P, X, held, mode, wind0, wind1, dt, W):
         else:
             stage_state(X, W.k3, dt, W.X_stage)
             at, k, frac = W.X_stage, W.k4, 1.0
-        _stage(P, at, held, mode, wind0, wind1, frac, dt, k, W)
+        _stage(P, at, held, mode, wind0, wind1, frac, k, W)
     rk4_combine(X, dt, W)
 
 
