@@ -20,9 +20,9 @@ import numpy as np
 
 from airshipsim.analysis.linearize import linearize
 from airshipsim.analysis.trim import trim
-from airshipsim.jit import entry
+from airshipsim.jit import block, entry, kernel
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
-from airshipsim.sim.stepper import CompiledLaw, measurement, wrench_step
+from airshipsim.sim.stepper import CompiledLaw, law_step, measurement
 
 
 def schedule(airship, gains):
@@ -53,10 +53,27 @@ class LQRParams(NamedTuple):
 @entry
 def lqr_wrench(t, m, p):
     """The scheduled LQR's wrench (6,: N, N m) for the measurement ``m``."""
+    lqr_into(m, p)
+    return p.out
+
+
+@kernel
+def nearest(values, value):
+    """Index of the entry of ``values`` nearest ``value`` (the first of equals)."""
+    best = 0
+    for i in range(1, values.shape[0]):
+        if abs(values[i] - value) < abs(values[best] - value):
+            best = i
+    return best
+
+
+@block
+def lqr_into(m, p):
+    """:func:`lqr_wrench` into ``p.out``."""
     S, dx, out = p.S, p.dx, p.out
     earth_to_body(m.eta_hat[3:7], S)
     a0, a1, a2 = m.eta_d_dot[0] - m.wind_hat[0], m.eta_d_dot[1] - m.wind_hat[1], m.eta_d_dot[2] - m.wind_hat[2]
-    i = np.argmin(np.abs(p.airspeeds - math.hypot(a0, a1)))
+    i = nearest(p.airspeeds, math.hypot(a0, a1))
     psi_d = 2.0 * math.atan2(m.eta_d[6], m.eta_d[3])
     c, s = math.cos(psi_d), math.sin(psi_d)
     e0, e1, e2 = m.eta_hat[0] - m.eta_d[0], m.eta_hat[1] - m.eta_d[1], m.eta_hat[2] - m.eta_d[2]
@@ -71,15 +88,21 @@ def lqr_wrench(t, m, p):
         for j in range(12):
             acc += p.K[i, row, j] * dx[j]
         out[row] = p.f_trim[i, row] - acc
-    return out
 
 
 @entry
 def fly_lqr(params, s, X, heading, t):
-    """A whole run with :func:`lqr_wrench` (the loop of ``stepper._fly_with_law`` with the law named,
-    so that it is cached like the rest of the core, not compiled again in every process)."""
+    """A whole run with :func:`lqr_wrench`: the loop of ``stepper._fly_with_law`` with the law named
+    and inlined in a kernel, cached like the rest of the core (not compiled again in every process)
+    and without reference counting."""
+    return _lqr_steps(params, s, X, heading, t)
+
+
+@kernel
+def _lqr_steps(params, s, X, heading, t):
     for k in range(s.n + 1):
-        heading, code = wrench_step(s, X, k, heading, lqr_wrench(t[k], measurement(s, t[k]), params))
+        lqr_into(measurement(s, t[k]), params)
+        heading, code = law_step(s, X, k, heading, params.out)
         if code != 0:
             return k, code
     return s.n, 0

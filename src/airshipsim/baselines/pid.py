@@ -15,9 +15,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from airshipsim.jit import entry, kernel
+from airshipsim.jit import block, entry, kernel
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
-from airshipsim.sim.stepper import CompiledLaw, measurement, wrench_step
+from airshipsim.sim.stepper import CompiledLaw, law_step, measurement
 
 
 class PIDParams(NamedTuple):
@@ -46,7 +46,7 @@ def pid_params(gains, dt: float) -> PIDParams:
                      np.array(gains.rate_gain, dtype=float), np.zeros(3), np.empty((3, 3)), np.empty(3), np.empty(6))
 
 
-@kernel
+@block
 def velocity_command(m, p, v):
     """Reference velocity plus the position loop, clipped horizontally and vertically (m/s), into ``v``."""
     for i in range(3):
@@ -61,6 +61,13 @@ def velocity_command(m, p, v):
 @entry
 def pid_wrench(t, m, p):
     """The PID's wrench (6,: N, N m) for the measurement ``m``; advances the integral."""
+    pid_into(m, p)
+    return p.out
+
+
+@block
+def pid_into(m, p):
+    """:func:`pid_wrench` into ``p.out``."""
     S, v, out = p.S, p.v, p.out
     earth_to_body(m.eta_hat[3:7], S)
     velocity_command(m, p, v)
@@ -76,15 +83,21 @@ def pid_wrench(t, m, p):
     out[3] = -p.attitude_gain[0] * phi - p.rate_gain[0] * m.x_hat[3]
     out[4] = -p.attitude_gain[1] * theta - p.rate_gain[1] * m.x_hat[4]
     out[5] = -p.attitude_gain[2] * yaw_error - p.rate_gain[2] * m.x_hat[5]
-    return out
 
 
 @entry
 def fly_pid(params, s, X, heading, t):
-    """A whole run with :func:`pid_wrench` (the loop of ``stepper._fly_with_law`` with the law named,
-    so that it is cached like the rest of the core, not compiled again in every process)."""
+    """A whole run with :func:`pid_wrench`: the loop of ``stepper._fly_with_law`` with the law named
+    and inlined in a kernel, cached like the rest of the core (not compiled again in every process)
+    and without reference counting."""
+    return _pid_steps(params, s, X, heading, t)
+
+
+@kernel
+def _pid_steps(params, s, X, heading, t):
     for k in range(s.n + 1):
-        heading, code = wrench_step(s, X, k, heading, pid_wrench(t[k], measurement(s, t[k]), params))
+        pid_into(measurement(s, t[k]), params)
+        heading, code = law_step(s, X, k, heading, params.out)
         if code != 0:
             return k, code
     return s.n, 0

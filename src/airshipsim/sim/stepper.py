@@ -189,10 +189,12 @@ def fly_to_the_end(sim: Simulator, law):
     """Fly the started ``sim`` to its end (or divergence) with a Numba-compiled ``law(t, m)`` or a
     :class:`CompiledLaw`, inside the compiled loop; a wrench that is not finite raises."""
     function, params = (law.function, law.params) if isinstance(law, CompiledLaw) else (law, None)
+    spec = sim.loop.spec
     if isinstance(law, CompiledLaw) and law.loop is not None:
-        done, code = law.loop(params, sim.loop.spec, sim.X, sim.heading, sim.loop.t)
+        done, code = law.loop(params, spec, sim.X, sim.heading, sim.loop.t)
     else:
-        done, code = _fly_with_law(function, params, sim.loop.spec, sim.X, sim.heading, sim.loop.t)
+        done, code = _fly_with_law(function, params, spec, sim.X, sim.heading, sim.loop.t, sim._measurement(),
+                                   spec.bus.f_cmd)
     if code == 2:
         raise ValueError(f"the law {law_name(law)} returned a wrench that is not finite at "
                          f"t = {sim.loop.t[done]:.2f} s")
@@ -212,12 +214,18 @@ def _call_compiled(law, t, m, params):
 
 
 @numba.njit  # not cached: the cache's index would name the user's module, unimportable in another program
-def _fly_with_law(law, params, s, X, heading, t):
-    """Steps 0..n with the wrench of ``law(t, m)`` (or ``law(t, m, params)``), each through
-    :func:`wrench_step`; returns the last step and its code.  A law of this package has its own
-    cached loop instead (:attr:`CompiledLaw.loop`, written like this one with the law named)."""
+def _fly_with_law(law, params, s, X, heading, t, m, f_cmd):
+    """Steps 0..n with the wrench of ``law(t, m)`` (or ``law(t, m, params)``) held in ``f_cmd``
+    (``s.bus.f_cmd``); returns the last step and its code.  ``m`` is the loop's measurement: its
+    arrays and ``f_cmd`` come alone because this loop counts references (a user's law may allocate),
+    and reading them through ``s.bus`` would count those of the whole bus every step.  A law of
+    this package has its own cached loop, a kernel (:attr:`CompiledLaw.loop`, :func:`law_step`)."""
     for k in range(s.n + 1):
-        heading, code = wrench_step(s, X, k, heading, _call(law, t[k], measurement(s, t[k]), params))
+        f = _call(law, t[k], Measurement(t[k], m.x_hat, m.eta_hat, m.wind_hat, m.eta_d, m.eta_d_dot, m.eta_d_ddot),
+                  params)
+        for i in range(6):
+            f_cmd[i] = f[i]
+        heading, code = cl.step_outside(s, X, k, heading)
         if code != 0:
             return k, code
     return s.n, 0
@@ -231,9 +239,9 @@ def measurement(s, t):
 
 
 @block
-def wrench_step(s, X, k, heading, f):
-    """Step ``k`` with the law's wrench ``f`` (6,): the step API's step (:func:`cl.step_outside`);
-    returns the heading and its code."""
+def law_step(s, X, k, heading, f):
+    """Step ``k`` with the law's wrench ``f`` (6,), in a kernel's loop (a package's cached law
+    loop): the step API's step (:func:`cl.outside_step`) inlined; returns the heading and its code."""
     for i in range(6):
         s.bus.f_cmd[i] = f[i]
-    return cl.step_outside(s, X, k, heading)
+    return cl.outside_step(s, X, k, heading)
