@@ -194,3 +194,41 @@ def test_sensitivity_names_the_assumption_a_verdict_hangs_on(monkeypatch):
     assert verdict[("baseline", 6)] == "holds" and verdict[("exact-buoyancy", 6)] == "contradicted"
     main._flips(baseline, rows)
     assert "exact-buoyancy" in baseline[5]["note"]
+
+
+def _numpy_sums(run, limits):
+    """The metrics' sums written as plain NumPy expressions (the oracle of :func:`flight_sums`)."""
+    d = np.sqrt(sum((x - x_ref) ** 2 for x, x_ref in zip(run.position, run.position_ref)))
+    tail = run.t >= 0.8 * run.t[-1]
+    force = run.force
+    return {"rms_distance_m": np.sqrt(np.mean(d**2)), "max_distance_m": d.max(), "final_distance_m": d[-1],
+            "steady_altitude_error_m": np.mean(-(run.position[2] - run.position_ref[2])[tail]),
+            "rms_velocity_error_m_s": np.sqrt(np.mean(np.sum((run.v_ground - run.v_ref) ** 2, axis=1))),
+            "effort_over_limits_s": np.sum(np.abs(force) / limits) * (run.t[1] - run.t[0]),
+            "chattering_index": np.mean(np.abs(np.diff(run.force_cmd, n=2, axis=0)) / limits) if len(run.t) > 2
+            else np.nan,
+            **{f"effort_{a}": np.sum(np.abs(force[:, i])) * (run.t[1] - run.t[0]) for i, a in enumerate("XYZ")},
+            **{f"saturated_F{a}_s": np.sum(np.abs(force[:, i]) >= 0.999 * limits[i]) * (run.t[1] - run.t[0])
+               for i, a in enumerate("xyz")}}
+
+
+@pytest.mark.parametrize("scenario, controller, changes", [
+    ("positioning-actual", "smc", {}),
+    ("mission-3d", "bsmc", {"config": "actual", "simulation__duration": 60.0, "mission__partial": True}),
+    ("positioning-actual", "bsmc", {"controller__K1": [1000.0] * 7, "configuration__saturation": False,
+                                    "configuration__lag": False, "initial__north": -20.0, "simulation__duration": 5.0}),
+])
+def test_metrics_sums_are_numpys_bit_for_bit(scenario, controller, changes):
+    """The compiled pass sums in NumPy's order: each metric equals its NumPy expression exactly,
+    on a calm positioning, a turbulent mission and a run that diverges (steps of every length)."""
+    import airshipsim
+    from airshipsim.reproduce.metrics import flown
+
+    ds = airshipsim.simulate(scenario, controller, **changes)
+    run, limits = flown(ds), np.asarray(ds.attrs["wrench_limits"], dtype=float)
+    metrics = run_metrics(ds, limits)
+    expected = _numpy_sums(run, limits)
+    expected["effort_Fx"], expected["effort_Fy"], expected["effort_Fz"] = (
+        expected.pop("effort_X"), expected.pop("effort_Y"), expected.pop("effort_Z"))
+    for name, value in expected.items():
+        assert metrics[name] == float(value) or (np.isnan(value) and np.isnan(metrics[name])), name

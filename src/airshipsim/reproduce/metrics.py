@@ -8,6 +8,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from airshipsim.reproduce.metric_elements import metric_elements
 from airshipsim.sim.result import airspeed, ground_velocities, reader_attributes
 
 AXES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
@@ -62,10 +63,6 @@ def _positioning_target(run: Flown):
     return np.asarray(run.target_ned, dtype=float), run.radius
 
 
-def distance_to_reference(run: Flown):
-    return np.sqrt(sum((x - x_ref) ** 2 for x, x_ref in zip(run.position, run.position_ref)))
-
-
 def distance_to_path(ds):
     """Distance (m) from each flown point to the nearest point of the whole sampled reference path
     (3-D): how far the airship is from the path, whatever the timing along it."""
@@ -104,22 +101,24 @@ def overshoot(t, error):
     return float(max(beyond.max(), 0.0)), float(np.sum(beyond > OVERSHOOT_THRESHOLD) * dt)
 
 
-def chattering_index(force_cmd, limits):
-    """Roughness of the commanded wrench: the mean over steps and axes of its second difference
-    ``|f[k+1] - 2 f[k] + f[k-1]|``, relative to the axis limit.  A smooth command, however large
-    its transients, scores about ``dt^2 |f''|`` (near 0); switching from step to step scores
-    the size of the switch."""
-    return float(np.mean(np.abs(np.diff(force_cmd, n=2, axis=0)) / limits))
-
-
 def run_metrics(ds, limits) -> dict:
-    """Every metric of ``metrics.csv`` for one run: its labelled result ``ds`` or :class:`Flown`."""
+    """Every metric of ``metrics.csv`` for one run: its labelled result ``ds`` or :class:`Flown`.
+
+    What the metrics sum over the flight is formed in one compiled pass (:func:`metric_elements`)
+    and summed by NumPy: the values of NumPy's expressions, bit for bit (``tests/test_reproduce.py``).
+    The chattering index is the roughness of the commanded wrench: the mean over steps and axes of
+    its second difference ``|f[k+1] - 2 f[k] + f[k-1]|`` relative to the axis limit (a smooth
+    command, however large its transients, scores about ``dt^2 |f''|``, near 0; switching from step
+    to step scores the size of the switch)."""
     run = ds if isinstance(ds, Flown) else flown(ds)
     t = run.t
     dt = t[1] - t[0]
-    d = distance_to_reference(run)
-    row = {"rms_distance_m": float(np.sqrt(np.mean(d**2))), "max_distance_m": float(d.max()),
-           "final_distance_m": float(d[-1])}
+    tail_start = int(np.argmax(t >= 0.8 * t[-1]))  # the last fifth of the flight
+    d2, d_max, d_final, tail, v_error2, abs_force, saturated, over_limits, chattering = metric_elements(
+        run.position, run.position_ref, run.v_ground, run.v_ref, run.force, run.force_cmd,
+        np.asarray(limits, dtype=float), tail_start)
+    row = {"rms_distance_m": float(np.sqrt(np.mean(d2))), "max_distance_m": float(d_max),
+           "final_distance_m": float(d_final)}
     target, radius = _positioning_target(run)
     reference_end = np.array([x_ref[-1] for x_ref in run.position_ref])
     goal = target if target is not None else reference_end
@@ -134,17 +133,14 @@ def run_metrics(ds, limits) -> dict:
         row["settling_time_s"] = float(t[inside]) if inside < len(t) else math.nan
     else:
         row["rise_time_s"] = row["settling_time_s"] = math.nan
-    tail = t >= 0.8 * t[-1]
-    row["steady_altitude_error_m"] = float(np.mean(-(run.position[2] - run.position_ref[2])[tail]))
-    v_error = run.v_ground - run.v_ref
-    row["rms_velocity_error_m_s"] = float(np.sqrt(np.mean(np.sum(v_error**2, axis=1))))
-    force = run.force
+    row["steady_altitude_error_m"] = float(np.mean(tail))
+    row["rms_velocity_error_m_s"] = float(np.sqrt(np.mean(v_error2)))
     for i, axis in enumerate(AXES):
-        row[f"effort_{axis}"] = float(np.sum(np.abs(force[:, i])) * dt)
-    row["effort_over_limits_s"] = float(np.sum(np.abs(force) / limits) * dt)
+        row[f"effort_{axis}"] = float(np.sum(abs_force[i]) * dt)
+    row["effort_over_limits_s"] = float(np.sum(over_limits) * dt)
     for i, axis in enumerate(AXES):
-        row[f"saturated_{axis}_s"] = float(np.sum(np.abs(force[:, i]) >= 0.999 * limits[i]) * dt)
-    row["chattering_index"] = chattering_index(run.force_cmd, limits)
+        row[f"saturated_{axis}_s"] = float(saturated[i] * dt)
+    row["chattering_index"] = float(np.mean(chattering)) if chattering.size else math.nan  # fewer than 3 steps
     reach = held_from(run.sigma_N, SLIDING_BAND)
     row["sliding_reached_s"] = float(t[reach]) if reach < len(t) else math.nan
     row["distance_at_sliding_m"] = float(np.abs(run.z1_N[reach])) if reach < len(t) else math.nan
