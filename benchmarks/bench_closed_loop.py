@@ -49,10 +49,12 @@ def main():
     print(f"JSBSim ZLT-NT open loop: {jsb / m * 1e6:.2f} us/step; JSBSim / airshipsim closed loop per simulated "
           f"second: {per_sim_s / (seconds / simulated):.1f}x")
     from airshipsim.guidance.mission import _mission_path, mission_3d
+    from airshipsim.sim.simulate import _forming_filters
 
-    def fresh():  # as a first call: the 3-D reference built anew
+    def fresh():  # as a first call: the 3-D reference and the gusts' forming filters built anew
         mission_3d.cache_clear()
         _mission_path.cache_clear()
+        _forming_filters.cache_clear()
         airshipsim.simulate("mission-3d", controller="bsmc", config="actual")
 
     end_to_end = best_of(3, fresh)
@@ -60,7 +62,7 @@ def main():
     jsb_same = per_sim_s * simulated
     print(f"airshipsim.simulate('mission-3d', 'bsmc', 'actual') end to end (scenario, reference, inputs, flight, "
           f"labelled result): {end_to_end:.3f} s for {simulated:.0f} s ({again:.3f} s called again, the reference "
-          f"kept); JSBSim's open loop for the same simulated time {jsb_same:.3f} s: {jsb_same / end_to_end:.1f}x "
+          f"and filters kept); JSBSim's open loop for the same simulated time {jsb_same:.3f} s: {jsb_same / end_to_end:.1f}x "
           f"faster ({jsb_same / again:.1f}x called again; target >= 10x)")
 
 

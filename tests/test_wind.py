@@ -122,3 +122,17 @@ def test_gusts_drawn_as_they_go_are_those_of_the_white_noise_table():
     north = math.cos(psi) * expected[:, 0] - math.sin(psi) * expected[:, 1]
     np.testing.assert_allclose(gusts[:, 0], north, rtol=0, atol=1e-12)
     np.testing.assert_allclose(gusts[:, 2], expected[:, 2], rtol=0, atol=1e-12)
+
+
+def test_preparations_in_one_wind_share_their_forming_filters():
+    """A sweep's controllers of one sample share the gusts' forming filters (the same wind and
+    reference airspeed); another wind gets its own."""
+    from airshipsim.sim.scenario import load_scenario
+    from airshipsim.sim.simulate import prepare
+
+    calm_ish = load_scenario("mission-3d", {"config": "actual", "wind.speed": 1.0})
+    bs, bsmc = prepare(calm_ish, "bs"), prepare(calm_ish, "bsmc")
+    assert bs.wind.filters and bs.wind.filters is bsmc.wind.filters
+    windy = prepare(load_scenario("mission-3d", {"config": "actual", "wind.speed": 3.0}), "bs")
+    assert windy.wind.filters is not bs.wind.filters
+    assert not np.array_equal(windy.wind.filters[0][0], bs.wind.filters[0][0])  # convected at other airspeeds

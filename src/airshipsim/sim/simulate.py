@@ -7,6 +7,7 @@ independent streams; the loop itself (``sim/closed_loop.py``) allocates nothing.
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from importlib import import_module
 
 import numpy as np
@@ -316,7 +317,15 @@ def wind_plan(scenario, reference, t, dt) -> WindPlan:
     tb = w.turbulence
     dryden = DrydenTurbulence.at_altitude(tb.altitude, sigma=tb.sigma, convection_speed=tb.convection_speed)
     airspeed = np.linalg.norm(reference_velocity(reference, len(t)) - mean, axis=1)
-    return WindPlan(mean, air_mass, dryden, dryden.forming_filters(len(t), dt, airspeed), w.from_deg, dt)
+    return WindPlan(mean, air_mass, dryden, _forming_filters(dryden, len(t), dt, airspeed.tobytes()), w.from_deg, dt)
+
+
+@lru_cache(maxsize=2)
+def _forming_filters(dryden: DrydenTurbulence, n: int, dt: float, airspeed: bytes) -> tuple:
+    """``dryden.forming_filters`` over the ``airspeed`` history (float64 bytes), kept for the next
+    preparation in the same wind: a sweep's controllers of one sample share them (about 17 ms of a
+    3-D mission's preparation).  Nothing writes into them: each draw only reads."""
+    return dryden.forming_filters(n, dt, np.frombuffer(airspeed))
 
 
 def _gains(scenario, cfg):
