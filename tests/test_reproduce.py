@@ -232,3 +232,17 @@ def test_metrics_sums_are_numpys_bit_for_bit(scenario, controller, changes):
         expected.pop("effort_X"), expected.pop("effort_Y"), expected.pop("effort_Z"))
     for name, value in expected.items():
         assert metrics[name] == float(value) or (np.isnan(value) and np.isnan(metrics[name])), name
+
+
+def test_metrics_rows_follow_the_draws_not_the_workers(quick):
+    """metrics.csv lists the draws in the order they are defined (deterministic, then each turbulent
+    group calm and per seed, then the median-seed figure runs), whatever order two workers
+    finished them in: a rerun writes the same file."""
+    from airshipsim.reproduce.main import draw_jobs
+
+    out, _, _ = quick
+    rows = [(r["case"], r["draw"]) for r in csv.DictReader(open(out / "metrics.csv"))]
+    jobs = draw_jobs(all_cases(quick=True), list(range(1, QUICK_SEEDS + 1)), None)
+    expected = [(c.name, draw.label) for draw, cases, _ in jobs for c in cases]
+    assert rows[: len(expected)] == expected
+    assert {draw for _, draw in rows[len(expected):]} <= {f"seed {s}" for s in range(1, QUICK_SEEDS + 1)}

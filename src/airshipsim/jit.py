@@ -6,7 +6,9 @@ refuses to compile one that would), which is how the core guarantees that a simu
 allocates nothing, and it does not pay the atomic reference-count updates that Numba otherwise
 emits for every array held in a NamedTuple such as :class:`~airshipsim.model.airship.PlantParams`
 (measured: about 15 ns per array member and call).  ``entry`` compiles the loops called from
-Python (they receive and return NumPy arrays, which needs the runtime).
+Python (they receive and return NumPy arrays, which needs the runtime).  Division follows IEEE
+(``error_model="numpy"``): a division by zero gives an infinity or a NaN, which the loop's
+divergence check reports with the time and the state, instead of raising from inside the loop.
 
 Set ``NUMBA_DISABLE_JIT=1`` to run everything as plain Python for debugging and coverage.
 

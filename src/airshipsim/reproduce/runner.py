@@ -82,7 +82,8 @@ def compile_once() -> float:
 def fly_draws(jobs: list[tuple[Draw, list[Case], str | None]], workers: int | None = None, progress: bool = True,
               description: str = "flights") -> dict:
     """Fly every ``(draw, cases, runs_dir)`` job (``workers`` processes, default every core);
-    returns ``{draw: fly_draw's result}``."""
+    returns ``{draw: fly_draw's result}`` in the jobs' order, whatever order they finished in (the
+    rows of metrics.csv follow it)."""
     workers = workers or os.cpu_count() or 1
     results = {}
     bar = tqdm(total=sum(len(cases) for _, cases, _ in jobs), desc=description, unit="run", disable=not progress)
@@ -106,7 +107,7 @@ def fly_draws(jobs: list[tuple[Draw, list[Case], str | None]], workers: int | No
             raise
         pool.shutdown()
     bar.close()
-    return results
+    return {draw: results[draw] for draw, _, _ in jobs}
 
 
 def worker_signals():
