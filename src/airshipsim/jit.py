@@ -69,9 +69,14 @@ def kernel(function):
 
 
 def block(function):
-    """A block of the loop's step (observe, law, advance): compiled like :func:`kernel` and inlined
-    into its caller at Numba's IR level, so that splitting the step costs nothing (called as
-    separate functions, the loop's NamedTuples were passed by value: +1 us a step)."""
+    """A block of the loop's step (observe, law, advance), or a function of the hot path that takes
+    the loop's named tuples (the plant's parameters, the gains, a block's work): compiled like
+    :func:`kernel` and inlined into its caller at Numba's IR level.  A call passes named tuples by
+    value, copying every array's descriptor: the blocks called as functions cost +1 us a step, and
+    the plant's aerodynamics, density and RK4 step, the law and the sensors as kernels 0.3 us of
+    1.06.  A big function taken only once per flight, or only in another mode (the continuous
+    RK4 step, the allocation), stays a kernel: inlined into every loop it would double the minute
+    of compiling."""
     return njit(cache=True, _nrt=False, inline="always", error_model="numpy")(function)
 
 

@@ -17,7 +17,7 @@ from typing import NamedTuple
 import numpy as np
 
 from airshipsim.control.framework import unified_acceleration
-from airshipsim.jit import kernel
+from airshipsim.jit import block
 from airshipsim.model.aerodynamics import aerodynamic_wrench
 from airshipsim.model.frames import earth_to_body, quaternion_rate
 from airshipsim.model.kinodynamics import (D_Omega7_C_x, T_pinv_times, coupling_correction, gravity_wrench,
@@ -38,7 +38,7 @@ def make_law_work() -> LawWork:
     return LawWork(np.zeros((3, 3)), np.zeros(7), np.zeros(7), np.zeros(6), np.zeros(6), np.zeros(3))
 
 
-@kernel
+@block
 def tracking_errors(G, x, eta, wind, eta_d, eta_d_dot, S, z1, z1_dot, z2, sigma):
     """``z1, z1_dot, z2, sigma`` (7 each) of eq. ``imple:1``-``imple:4``; returns the sign given
     to ``q_d`` (the one nearest ``q``)."""
@@ -56,7 +56,7 @@ def tracking_errors(G, x, eta, wind, eta_d, eta_d_dot, S, z1, z1_dot, z2, sigma)
     return s
 
 
-@kernel
+@block
 def airship_law(P, G, x, eta, wind, eta_d, eta_d_dot, eta_d_ddot, rho, f, z1, z1_dot, z2, sigma, LW):
     """Control wrench ``f`` (6,) of Table 2 for the (estimated) state ``x, eta`` and wind."""
     S = LW.S

@@ -29,7 +29,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from airshipsim.jit import kernel
+from airshipsim.jit import block
 
 VARIANTS = ("bs", "smc", "bsmc", "bsmc1")
 
@@ -120,7 +120,7 @@ def law_gains(gains: Gains, variant: str, reference_acceleration: bool = True) -
     )
 
 
-@kernel
+@block
 def variable_gain(G, z1):
     """``rho(z) = max_i |Lambda1 z1|_i + rho0`` (section III.B), 0 when the gain is fixed."""
     if not G.variable_gain:
@@ -131,7 +131,7 @@ def variable_gain(G, z1):
     return rho + G.rho0
 
 
-@kernel
+@block
 def switching_value(G, sigma_i, i, rho):
     """``phi_i(sigma)``: ``sign(sigma_i)`` or ``sigma_i / (|sigma_i| + epsilon)`` (eq. ``suavizacao``),
     times ``Lambda_s[i]`` or the variable gain ``rho``."""
@@ -144,7 +144,7 @@ def switching_value(G, sigma_i, i, rho):
     return (rho if G.variable_gain else G.Lambda_s[i]) * shape
 
 
-@kernel
+@block
 def unified_acceleration(G, z1, z1_dot, sigma, x1d_ddot, out):
     """``x2_dot`` the law asks for, ``alpha1_dot - Lambda1 z1 - C z1_dot - Lambda2 sigma - phi(sigma)``
     with ``alpha1_dot = x1d_ddot - K1 z1_dot`` (``x1d_ddot`` weighted by ``reference_acceleration``)."""
@@ -154,7 +154,7 @@ def unified_acceleration(G, z1, z1_dot, sigma, x1d_ddot, out):
                   - G.Lambda1[i] * z1[i] - G.Lambda2[i] * sigma[i] - switching_value(G, sigma[i], i, rho))
 
 
-@kernel
+@block
 def lyapunov_function(G, z1, z1_dot, z2, z2_dot):
     """``(V, V_dot)`` of Table 1 for the variant, on the actual errors and their actual rates
     (so ``V_dot`` shows what the closed loop does, not what the design promises).

@@ -32,7 +32,7 @@ control direction; they belong to the control input ``f`` (modeling.tex), not to
 
 import math
 
-from airshipsim.jit import kernel
+from airshipsim.jit import block, kernel
 
 from airshipsim.model.airship import ELEVATOR
 
@@ -66,7 +66,7 @@ def _fin_velocity(x, r):
             x[2] + x[3] * r[1] - x[4] * r[0])
 
 
-@kernel
+@block
 def aerodynamic_wrench(P, x, rho, out):
     """``F_a1(v_a, omega)`` (N, N m) at air density ``rho`` (kg/m^3), written into ``out`` (6,)."""
     u, v, w, q, r = x[0], x[1], x[2], x[4], x[5]  # roll damping comes from the fins alone
@@ -91,7 +91,7 @@ def aerodynamic_wrench(P, x, rho, out):
         _add_moment(rf, force * n[0], force * n[1], force * n[2], out)
 
 
-@kernel
+@block
 def surface_effectiveness(P, x, rho, out):
     """Wrench per radian of ``delta_e`` (column 0) and ``delta_r`` (column 1), (6, 2)."""
     out[:, :] = 0.0

@@ -63,7 +63,7 @@ def make_workspace() -> Workspace:
                      np.zeros(N_STATE), np.zeros((6, 10)), np.zeros(10), np.zeros(6))
 
 
-@kernel
+@block
 def air_density(P, X):
     """ISA density (kg/m^3) at the altitude ``-D`` of state ``X``."""
     return isa_density(-X[8], P.temperature_offset)

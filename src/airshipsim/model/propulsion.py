@@ -10,12 +10,12 @@ wrench is linear: ``f = B(x) nu`` with ``nu = [delta_e, delta_r, X_1, Z_1, ..., 
 
 import math
 
-from airshipsim.jit import kernel
+from airshipsim.jit import block, kernel
 
 from airshipsim.model.aerodynamics import surface_effectiveness
 
 
-@kernel
+@block
 def effectiveness_matrix(P, x, rho, B):
     """``B(x)`` (6, 10) with ``f = B nu``; the tail-surface columns scale with ``u_f |u_f|``."""
     surface_effectiveness(P, x, rho, B[:, 0:2])
@@ -50,7 +50,7 @@ def actuator_inputs(nu, u):
         u[6 + i] = math.atan2(-Z, X)
 
 
-@kernel
+@block
 def virtual_wrench(P, x, rho, nu, B, out):
     """Wrench ``f = B(x) nu`` (6,) of the virtual inputs ``nu`` (10,); ``B`` (6, 10) scratch."""
     effectiveness_matrix(P, x, rho, B)
@@ -61,7 +61,7 @@ def virtual_wrench(P, x, rho, nu, B, out):
         out[i] = acc
 
 
-@kernel
+@block
 def actuator_wrench(P, x, rho, u, B, nu, out):
     """Wrench ``f(u)`` (6,) of thrusters and tail surfaces; ``B`` (6, 10), ``nu`` (10,) scratch."""
     virtual_inputs(u, nu)

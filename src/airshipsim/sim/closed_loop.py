@@ -64,7 +64,7 @@ class LoopSpec(NamedTuple):
     max_rate: float
 
 
-@kernel
+@block
 def law_on_true_state(Pc, G, X, wind, bus, LW):
     """The law evaluated on the true state and wind (ideal sensing); wrench into ``bus.f_cmd``."""
     airship_law(Pc, G, X[0:6], X[6:13], wind, bus.eta_d, bus.eta_d_dot, bus.eta_d_ddot, air_density(Pc, X),
@@ -111,6 +111,14 @@ def rk4_step_continuous(s, X, k, heading):
 
 
 @kernel
+def last_derivative(P, X, held, mode, wind_row, dt, W):
+    """The plant derivative ``W.k1`` at the last step, where no step follows (for ``V_dot``): a
+    call of its own, once per flight, so that the loop does not hold another copy of the plant."""
+    stage_wind(wind_row, wind_row, 0.0, dt, W)
+    held_input_derivative(P, X, held, mode, W, W.k1)
+
+
+@block
 def true_lyapunov(G, X, Xdot, wind, wind_rate, S, bus):
     """Table 1's ``V`` and ``V_dot`` on the true state ``X`` (rotation ``S``), with
     ``eta_ddot = T x_dot + D Omega7 C x + B w_dot``."""
@@ -172,8 +180,7 @@ def advance(s, X, k, heading):
         actuate(s.act, s.P, X, k, bus, s.AWk)
     record_actuation(s.act, k, bus, s.AWk, rec)
     if k == n:  # no step left: the derivative for V_dot is computed on its own
-        stage_wind(s.wind[k], s.wind[k], 0.0, s.dt, W)
-        held_input_derivative(s.P, X, held_input(s.act, bus, s.AWk), s.act.mode, W, W.k1)
+        last_derivative(s.P, X, held_input(s.act, bus, s.AWk), s.act.mode, s.wind[k], s.dt, W)
     elif s.act.continuous:
         rk4_step_continuous(s, X, k, heading)
         copy_into(bus.f_acting, rec.f_cmd[k])  # what acted over the step (RK4 mean of the stages)

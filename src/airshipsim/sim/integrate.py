@@ -32,7 +32,7 @@ def wind_table(wind_ned, air_mass_ned=None) -> np.ndarray:
     return np.ascontiguousarray(np.hstack([wind, air_mass]))
 
 
-@kernel
+@block
 def wind_rates(wind0, wind1, dt, W):
     """Rates over the step (constant inside it) of the wind met and of the air mass, into
     ``W.wind_rate`` and ``W.air_mass_rate``, from two rows of a wind table (:func:`wind_table`)."""
@@ -41,14 +41,14 @@ def wind_rates(wind0, wind1, dt, W):
         W.air_mass_rate[i] = (wind1[3 + i] - wind0[3 + i]) / dt
 
 
-@kernel
+@block
 def wind_at(wind0, wind1, frac, W):
     """Wind met at fraction ``frac`` of the step (linear inside a step), into ``W.wind``."""
     for i in range(3):
         W.wind[i] = wind0[i] + frac * (wind1[i] - wind0[i])
 
 
-@kernel
+@block
 def stage_wind(wind0, wind1, frac, dt, W):
     """Wind at fraction ``frac`` of the step and its rates, into ``W``."""
     wind_at(wind0, wind1, frac, W)
@@ -68,7 +68,7 @@ def stage_state(X, k, h, out):
         out[i] = X[i] + h * k[i]
 
 
-@kernel
+@block
 def rk4_combine(X, dt, W):
     """``X += dt/6 (k1 + 2 k2 + 2 k3 + k4)``, then renormalise the quaternion."""
     for i in range(N_STATE):
@@ -76,7 +76,7 @@ def rk4_combine(X, dt, W):
     normalize_quaternion(X[9:13])
 
 
-@kernel
+@block
 def rk4_step(P, X, held, mode, wind0, wind1, dt, W):
     """Advance ``X`` in place by one RK4 step of ``dt`` seconds (wind ``wind0 -> wind1``).
 

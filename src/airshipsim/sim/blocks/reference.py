@@ -23,7 +23,7 @@ from airshipsim.guidance.mission import MissionGeometry, mission_3d
 from airshipsim.guidance.paths import hold_point, straight_line
 from airshipsim.guidance.positioning import circle_reference
 from airshipsim.io.errors import InputError
-from airshipsim.jit import block, kernel
+from airshipsim.jit import block
 from airshipsim.sim.integrate import copy_into, wrap_angle
 
 CIRCLE, SAMPLED_PATH = 0, 1
@@ -140,7 +140,7 @@ def follow_wind(Rp, bus, RW):
             RW.crab_wind[i] = bus.wind_hat[i] + Rp.crab_decay * (RW.crab_wind[i] - bus.wind_hat[i])
 
 
-@kernel
+@block
 def crab_heading(Rp, bus, RW):
     """Crab: a level attitude whose nose points along the reference air velocity ``v_a = v_d -
     w_hat`` (horizontal; ``w_hat`` the wind estimate low-passed in ``RW.crab_wind``), so that the

@@ -20,7 +20,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from airshipsim.jit import block, entry, kernel
+from airshipsim.jit import block, entry
 from airshipsim.model.frames import earth_to_body, normalize_quaternion
 from airshipsim.sim.integrate import copy_into
 
@@ -81,7 +81,7 @@ def every(rate_hz: float, dt: float) -> int:
     return max(1, int(round(1.0 / (rate_hz * dt))))
 
 
-@kernel
+@block
 def true_state(X, bus, SW):
     """:data:`TRUE_STATE`: the law sees the state itself."""
     for i in range(3):
@@ -91,7 +91,7 @@ def true_state(X, bus, SW):
         bus.eta_hat[i] = X[6 + i]
 
 
-@kernel
+@block
 def navigation(Sp, X, k, dt, wind_true, bus, SW):
     """:data:`NAVIGATION`: GPS (dead-reckoned between fixes), noisy attitude, gyro and air data."""
     S_true, gps = SW.S_true, SW.gps
