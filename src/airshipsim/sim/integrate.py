@@ -181,6 +181,14 @@ def fly_open_loop(P, X, commands, mode, lagged, low, high, decay, periodic, wind
     the state at step ``k``, ``applied_out[k]`` the input applied from step ``k``.  Returns the number of
     steps completed: fewer than requested if the state diverged.
     """
+    return _open_loop_steps(P, X, commands, mode, lagged, low, high, decay, periodic, wind, dt, X_out, applied_out,
+                            max_airspeed, max_rate, W)
+
+
+@kernel
+def _open_loop_steps(P, X, commands, mode, lagged, low, high, decay, periodic, wind, dt, X_out, applied_out,
+                     max_airspeed, max_rate, W):
+    """The steps of :func:`fly_open_loop` in a kernel: the inlined RK4 step counts no references."""
     n = commands.shape[0]
     copy_into(X, X_out[0])
     for k in range(n):
