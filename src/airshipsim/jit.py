@@ -60,7 +60,7 @@ def is_compiled() -> bool:
     return CACHE_DIR is not None and any(CACHE_DIR.rglob("*fly_closed_loop*.nbi"))
 
 
-COMPILING = "compiling the simulation core, once, about a minute (later runs load it from the cache)"
+COMPILING = "compiling the simulation core, once, two to three minutes (later runs load it from the cache)"
 
 
 def kernel(function):

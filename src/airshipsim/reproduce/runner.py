@@ -68,14 +68,17 @@ def fly_draw(draw: Draw, cases: list[Case], runs_dir: str | None) -> dict:
 
 
 def compile_once() -> float:
-    """Compile (or load from the disk cache) every kernel with a short flight; returns seconds."""
+    """Compile (or load from the disk cache) every kernel with a short flight; returns seconds.
+    The baselines' flights compile the step API's step, which they share with a user's law, here
+    once rather than in every worker."""
     from airshipsim.sim.scenario import load_scenario
-    from airshipsim.sim.simulate import run
+    from airshipsim.sim.simulate import simulate
 
     start = time.perf_counter()
-    for name, overrides in (("positioning-ideal", {}), ("positioning-actual", {}),
-                            ("velocity-tracking", {"actuation.mode": "actuator"})):
-        run(load_scenario(name, {**overrides, "simulation.duration": 0.05}), "bsmc")
+    for name, controller, overrides in (("positioning-ideal", "bsmc", {}), ("positioning-actual", "bsmc", {}),
+                                        ("velocity-tracking", "bsmc", {"actuation.mode": "actuator"}),
+                                        ("positioning-actual", "pid", {}), ("positioning-actual", "lqr", {})):
+        simulate(load_scenario(name, {**overrides, "simulation.duration": 0.05}), controller)
     return time.perf_counter() - start
 
 

@@ -241,7 +241,9 @@ def measurement(s, t):
 @block
 def law_step(s, X, k, heading, f):
     """Step ``k`` with the law's wrench ``f`` (6,), in a kernel's loop (a package's cached law
-    loop): the step API's step (:func:`cl.outside_step`) inlined; returns the heading and its code."""
+    loop): the step API's compiled step (:func:`cl.step_outside`), called, not inlined, so that
+    each such loop does not compile the plant and the blocks again (a minute each, in every worker
+    of a first reproduction); returns the heading and its code."""
     for i in range(6):
         s.bus.f_cmd[i] = f[i]
-    return cl.outside_step(s, X, k, heading)
+    return cl.step_outside(s, X, k, heading)
