@@ -54,6 +54,12 @@ def main():
     print(f"overhead beside the flight: {overhead_ms:.1f} ms per member ({overhead_ms / TARGET_MS:.1f} x the "
           f"target of {TARGET_MS:g} ms); NumPy's generator alone takes {floor_s * 1e3:.1f} ms for the member's "
           f"{normals / 1e6:.2f} M normal numbers (the draw takes them from the same streams, compiled)")
+    member_bytes = sum(v.values.nbytes for v in member.data_vars.values())
+    fresh = np.empty(member_bytes // 8)
+    _, fresh_s = timed(lambda: fresh.fill(1.0))
+    _, again_s = timed(lambda: fresh.fill(2.0))
+    print(f"writing a member's {member_bytes / 1e6:.0f} MB into fresh memory: {fresh_s * 1e3:.1f} ms; "
+          f"written again: {again_s * 1e3:.1f} ms (the first touches are most of the stacking)")
     _, batch_s = timed(lambda: airshipsim.batch(scenario, "bsmc", seeds=SEEDS))
     _, single_s = timed(lambda: [airshipsim.simulate(scenario, "bsmc", seed=s) for s in SEEDS])
     print(f"{len(SEEDS)} members: airshipsim.batch {batch_s:.2f} s, {len(SEEDS)} airshipsim.simulate calls "
