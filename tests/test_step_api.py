@@ -292,6 +292,43 @@ def test_a_numba_law_that_diverges_or_returns_nan_is_reported():
         airshipsim.simulate("positioning-actual", controller=nan_after_a_second, simulation__duration=5.0)
 
 
+def test_a_numba_law_called_back_from_the_papers_loop_flies_as_in_the_step_apis_loop():
+    """A Numba ``law(t, m)`` is called back from the paper's compiled loop (its C callback); the
+    same function flown as a ``CompiledLaw`` goes through the step API's loop, observe, law and
+    advance called one by one: the two flights agree bit for bit, every variable and the status."""
+    from collections import namedtuple
+
+    from airshipsim.sim.stepper import CompiledLaw
+
+    compiled = numba.njit(pd_law)
+
+    @numba.njit
+    def with_params(t, m, params):
+        return compiled(t, m)
+
+    scenario = load_scenario("mission-3d", {"config": "actual", "simulation.duration": 40.0, "mission.partial": True})
+    called_back = airshipsim.simulate(scenario, controller=compiled)
+    stepped = airshipsim.simulate(scenario, controller=CompiledLaw(with_params, namedtuple("P", "unused")(0.0), "pd_law"))
+    assert called_back.attrs["status"] == stepped.attrs["status"] == COMPLETED
+    assert called_back.attrs["controller"] == "pd_law"
+    for name, values in stepped.data_vars.items():
+        np.testing.assert_array_equal(called_back[name].values, values.values, err_msg=name)
+
+
+def test_a_numba_law_that_raises_in_the_loop_raises_its_own_exception():
+    """The callback cannot pass an exception through the compiled loop: the loop stops at the
+    step, and the law, called again there from Python, raises its own."""
+
+    @numba.njit
+    def fails_after_a_second(t, m):
+        if t > 1.0:
+            raise ZeroDivisionError("the law's own error")
+        return np.zeros(6)
+
+    with pytest.raises(ZeroDivisionError, match="the law's own error"):
+        airshipsim.simulate("positioning-actual", controller=fails_after_a_second, simulation__duration=5.0)
+
+
 @numba.njit
 def _gained_pd(t, m, params):
     """A PD on the position and the yaw whose gains are parameters (a ``CompiledLaw``)."""

@@ -27,16 +27,20 @@ from airshipsim.control.framework import lyapunov_function
 from airshipsim.jit import block, entry, kernel
 from airshipsim.model.atmosphere import isa_density
 from airshipsim.model.dynamics import air_density, plant_derivative
-from airshipsim.model.frames import earth_to_body, quaternion_rate
+from airshipsim.model.frames import quaternion_rate
 from airshipsim.model.kinodynamics import D_Omega7_C_x
 from airshipsim.model.inputs import held_input_derivative
 from airshipsim.model.propulsion import actuator_wrench
 from airshipsim.sim.blocks.actuation import actuate, held_input, record_actuation
 from airshipsim.sim.blocks.estimator import estimate, record_estimator
+from airshipsim.sim.blocks.own_law import PAPER_LAW, errors_for_record, own_law
 from airshipsim.sim.blocks.reference import follow_wind, record_reference, reference_at
 from airshipsim.sim.blocks.sensors import record_sensors, sense
 from airshipsim.sim.integrate import (copy_into, is_diverged, rk4_combine, rk4_step, stage_state, stage_wind,
                                       wind_at, wind_rates)
+
+
+RUNNING, DIVERGED, NOT_FINITE = 0, 1, 2  # codes of a step (and of a flight's end)
 
 
 class LoopSpec(NamedTuple):
@@ -200,45 +204,41 @@ def advance(s, X, k, heading):
 
 
 @block
-def closed_loop_step(s, X, k, heading):
-    """Step ``k`` of the loop with the paper's law: observe, law, advance.  Returns the
-    reference heading and whether the state diverged."""
+def closed_loop_step(s, X, k, heading, law):
+    """Step ``k`` of the loop: observe, the law (the paper's, or a user's at the address ``law``,
+    :mod:`~airshipsim.sim.blocks.own_law`), advance.  Returns the reference heading and
+    :data:`RUNNING`, :data:`DIVERGED` or :data:`NOT_FINITE` (the user's wrench: nothing advanced)."""
     heading = observe(s, X, k, heading)
-    unified_law(s)
-    return heading, advance(s, X, k, heading)
-
-
-@block
-def errors_for_record(s):
-    """``z1, z2, sigma`` of what the loop measured, for the record of a law that is not the
-    paper's (eq. ``imple:1``-``imple:4``)."""
-    bus, S = s.bus, s.LW.S
-    earth_to_body(bus.eta_hat[3:7], S)
-    tracking_errors(s.G, bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot, S, bus.z1, bus.z1_dot,
-                    bus.z2, bus.sigma)
+    if law == PAPER_LAW:
+        unified_law(s)
+    elif not own_law(s, law, k * s.dt):
+        return heading, NOT_FINITE
+    return heading, DIVERGED if advance(s, X, k, heading) else RUNNING
 
 
 @kernel
-def fly_steps(s, X):
+def fly_steps(s, X, law):
     """The steps of :func:`fly_closed_loop`, with every block inlined into one kernel: no
     reference counting, and the loop's tuples are passed once per flight, not once per step
     (a step called as a function of its own cost 20 % more)."""
     heading = 0.0
     for k in range(s.n + 1):
-        heading, diverged = closed_loop_step(s, X, k, heading)
-        if diverged:
-            return k + 1
-    return s.n
+        heading, code = closed_loop_step(s, X, k, heading, law)
+        if code != RUNNING:
+            return k, code
+    return s.n, RUNNING
 
 
 @entry
-def fly_closed_loop(s, X):
-    """Fly ``s.n`` steps from ``X`` (in place); fills ``s.rec``; returns the number of steps
-    completed (fewer on divergence).
+def fly_closed_loop(s, X, law):
+    """Fly ``s.n`` steps from ``X`` (in place) with the paper's law (``law = PAPER_LAW``) or the
+    user's compiled law at the address ``law``; fills ``s.rec``; returns the last step flown and
+    :data:`RUNNING` (all of them), :data:`DIVERGED` (the state after it is recorded) or
+    :data:`NOT_FINITE` (the user's wrench at that step).
 
     ``s.P`` is the plant, ``s.Pc`` the model the law believes (the same, or with model errors).
     """
-    return fly_steps(s, X)
+    return fly_steps(s, X, law)
 
 
 @entry
@@ -258,16 +258,16 @@ def outside_step(s, X, k, heading):
     """Step ``k`` with the wrench a law outside the loop put in ``bus.f_cmd`` (or, with
     ``AWk.direct``, the ten actuator commands in ``AWk.u_cmd``, whose wrench on the true state is
     recorded as the command): record its errors, advance, and observe step ``k + 1``.  Returns
-    the heading and 0 (running or done), 1 (diverged) or 2 (the command is not finite: nothing done)."""
+    the heading and :data:`RUNNING` (or done), :data:`DIVERGED` or :data:`NOT_FINITE` (nothing done)."""
     AWk, bus = s.AWk, s.bus
     command = AWk.u_cmd if AWk.direct[0] != 0.0 else bus.f_cmd
     for i in range(command.shape[0]):
         if not math.isfinite(command[i]):
-            return heading, 2
+            return heading, NOT_FINITE
     if AWk.direct[0] != 0.0:
         actuator_wrench(s.P, X[0:6], air_density(s.P, X), AWk.u_cmd, AWk.B_true, AWk.nu, bus.f_cmd)
     errors_for_record(s)
     diverged = advance(s, X, k, heading)
     if not diverged and k < s.n:
         heading = observe(s, X, k + 1, heading)
-    return heading, 1 if diverged else 0
+    return heading, DIVERGED if diverged else RUNNING

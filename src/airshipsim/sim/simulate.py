@@ -22,6 +22,7 @@ from airshipsim.model.inputs import MODES
 from airshipsim.sim import closed_loop as cl
 from airshipsim.sim.blocks.actuation import make_actuation, make_actuation_work
 from airshipsim.sim.blocks.estimator import make_estimator
+from airshipsim.sim.blocks.own_law import PAPER_LAW
 from airshipsim.sim.blocks.reference import ReferenceWork, make_reference, reference_velocity
 from airshipsim.sim.blocks.sensors import make_sensor_work, make_sensors
 from airshipsim.sim.blocks.signals import make_signals
@@ -165,13 +166,22 @@ class Loop:
     mode: int
 
     def fly(self) -> int:
-        """Run the compiled loop from ``X0`` (fills ``record``); returns the steps completed.  After a
-        divergence the rows the loop did not reach are NaN (a record may be reused, :func:`draw`)."""
-        done = cl.fly_closed_loop(self.spec, self.X0.copy())
+        """Run the compiled loop from ``X0`` with the paper's law (fills ``record``); returns the
+        steps completed (see :meth:`fly_with`)."""
+        return self.fly_with(PAPER_LAW)[0]
+
+    def fly_with(self, law: int) -> tuple[int, int]:
+        """Run the compiled loop from ``X0`` with the paper's law (``PAPER_LAW``) or the user's
+        compiled law at the address ``law`` (:func:`airshipsim.sim.stepper.c_callback`); returns
+        the steps completed and how the flight ended (``closed_loop.RUNNING``: all of them;
+        ``DIVERGED``; ``NOT_FINITE``: the user's wrench at the step after the last completed).
+        The rows the loop did not reach are NaN (a record may be reused, :func:`draw`)."""
+        k, code = cl.fly_closed_loop(self.spec, self.X0.copy(), law)
+        done = k + 1 if code == cl.DIVERGED else k
         if done < len(self.t) - 1:
             for name, values in zip(self.record._fields, self.record):
                 values[done + (name == "X"):] = np.nan
-        return done
+        return done, code
 
 
 @dataclass

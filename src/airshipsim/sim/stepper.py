@@ -13,18 +13,18 @@ lag, or allocation to the actuators) like the paper's law's.  Sensors, wind esti
 reference are the scenario's.  A law from outside is sampled: each wrench is held over one step.
 """
 
+import weakref
 from typing import NamedTuple
 
 import numba
-from numba.core import types
 from numba.core.registry import CPUDispatcher
-from numba.extending import overload
 import numpy as np
 import xarray as xr
 
 from airshipsim.io.errors import InputError
 from airshipsim.jit import block
 from airshipsim.sim import closed_loop as cl
+from airshipsim.sim.blocks.own_law import SIGNATURE
 from airshipsim.model.inputs import MODES
 from airshipsim.sim.open_loop import divergence_message
 from airshipsim.sim.result import ExitStatus, labelled_result
@@ -115,9 +115,9 @@ class Simulator:
         else:
             raise ValueError(f"a law must return 6 values Fx, Fy, Fz, Mx, My, Mz{self._or_actuators}; got {command!r}")
         self.heading, code = self._step(spec, self.X, self.k, self.heading)
-        if code == 2:
+        if code == cl.NOT_FINITE:
             raise ValueError(f"a law must return finite values; got {command!r}")
-        if code == 1:
+        if code == cl.DIVERGED:
             self.status = DIVERGED
             self.k += 1
         elif self.k == spec.n:
@@ -172,12 +172,63 @@ def fly_law(scenario: Scenario, law) -> xr.Dataset:
 
 
 def fly_compiled_law(scenario: Scenario, law) -> xr.Dataset:
-    """Fly a Numba-compiled ``law(t, m)`` or a :class:`CompiledLaw` with no Python per step: the
-    loop of the step API (observe, the law, advance) compiled around it (once per law and process)."""
+    """Fly a Numba-compiled ``law(t, m)`` or a :class:`CompiledLaw` with no Python per step: a
+    ``law(t, m)`` is called back from the paper's own compiled loop (:func:`fly_callback`), a
+    :class:`CompiledLaw` flies in its own loop or in the step API's loop compiled around it
+    (once per law and process)."""
+    if isinstance(law, CPUDispatcher):
+        return fly_callback(scenario, law)
     sim = Simulator(scenario, label=law_name(law))
     sim.reset()
     fly_to_the_end(sim, law)
     return sim.result()
+
+
+def fly_callback(scenario: Scenario, law) -> xr.Dataset:
+    """Fly the Numba ``law(t, m)`` inside the paper's compiled loop, called back at each step
+    through :func:`c_callback` (:mod:`airshipsim.sim.blocks.own_law`); the recorded errors and
+    diagnostics are those of the scenario's BSMC gains, as with the step API.  A law that raises
+    raises here, with its own exception; one that returns a wrench that is not finite raises a
+    ``ValueError`` naming the time."""
+    from airshipsim.sim.simulate import build_loop, flight_message
+
+    loop = build_loop(scenario, "bsmc")
+    done, code = loop.fly_with(c_callback(law).address)
+    if code == cl.NOT_FINITE:
+        t = float(loop.t[done])
+        bus = loop.spec.bus
+        law(t, Measurement(t, bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot, bus.eta_d_ddot))
+        raise ValueError(f"the law {law_name(law)} returned a wrench that is not finite at t = {t:.2f} s")
+    return labelled_result(loop.scenario, law_name(law), loop.airship, loop.t[: done + 1], loop.wind[: done + 1, 0:3],
+                           loop.record, done, loop.mode, flight_message(loop, done))
+
+
+_CALLBACKS = weakref.WeakKeyDictionary()  # Numba law -> its C callback (compiled once per law and process)
+
+
+def c_callback(law):
+    """The C callback of :data:`airshipsim.sim.blocks.own_law.SIGNATURE` that calls the Numba
+    ``law(t, m)`` with the loop's signals as a :class:`Measurement` and writes its 6 values; a
+    law that raises leaves NaN (the exception is not lost: :func:`fly_callback` calls the law
+    again from Python at that step).  Compiled once per law and process (not cached on disk: the
+    cache's index would name the user's module)."""
+    callback = _CALLBACKS.get(law)
+    if callback is None:
+        @numba.cfunc(SIGNATURE)
+        def callback(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cmd):
+            f = numba.carray(f_cmd, 6)
+            f[:] = np.nan
+            try:
+                wrench = law(t, Measurement(t, numba.carray(x_hat, 6), numba.carray(eta_hat, 7),
+                                            numba.carray(wind_hat, 3), numba.carray(eta_d, 7),
+                                            numba.carray(eta_d_dot, 7), numba.carray(eta_d_ddot, 7)))
+            except Exception:  # noqa: BLE001 - the NaN tells the loop; fly_callback raises it again
+                return
+            for i in range(6):
+                f[i] = wrench[i]
+
+        _CALLBACKS[law] = callback
+    return callback
 
 
 def law_name(law) -> str:
@@ -185,50 +236,37 @@ def law_name(law) -> str:
     return law.name if isinstance(law, CompiledLaw) else law.__name__
 
 
-def fly_to_the_end(sim: Simulator, law):
-    """Fly the started ``sim`` to its end (or divergence) with a Numba-compiled ``law(t, m)`` or a
-    :class:`CompiledLaw`, inside the compiled loop; a wrench that is not finite raises."""
-    function, params = (law.function, law.params) if isinstance(law, CompiledLaw) else (law, None)
+def fly_to_the_end(sim: Simulator, law: CompiledLaw):
+    """Fly the started ``sim`` to its end (or divergence) with a :class:`CompiledLaw`, inside the
+    compiled loop (its own, or :func:`_fly_with_law`); a wrench that is not finite raises."""
     spec = sim.loop.spec
-    if isinstance(law, CompiledLaw) and law.loop is not None:
-        done, code = law.loop(params, spec, sim.X, sim.heading, sim.loop.t)
+    if law.loop is not None:
+        done, code = law.loop(law.params, spec, sim.X, sim.heading, sim.loop.t)
     else:
-        done, code = _fly_with_law(function, params, spec, sim.X, sim.heading, sim.loop.t, sim._measurement(),
-                                   spec.bus.f_cmd)
-    if code == 2:
+        done, code = _fly_with_law(law.function, law.params, spec, sim.X, sim.heading, sim.loop.t,
+                                   sim._measurement(), spec.bus.f_cmd)
+    if code == cl.NOT_FINITE:
         raise ValueError(f"the law {law_name(law)} returned a wrench that is not finite at "
                          f"t = {sim.loop.t[done]:.2f} s")
-    sim.k, sim.status = (done + 1, DIVERGED) if code == 1 else (done, COMPLETED)
-
-
-def _call(law, t, m, params):
-    """``law(t, m)``, or ``law(t, m, params)`` when there are parameters (chosen when compiled)."""
-    return law(t, m) if params is None else law(t, m, params)
-
-
-@overload(_call)
-def _call_compiled(law, t, m, params):
-    if isinstance(params, (types.NoneType, types.Omitted)):
-        return lambda law, t, m, params: law(t, m)
-    return lambda law, t, m, params: law(t, m, params)
+    sim.k, sim.status = (done + 1, DIVERGED) if code == cl.DIVERGED else (done, COMPLETED)
 
 
 @numba.njit  # not cached: the cache's index would name the user's module, unimportable in another program
 def _fly_with_law(law, params, s, X, heading, t, m, f_cmd):
-    """Steps 0..n with the wrench of ``law(t, m)`` (or ``law(t, m, params)``) held in ``f_cmd``
-    (``s.bus.f_cmd``); returns the last step and its code.  ``m`` is the loop's measurement: its
-    arrays and ``f_cmd`` come alone because this loop counts references (a user's law may allocate),
-    and reading them through ``s.bus`` would count those of the whole bus every step.  A law of
-    this package has its own cached loop, a kernel (:attr:`CompiledLaw.loop`, :func:`law_step`)."""
+    """Steps 0..n with the wrench of ``law(t, m, params)`` held in ``f_cmd`` (``s.bus.f_cmd``);
+    returns the last step and its code.  ``m`` is the loop's measurement: its arrays and ``f_cmd``
+    come alone because this loop counts references (a user's law may allocate), and reading them
+    through ``s.bus`` would count those of the whole bus every step.  A law of this package has
+    its own cached loop, a kernel (:attr:`CompiledLaw.loop`, :func:`law_step`); a ``law(t, m)``
+    without parameters is called back from the paper's loop instead (:func:`fly_callback`)."""
     for k in range(s.n + 1):
-        f = _call(law, t[k], Measurement(t[k], m.x_hat, m.eta_hat, m.wind_hat, m.eta_d, m.eta_d_dot, m.eta_d_ddot),
-                  params)
+        f = law(t[k], Measurement(t[k], m.x_hat, m.eta_hat, m.wind_hat, m.eta_d, m.eta_d_dot, m.eta_d_ddot), params)
         for i in range(6):
             f_cmd[i] = f[i]
         heading, code = cl.step_outside(s, X, k, heading)
-        if code != 0:
+        if code != cl.RUNNING:
             return k, code
-    return s.n, 0
+    return s.n, cl.RUNNING
 
 
 @block
