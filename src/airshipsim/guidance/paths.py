@@ -22,15 +22,16 @@ class SampledReference:
     eta_ddot: np.ndarray
 
 
-def _heading_quaternions(psi, psi_dot, psi_ddot):
-    """Level quaternions of heading ``psi`` and their first two time derivatives."""
+def _heading_quaternions(psi, psi_dot, psi_ddot, eta, eta_dot, eta_ddot):
+    """Level quaternions of heading ``psi`` and their first two time derivatives, into the
+    columns 3 to 6 of ``eta``, ``eta_dot`` and ``eta_ddot``."""
     c, s = np.cos(psi / 2), np.sin(psi / 2)
-    zero = np.zeros_like(psi)
-    q = np.stack([c, zero, zero, s], axis=1)
-    q_dot = np.stack([-s, zero, zero, c], axis=1) * (psi_dot / 2)[:, None]
-    q_ddot = (np.stack([-c, zero, zero, -s], axis=1) * (psi_dot**2 / 4)[:, None]
-              + np.stack([-s, zero, zero, c], axis=1) * (psi_ddot / 2)[:, None])
-    return q, q_dot, q_ddot
+    half_rate, rate2, half_acc = psi_dot / 2, psi_dot**2 / 4, psi_ddot / 2
+    eta[:, 3], eta[:, 6] = c, s
+    eta_dot[:, 3], eta_dot[:, 6] = -s * half_rate, c * half_rate
+    eta_ddot[:, 3], eta_ddot[:, 6] = -c * rate2 + -s * half_acc, -s * rate2 + c * half_acc
+    eta[:, 4:6], eta_ddot[:, 4:6] = 0.0, 0.0
+    eta_dot[:, 4:6] = 0.0 * half_rate[:, None]  # -0.0 where the heading turns negative, as ever
 
 
 MAX_HEADING_RATE = 1.0  # rad/s: a reference turning faster is a defect of the reference, not a manoeuvre
@@ -43,8 +44,10 @@ def assemble(t, p, p_dot, p_ddot, psi, psi_dot, psi_ddot) -> SampledReference:
     if not abs(psi_dot[worst]) <= MAX_HEADING_RATE:
         raise ValueError(f"heading reference rate {psi_dot[worst]:.3g} rad/s at t = {t[worst]:.2f} s exceeds "
                          f"{MAX_HEADING_RATE} rad/s: the heading reference must be continuous")
-    q, q_dot, q_ddot = _heading_quaternions(psi, psi_dot, psi_ddot)
-    return SampledReference(t, np.hstack([p, q]), np.hstack([p_dot, q_dot]), np.hstack([p_ddot, q_ddot]))
+    eta, eta_dot, eta_ddot = (np.empty((len(t), 7)) for _ in range(3))
+    eta[:, 0:3], eta_dot[:, 0:3], eta_ddot[:, 0:3] = p, p_dot, p_ddot
+    _heading_quaternions(psi, psi_dot, psi_ddot, eta, eta_dot, eta_ddot)
+    return SampledReference(t, eta, eta_dot, eta_ddot)
 
 
 def half_step_times(dt, t_end):
@@ -71,13 +74,22 @@ def straight_line(dt, t_end, start_ned, velocity_ned) -> SampledReference:
 
 
 def smooth_step(x):
-    """``0 -> 1`` on ``[0, 1]`` with zero first and second derivatives at both ends (quintic)."""
-    x = np.clip(x, 0.0, 1.0)
-    return x**3 * (10 - 15 * x + 6 * x**2)
+    """``0 -> 1`` on ``[0, 1]`` with zero first and second derivatives at both ends (quintic):
+    exactly 0 below and 1 above, the polynomial evaluated only inside (a ramp is a few per cent
+    of a mission's samples)."""
+    out = (x >= 1.0).astype(float)
+    inside = (x > 0) & (x < 1)
+    xi = x[inside]
+    out[inside] = xi**3 * (10 - 15 * xi + 6 * xi**2)
+    return out
 
 
 def smooth_step_derivatives(x, width):
+    """First and second derivatives of :func:`smooth_step` ``((x - x0) / width)`` in its variable
+    (0 outside the ramp)."""
     inside = (x > 0) & (x < 1)
-    d1 = np.where(inside, 30 * x**2 * (1 - x) ** 2, 0.0) / width
-    d2 = np.where(inside, 60 * x * (1 - x) * (1 - 2 * x), 0.0) / width**2
+    xi = x[inside]
+    d1, d2 = np.zeros(np.shape(x)), np.zeros(np.shape(x))
+    d1[inside] = 30 * xi**2 * (1 - xi) ** 2 / width
+    d2[inside] = 60 * xi * (1 - xi) * (1 - 2 * xi) / width**2
     return d1, d2

@@ -9,6 +9,7 @@ right-hand side reads.
 
 import math
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 from typing import NamedTuple
@@ -336,9 +337,19 @@ def fin_added_mass_matrix(m_f, positions, normals):
     return M
 
 
+@lru_cache(maxsize=4)
+def gauss_legendre(n: int):
+    """Nodes and weights of the ``n``-point Gauss-Legendre rule on ``[-1, 1]``
+    (``numpy.polynomial.legendre.leggauss``, 2.5 ms at 64 points: computed once per process,
+    read only)."""
+    nodes, weights = np.polynomial.legendre.leggauss(n)
+    nodes.flags.writeable = weights.flags.writeable = False
+    return nodes, weights
+
+
 def spheroidal_shell_inertia(m, a, b, n=64):
     """Inertia (3, 3) about its centre of a thin uniform prolate-spheroid shell of mass ``m``."""
-    t, w = np.polynomial.legendre.leggauss(n)
+    t, w = gauss_legendre(n)
     t = (t + 1) * math.pi / 2
     w = w * math.pi / 2
     x, r = a * np.cos(t), b * np.sin(t)
@@ -352,7 +363,7 @@ def spheroidal_shell_inertia(m, a, b, n=64):
 def hull_moment(a, b, k, lower, upper, signed=False, n=64):
     """``int 2 r(xi) |xi|^k dxi`` (or ``xi^k`` if ``signed``) over ``[lower, upper]`` of the ellipsoid:
     ``k = 0`` the plan area J1, ``k = 1`` its first moment J2, ``k = 3`` the arm of rotational drag J3."""
-    xi, w = np.polynomial.legendre.leggauss(n)
+    xi, w = gauss_legendre(n)
     half = 0.5 * (upper - lower)
     xi, w = lower + half * (xi + 1), w * half
     power = xi**k if signed else np.abs(xi) ** k
