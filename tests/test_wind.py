@@ -93,6 +93,29 @@ def test_gusts_along_a_changing_airspeed_keep_their_variance():
         assert gusts[:, axis].var() == pytest.approx(sigma**2, rel=bound)
 
 
+def test_second_order_step_noise_is_the_exact_discrete_covariance():
+    """The Cholesky factor of the v and w filters' step noise squares to the closed form of
+    ``Q = P - Ad P Ad^T`` (``P = I / 4``, ``Ad = e^-h [[1 + h, h], [-h, 1 - h]]``):
+    ``Q00 = P(3, 2h) / 4`` (the regularised incomplete gamma function), ``Q10 = h^2 e^-2h / 2``,
+    ``Q11 = (1 - e^-2h (1 - 2h + 2h^2)) / 4``.  ``Q00`` is of order ``h^3`` and is formed by a
+    difference of order-1 terms: its relative error grows as ``eps / h^2`` (1e-7 at ``h = 1e-3``)."""
+    from scipy.special import gammainc
+
+    from airshipsim.wind.dryden import _second_order_steps
+
+    h = np.array([1e-3, 1e-2, 0.1, 1.0, 5.0])
+    Ad, Lq = _second_order_steps(h)
+    Q = Lq @ Lq.transpose(0, 2, 1)
+    e = np.exp(-2 * h)
+    q00, q10 = 0.25 * gammainc(3, 2 * h), 0.5 * h**2 * e
+    q11 = 0.25 * (-np.expm1(-2 * h) + e * (2 * h - 2 * h**2))
+    cancellation = 1e-13 / np.minimum(h, 1.0) ** 2  # relative, of Q00 and its Cholesky factor's square
+    for computed, exact in ((Q[:, 0, 0], q00), (Q[:, 1, 0], q10)):
+        assert np.all(np.abs(computed - exact) <= cancellation * exact), computed / exact - 1
+    np.testing.assert_allclose(Q[:, 1, 1], q11, rtol=1e-11)
+    np.testing.assert_array_equal(Q[:, 0, 1], Q[:, 1, 0])
+
+
 def test_same_seed_gives_identical_gusts_and_a_floor_for_hover():
     turbulence = DrydenTurbulence.at_altitude(50.0, sigma=1.0, convection_speed=0.0)
     np.testing.assert_array_equal(turbulence.speeds(3, airspeed=[0.0, 0.5, 6.0]), [2.0, 2.0, 6.0])
