@@ -5,8 +5,11 @@ Numba runtime's reference counting (``_nrt=False``).  Such a function cannot all
 refuses to compile one that would), which is how the core guarantees that a simulation step
 allocates nothing, and it does not pay the atomic reference-count updates that Numba otherwise
 emits for every array held in a NamedTuple such as :class:`~airshipsim.model.airship.PlantParams`
-(measured: about 15 ns per array member and call).  ``entry`` compiles the loops called from
-Python (they receive and return NumPy arrays, which needs the runtime).  Division follows IEEE
+(measured: about 15 ns per array member and call).  ``entry`` compiles the functions called
+from Python that allocate or return NumPy arrays, which needs the runtime.  A kernel that returns
+only numbers is called from Python as it is (the loop's ``fly_steps``, the baselines' loops),
+with C-contiguous arrays: a wrapper would compile everything it calls once more (Numba compiles
+a caller together with the code of its callees), about 10 s of the first compile each.  Division follows IEEE
 (``error_model="numpy"``): a division by zero gives an infinity or a NaN, which the loop's
 divergence check reports with the time and the state, instead of raising from inside the loop.
 
@@ -57,10 +60,10 @@ CACHE_DIR = _use_cache_dir()
 
 def is_compiled() -> bool:
     """Whether the closed loop's compiled code is already in the cache (no minute of compiling)."""
-    return CACHE_DIR is not None and any(CACHE_DIR.rglob("*fly_closed_loop*.nbi"))
+    return CACHE_DIR is not None and any(CACHE_DIR.rglob("*fly_steps*.nbi"))
 
 
-COMPILING = "compiling the simulation core, once, two to three minutes (later runs load it from the cache)"
+COMPILING = "compiling the simulation core, once, one to two minutes (later runs load it from the cache)"
 
 
 def kernel(function):

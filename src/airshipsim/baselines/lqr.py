@@ -22,6 +22,7 @@ from airshipsim.analysis.linearize import linearize
 from airshipsim.analysis.trim import trim
 from airshipsim.jit import block, entry, kernel
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
+from airshipsim.sim.closed_loop import RUNNING
 from airshipsim.sim.stepper import CompiledLaw, law_step, measurement
 
 
@@ -90,22 +91,17 @@ def lqr_into(m, p):
         out[row] = p.f_trim[i, row] - acc
 
 
-@entry
+@kernel
 def fly_lqr(params, s, X, heading, t):
     """A whole run with :func:`lqr_wrench`: the loop of ``stepper._fly_with_law`` with the law named
     and inlined in a kernel, cached like the rest of the core (not compiled again in every process)
-    and without reference counting."""
-    return _lqr_steps(params, s, X, heading, t)
-
-
-@kernel
-def _lqr_steps(params, s, X, heading, t):
+    and without reference counting; called from Python as it is (it returns no array)."""
     for k in range(s.n + 1):
         lqr_into(measurement(s, t[k]), params)
         heading, code = law_step(s, X, k, heading, params.out)
-        if code != 0:
+        if code != RUNNING:
             return k, code
-    return s.n, 0
+    return s.n, RUNNING
 
 
 def law(scenario) -> CompiledLaw:

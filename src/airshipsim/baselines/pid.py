@@ -17,6 +17,7 @@ import numpy as np
 
 from airshipsim.jit import block, entry, kernel
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
+from airshipsim.sim.closed_loop import RUNNING
 from airshipsim.sim.stepper import CompiledLaw, law_step, measurement
 
 
@@ -85,22 +86,17 @@ def pid_into(m, p):
     out[5] = -p.attitude_gain[2] * yaw_error - p.rate_gain[2] * m.x_hat[5]
 
 
-@entry
+@kernel
 def fly_pid(params, s, X, heading, t):
     """A whole run with :func:`pid_wrench`: the loop of ``stepper._fly_with_law`` with the law named
     and inlined in a kernel, cached like the rest of the core (not compiled again in every process)
-    and without reference counting."""
-    return _pid_steps(params, s, X, heading, t)
-
-
-@kernel
-def _pid_steps(params, s, X, heading, t):
+    and without reference counting; called from Python as it is (it returns no array)."""
     for k in range(s.n + 1):
         pid_into(measurement(s, t[k]), params)
         heading, code = law_step(s, X, k, heading, params.out)
-        if code != 0:
+        if code != RUNNING:
             return k, code
-    return s.n, 0
+    return s.n, RUNNING
 
 
 def law(scenario) -> CompiledLaw:

@@ -24,7 +24,7 @@ import numpy as np
 
 from airshipsim.control.airship_law import airship_law, tracking_errors
 from airshipsim.control.framework import lyapunov_function
-from airshipsim.jit import block, entry, kernel
+from airshipsim.jit import block, kernel
 from airshipsim.model.atmosphere import isa_density
 from airshipsim.model.dynamics import air_density, plant_derivative
 from airshipsim.model.frames import quaternion_rate
@@ -41,6 +41,7 @@ from airshipsim.sim.integrate import (copy_into, is_diverged, rk4_combine, rk4_s
 
 
 RUNNING, DIVERGED, NOT_FINITE = 0, 1, 2  # codes of a step (and of a flight's end)
+OUTSIDE = -1  # the law of fly_steps that is outside the loop (its command given before each step)
 
 
 class LoopSpec(NamedTuple):
@@ -204,70 +205,55 @@ def advance(s, X, k, heading):
 
 
 @block
-def closed_loop_step(s, X, k, heading, law):
-    """Step ``k`` of the loop: observe, the law (the paper's, or a user's at the address ``law``,
-    :mod:`~airshipsim.sim.blocks.own_law`), advance.  Returns the reference heading and
-    :data:`RUNNING`, :data:`DIVERGED` or :data:`NOT_FINITE` (the user's wrench: nothing advanced)."""
-    heading = observe(s, X, k, heading)
-    if law == PAPER_LAW:
-        unified_law(s)
-    elif not own_law(s, law, k * s.dt):
-        return heading, NOT_FINITE
-    return heading, DIVERGED if advance(s, X, k, heading) else RUNNING
-
-
-@kernel
-def fly_steps(s, X, law):
-    """The steps of :func:`fly_closed_loop`, with every block inlined into one kernel: no
-    reference counting, and the loop's tuples are passed once per flight, not once per step
-    (a step called as a function of its own cost 20 % more)."""
-    heading = 0.0
-    for k in range(s.n + 1):
-        heading, code = closed_loop_step(s, X, k, heading, law)
-        if code != RUNNING:
-            return k, code
-    return s.n, RUNNING
-
-
-@entry
-def fly_closed_loop(s, X, law):
-    """Fly ``s.n`` steps from ``X`` (in place) with the paper's law (``law = PAPER_LAW``) or the
-    user's compiled law at the address ``law``; fills ``s.rec``; returns the last step flown and
-    :data:`RUNNING` (all of them), :data:`DIVERGED` (the state after it is recorded) or
-    :data:`NOT_FINITE` (the user's wrench at that step).
-
-    ``s.P`` is the plant, ``s.Pc`` the model the law believes (the same, or with model errors).
-    """
-    return fly_steps(s, X, law)
-
-
-@entry
-def start_outside(s, X):
-    """The step API's first observation (step 0); returns the reference heading."""
-    return observe(s, X, 0, 0.0)
-
-
-@kernel
-def step_outside(s, X, k, heading):
-    """The step API's step (:func:`outside_step`), compiled without reference counting."""
-    return outside_step(s, X, k, heading)
-
-
-@block
-def outside_step(s, X, k, heading):
-    """Step ``k`` with the wrench a law outside the loop put in ``bus.f_cmd`` (or, with
-    ``AWk.direct``, the ten actuator commands in ``AWk.u_cmd``, whose wrench on the true state is
-    recorded as the command): record its errors, advance, and observe step ``k + 1``.  Returns
-    the heading and :data:`RUNNING` (or done), :data:`DIVERGED` or :data:`NOT_FINITE` (nothing done)."""
+def outside_command(s, X):
+    """The command a law outside the loop put in ``bus.f_cmd`` (or, with ``AWk.direct``, the ten
+    actuator commands in ``AWk.u_cmd``, whose wrench on the true state ``X`` is recorded as the
+    command), and the paper's errors of the measurement for the record; returns whether it is finite
+    (if not, nothing is done)."""
     AWk, bus = s.AWk, s.bus
     command = AWk.u_cmd if AWk.direct[0] != 0.0 else bus.f_cmd
     for i in range(command.shape[0]):
         if not math.isfinite(command[i]):
-            return heading, NOT_FINITE
+            return False
     if AWk.direct[0] != 0.0:
         actuator_wrench(s.P, X[0:6], air_density(s.P, X), AWk.u_cmd, AWk.B_true, AWk.nu, bus.f_cmd)
     errors_for_record(s)
-    diverged = advance(s, X, k, heading)
-    if not diverged and k < s.n:
-        heading = observe(s, X, k + 1, heading)
-    return heading, DIVERGED if diverged else RUNNING
+    return True
+
+
+@block
+def law_at(s, X, k, law):
+    """The law of step ``k`` on what the loop measured, its wrench into ``bus.f_cmd``: the paper's
+    (``law = PAPER_LAW``), a law outside the loop that gave its command before the step
+    (:data:`OUTSIDE`), or the user's compiled law at the address ``law``
+    (:mod:`~airshipsim.sim.blocks.own_law`).  Returns whether its command is finite."""
+    if law == PAPER_LAW:
+        unified_law(s)
+        return True
+    if law == OUTSIDE:
+        return outside_command(s, X)
+    return own_law(s, law, k * s.dt)
+
+
+@kernel
+def fly_steps(s, X, law, first, last, heading):
+    """Steps ``first`` to ``last`` of the loop from ``X`` (in place), every block inlined into one
+    kernel; fills ``s.rec``.  Step ``k`` is the law (:func:`law_at`), :func:`advance`, and the
+    observation of step ``k + 1``; step -1 is the observation of step 0 alone.  The paper's flight
+    is steps -1 to ``s.n`` in one call; the step API calls it for step -1, then once per step, with
+    ``law = OUTSIDE``.  Returns the last step flown, :data:`RUNNING` (all of them),
+    :data:`DIVERGED` (the state after it is recorded) or :data:`NOT_FINITE` (the law's command at
+    that step: nothing done), and the reference heading.
+
+    A step called as a function of its own copied the loop's tuples every step and cost 20 % more;
+    called from Python, this kernel needs no wrapper counting references (it returns no array).
+    ``s.P`` is the plant, ``s.Pc`` the model the law believes (the same, or with model errors)."""
+    for k in range(first, last + 1):
+        if k >= 0:
+            if not law_at(s, X, k, law):
+                return k, NOT_FINITE, heading
+            if advance(s, X, k, heading):
+                return k, DIVERGED, heading
+        if k < s.n:
+            heading = observe(s, X, k + 1, heading)
+    return last, RUNNING, heading

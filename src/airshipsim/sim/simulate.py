@@ -160,7 +160,7 @@ class Loop:
     airship: object
     t: np.ndarray
     wind: np.ndarray
-    spec: cl.LoopSpec  # what closed_loop.fly_closed_loop reads besides the state
+    spec: cl.LoopSpec  # what closed_loop.fly_steps reads besides the state
     X0: np.ndarray
     record: Record
     mode: int
@@ -176,7 +176,7 @@ class Loop:
         the steps completed and how the flight ended (``closed_loop.RUNNING``: all of them;
         ``DIVERGED``; ``NOT_FINITE``: the user's wrench at the step after the last completed).
         The rows the loop did not reach are NaN (a record may be reused, :func:`draw`)."""
-        k, code = cl.fly_closed_loop(self.spec, self.X0.copy(), law)
+        k, code, _ = cl.fly_steps(self.spec, self.X0.copy(), law, -1, self.spec.n, 0.0)
         done = k + 1 if code == cl.DIVERGED else k
         if done < len(self.t) - 1:
             for name, values in zip(self.record._fields, self.record):

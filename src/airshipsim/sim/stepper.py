@@ -91,8 +91,8 @@ class Simulator:
         self.loop = loop
         self.X = self.loop.X0.copy()
         self.k, self.status = 0, RUNNING
-        self.heading = cl.start_outside(spec, self.X)
-        self._step = _compiled(cl.step_outside, (spec, self.X, 0, 0.0))
+        self._step = _compiled(cl.fly_steps, (spec, self.X, cl.OUTSIDE, -1, -1, 0.0))
+        _, _, self.heading = self._step(spec, self.X, cl.OUTSIDE, -1, -1, 0.0)  # observe step 0
         return self._measurement()
 
     def step(self, command) -> tuple[Measurement, str]:
@@ -114,7 +114,7 @@ class Simulator:
             spec.bus.f_cmd[:], spec.AWk.direct[0] = values, 0.0
         else:
             raise ValueError(f"a law must return 6 values Fx, Fy, Fz, Mx, My, Mz{self._or_actuators}; got {command!r}")
-        self.heading, code = self._step(spec, self.X, self.k, self.heading)
+        _, code, self.heading = self._step(spec, self.X, cl.OUTSIDE, self.k, self.k, self.heading)
         if code == cl.NOT_FINITE:
             raise ValueError(f"a law must return finite values; got {command!r}")
         if code == cl.DIVERGED:
@@ -263,7 +263,7 @@ def _fly_with_law(law, params, s, X, heading, t, m, f_cmd):
         f = law(t[k], Measurement(t[k], m.x_hat, m.eta_hat, m.wind_hat, m.eta_d, m.eta_d_dot, m.eta_d_ddot), params)
         for i in range(6):
             f_cmd[i] = f[i]
-        heading, code = cl.step_outside(s, X, k, heading)
+        code, heading = step_from_outside(s, X, k, heading)
         if code != cl.RUNNING:
             return k, code
     return s.n, cl.RUNNING
@@ -277,11 +277,21 @@ def measurement(s, t):
 
 
 @block
+def step_from_outside(s, X, k, heading):
+    """Step ``k`` with the command a law outside the loop put in the signals, in a compiled loop:
+    the loop's kernel (:func:`cl.fly_steps`) called for one step, not inlined, so that each such
+    loop does not compile the plant and the blocks again (a minute each, in every worker of a first
+    reproduction); returns the code and the heading.  ``np.int64`` keeps the law's code from being
+    typed as a literal, which would compile the kernel a second time."""
+    _, code, heading = cl.fly_steps(s, X, np.int64(cl.OUTSIDE), k, k, heading)
+    return code, heading
+
+
+@block
 def law_step(s, X, k, heading, f):
     """Step ``k`` with the law's wrench ``f`` (6,), in a kernel's loop (a package's cached law
-    loop): the step API's compiled step (:func:`cl.step_outside`), called, not inlined, so that
-    each such loop does not compile the plant and the blocks again (a minute each, in every worker
-    of a first reproduction); returns the heading and its code."""
+    loop, :func:`step_from_outside`); returns the heading and its code."""
     for i in range(6):
         s.bus.f_cmd[i] = f[i]
-    return cl.step_outside(s, X, k, heading)
+    code, heading = step_from_outside(s, X, k, heading)
+    return heading, code
