@@ -259,9 +259,12 @@ def _read_until(stream, text: str, timeout: float) -> str:
 
 def test_ctrl_c_and_sigterm_exit_130_and_143_with_one_line(tmp_path):
     for sig, status in ((signal.SIGINT, 130), (signal.SIGTERM, 143)):
+        # as from a terminal: a test run in the background (CI under nohup ... &) inherits an ignored
+        # SIGINT, under which Python installs no Ctrl-C handler at all
         process = subprocess.Popen([sys.executable, "-m", "airshipsim.cli", "reproduce", "--quick", "--out",
                                     str(tmp_path / sig.name), "--workers", "2"], stdout=subprocess.PIPE,
-                                   stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONUNBUFFERED": "1"})
+                                   stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONUNBUFFERED": "1"},
+                                   preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
         seen = _read_until(process.stderr, "flights", timeout=180)  # flying (a cold cache compiles first)
         time.sleep(1.0)
         process.send_signal(sig)
