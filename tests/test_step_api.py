@@ -294,8 +294,9 @@ def test_a_numba_law_that_diverges_or_returns_nan_is_reported():
 
 def test_a_numba_law_called_back_from_the_papers_loop_flies_as_in_the_step_apis_loop():
     """A Numba ``law(t, m)`` is called back from the paper's compiled loop (its C callback); the
-    same function flown as a ``CompiledLaw`` goes through the step API's loop, observe, law and
-    advance called one by one: the two flights agree bit for bit, every variable and the status."""
+    same function flown as a ``CompiledLaw`` goes through the step API's loop, which calls the
+    loop's kernel once per step with the wrench it computed: the two flights agree bit for bit,
+    every variable and the status."""
     from collections import namedtuple
 
     from airshipsim.sim.stepper import CompiledLaw
@@ -308,7 +309,8 @@ def test_a_numba_law_called_back_from_the_papers_loop_flies_as_in_the_step_apis_
 
     scenario = load_scenario("mission-3d", {"config": "actual", "simulation.duration": 40.0, "mission.partial": True})
     called_back = airshipsim.simulate(scenario, controller=compiled)
-    stepped = airshipsim.simulate(scenario, controller=CompiledLaw(with_params, namedtuple("P", "unused")(0.0), "pd_law"))
+    params = namedtuple("Params", "unused")(0.0)
+    stepped = airshipsim.simulate(scenario, controller=CompiledLaw(with_params, params, "pd_law"))
     assert called_back.attrs["status"] == stepped.attrs["status"] == COMPLETED
     assert called_back.attrs["controller"] == "pd_law"
     for name, values in stepped.data_vars.items():

@@ -85,8 +85,8 @@ def smooth_step(x):
 
 
 def smooth_step_derivatives(x, width):
-    """First and second derivatives of :func:`smooth_step` ``((x - x0) / width)`` in its variable
-    (0 outside the ramp)."""
+    """First and second derivatives of ``smooth_step((y - y0) / width)`` with respect to ``y``,
+    at ``x = (y - y0) / width`` (0 outside the ramp)."""
     inside = (x > 0) & (x < 1)
     xi = x[inside]
     d1, d2 = np.zeros(np.shape(x)), np.zeros(np.shape(x))
