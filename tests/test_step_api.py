@@ -106,6 +106,24 @@ def test_a_batch_member_is_the_run_of_its_seed_and_members_stack():
     assert not np.array_equal(stacked.N.values[0], stacked.N.values[1])
 
 
+def test_a_batch_member_that_diverged_is_its_single_run_then_nan():
+    """Members that diverge (at their own times) hold their single runs' rows and NaN after them, in
+    every variable; the batch's status and message are theirs."""
+    changes = {"configuration.saturation": False, "configuration.lag": False, "controller.K1": [1000.0] * 7,
+               "initial.north": -20.0, "simulation.duration": 5.0}
+    scenario = load_scenario("positioning-actual", changes)
+    stacked = airshipsim.batch(scenario, controller="bsmc", seeds=[4, 9])
+    for i, seed in enumerate((4, 9)):
+        single = airshipsim.simulate(scenario, controller="bsmc", seed=seed)
+        end = single.sizes["time"]
+        assert single.attrs["status"] == DIVERGED and end < stacked.sizes["time"]
+        assert stacked.status.values[i] == DIVERGED and stacked.message.values[i] == single.attrs["message"]
+        for name in single.data_vars:
+            np.testing.assert_array_equal(stacked[name].values[i, :end], single[name].values, err_msg=name)
+            assert np.isnan(stacked[name].values[i, end:]).all(), name
+    assert stacked.attrs["controller"] == "bsmc" and "seed" not in stacked.attrs
+
+
 def test_a_reused_record_gives_a_diverged_run_as_a_fresh_one():
     """A record flown into again (a batch's next member) holds the earlier flight's values; after a
     divergence the rows the loop did not reach must read NaN as in a fresh record."""

@@ -138,18 +138,3 @@ def quaternion_from_euler(phi, theta, psi):
         cr * sp * cy + sr * cp * sy,
         cr * cp * sy - sr * sp * cy,
     ])
-
-
-def euler_angles(q_history):
-    """Roll, pitch, yaw (rad; three ``(n,)`` arrays) of an ``(n, 4)`` array of unit quaternions
-    (:func:`euler_from_quaternion` of each row)."""
-    angles = np.empty((3, len(q_history)))
-    euler_history(np.asarray(q_history, dtype=float), angles)
-    return angles[0], angles[1], angles[2]
-
-
-@kernel
-def euler_history(q_history, out):
-    """:func:`euler_from_quaternion` of each row of an ``(n, 4)`` array, into the columns of ``out`` (3, n)."""
-    for i in range(q_history.shape[0]):
-        out[0, i], out[1, i], out[2, i] = euler_from_quaternion(q_history[i])

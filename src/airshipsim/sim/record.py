@@ -7,6 +7,8 @@ and meaning and where its values come from; it generates the result (``sim/resul
 variables table of docs/results.md (:func:`variables_table`, kept equal by a test).
 """
 
+import math
+import mmap
 from collections import namedtuple
 from typing import NamedTuple
 
@@ -64,6 +66,34 @@ def record_shapes(n: int, diagnostics: bool = True, actuator: bool = True) -> li
 def make_record(n: int, diagnostics: bool = True, actuator: bool = True) -> Record:
     """The record of ``n`` steps, filled with NaN."""
     return Record(*[np.full(shape, np.nan) for shape in record_shapes(n, diagnostics, actuator)])
+
+
+def make_record_stack(members: int, n: int, diagnostics: bool = True, actuator: bool = True) -> Record:
+    """The records of ``members`` flights of ``n`` steps, stacked: arrays ``(members, *shape)``,
+    zeros until each member's flight writes its rows (:func:`member_record`)."""
+    return Record(*[small_pages_zeros((members, *shape)) for shape in record_shapes(n, diagnostics, actuator)])
+
+
+def small_pages_zeros(shape: tuple) -> np.ndarray:
+    """Zeros of ``shape`` (float64) in memory of their own that declines transparent huge pages.
+
+    NumPy asks the kernel for huge pages on every large array; where the kernel then compacts
+    memory to find them (``/sys/kernel/mm/transparent_hugepage/defrag`` = ``madvise``, the
+    common default), the first writes into a batch's fresh stack stalled: about 53 ms a
+    3-D-mission member against 12 ms in ordinary pages (``benchmarks/bench_batch.py``).  The
+    memory is returned when the array is freed."""
+    size = math.prod(shape)
+    if size == 0:
+        return np.zeros(shape)
+    memory = mmap.mmap(-1, 8 * size)  # anonymous: zero-filled pages on first touch
+    if hasattr(mmap, "MADV_NOHUGEPAGE"):  # Linux
+        memory.madvise(mmap.MADV_NOHUGEPAGE)
+    return np.frombuffer(memory, dtype=np.float64).reshape(shape)
+
+
+def member_record(stack: Record, i: int) -> Record:
+    """The record of member ``i`` of ``stack``: views of its rows, which the loop flies into."""
+    return Record(*[values[i] for values in stack])
 
 
 def record_bytes_per_step() -> int:

@@ -7,8 +7,8 @@ import numpy as np
 import xarray as xr
 
 from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES
-from airshipsim.jit import kernel
-from airshipsim.model.frames import earth_to_body, euler_angles
+from airshipsim.jit import block, kernel
+from airshipsim.model.frames import earth_to_body, euler_from_quaternion
 from airshipsim.model.inputs import MODES
 from airshipsim.sim.record import RESULT_VARIABLES
 from airshipsim.sim.scenario import scenario_toml
@@ -20,12 +20,6 @@ ETA_NAMES = ("N", "E", "D", "q0", "q1", "q2", "q3")
 def airspeed(X):
     """True airspeed ``V_t = |v_a|`` (m/s) of each state row of ``X`` (k, 13)."""
     return np.sqrt(X[:, 0] ** 2 + X[:, 1] ** 2 + X[:, 2] ** 2)
-
-
-def _air_data(X):
-    u, v, w = X[:, 0], X[:, 1], X[:, 2]
-    V_t = airspeed(X)
-    return V_t, np.arctan2(w, u), np.arcsin(np.divide(v, V_t, out=np.zeros_like(v), where=V_t > 0))
 
 
 class ExitStatus(str, Enum):
@@ -45,38 +39,97 @@ def labelled_result(scenario, controller, airship, t, wind, rec, done, mode, mes
                     status: ExitStatus | None = None) -> xr.Dataset:
     """The record of a flight as an ``xarray.Dataset`` with units, names and attributes
     (:data:`airshipsim.sim.record.RESULT_VARIABLES`, docs/results.md)."""
-    values = result_values(rec, done + 1, wind)
+    data = result_variables(result_values(rec, done + 1, wind), rec, mode, ())
+    attrs = {**run_attributes(scenario, controller, airship), "scenario": scenario_toml(scenario),
+             "seed": scenario.simulation.seed, "status": (status or exit_status(message)).value, "message": message}
+    return xr.Dataset(data, coords=result_coords(t), attrs=attrs)
+
+
+def stacked_result(scenario, controller, airship, t, winds, records, mode, label: str, labels: list,
+                   messages: list, ends: list) -> xr.Dataset:
+    """Members flown into the rows of one stacked record (each array ``(members, len(t), ...)``,
+    as ``winds`` ``(members, len(t), 3)``), member ``i`` up to its row ``ends[i]``, as one
+    ``xarray.Dataset`` on a ``member`` dimension labelled by the coordinate ``label``; ``status``
+    and ``message`` are per member, the attributes those of every member (not the seed, nor the
+    scenario's text).  Its variables are those :func:`labelled_result` gives each member, computed
+    once for them all, and NaN after a member's end."""
+    leading = records.X.shape[:2]
+    flat = type(records)(*[values.reshape(-1, *values.shape[2:]) for values in records])
+    data = result_variables(result_values(flat, len(flat.X), winds.reshape(-1, 3)), flat, mode, leading)
+    for i, end in enumerate(ends):
+        for variable in data.values():
+            variable.values[i, end:] = np.nan
+    coords = {**result_coords(t), label: ("member", labels)}
+    stacked = xr.Dataset(data, coords=coords, attrs=run_attributes(scenario, controller, airship))
+    return stacked.assign(status=("member", [exit_status(m).value for m in messages]), message=("member", messages))
+
+
+def result_variables(values: dict, rec, mode: int, leading: tuple) -> dict:
+    """The result's variables kept for the record ``rec`` in the actuation ``mode``, from the
+    ``values`` of :func:`result_values`; with ``leading = (members, rows)`` the rows of the members
+    one after another, given a ``member`` dimension."""
     kept = {"always": True, "diagnostics": len(rec.V) > 0, "actuator": mode == MODES["actuator"]}
-    data = {v.name: xr.Variable(("time", *v.dims), values[v.source], {"units": v.units, "long_name": v.long_name})
+    dims = ("member",) if leading else ()
+    return {v.name: xr.Variable((*dims, "time", *v.dims), _rows(values[v.source], leading),
+                                {"units": v.units, "long_name": v.long_name})
             for v in RESULT_VARIABLES if kept[v.kept]}
-    coords = {"time": ("time", t, {"units": "s", "long_name": "time"}), "axis": list(WRENCH_NAMES),
-              "eta": list(ETA_NAMES), "ned": ["N", "E", "D"],
-              "body": ["u_a", "v_a", "w_a", "p", "q", "r"], "actuators": list(ACTUATOR_NAMES)}
-    attrs = {"controller": controller, "config": scenario.config, "seed": scenario.simulation.seed,
-             "airshipsim_version": __version__, "scenario": scenario_toml(scenario),
-             "scenario_name": scenario.name,
-             "status": (status or exit_status(message)).value,
-             "message": message, "airship": airship.name, "wrench_limits": [float(v) for v in airship.params.wrench_max],
-             **reader_attributes(scenario)}
-    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _rows(values: np.ndarray, leading: tuple) -> np.ndarray:
+    return values.reshape(*leading, *values.shape[1:]) if leading else values
+
+
+def result_coords(t) -> dict:
+    """The result's coordinates over the times ``t`` (s)."""
+    return {"time": ("time", t, {"units": "s", "long_name": "time"}), "axis": list(WRENCH_NAMES),
+            "eta": list(ETA_NAMES), "ned": ["N", "E", "D"],
+            "body": ["u_a", "v_a", "w_a", "p", "q", "r"], "actuators": list(ACTUATOR_NAMES)}
+
+
+def run_attributes(scenario, controller, airship) -> dict:
+    """The result's attributes that no seed changes (:func:`reader_attributes` among them)."""
+    return {"controller": controller, "config": scenario.config, "airshipsim_version": __version__,
+            "scenario_name": scenario.name, "airship": airship.name,
+            "wrench_limits": [float(v) for v in airship.params.wrench_max], **reader_attributes(scenario)}
+
+
+DERIVED = ("phi", "theta", "psi", "u_ground", "v_ground_body", "w_ground", "airspeed", "alpha", "beta", "psi_ref")
 
 
 def result_values(rec, k, wind) -> dict:
     """The values of every result variable's ``source`` for the first ``k`` rows of ``rec``:
     the record's own fields (by their names) and the quantities derived from them (angles, ground
-    velocity, air data; named apart from the record's fields)."""
+    velocity, air data; named apart from the record's fields, :data:`DERIVED`)."""
     values = {name: getattr(rec, name)[:k] for name in rec._fields}
-    X = values["X"]
-    ground_body, values["v_ground"] = ground_velocities(X, wind)
-    values["phi"], values["theta"], values["psi"] = euler_angles(X[:, 9:13])
-    values.update(zip(("u_ground", "v_ground_body", "w_ground"), ground_body.T))
+    X = np.ascontiguousarray(values["X"])
+    derived, values["v_ground"] = np.empty((len(DERIVED), len(X))), np.empty((len(X), 3))
+    _derived_quantities(X, np.ascontiguousarray(values["eta_ref"]), np.ascontiguousarray(wind), np.empty((3, 3)),
+                        np.empty(3), derived, values["v_ground"])
+    values.update(zip(DERIVED, derived))
     values.update(zip(("p", "q", "r", "N", "E", "D"), X[:, 3:9].T))
-    values["airspeed"], values["alpha"], values["beta"] = _air_data(X)
     values.update(zip(("N_ref", "E_ref", "D_ref"), values["eta_ref"][:, 0:3].T))
-    values["psi_ref"] = euler_angles(values["eta_ref"][:, 3:7])[2]
     values["wind"] = wind
     values["pitot_innovation"], values["innovation_var"] = values["innovation"][:, 0], values["innovation"][:, 1]
     return values
+
+
+@kernel
+def _derived_quantities(X, eta_ref, wind, S, body, derived, ned):
+    """The :data:`DERIVED` rows of ``derived`` and the NED ground velocity ``ned`` (k, 3) of each
+    state of ``X`` (k, 13) in the wind ``wind`` (k, 3) with the reference ``eta_ref`` (k, 7), in one
+    pass: Euler angles (:func:`~airshipsim.model.frames.euler_from_quaternion`), ground velocity
+    (:func:`_ground_velocity`), true airspeed ``V_t``, ``alpha = atan2(w_a, u_a)`` and
+    ``beta = asin(v_a / V_t)`` (0 at rest), and the reference yaw (``S``, ``body``: work)."""
+    for k in range(X.shape[0]):
+        derived[0, k], derived[1, k], derived[2, k] = euler_from_quaternion(X[k, 9:13])
+        _ground_velocity(X[k], wind[k], S, body, ned[k])
+        for i in range(3):
+            derived[3 + i, k] = body[i]
+        u, v, w = X[k, 0], X[k, 1], X[k, 2]
+        V_t = math.sqrt(u * u + v * v + w * w)
+        derived[6, k], derived[7, k] = V_t, math.atan2(w, u)
+        derived[8, k] = math.asin(v / V_t) if V_t > 0 else 0.0
+        derived[9, k] = euler_from_quaternion(eta_ref[k, 3:7])[2]
 
 
 def ground_velocities(X, wind):
@@ -90,11 +143,17 @@ def ground_velocities(X, wind):
 @kernel
 def _ground_velocities(X, wind, S, body, ned):
     for k in range(X.shape[0]):
-        earth_to_body(X[k, 9:13], S)
-        for i in range(3):
-            body[k, i] = X[k, i] + (S[i, 0] * wind[k, 0] + S[i, 1] * wind[k, 1] + S[i, 2] * wind[k, 2])
-        for i in range(3):
-            ned[k, i] = S[0, i] * body[k, 0] + S[1, i] * body[k, 1] + S[2, i] * body[k, 2]
+        _ground_velocity(X[k], wind[k], S, body[k], ned[k])
+
+
+@block
+def _ground_velocity(x, wind, S, body, ned):
+    """``body = v_a + S w`` and ``ned = S^T body`` of the state ``x`` (13) in the wind ``wind`` (3, NED)."""
+    earth_to_body(x[9:13], S)
+    for i in range(3):
+        body[i] = x[i] + (S[i, 0] * wind[0] + S[i, 1] * wind[1] + S[i, 2] * wind[2])
+    for i in range(3):
+        ned[i] = S[0, i] * body[0] + S[1, i] * body[1] + S[2, i] * body[2]
 
 
 def reader_attributes(scenario) -> dict:

@@ -28,8 +28,8 @@ from airshipsim.sim.blocks.sensors import make_sensor_work, make_sensors
 from airshipsim.sim.blocks.signals import make_signals
 from airshipsim.sim.integrate import wind_table
 from airshipsim.sim.open_loop import MAX_AIRSPEED, MAX_RATE, divergence_message, initial_state
-from airshipsim.sim.record import Record, make_record, record_bytes_per_step
-from airshipsim.sim.result import labelled_result
+from airshipsim.sim.record import Record, make_record, make_record_stack, member_record, record_bytes_per_step
+from airshipsim.sim.result import labelled_result, stacked_result
 from airshipsim.sim.scenario import ResolvedConfiguration, Scenario, apply_overrides, load_scenario
 from airshipsim.wind import DrydenTurbulence, MeanWind, WindShift
 
@@ -91,20 +91,24 @@ def batch(scenario, controller: str = "bsmc", seeds=range(1, 11), config: str | 
           **overrides) -> xr.Dataset:
     """Fly the scenario once per seed: what no seed changes (airship, gains, reference, actuation,
     the wind's mean and forming filters) is prepared once, then each member draws its wind,
-    turbulence and noise and flies into the same record, copied out to the stack before the next
-    flight.  The results are stacked on a ``member`` dimension (coordinate ``seed``) over the
-    scenario's time; ``status`` and ``message`` are per member, and a member that diverged is NaN
-    after its end."""
+    turbulence and noise and flies into its own rows of one stacked record, labelled once for all
+    members at the end.  The results are stacked on a ``member`` dimension (coordinate ``seed``)
+    over the scenario's time; ``status`` and ``message`` are per member, and a member that
+    diverged is NaN after its end."""
     prep = prepare(resolve_scenario(scenario, config, None, overrides), controller)
     seeds = [int(s) for s in seeds]
-    stack, loop = None, None
+    _check_size(prep.scenario, prep.n, len(seeds))
+    records = make_record_stack(len(seeds), prep.n, prep.scenario.simulation.diagnostics,
+                                prep.act.mode == MODES["actuator"])
+    winds, messages, ends = np.empty((len(seeds), prep.n + 1, 3)), [], []
     for i, seed in enumerate(seeds):
-        loop = draw(prep, seed, None if loop is None else loop.record)
-        member = fly_loop(loop)
-        if stack is None:
-            stack = MemberStack(member, len(seeds), prep.t)
-        stack.add(i, member)
-    return stack.dataset("seed", seeds)
+        loop = draw(prep, seed, member_record(records, i))
+        done = loop.fly()
+        winds[i] = loop.wind[:, 0:3]
+        messages.append(flight_message(loop, done))
+        ends.append(done + 1)
+    return stacked_result(prep.scenario, controller, prep.airship, prep.t, winds, records, prep.act.mode, "seed",
+                          seeds, messages, ends)
 
 
 def _same(a, b) -> bool:
@@ -273,16 +277,24 @@ def label(loop: Loop, done: int, message: str) -> xr.Dataset:
 
 
 MAX_MEMORY_BYTES = 2 * 1024**3  # the arrays of one run (records, wind, noise, references)
+MAX_BATCH_BYTES = 8 * 1024**3  # the stacked records of a batch's members
 
 
-def _check_size(scenario, n):
-    """Refuse, before allocating, a run whose arrays would pass :data:`MAX_MEMORY_BYTES`."""
+def _check_size(scenario, n, runs: int = 1):
+    """Refuse, before allocating, ``runs`` runs (a batch's members) whose arrays would pass
+    :data:`MAX_MEMORY_BYTES` each or together."""
     per_step = record_bytes_per_step() + 8 * (6 + 15 + 2 * 21)
     if (n + 1) * per_step > MAX_MEMORY_BYTES:
         s = scenario.simulation
         raise InputError(f"scenario {scenario.name}: keys 'simulation.duration' = {s.duration:g} s and "
                          f"'simulation.dt' = {s.dt:g} s make {n} steps, about {(n + 1) * per_step / 1e9:.1f} GB of "
                          f"arrays; at most {MAX_MEMORY_BYTES // per_step} steps ({MAX_MEMORY_BYTES / 1e9:.1f} GB) fit")
+    stacked = runs * (n + 1) * record_bytes_per_step()
+    if runs > 1 and stacked > MAX_BATCH_BYTES:
+        raise InputError(f"scenario {scenario.name}: {runs} members of {n} steps stack about {stacked / 1e9:.1f} GB "
+                         f"of records; at most {MAX_BATCH_BYTES // ((n + 1) * record_bytes_per_step())} members "
+                         f"({MAX_BATCH_BYTES / 1e9:.1f} GB) fit: fewer seeds, or airshipsim.sweep, which keeps "
+                         f"each run's metrics and not its series")
 
 
 def law_model(airship, scenario):
