@@ -124,6 +124,13 @@ def test_a_batch_member_that_diverged_is_its_single_run_then_nan():
     assert stacked.attrs["controller"] == "bsmc" and "seed" not in stacked.attrs
 
 
+def test_a_batch_too_big_to_stack_is_refused_before_it_flies():
+    """300 members of the 495 s mission would stack about 10 GB of records: an input error that says
+    how many fit, raised before any member is drawn."""
+    with pytest.raises(InputError, match=r"300 members of 49500 steps stack about 1\d\.\d GB.*at most 2\d\d members"):
+        airshipsim.batch("mission-3d", controller="bsmc", seeds=range(300), config="actual")
+
+
 def test_a_reused_record_gives_a_diverged_run_as_a_fresh_one():
     """A record flown into again (a batch's next member) holds the earlier flight's values; after a
     divergence the rows the loop did not reach must read NaN as in a fresh record."""
