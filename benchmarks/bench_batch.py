@@ -6,7 +6,8 @@ its rows of the stack (`Loop.fly`), timing each part; then labels the ten member
 (`stacked_result`).  Overhead per member = drawing + a tenth of the labelling.  Target (issue 11):
 at most 10 ms.  Also prints the floor of the drawing (NumPy's generator alone drawing the member's
 normal numbers), a flight into rows written before (what the first writes into the stack's fresh
-memory cost), and ten members of `airshipsim.batch` against ten `airshipsim.simulate` calls.
+memory cost), and ten members of `airshipsim.batch` on one and on two threads against ten
+`airshipsim.simulate` calls.
 
     python benchmarks/bench_batch.py
 """
@@ -59,10 +60,12 @@ def main():
     print(f"overhead beside the flight: {overhead_ms:.1f} ms per member ({overhead_ms / TARGET_MS:.1f} x the "
           f"target of {TARGET_MS:g} ms); NumPy's generator alone takes {floor_s * 1e3:.1f} ms for the member's "
           f"{normals / 1e6:.2f} M normal numbers (the draw takes them from the same streams, compiled)")
-    _, batch_s = timed(lambda: airshipsim.batch(scenario, "bsmc", seeds=SEEDS))
+    _, one_s = timed(lambda: airshipsim.batch(scenario, "bsmc", seeds=SEEDS, workers=1))
+    _, two_s = timed(lambda: airshipsim.batch(scenario, "bsmc", seeds=SEEDS, workers=2))
     _, single_s = timed(lambda: [airshipsim.simulate(scenario, "bsmc", seed=s) for s in SEEDS])
-    print(f"{len(SEEDS)} members: airshipsim.batch {batch_s:.2f} s, {len(SEEDS)} airshipsim.simulate calls "
-          f"{single_s:.2f} s ({single_s / batch_s:.2f} x)")
+    print(f"{len(SEEDS)} members: airshipsim.batch {one_s:.2f} s on one thread, {two_s:.2f} s on two "
+          f"({one_s / two_s:.2f} x); {len(SEEDS)} airshipsim.simulate calls {single_s:.2f} s ({single_s / one_s:.2f} x "
+          f"the batch on one thread)")
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 """The step API and your own law: a control period at a time from Python (sim/stepper.py)."""
 
 import math
+import time
 
 import numba
 import numpy as np
@@ -104,6 +105,35 @@ def test_a_batch_member_is_the_run_of_its_seed_and_members_stack():
             np.testing.assert_array_equal(stacked[name].values[i], single[name].values, err_msg=name)
     assert list(stacked.status.values) == ["completed", "completed"]
     assert not np.array_equal(stacked.N.values[0], stacked.N.values[1])
+
+
+def test_a_batch_is_the_same_on_one_thread_or_several():
+    """Members flown on three threads at once (the compiled loop releases the GIL), each into its
+    own rows, give the batch flown one after another, value for value."""
+    scenario = load_scenario("mission-3d", {"config": "actual", "simulation.duration": 20.0, "mission.partial": True})
+    one = airshipsim.batch(scenario, controller="bsmc", seeds=range(1, 7), workers=1)
+    three = airshipsim.batch(scenario, controller="bsmc", seeds=range(1, 7), workers=3)
+    for name in one.data_vars:
+        np.testing.assert_array_equal(three[name].values, one[name].values, err_msg=name)
+    assert len(set(one.N.values[:, -1])) == 6
+
+
+def test_on_threads_raises_a_calls_exception_and_cancels_the_calls_not_started():
+    from airshipsim.sim.simulate import on_threads
+
+    started = []
+
+    def call(i):
+        started.append(i)
+        if i == 1:
+            raise ZeroDivisionError("member 1")
+        time.sleep(0.05)
+        return i
+
+    assert on_threads(lambda i: i * i, 5, 2) == [0, 1, 4, 9, 16]
+    with pytest.raises(ZeroDivisionError, match="member 1"):
+        on_threads(call, 40, 2)
+    assert len(started) < 10
 
 
 def test_a_batch_member_that_diverged_is_its_single_run_then_nan():

@@ -13,6 +13,9 @@ a caller together with the code of its callees), about 10 s of the first compile
 (``error_model="numpy"``): a division by zero gives an infinity or a NaN, which the loop's
 divergence check reports with the time and the state, instead of raising from inside the loop.
 
+Every compiled function releases the GIL (``nogil=True``): a batch flies its members on threads,
+one per core (:func:`airshipsim.sim.simulate.batch`), each with its own arrays.
+
 Set ``NUMBA_DISABLE_JIT=1`` to run everything as plain Python for debugging and coverage.
 
 The compiled code is cached in ``~/.cache/airshipsim/numba-<key>`` (``AIRSHIPSIM_CACHE_DIR`` moves
@@ -68,7 +71,7 @@ COMPILING = "compiling the simulation core, once, one to two minutes (later runs
 
 def kernel(function):
     """Compile an allocation-free function of the simulation's inner loop."""
-    return njit(cache=True, _nrt=False, error_model="numpy")(function)
+    return njit(cache=True, _nrt=False, error_model="numpy", nogil=True)(function)
 
 
 def block(function):
@@ -80,9 +83,9 @@ def block(function):
     1.06.  A big function taken only once per flight, or only in another mode (the continuous
     RK4 step, the allocation), stays a kernel: inlined into every loop it would double the minute
     of compiling."""
-    return njit(cache=True, _nrt=False, inline="always", error_model="numpy")(function)
+    return njit(cache=True, _nrt=False, inline="always", error_model="numpy", nogil=True)(function)
 
 
 def entry(function):
     """Compile a loop called from Python (may allocate; keep allocations outside its loop)."""
-    return njit(cache=True)(function)
+    return njit(cache=True, nogil=True)(function)

@@ -6,6 +6,8 @@ independent streams; the loop itself (``sim/closed_loop.py``) allocates nothing.
 """
 
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import import_module
@@ -88,27 +90,45 @@ def resolve_scenario(scenario, config=None, seed=None, overrides=None) -> Scenar
 
 
 def batch(scenario, controller: str = "bsmc", seeds=range(1, 11), config: str | None = None,
-          **overrides) -> xr.Dataset:
+          workers: int | None = None, **overrides) -> xr.Dataset:
     """Fly the scenario once per seed: what no seed changes (airship, gains, reference, actuation,
     the wind's mean and forming filters) is prepared once, then each member draws its wind,
     turbulence and noise and flies into its own rows of one stacked record, labelled once for all
-    members at the end.  The results are stacked on a ``member`` dimension (coordinate ``seed``)
-    over the scenario's time; ``status`` and ``message`` are per member, and a member that
-    diverged is NaN after its end."""
+    members at the end.  The members fly on ``workers`` threads (default: one per core; the
+    compiled code releases the GIL), each from its own seed: the result is the same for any number.
+    The results are stacked on a ``member`` dimension (coordinate ``seed``) over the scenario's
+    time; ``status`` and ``message`` are per member, and a member that diverged is NaN after its
+    end."""
     prep = prepare(resolve_scenario(scenario, config, None, overrides), controller)
     seeds = [int(s) for s in seeds]
+    if not seeds:
+        raise ValueError("batch: no seeds to fly (seeds is empty)")
     _check_size(prep.scenario, prep.n, len(seeds))
     records = make_record_stack(len(seeds), prep.n, prep.scenario.simulation.diagnostics,
                                 prep.act.mode == MODES["actuator"])
-    winds, messages, ends = np.empty((len(seeds), prep.n + 1, 3)), [], []
-    for i, seed in enumerate(seeds):
-        loop = draw(prep, seed, member_record(records, i))
+    winds = np.empty((len(seeds), prep.n + 1, 3))
+
+    def fly_member(i: int) -> tuple[str, int]:
+        loop = draw(prep, seeds[i], member_record(records, i))
         done = loop.fly()
         winds[i] = loop.wind[:, 0:3]
-        messages.append(flight_message(loop, done))
-        ends.append(done + 1)
+        return flight_message(loop, done), done + 1
+
+    messages, ends = zip(*on_threads(fly_member, len(seeds), workers or os.cpu_count() or 1))
     return stacked_result(prep.scenario, controller, prep.airship, prep.t, winds, records, prep.act.mode, "seed",
-                          seeds, messages, ends)
+                          seeds, list(messages), list(ends))
+
+
+def on_threads(function, count: int, workers: int) -> list:
+    """``[function(i) for i in range(count)]`` on ``workers`` threads; on an exception (or Ctrl-C)
+    the calls not started are cancelled and it is raised once those running have returned."""
+    if workers <= 1 or count <= 1:
+        return [function(i) for i in range(count)]
+    pool = ThreadPoolExecutor(min(workers, count))
+    try:
+        return [future.result() for future in [pool.submit(function, i) for i in range(count)]]
+    finally:
+        pool.shutdown(cancel_futures=True)
 
 
 def _same(a, b) -> bool:
