@@ -35,25 +35,33 @@ def timed(runs: int, workers: int, folder: Path) -> float:
 
 
 def run_parts(runs: int = 10) -> tuple:
-    """Median milliseconds of a run's parts in a worker: drawing, flying, reading the metrics from the
-    record (as ``studies.flights.fly`` does without kept series)."""
+    """Median milliseconds of a run's parts in a worker: drawing, flying into a record of only the
+    metrics' fields, reading the metrics from it (as ``studies.flights.fly`` does without kept
+    series); and the flight into a full record, as a labelled run's."""
     import numpy as np
 
+    from airshipsim.model.inputs import MODES
     from airshipsim.reproduce.metrics import flown_from_record, run_metrics
+    from airshipsim.sim.record import make_record
     from airshipsim.sim.simulate import draw, prepare
 
     scenario = load_scenario("mission-3d", {"config": "actual", "simulation.diagnostics": False})
-    prep, record, parts = prepare(scenario, "bsmc"), None, []
+    prep, parts = prepare(scenario, "bsmc"), []
+    actuator = prep.act.mode == MODES["actuator"]
+    record, full = make_record(prep.n, False, actuator, series=False), make_record(prep.n, False, actuator)
     for seed in range(1, runs + 1):
         start = time.perf_counter()
         loop = draw(prep, seed, record)
-        record = loop.record
         drawn = time.perf_counter()
         done = loop.fly()
         flown = time.perf_counter()
         flight = flown_from_record(loop.scenario, loop.airship, loop.t, loop.wind[:, 0:3], record, done + 1)
         run_metrics(flight, flight.wrench_limits)
-        parts.append((drawn - start, flown - drawn, time.perf_counter() - flown))
+        metrics = time.perf_counter()
+        labelled = draw(prep, seed, full)
+        again = time.perf_counter()
+        labelled.fly()
+        parts.append((drawn - start, flown - drawn, metrics - flown, time.perf_counter() - again))
     return tuple(1e3 * np.median(parts, axis=0))
 
 
@@ -81,9 +89,9 @@ def main():
           f"scaling {one / two:4.2f} x (target >= 1.8)")
     print(f"target: {runs} runs in <= {30 * runs / 1000:.0f} s on 2 workers: {'met' if two <= 30 * runs / 1000 else 'not met'}"
           f" ({two / (30 * runs / 1000):.1f} x the target time)")
-    draw_ms, fly_ms, metrics_ms = run_parts()
-    print(f"a run in a worker (median of 10): draw {draw_ms:.1f} ms, flight {fly_ms:.1f} ms, metrics from the "
-          f"record {metrics_ms:.1f} ms")
+    draw_ms, fly_ms, metrics_ms, full_ms = run_parts()
+    print(f"a run in a worker (median of 10): draw {draw_ms:.1f} ms, flight {fly_ms:.1f} ms (into a record of the "
+          f"metrics' fields; {full_ms:.1f} ms into a full one), metrics from the record {metrics_ms:.1f} ms")
     print(f"peak memory, 1 worker: {small_mb:.0f} MB after {max(runs // 10, 1)} runs ({small:.1f} s), {one_mb:.0f} MB after "
           f"{runs} more; a worker of the 2-worker pool: {two_mb:.0f} MB")
 

@@ -118,3 +118,25 @@ def test_each_blocks_registry_names_exactly_the_scenarios_choices():
     assert set(reference.HEADINGS) == choices(Mission, "heading")
     assert set(MODES) == choices(Actuation, "mode")
     assert {"positioning", *reference.SAMPLED_MISSIONS} == choices(Mission, "kind")
+
+
+def test_a_record_without_series_holds_the_metrics_fields_as_the_full_one():
+    """A sweep's metrics-only run flies into a record of only the fields the metrics read; the loop
+    writes nothing else (the others have no rows), and those it keeps hold the full record's
+    values bit for bit, in the actuator mode and with the diagnostics on."""
+    from airshipsim.sim.simulate import build_loop, draw, prepare
+
+    scenario = airshipsim.load_scenario("positioning-actual", {"actuation.mode": "actuator",
+                                                               "simulation.duration": 20.0})
+    full = build_loop(scenario, "bsmc")
+    full.fly()
+    prep = prepare(scenario, "bsmc")
+    slim = draw(prep, scenario.simulation.seed, make_record(prep.n, True, True, series=False))
+    slim.fly()
+    kept = {f.name for f in RECORD_FIELDS if f.metrics}
+    assert kept == {"X", "f_cmd", "f", "z1", "sigma", "eta_ref", "v_ref"}
+    for field, values, reference in zip(RECORD_FIELDS, slim.record, full.record):
+        if field.name in kept:
+            np.testing.assert_array_equal(values, reference, err_msg=field.name)
+        else:
+            assert len(values) == 0 and len(reference) == prep.n + 1, field.name

@@ -163,10 +163,11 @@ def unified_law(s):
 
 @block
 def record_law(k, bus, rec):
-    """The law's record fields at step ``k``: its wrench and the paper's errors."""
+    """The law's record fields at step ``k``: its wrench and the paper's errors (``z2`` if kept)."""
     copy_into(bus.f_cmd, rec.f_cmd[k])
     copy_into(bus.z1, rec.z1[k])
-    copy_into(bus.z2, rec.z2[k])
+    if rec.z2.shape[0] > 0:
+        copy_into(bus.z2, rec.z2[k])
     copy_into(bus.sigma, rec.sigma[k])
 
 

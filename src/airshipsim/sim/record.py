@@ -21,22 +21,23 @@ class RecordField(NamedTuple):
     kept: str  # "always", "diagnostics" (simulation.diagnostics) or "actuator" (actuator mode)
     block: str  # the block of the loop that records it (sim/blocks, docs/architecture.md)
     meaning: str
+    metrics: bool = False  # read by the run's metrics: kept also in a run that keeps no series (a sweep's)
 
 
 RECORD_FIELDS = (
-    RecordField("X", 13, "always", "plant", "true state x = (u_a, v_a, w_a, p, q, r, N, E, D, q0..q3)"),
-    RecordField("f_cmd", 6, "always", "law", "the law's wrench"),
-    RecordField("f", 6, "always", "actuation", "wrench acting on the airship"),
-    RecordField("z1", 7, "always", "law", "backstepping error z1"),
+    RecordField("X", 13, "always", "plant", "true state x = (u_a, v_a, w_a, p, q, r, N, E, D, q0..q3)", metrics=True),
+    RecordField("f_cmd", 6, "always", "law", "the law's wrench", metrics=True),
+    RecordField("f", 6, "always", "actuation", "wrench acting on the airship", metrics=True),
+    RecordField("z1", 7, "always", "law", "backstepping error z1", metrics=True),
     RecordField("z2", 7, "always", "law", "backstepping error z2"),
-    RecordField("sigma", 7, "always", "law", "sliding variable"),
+    RecordField("sigma", 7, "always", "law", "sliding variable", metrics=True),
     RecordField("V", 0, "diagnostics", "diagnostics", "Lyapunov function (true state)"),
     RecordField("V_dot", 0, "diagnostics", "diagnostics", "its rate along the flight"),
     RecordField("wind_est", 3, "always", "estimator", "wind the law used"),
     RecordField("innovation", 2, "always", "estimator", "Pitot innovation and its variance"),
     RecordField("P_diag", 3, "always", "estimator", "Kalman covariance diagonal"),
-    RecordField("eta_ref", 7, "always", "reference", "reference eta_d"),
-    RecordField("v_ref", 3, "always", "reference", "reference ground velocity"),
+    RecordField("eta_ref", 7, "always", "reference", "reference eta_d", metrics=True),
+    RecordField("v_ref", 3, "always", "reference", "reference ground velocity", metrics=True),
     RecordField("u_cmd", 10, "actuator", "actuation", "allocated actuator commands"),
     RecordField("u", 10, "actuator", "actuation", "lagged actuators"),
     RecordField("alloc_error", 6, "actuator", "actuation", "desired minus allocated wrench"),
@@ -53,19 +54,20 @@ def fields_of(block: str) -> tuple[str, ...]:
     return tuple(f.name for f in RECORD_FIELDS if f.block == block)
 
 
-def record_shapes(n: int, diagnostics: bool = True, actuator: bool = True) -> list[tuple]:
-    """Shapes of the record arrays of ``n`` steps; a field not kept has no rows."""
+def record_shapes(n: int, diagnostics: bool = True, actuator: bool = True, series: bool = True) -> list[tuple]:
+    """Shapes of the record arrays of ``n`` steps; a field not kept has no rows (without ``series``,
+    only the fields the metrics read are kept; the loop writes no others)."""
     kept = {"always": True, "diagnostics": diagnostics, "actuator": actuator}
     shapes = []
     for f in RECORD_FIELDS:
-        rows = n + 1 if kept[f.kept] else 0
+        rows = n + 1 if kept[f.kept] and (series or f.metrics) else 0
         shapes.append((rows, f.width) if f.width else (rows,))
     return shapes
 
 
-def make_record(n: int, diagnostics: bool = True, actuator: bool = True) -> Record:
-    """The record of ``n`` steps, filled with NaN."""
-    return Record(*[np.full(shape, np.nan) for shape in record_shapes(n, diagnostics, actuator)])
+def make_record(n: int, diagnostics: bool = True, actuator: bool = True, series: bool = True) -> Record:
+    """The record of ``n`` steps, filled with NaN (:func:`record_shapes`)."""
+    return Record(*[np.full(shape, np.nan) for shape in record_shapes(n, diagnostics, actuator, series)])
 
 
 def make_record_stack(members: int, n: int, diagnostics: bool = True, actuator: bool = True) -> Record:

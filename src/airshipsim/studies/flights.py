@@ -10,8 +10,10 @@ from importlib import import_module
 from pathlib import Path
 
 from airshipsim.control.framework import VARIANTS
+from airshipsim.model.inputs import MODES
 from airshipsim.reproduce.metrics import flown, flown_from_record, run_metrics
 from airshipsim.sim.files import compressed
+from airshipsim.sim.record import make_record
 from airshipsim.sim.scenario import Scenario
 from airshipsim.sim.result import exit_status
 from airshipsim.sim.simulate import (BASELINES, baseline, draw, flight_message, label, prepare, sampled, simulate,
@@ -79,13 +81,16 @@ def fly(scenario: Scenario, controller: str, keep: bool = True):
 
 def _drawn(scenario: Scenario, controller: str, keep: bool):
     """The loop of ``scenario`` with the gains of ``controller``, drawn from its kept
-    preparation; without ``keep`` into the worker's last record of the same size."""
+    preparation; without ``keep`` into the worker's last record of the same size, which holds only
+    what the metrics read (``make_record(..., series=False)``: the loop writes nothing else)."""
     prep = _prepared(scenario, controller)
     shape = (prep.n, scenario.simulation.diagnostics, prep.act.mode)  # what the record's arrays depend on
-    loop = draw(prep, scenario.simulation.seed, None if keep else _RECORDS.get(shape))
-    if not keep:
-        _RECORDS[shape] = loop.record
-    return loop
+    if keep:
+        return draw(prep, scenario.simulation.seed)
+    if shape not in _RECORDS:
+        _RECORDS[shape] = make_record(prep.n, scenario.simulation.diagnostics, prep.act.mode == MODES["actuator"],
+                                      series=False)
+    return draw(prep, scenario.simulation.seed, _RECORDS[shape])
 
 
 def _prepared(scenario: Scenario, controller: str):

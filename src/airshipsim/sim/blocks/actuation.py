@@ -166,9 +166,9 @@ def held_input(Ap, bus, AWk):
 
 @block
 def record_actuation(Ap, k, bus, AWk, rec):
-    """The actuation's record fields at step ``k``."""
+    """The actuation's record fields at step ``k`` (the actuators' if kept)."""
     copy_into(bus.f_acting, rec.f[k])
-    if Ap.mode == ACTUATOR_MODE:
+    if Ap.mode == ACTUATOR_MODE and rec.u.shape[0] > 0:
         copy_into(AWk.u_cmd, rec.u_cmd[k])
         copy_into(AWk.lagged, rec.u[k])
         copy_into(AWk.alloc_error, rec.alloc_error[k])

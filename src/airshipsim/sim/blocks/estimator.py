@@ -78,8 +78,9 @@ def estimate(Ep, Sp, k, dt, wind_true, bus, SW, EW):
 
 @block
 def record_estimator(k, bus, EW, rec):
-    """The estimator's record fields at step ``k``."""
-    copy_into(bus.wind_hat, rec.wind_est[k])
-    copy_into(EW.innovation, rec.innovation[k])
-    for i in range(3):
-        rec.P_diag[k, i] = EW.P_cov[i, i]
+    """The estimator's record fields at step ``k``, if kept."""
+    if rec.wind_est.shape[0] > 0:
+        copy_into(bus.wind_hat, rec.wind_est[k])
+        copy_into(EW.innovation, rec.innovation[k])
+        for i in range(3):
+            rec.P_diag[k, i] = EW.P_cov[i, i]

@@ -130,6 +130,7 @@ def sense(Sp, X, k, dt, wind_true, bus, SW):
 
 @block
 def record_sensors(k, bus, rec):
-    """The sensors' record fields at step ``k`` (``x_hat`` once the estimator completed it)."""
-    copy_into(bus.x_hat, rec.x_hat[k])
-    copy_into(bus.eta_hat, rec.eta_hat[k])
+    """The sensors' record fields at step ``k`` (``x_hat`` once the estimator completed it), if kept."""
+    if rec.x_hat.shape[0] > 0:
+        copy_into(bus.x_hat, rec.x_hat[k])
+        copy_into(bus.eta_hat, rec.eta_hat[k])
