@@ -6,7 +6,8 @@ its rows of the stack (`Loop.fly`), timing each part; then labels the ten member
 (`stacked_result`).  Overhead per member = drawing + a tenth of the labelling.  Target (issue 11):
 at most 10 ms.  Also prints the floor of the drawing (NumPy's generator alone drawing the member's
 normal numbers), a flight into rows written before (what the first writes into the stack's fresh
-memory cost), and ten members of `airshipsim.batch` on one and on two threads against ten
+memory cost) and one into fresh memory as NumPy allocates it (with its hint for huge pages, which
+the stack declines: `record.small_pages_zeros`), and ten members of `airshipsim.batch` on one and on two threads against ten
 `airshipsim.simulate` calls.
 
     python benchmarks/bench_batch.py
@@ -18,7 +19,7 @@ import numpy as np
 
 import airshipsim
 from airshipsim.model.inputs import MODES
-from airshipsim.sim.record import make_record_stack, member_record
+from airshipsim.sim.record import Record, make_record_stack, member_record, record_shapes
 from airshipsim.sim.result import stacked_result
 from airshipsim.sim.simulate import draw, flight_message, prepare, resolve_scenario
 
@@ -47,6 +48,9 @@ def main():
         parts.append((draw_s, fly_s, again_s))
     _, label_s = timed(lambda: stacked_result(scenario, "bsmc", prep.airship, prep.t, winds, records, prep.act.mode,
                                               "seed", list(SEEDS), messages, [prep.n + 1] * len(SEEDS)))
+    hinted = Record(*[np.empty(shape) for shape in record_shapes(prep.n, scenario.simulation.diagnostics,
+                                                                  prep.act.mode == MODES["actuator"])])
+    _, hinted_s = timed(draw(prep, 1, hinted).fly)  # fresh memory as NumPy allocates it: huge pages hinted
     draw_s, fly_s, again_s = np.median(parts, axis=0)
     overhead_ms = (draw_s + label_s / len(SEEDS)) * 1e3
     normals = 20 * (prep.n + 1)  # 15 sensor noise and 5 gust numbers a step
@@ -55,7 +59,8 @@ def main():
     floor_s = min(timed(lambda: rng.standard_normal(out=out))[1] for _ in range(5))
     print(f"mission-3d ({prep.n} steps): prepared once in {prepare_s * 1e3:.0f} ms; per member (median of "
           f"{len(SEEDS)}): draw {draw_s * 1e3:.1f} ms, flight {fly_s * 1e3:.1f} ms into its fresh rows of the stack "
-          f"({again_s * 1e3:.1f} ms into rows written before); labelling the {len(SEEDS)} members "
+          f"({again_s * 1e3:.1f} ms into rows written before, {hinted_s * 1e3:.1f} ms into fresh memory as NumPy "
+          f"allocates it, with huge pages hinted); labelling the {len(SEEDS)} members "
           f"{label_s * 1e3:.1f} ms ({label_s / len(SEEDS) * 1e3:.1f} ms each)")
     print(f"overhead beside the flight: {overhead_ms:.1f} ms per member ({overhead_ms / TARGET_MS:.1f} x the "
           f"target of {TARGET_MS:g} ms); NumPy's generator alone takes {floor_s * 1e3:.1f} ms for the member's "

@@ -81,9 +81,10 @@ def small_pages_zeros(shape: tuple) -> np.ndarray:
 
     NumPy asks the kernel for huge pages on every large array; where the kernel then compacts
     memory to find them (``/sys/kernel/mm/transparent_hugepage/defrag`` = ``madvise``, the
-    common default), the first writes into a batch's fresh stack stalled at times: up to 53 ms a
-    3-D-mission member against 12 to 20 ms in ordinary pages (``benchmarks/bench_batch.py``
-    prints what they cost).  The memory is returned when the array is freed."""
+    common default), the first writes into a batch's fresh stack stalled at times: 7 to 52 ms a
+    3-D-mission member against 18 to 20 ms in ordinary pages, and ten members took 1.69 to 1.73 s
+    against 1.32 to 1.44 s (``benchmarks/bench_batch.py``, which also times one flight into fresh
+    memory as NumPy allocates it).  The memory is returned when the array is freed."""
     size = math.prod(shape)
     if size == 0:
         return np.zeros(shape)
