@@ -18,7 +18,6 @@ import time
 import numpy as np
 
 import airshipsim
-from airshipsim.model.inputs import MODES
 from airshipsim.sim.record import Record, make_record_stack, member_record, record_shapes
 from airshipsim.sim.result import stacked_result
 from airshipsim.sim.simulate import draw, flight_message, prepare, resolve_scenario
@@ -37,7 +36,7 @@ def main():
     scenario = resolve_scenario("mission-3d", "actual")
     airshipsim.simulate(scenario, "bsmc", simulation__duration=1.0, mission__partial=True)  # compile or load
     prep, prepare_s = timed(lambda: prepare(scenario, "bsmc"))
-    records = make_record_stack(len(SEEDS), prep.n, scenario.simulation.diagnostics, prep.act.mode == MODES["actuator"])
+    records = make_record_stack(len(SEEDS), prep.n, *prep.record_kind())
     winds, messages, parts = np.empty((len(SEEDS), prep.n + 1, 3)), [], []
     for i, seed in enumerate(SEEDS):
         loop, draw_s = timed(lambda: draw(prep, seed, member_record(records, i)))
@@ -48,8 +47,7 @@ def main():
         parts.append((draw_s, fly_s, again_s))
     _, label_s = timed(lambda: stacked_result(scenario, "bsmc", prep.airship, prep.t, winds, records, prep.act.mode,
                                               "seed", list(SEEDS), messages, [prep.n + 1] * len(SEEDS)))
-    hinted = Record(*[np.empty(shape) for shape in record_shapes(prep.n, scenario.simulation.diagnostics,
-                                                                  prep.act.mode == MODES["actuator"])])
+    hinted = Record(*[np.empty(shape) for shape in record_shapes(prep.n, *prep.record_kind())])
     _, hinted_s = timed(draw(prep, 1, hinted).fly)  # fresh memory as NumPy allocates it: huge pages hinted
     draw_s, fly_s, again_s = np.median(parts, axis=0)
     overhead_ms = (draw_s + label_s / len(SEEDS)) * 1e3

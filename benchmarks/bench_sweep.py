@@ -40,15 +40,13 @@ def run_parts(runs: int = 10) -> tuple:
     series); and the flight into a full record, as a labelled run's."""
     import numpy as np
 
-    from airshipsim.model.inputs import MODES
     from airshipsim.reproduce.metrics import flown_from_record, run_metrics
     from airshipsim.sim.record import make_record
     from airshipsim.sim.simulate import draw, prepare
 
     scenario = load_scenario("mission-3d", {"config": "actual", "simulation.diagnostics": False})
     prep, parts = prepare(scenario, "bsmc"), []
-    actuator = prep.act.mode == MODES["actuator"]
-    record, full = make_record(prep.n, False, actuator, series=False), make_record(prep.n, False, actuator)
+    record, full = make_record(prep.n, *prep.record_kind(), series=False), make_record(prep.n, *prep.record_kind())
     for seed in range(1, runs + 1):
         start = time.perf_counter()
         loop = draw(prep, seed, record)

@@ -104,8 +104,7 @@ def batch(scenario, controller: str = "bsmc", seeds=range(1, 11), config: str | 
     if not seeds:
         raise ValueError("batch: no seeds to fly (seeds is empty)")
     _check_size(prep.scenario, prep.n, len(seeds))
-    records = make_record_stack(len(seeds), prep.n, prep.scenario.simulation.diagnostics,
-                                prep.act.mode == MODES["actuator"])
+    records = make_record_stack(len(seeds), prep.n, *prep.record_kind())
     winds = np.empty((len(seeds), prep.n + 1, 3))
 
     def fly_member(i: int) -> tuple[str, int]:
@@ -228,6 +227,10 @@ class Prepared:
     act: object  # ActuationParams
     wind: "WindPlan"
 
+    def record_kind(self) -> tuple[bool, bool]:
+        """What the record's arrays depend on besides the steps: ``(diagnostics, actuator mode)``."""
+        return self.scenario.simulation.diagnostics, self.act.mode == MODES["actuator"]
+
 
 def prepare(scenario: Scenario, controller: str) -> Prepared:
     """Build, once, everything of the scenario that no seed changes (see :func:`draw`)."""
@@ -263,8 +266,7 @@ def draw(prep: Prepared, seed: int, record: Record | None = None) -> Loop:
     ini = scenario.initial
     X0 = initial_state(ini.north, ini.east, ini.altitude, math.radians(ini.roll_deg), math.radians(ini.pitch_deg),
                        math.radians(ini.yaw_deg), ini.ground_velocity, wind_ned=wind[0, 0:3])
-    rec = record if record is not None else make_record(n, scenario.simulation.diagnostics,
-                                                        act.mode == MODES["actuator"])
+    rec = record if record is not None else make_record(n, *prep.record_kind())
     sensors = make_sensors(scenario, cfg.sensing, dt, n, streams[1])
     estimator, EW = make_estimator(scenario, cfg.estimator, sensors.kind, dt)
     RW = ReferenceWork(EW.w_est.copy() if cfg.estimator else wind[0, 0:3].copy())

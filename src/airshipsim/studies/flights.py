@@ -10,7 +10,6 @@ from importlib import import_module
 from pathlib import Path
 
 from airshipsim.control.framework import VARIANTS
-from airshipsim.model.inputs import MODES
 from airshipsim.reproduce.metrics import flown, flown_from_record, run_metrics
 from airshipsim.sim.files import compressed
 from airshipsim.sim.record import make_record
@@ -26,7 +25,7 @@ ERROR = "error"  # status of a run that raised (its message says what)
 CRASHED = "crashed"  # status of a run whose worker process died every time it was flown
 _PREPARED = {}  # per worker: (controller, scenario without its seed) -> Prepared
 _PREPARED_KEPT = 16
-_RECORDS = {}  # per worker: (steps, diagnostics, actuation mode) -> record of its last flight not kept
+_RECORDS = {}  # per worker: (steps, diagnostics, actuator mode) -> record of the metrics' fields, flown into again
 
 
 def cell(value):
@@ -84,12 +83,11 @@ def _drawn(scenario: Scenario, controller: str, keep: bool):
     preparation; without ``keep`` into the worker's last record of the same size, which holds only
     what the metrics read (``make_record(..., series=False)``: the loop writes nothing else)."""
     prep = _prepared(scenario, controller)
-    shape = (prep.n, scenario.simulation.diagnostics, prep.act.mode)  # what the record's arrays depend on
     if keep:
         return draw(prep, scenario.simulation.seed)
+    shape = (prep.n, *prep.record_kind())
     if shape not in _RECORDS:
-        _RECORDS[shape] = make_record(prep.n, scenario.simulation.diagnostics, prep.act.mode == MODES["actuator"],
-                                      series=False)
+        _RECORDS[shape] = make_record(*shape, series=False)
     return draw(prep, scenario.simulation.seed, _RECORDS[shape])
 
 
