@@ -80,9 +80,12 @@ def block(function):
     :func:`kernel` and inlined into its caller at Numba's IR level.  A call passes named tuples by
     value, copying every array's descriptor: the blocks called as functions cost +1 us a step, and
     the plant's aerodynamics, density and RK4 step, the law and the sensors as kernels 0.3 us of
-    1.06.  A big function taken only once per flight, or only in another mode (the continuous
-    RK4 step, the allocation), stays a kernel: inlined into every loop it would double the minute
-    of compiling."""
+    1.06.  LLVM inlines most small kernels by itself; it left the 6x6 products of the plant and
+    the law (``matvec6``, ``omega6_M_x``: five call sites each in a step) and the divergence check
+    as calls, which as blocks cost 6 to 7 % less a step (1.50 to 1.52 against 1.61 to 1.64 us, the
+    same results bit for bit).  A big function taken only once per flight, or only in another mode
+    (the continuous RK4 step, the allocation), stays a kernel: inlined into every loop it would
+    double the minute of compiling."""
     return njit(cache=True, _nrt=False, inline="always", error_model="numpy", nogil=True)(function)
 
 

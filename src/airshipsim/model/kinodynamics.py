@@ -18,18 +18,18 @@ Conventions and choices (docs/model.md):
 """
 
 import numpy as np
-from airshipsim.jit import kernel
+from airshipsim.jit import block, kernel
 
 from airshipsim.model.frames import omega4, quaternion_matrix
 
 
-@kernel
+@block
 def mat6_vec(M, x0, x1, x2, x3, x4, x5, i):
     """Row ``i`` of ``M x`` for a 6-vector given by its components (kept in registers)."""
     return M[i, 0] * x0 + M[i, 1] * x1 + M[i, 2] * x2 + M[i, 3] * x3 + M[i, 4] * x4 + M[i, 5] * x5
 
 
-@kernel
+@block
 def matvec6(M, v, out):
     """``out = M v`` for a (6, 6) matrix; ``out`` must not alias ``v``."""
     v0, v1, v2, v3, v4, v5 = v[0], v[1], v[2], v[3], v[4], v[5]
@@ -37,7 +37,7 @@ def matvec6(M, v, out):
         out[i] = mat6_vec(M, v0, v1, v2, v3, v4, v5, i)
 
 
-@kernel
+@block
 def omega6_M_x(M, x, out):
     """``Omega6 M x`` with ``Omega6 = diag(omega x, omega x)`` (eq. ``dinamica:airship:reformulada``)."""
     x0, x1, x2, p, q, r = x[0], x[1], x[2], x[3], x[4], x[5]

@@ -104,7 +104,7 @@ def rk4_step(P, X, held, mode, wind0, wind1, dt, W):
     rk4_combine(X, dt, W)
 
 
-@kernel
+@block
 def is_diverged(X, max_airspeed, max_rate):
     """True if ``X`` is not finite or its airspeed or body rate exceeds the given bounds."""
     for i in range(N_STATE):
