@@ -83,7 +83,9 @@ def block(function):
     1.06.  LLVM inlines most small kernels by itself; it left the 6x6 products of the plant and
     the law (``matvec6``, ``omega6_M_x``: five call sites each in a step) and the divergence check
     as calls, which as blocks cost 6 to 7 % less a step (1.50 to 1.52 against 1.61 to 1.64 us, the
-    same results bit for bit).  A big function taken only once per flight, or only in another mode
+    same results bit for bit).  Their row product ``mat6_vec`` stays a kernel: LLVM inlines it,
+    and as a block it only lengthened the first compile (72 against 67 s for the closed loop, the
+    step time the same within 2 %).  A big function taken only once per flight, or only in another mode
     (the continuous RK4 step, the allocation), stays a kernel: inlined into every loop it would
     double the minute of compiling."""
     return njit(cache=True, _nrt=False, inline="always", error_model="numpy", nogil=True)(function)

@@ -23,7 +23,7 @@ from airshipsim.jit import block, kernel
 from airshipsim.model.frames import omega4, quaternion_matrix
 
 
-@block
+@kernel
 def mat6_vec(M, x0, x1, x2, x3, x4, x5, i):
     """Row ``i`` of ``M x`` for a 6-vector given by its components (kept in registers)."""
     return M[i, 0] * x0 + M[i, 1] * x1 + M[i, 2] * x2 + M[i, 3] * x3 + M[i, 4] * x4 + M[i, 5] * x5
