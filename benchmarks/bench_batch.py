@@ -4,8 +4,8 @@ Prepares `mission-3d` (actual, BSMC) once and stacks the records of ten seeds, a
 does; for each seed, draws the member's wind, turbulence and sensor noise (`draw`) and flies it into
 its rows of the stack (`Loop.fly`), timing each part; then labels the ten members at once
 (`stacked_result`).  Overhead per member = drawing + a tenth of the labelling.  Target (issue 11):
-at most 10 ms.  Also prints the floor of the drawing (NumPy's generator alone drawing the member's
-normal numbers), a flight into rows written before (what the first writes into the stack's fresh
+at most 10 ms.  Also prints what the member's normal numbers alone cost (as the draw takes them,
+and from NumPy's generator), a flight into rows written before (what the first writes into the stack's fresh
 memory cost) and one into fresh memory as NumPy allocates it (with its hint for huge pages, which
 the stack declines: `record.small_pages_zeros`), and ten members of `airshipsim.batch` on one and on two threads against ten
 `airshipsim.simulate` calls.
@@ -18,6 +18,7 @@ import time
 import numpy as np
 
 import airshipsim
+from airshipsim.normals import standard_normals
 from airshipsim.sim.record import Record, make_record_stack, member_record, record_shapes
 from airshipsim.sim.result import stacked_result
 from airshipsim.sim.simulate import draw, flight_message, prepare, resolve_scenario
@@ -54,15 +55,17 @@ def main():
     normals = 20 * (prep.n + 1)  # 15 sensor noise and 5 gust numbers a step
     out = np.empty(normals)
     rng = np.random.default_rng(0)
-    floor_s = min(timed(lambda: rng.standard_normal(out=out))[1] for _ in range(5))
+    numpy_s = min(timed(lambda: rng.standard_normal(out=out))[1] for _ in range(5))
+    fast_s = min(timed(lambda: standard_normals(rng, normals))[1] for _ in range(5))
     print(f"mission-3d ({prep.n} steps): prepared once in {prepare_s * 1e3:.0f} ms; per member (median of "
           f"{len(SEEDS)}): draw {draw_s * 1e3:.1f} ms, flight {fly_s * 1e3:.1f} ms into its fresh rows of the stack "
           f"({again_s * 1e3:.1f} ms into rows written before, {hinted_s * 1e3:.1f} ms into fresh memory as NumPy "
           f"allocates it, with huge pages hinted); labelling the {len(SEEDS)} members "
           f"{label_s * 1e3:.1f} ms ({label_s / len(SEEDS) * 1e3:.1f} ms each)")
     print(f"overhead beside the flight: {overhead_ms:.1f} ms per member ({overhead_ms / TARGET_MS:.1f} x the "
-          f"target of {TARGET_MS:g} ms); NumPy's generator alone takes {floor_s * 1e3:.1f} ms for the member's "
-          f"{normals / 1e6:.2f} M normal numbers (the draw takes them from the same streams, compiled)")
+          f"target of {TARGET_MS:g} ms); the member's {normals / 1e6:.2f} M normal numbers alone: "
+          f"{fast_s * 1e3:.1f} ms as the draw takes them (airshipsim.normals), {numpy_s * 1e3:.1f} ms from NumPy's "
+          f"standard_normal (the same numbers)")
     _, one_s = timed(lambda: airshipsim.batch(scenario, "bsmc", seeds=SEEDS, workers=1))
     _, two_s = timed(lambda: airshipsim.batch(scenario, "bsmc", seeds=SEEDS, workers=2))
     _, single_s = timed(lambda: [airshipsim.simulate(scenario, "bsmc", seed=s) for s in SEEDS])

@@ -124,10 +124,9 @@ def test_same_seed_gives_identical_gusts_and_a_floor_for_hover():
     assert np.array_equal(a, b) and not np.array_equal(a, c)
 
 
-def test_gusts_drawn_as_they_go_are_those_of_the_white_noise_table():
-    """The forming filters draw their white noise from the generator step by step (compiled); the
-    gusts are those of ``rng.standard_normal((n, m))`` drawn whole and run through the same exact
-    steps, value for value."""
+def test_gusts_are_those_of_the_generators_white_noise_table():
+    """The gusts are those of ``rng.standard_normal((n, m))``, after the stationary start, run
+    through the exact steps of the forming filters, value for value."""
     dryden = DrydenTurbulence.at_altitude(30.0, sigma=1.0)
     n, dt, airspeed = 3000, 0.01, np.linspace(2.0, 8.0, 3000)
     filters = dryden.forming_filters(n, dt, airspeed)

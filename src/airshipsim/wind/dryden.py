@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from airshipsim.jit import entry
+from airshipsim.normals import standard_normals
 
 FT = 0.3048  # m per ft
 CONVECTION_SPEED_FLOOR = 2.0  # m/s, lower bound of the frozen-field convection speed
@@ -142,7 +143,7 @@ class DrydenTurbulence:
         for axis, (Ad, Lq, c) in enumerate(filters):
             m = Ad.shape[1]
             state0 = rng.standard_normal(1) if m == 1 else 0.5 * rng.standard_normal(2)
-            _run_filter(Ad, Lq, c, state0, rng, gusts[:, axis])
+            _run_filter(Ad, Lq, c, state0, standard_normals(rng, (n, m)), gusts[:, axis])
         psi = math.radians(mean_from_deg + 180.0)  # direction the mean wind blows towards
         cos_psi, sin_psi = math.cos(psi), math.sin(psi)
         ned = np.empty_like(gusts)
@@ -153,17 +154,13 @@ class DrydenTurbulence:
 
 
 @entry
-def _run_filter(Ad, Lq, c, state, rng, out):
+def _run_filter(Ad, Lq, c, state, white, out):
     """``out[k] = c . s_k``, ``s_{k+1} = Ad_k s_k + Lq_k n_k`` (one matrix of each per step; ``n_k``
-    unit white noise drawn from ``rng`` as it goes: the values of ``rng.standard_normal((n, m))``,
-    row after row, without the table)."""
+    the unit white noise ``white[k]``)."""
     m = state.shape[0]
     s = state.copy()
     nxt = np.empty(m)
-    white = np.empty(m)
     for k in range(out.shape[0]):
-        for j in range(m):
-            white[j] = rng.standard_normal()
         acc = 0.0
         for i in range(m):
             acc += c[i] * s[i]
@@ -171,7 +168,7 @@ def _run_filter(Ad, Lq, c, state, rng, out):
         for i in range(m):
             v = 0.0
             for j in range(m):
-                v += Lq[k, i, j] * white[j]
+                v += Lq[k, i, j] * white[k, j]
             for j in range(m):
                 v += Ad[k, i, j] * s[j]
             nxt[i] = v

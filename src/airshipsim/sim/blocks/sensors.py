@@ -20,8 +20,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from airshipsim.jit import block, entry
+from airshipsim.jit import block
 from airshipsim.model.frames import earth_to_body, normalize_quaternion
+from airshipsim.normals import standard_normals
 from airshipsim.sim.integrate import copy_into
 
 TRUE_STATE, NAVIGATION = 0, 1
@@ -64,16 +65,12 @@ def make_sensors(scenario, kind: str, dt: float, n: int, rng) -> SensorParams:
                         noise_table(rng, np.full(3, s.gyro_noise), m))
 
 
-@entry
 def noise_table(rng, scale, m):
     """``(m, len(scale))`` noise, column ``j`` of standard deviation ``scale[j]``: the values of
-    ``rng.standard_normal((m, len(scale))) * scale``, drawn compiled from the same stream (Numba's
-    ``Generator`` is NumPy's ziggurat; about half the time of NumPy's own fill here)."""
-    out = np.empty((m, scale.shape[0]))
-    for k in range(m):
-        for j in range(scale.shape[0]):
-            out[k, j] = rng.standard_normal() * scale[j]
-    return out
+    ``rng.standard_normal((m, len(scale))) * scale``, drawn by :func:`airshipsim.normals.standard_normals`."""
+    noise = standard_normals(rng, (m, scale.shape[0]))
+    noise *= scale
+    return noise
 
 
 def every(rate_hz: float, dt: float) -> int:

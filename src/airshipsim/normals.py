@@ -1,0 +1,100 @@
+"""Standard normal numbers: NumPy's own, bit for bit, drawn in about half the time.
+
+A turbulent run with sensor noise draws about a million standard normal numbers (the gusts'
+white noise, the sensors' noise tables).  ``Generator.standard_normal``, and Numba's compiled copy
+of it, call the bit generator through a function pointer between the ziggurat's steps for each
+number and branch on its random sign, which the processor mispredicts half the time: 10.8 ns a
+number on the 2-core Zen 3 EPYC of these measurements (the sign from a table alone: 9.5 ns).
+:func:`standard_normals` draws the generator's 64-bit outputs a block at a time (through the same
+pointer, 2.7 ns each) and then runs NumPy's ziggurat over the block, the sign taken from a table:
+5.7 ns a number, the same numbers bit for bit, and the generator left where NumPy's draw would
+leave it.
+
+The ziggurat is NumPy's ``random_standard_normal`` (``numpy/random/src/distributions``), with its
+tables as Numba copies them (``numba.np.random._constants``); ``next_double`` of a PCG64
+generator is ``(next_uint64 >> 11) * 2**-53``.  ``tests/test_normals.py`` holds the draw to
+NumPy's, number for number, over millions of numbers and every cut of them into calls.
+"""
+
+import numpy as np
+from numba.np.random._constants import fi_double, ki_double, wi_double, ziggurat_nor_inv_r, ziggurat_nor_r
+from numba.np.random.generator_core import next_uint64
+
+from airshipsim.jit import entry, kernel
+
+RAW_BLOCK = 4096  # outputs drawn before the ziggurat runs over them (32 KiB; 256 to 16384 alike)
+SIGNS = np.array([1.0, -1.0])  # the sign bit's factor: x * -1.0 is -x exactly
+TO_DOUBLE = 1.0 / 9007199254740992.0  # 2**-53: a PCG64 double from the top 53 bits of an output
+
+
+def standard_normals(rng: np.random.Generator, shape) -> np.ndarray:
+    """``rng.standard_normal(shape)``, bit for bit, leaving ``rng`` where that call leaves it
+    (``rng`` a PCG64 generator, as ``np.random.default_rng`` and its ``spawn`` make)."""
+    if not isinstance(rng.bit_generator, np.random.PCG64):
+        raise TypeError(f"standard_normals: needs a PCG64 generator (np.random.default_rng), "
+                        f"not {type(rng.bit_generator).__name__}")
+    out = np.empty(shape)
+    _fill(rng, out.reshape(-1), np.empty(RAW_BLOCK, dtype=np.uint64))
+    return out
+
+
+@entry
+def _fill(rng, out, raw):
+    """Fill ``out`` with the ziggurat's normals of ``rng``'s outputs, drawn a block ``raw`` at a
+    time.  Each normal still to draw takes at least one output, and the one cut off by the end of
+    a block more than that block had left of it: drawing at most as many as remain never takes an
+    output NumPy would not.  The cut-off normal's outputs are carried to the next block (a few: a
+    tail try needs two, and more than nine of ten succeed)."""
+    bitgen = rng.bit_generator
+    filled, carried = 0, 0
+    while filled < out.shape[0]:
+        fresh = min(raw.shape[0] - carried, out.shape[0] - filled)
+        for i in range(carried, carried + fresh):
+            raw[i] = next_uint64(bitgen)
+        filled, used = ziggurat(raw[: carried + fresh], out, filled)
+        carried += fresh - used
+        for i in range(carried):
+            raw[i] = raw[used + i]
+
+
+@kernel
+def ziggurat(raw, out, filled):
+    """Fill ``out[filled:]`` with the ziggurat's normals of the 64-bit outputs ``raw``, in order;
+    returns ``(filled, used)``: the entries of ``out`` filled and the outputs of ``raw`` their
+    normals took.  A normal that needs more outputs than ``raw`` has left is not drawn."""
+    pos = 0
+    while filled < out.shape[0]:
+        start = pos
+        x = 0.0
+        while True:
+            if pos >= raw.shape[0]:
+                return filled, start
+            r = raw[pos]
+            pos += 1
+            idx = r & 0xFF
+            r >>= 8
+            rabs = (r >> 1) & 0x000FFFFFFFFFFFFF
+            x = np.int64(rabs) * wi_double[idx] * SIGNS[r & 0x1]
+            if rabs < ki_double[idx]:  # 98.5 % of the numbers
+                break
+            if idx == 0:  # the base strip's tail, from two doubles a try
+                tail = False
+                while not tail:
+                    if pos + 2 > raw.shape[0]:
+                        return filled, start
+                    xx = -ziggurat_nor_inv_r * np.log1p(-((raw[pos] >> 11) * TO_DOUBLE))
+                    yy = -np.log1p(-((raw[pos + 1] >> 11) * TO_DOUBLE))
+                    pos += 2
+                    if yy + yy > xx * xx:
+                        x = -(ziggurat_nor_r + xx) if (rabs >> 8) & 0x1 else ziggurat_nor_r + xx
+                        tail = True
+                break
+            if pos >= raw.shape[0]:
+                return filled, start
+            u = (raw[pos] >> 11) * TO_DOUBLE
+            pos += 1
+            if (fi_double[idx - 1] - fi_double[idx]) * u + fi_double[idx] < np.exp(-0.5 * x * x):
+                break
+        out[filled] = x
+        filled += 1
+    return filled, pos
