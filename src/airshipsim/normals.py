@@ -3,12 +3,12 @@
 A turbulent run with sensor noise draws about a million standard normal numbers (the gusts'
 white noise, the sensors' noise tables).  ``Generator.standard_normal``, and Numba's compiled copy
 of it, call the bit generator through a function pointer between the ziggurat's steps for each
-number and branch on its random sign, which the processor mispredicts half the time: 10.8 ns a
-number on the 2-core Zen 3 EPYC of these measurements (the sign from a table alone: 9.5 ns).
+number and branch on its random sign, which the processor mispredicts half the time.
 :func:`standard_normals` draws the generator's 64-bit outputs a block at a time (through the same
-pointer, 2.7 ns each) and then runs NumPy's ziggurat over the block, the sign taken from a table:
-5.7 ns a number, the same numbers bit for bit, and the generator left where NumPy's draw would
-leave it.
+pointer) and then runs NumPy's ziggurat over the block, the sign taken from a table: the same
+numbers bit for bit, the generator left where NumPy's draw would leave it, in about half the
+time (``benchmarks/bench_batch.py`` prints both for a 3-D mission member's 0.99 M numbers: 6.1
+against 11.3 ms on a 2-core Zen 3 EPYC).
 
 The ziggurat is NumPy's ``random_standard_normal`` (``numpy/random/src/distributions``), with its
 tables as Numba copies them (``numba.np.random._constants``); ``next_double`` of a PCG64
