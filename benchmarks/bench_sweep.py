@@ -6,7 +6,8 @@ and 2 workers, their scaling, and the memory against the number of runs.
 Target (issue: Monte Carlo robustness): 1000 runs in at most 30 s on the 2-core machine, at least
 1.8 times from 1 to 2 workers, memory flat in the number of runs.  Each run draws its own
 turbulence and noise (a sample of the sweep seed); the flight's loop is the same compiled one as
-``airshipsim simulate``.
+``airshipsim simulate``.  This process keeps the memory its runs free, as each worker of the pool
+does (``airshipsim.memory``), so that one worker here and two in the pool fly alike.
 """
 
 import argparse
@@ -16,6 +17,7 @@ import time
 from pathlib import Path
 
 import airshipsim
+from airshipsim.memory import keep_freed_memory
 from airshipsim.studies.spec import Random, SweepSpec
 from airshipsim.sim.simulate import run
 from airshipsim.sim.scenario import load_scenario
@@ -37,7 +39,7 @@ def timed(runs: int, workers: int, folder: Path) -> float:
 def run_parts(runs: int = 10) -> tuple:
     """Median milliseconds of a run's parts in a worker: drawing, flying into a record of only the
     metrics' fields, reading the metrics from it (as ``studies.flights.fly`` does without kept
-    series); and the flight into a full record, as a labelled run's."""
+    series); the flight into a full record, as a labelled run's; and the page faults of a run."""
     import numpy as np
 
     from airshipsim.reproduce.metrics import flown_from_record, run_metrics
@@ -45,9 +47,10 @@ def run_parts(runs: int = 10) -> tuple:
     from airshipsim.sim.simulate import draw, prepare
 
     scenario = load_scenario("mission-3d", {"config": "actual", "simulation.diagnostics": False})
-    prep, parts = prepare(scenario, "bsmc"), []
+    prep, parts, faults = prepare(scenario, "bsmc"), [], []
     record, full = make_record(prep.n, *prep.record_kind(), series=False), make_record(prep.n, *prep.record_kind())
     for seed in range(1, runs + 1):
+        faulted = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
         start = time.perf_counter()
         loop = draw(prep, seed, record)
         drawn = time.perf_counter()
@@ -56,11 +59,12 @@ def run_parts(runs: int = 10) -> tuple:
         flight = flown_from_record(loop.scenario, loop.airship, loop.t, loop.wind[:, 0:3], record, done + 1)
         run_metrics(flight, flight.wrench_limits)
         metrics = time.perf_counter()
+        faults.append(resource.getrusage(resource.RUSAGE_SELF).ru_minflt - faulted)
         labelled = draw(prep, seed, full)
         again = time.perf_counter()
         labelled.fly()
         parts.append((drawn - start, flown - drawn, metrics - flown, time.perf_counter() - again))
-    return tuple(1e3 * np.median(parts, axis=0))
+    return (*(1e3 * np.median(parts, axis=0)), np.median(faults))
 
 
 def peak_mb(who) -> float:
@@ -71,6 +75,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=1000)
     runs = parser.parse_args().runs
+    kept = keep_freed_memory()
     run(load_scenario("mission-3d", {"simulation.duration": 1.0, "mission.partial": True}), "bsmc")  # compile
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
@@ -87,9 +92,10 @@ def main():
           f"scaling {one / two:4.2f} x (target >= 1.8)")
     print(f"target: {runs} runs in <= {30 * runs / 1000:.0f} s on 2 workers: {'met' if two <= 30 * runs / 1000 else 'not met'}"
           f" ({two / (30 * runs / 1000):.1f} x the target time)")
-    draw_ms, fly_ms, metrics_ms, full_ms = run_parts()
+    draw_ms, fly_ms, metrics_ms, full_ms, faults = run_parts()
     print(f"a run in a worker (median of 10): draw {draw_ms:.1f} ms, flight {fly_ms:.1f} ms (into a record of the "
-          f"metrics' fields; {full_ms:.1f} ms into a full one), metrics from the record {metrics_ms:.1f} ms")
+          f"metrics' fields; {full_ms:.1f} ms into a full one), metrics from the record {metrics_ms:.1f} ms; "
+          f"{faults:.0f} page faults (freed memory {'kept' if kept else 'given back: no glibc mallopt'})")
     print(f"peak memory, 1 worker: {small_mb:.0f} MB after {max(runs // 10, 1)} runs ({small:.1f} s), {one_mb:.0f} MB after "
           f"{runs} more; a worker of the 2-worker pool: {two_mb:.0f} MB")
 

@@ -7,7 +7,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "airshipsim"
 
 # Lowest first; a module may import its own layer and those before it.
 LAYERS = [
-    {"io", "jit", "normals", "version"},
+    {"io", "jit", "memory", "normals", "version"},
     {"model"},
     {"wind", "guidance"},
     {"control"},

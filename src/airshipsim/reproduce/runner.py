@@ -16,6 +16,7 @@ import xarray as xr
 from tqdm import tqdm
 
 from airshipsim.io.outputs import PARTIAL
+from airshipsim.memory import keep_freed_memory
 from airshipsim.reproduce.cases import Case, Draw
 from airshipsim.sim.files import save_result
 
@@ -95,7 +96,7 @@ def fly_draws(jobs: list[tuple[Draw, list[Case], str | None]], workers: int | No
             results[draw] = fly_draw(draw, cases, runs_dir)
             bar.update(len(cases))
     else:
-        pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"), initializer=worker_signals)
+        pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"), initializer=start_worker)
         try:
             futures = {pool.submit(fly_draw, draw, cases, runs_dir): (draw, len(cases)) for draw, cases, runs_dir in jobs}
             for future in as_completed(futures):
@@ -113,11 +114,13 @@ def fly_draws(jobs: list[tuple[Draw, list[Case], str | None]], workers: int | No
     return {draw: results[draw] for draw, _, _ in jobs}
 
 
-def worker_signals():
+def start_worker():
     """In a worker: Ctrl-C is the parent's to handle; SIGTERM (the parent stopping the pool) ends
     the worker at once and silently, wherever it is (an exception raised there could land inside
     Numba's compiler callbacks and print a traceback); the parent removes any temporary file it
-    left (:func:`fly_draws`), and a sweep's readers ignore them."""
+    left (:func:`fly_draws`), and a sweep's readers ignore them.  The memory its runs free is
+    kept for the next ones (:func:`airshipsim.memory.keep_freed_memory`)."""
+    keep_freed_memory()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
 

@@ -17,7 +17,7 @@ from tqdm import tqdm
 
 from airshipsim.io.errors import InputError
 from airshipsim.io.outputs import check_output_folder
-from airshipsim.reproduce.runner import stop_pool, worker_signals
+from airshipsim.reproduce.runner import start_worker, stop_pool
 from airshipsim.sim.scenario import dump_toml
 from airshipsim.studies.flights import CRASHED, fly_chunk, run_row
 from airshipsim.studies.spec import SEED_KEY, SweepSpec, base_scenario, check_runs, expand, load_sweep
@@ -105,7 +105,7 @@ def _on_pool(tasks, done, workers):
 def _pool_round(tasks, pending, done, workers) -> list[int]:
     """Fly ``pending`` on a fresh pool; returns the chunks left when a worker died (else [])."""
     pool = ProcessPoolExecutor(max_workers=min(workers, len(pending)), mp_context=get_context("spawn"),
-                               initializer=worker_signals)
+                               initializer=start_worker)
     left = set(pending)
     try:
         futures = {pool.submit(fly_chunk, *tasks[i]): i for i in pending}
