@@ -61,40 +61,47 @@ def _fill(rng, out, raw):
 def ziggurat(raw, out, filled):
     """Fill ``out[filled:]`` with the ziggurat's normals of the 64-bit outputs ``raw``, in order;
     returns ``(filled, used)``: the entries of ``out`` filled and the outputs of ``raw`` their
-    normals took.  A normal that needs more outputs than ``raw`` has left is not drawn."""
-    pos = 0
+    normals took.  A normal that needs more outputs than ``raw`` has left is not drawn.
+
+    One pass over the outputs, each an attempt at the next normal: 98.5 % are taken at once; the
+    others try the base strip's tail or a wedge, and a rejected try leaves the next output to try
+    again (``start`` is where the normal being drawn began).  As one loop per normal with a loop
+    of tries inside, the same numbers took 3.4 against 2.7 ns each."""
+    pos, start = 0, 0
     while filled < out.shape[0]:
-        start = pos
-        x = 0.0
-        while True:
-            if pos >= raw.shape[0]:
-                return filled, start
-            r = raw[pos]
-            pos += 1
-            idx = r & 0xFF
-            r >>= 8
-            rabs = (r >> 1) & 0x000FFFFFFFFFFFFF
-            x = np.int64(rabs) * wi_double[idx] * SIGNS[r & 0x1]
-            if rabs < ki_double[idx]:  # 98.5 % of the numbers
-                break
-            if idx == 0:  # the base strip's tail, from two doubles a try
-                tail = False
-                while not tail:
-                    if pos + 2 > raw.shape[0]:
-                        return filled, start
-                    xx = -ziggurat_nor_inv_r * np.log1p(-((raw[pos] >> 11) * TO_DOUBLE))
-                    yy = -np.log1p(-((raw[pos + 1] >> 11) * TO_DOUBLE))
-                    pos += 2
-                    if yy + yy > xx * xx:
-                        x = -(ziggurat_nor_r + xx) if (rabs >> 8) & 0x1 else ziggurat_nor_r + xx
-                        tail = True
-                break
-            if pos >= raw.shape[0]:
-                return filled, start
-            u = (raw[pos] >> 11) * TO_DOUBLE
-            pos += 1
-            if (fi_double[idx - 1] - fi_double[idx]) * u + fi_double[idx] < np.exp(-0.5 * x * x):
-                break
-        out[filled] = x
-        filled += 1
+        if pos >= raw.shape[0]:
+            return filled, start
+        r = raw[pos]
+        pos += 1
+        idx = r & 0xFF
+        r >>= 8
+        rabs = (r >> 1) & 0x000FFFFFFFFFFFFF
+        x = np.int64(rabs) * wi_double[idx] * SIGNS[r & 0x1]
+        if rabs < ki_double[idx]:  # 98.5 % of the tries
+            out[filled] = x
+            filled += 1
+            start = pos
+            continue
+        if idx == 0:  # the base strip's tail, from two doubles a try
+            while True:
+                if pos + 2 > raw.shape[0]:
+                    return filled, start
+                xx = -ziggurat_nor_inv_r * np.log1p(-((raw[pos] >> 11) * TO_DOUBLE))
+                yy = -np.log1p(-((raw[pos + 1] >> 11) * TO_DOUBLE))
+                pos += 2
+                if yy + yy > xx * xx:
+                    break
+            out[filled] = -(ziggurat_nor_r + xx) if (rabs >> 8) & 0x1 else ziggurat_nor_r + xx
+            filled += 1
+            start = pos
+            continue
+        if pos >= raw.shape[0]:  # a wedge: one double
+            return filled, start
+        u = (raw[pos] >> 11) * TO_DOUBLE
+        pos += 1
+        if (fi_double[idx - 1] - fi_double[idx]) * u + fi_double[idx] < np.exp(-0.5 * x * x):
+            out[filled] = x
+            filled += 1
+            start = pos
+        # else rejected: the next output tries again
     return filled, pos
