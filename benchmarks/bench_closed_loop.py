@@ -5,20 +5,28 @@ Target: at most 3 us per closed-loop step, i.e. a 350 s mission in about 0.1 s o
 ``airshipsim.simulate`` end to end at least 10 times faster than JSBSim's open loop for the same
 simulated time.
 
-    pip install ".[bench]" && python benchmarks/bench_closed_loop.py
+    pip install ".[bench]" && python benchmarks/bench_closed_loop.py [--keep-freed-memory]
+
+With ``--keep-freed-memory`` this process keeps the memory its runs free for the next ones, as the
+``airshipsim`` command and the pools' workers do (``airshipsim.memory``).
 """
 
+import argparse
 import time
 
 import airshipsim
 
 from bench_plant import airshipsim_seconds, best_of, jsbsim_seconds
 
+from airshipsim.memory import keep_freed_memory
 from airshipsim.sim.scenario import load_scenario
 from airshipsim.sim.simulate import build_loop
 
 
 def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--keep-freed-memory", action="store_true", help="as the airshipsim command does")
+    kept = parser.parse_args().keep_freed_memory and keep_freed_memory()
     lean = build_loop(load_scenario("mission-3d", {"simulation.diagnostics": False}), "bsmc")
     lean.fly()
     lean_s = best_of(5, lean.fly)
@@ -61,9 +69,10 @@ def main():
     again = best_of(3, lambda: airshipsim.simulate("mission-3d", controller="bsmc", config="actual"))
     jsb_same = per_sim_s * simulated
     print(f"airshipsim.simulate('mission-3d', 'bsmc', 'actual') end to end (scenario, reference, inputs, flight, "
-          f"labelled result): {end_to_end:.3f} s for {simulated:.0f} s ({again:.3f} s called again, the reference "
-          f"and filters kept); JSBSim's open loop for the same simulated time {jsb_same:.3f} s: {jsb_same / end_to_end:.1f}x "
-          f"faster ({jsb_same / again:.1f}x called again; target >= 10x)")
+          f"labelled result; freed memory {'kept' if kept else 'given back, as by default'}): {end_to_end:.3f} s "
+          f"for {simulated:.0f} s ({again:.3f} s called again, the reference and filters kept); JSBSim's open loop "
+          f"for the same simulated time {jsb_same:.3f} s: {jsb_same / end_to_end:.1f}x faster "
+          f"({jsb_same / again:.1f}x called again; target >= 10x)")
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""A pool worker keeps the memory its runs free for its next ones (airshipsim.memory)."""
+"""A pool worker and the command keep the memory their runs free for the next ones; importing
+airshipsim leaves a program's memory as it was (airshipsim.memory)."""
 
 import subprocess
 import sys
@@ -8,7 +9,6 @@ import pytest
 FAULTS = """
 import resource
 import numpy as np
-from airshipsim.reproduce.runner import start_worker
 
 def faults_of_a_run():  # a run's arrays: ten of 2 MiB (512 pages of 4 KiB each), freed at its end
     before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
@@ -16,16 +16,41 @@ def faults_of_a_run():  # a run's arrays: ten of 2 MiB (512 pages of 4 KiB each)
     del arrays
     return resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before
 
-default = [faults_of_a_run() for _ in range(3)][-1]
-start_worker()
-print(default, [faults_of_a_run() for _ in range(3)][-1])
+SETUP
+print([faults_of_a_run() for _ in range(3)][-1])
 """
+GIVEN_BACK = 4000  # faults of the third run at least, when glibc gives each run's memory back
 
 
-@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's mallopt")
+def faults_of_the_third_run(setup: str) -> int:
+    """In a process of its own: the setting is process-wide, and the test process keeps its own."""
+    out = subprocess.run([sys.executable, "-c", FAULTS.replace("SETUP", setup)], capture_output=True, text=True,
+                         check=True).stdout
+    return int(out)
+
+
+linux = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's mallopt")
+
+
+@linux
+def test_by_default_each_run_faults_its_memory_in_again():
+    assert faults_of_the_third_run("") > GIVEN_BACK
+
+
+@linux
 def test_a_started_worker_reuses_the_pages_its_last_run_freed():
-    # In a process of its own: the setting is process-wide and the test process keeps its own.
-    out = subprocess.run([sys.executable, "-c", FAULTS], capture_output=True, text=True, check=True).stdout
-    default, kept = map(int, out.split())
-    assert default > 4000  # given back to the kernel at each run's end, as glibc does by default
-    assert kept < 100
+    assert faults_of_the_third_run("from airshipsim.reproduce.runner import start_worker; start_worker()") < 100
+
+
+@linux
+def test_importing_airshipsim_leaves_the_memory_as_it_was():
+    assert faults_of_the_third_run("import airshipsim.cli, airshipsim.sim.simulate, airshipsim.studies.engine") > GIVEN_BACK
+
+
+def test_the_command_keeps_freed_memory_in_its_own_process(monkeypatch):
+    from airshipsim import cli
+
+    calls = []
+    monkeypatch.setattr(cli, "keep_freed_memory", lambda: calls.append(True) or True)
+    assert cli.main(["scenarios"]) == 0
+    assert calls == [True]

@@ -10,6 +10,7 @@ from pathlib import Path
 
 from airshipsim.version import __version__
 from airshipsim.io.errors import InputError
+from airshipsim.memory import keep_freed_memory
 
 
 class Terminated(BaseException):
@@ -387,6 +388,7 @@ def main(argv=None) -> int:
         args = build_parser().parse_args(argv)
     except SystemExit as exc:  # argparse: --help, --version (0) or a bad argument (2, its message printed)
         return exc.code
+    keep_freed_memory()  # this process is the command's own
     in_main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _terminate) if in_main_thread else None
     try:

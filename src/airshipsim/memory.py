@@ -10,9 +10,12 @@ and keep up to :data:`KEPT_BYTES` free at the heap's top (``mallopt``'s ``M_MMAP
 ``M_TRIM_THRESHOLD``): 540 faults a run, its draw and metrics 2 to 3 ms shorter
 (``benchmarks/bench_sweep.py`` prints a run's faults and parts, in a process set as a worker).
 
-The pools of ``airshipsim reproduce`` and ``airshipsim sweep`` call it in each worker process
-they start (:func:`airshipsim.reproduce.runner.start_worker`), not in the caller's process, whose
-memory is the caller's to manage, nor in a Dask worker, whose nanny sets its own.
+The ``airshipsim`` command calls it in its own process, and the pools of ``airshipsim reproduce``
+and ``airshipsim sweep`` in each worker process they start
+(:func:`airshipsim.reproduce.runner.start_worker`).  Importing airshipsim does not: a Python
+program's memory is its own to manage (a program that flies many runs can call it first: a 3-D
+mission's ``airshipsim.simulate`` called again took 0.08 s against 0.11 s here,
+``benchmarks/bench_closed_loop.py --keep-freed-memory``), and a Dask worker's nanny sets its own.
 """
 
 import ctypes
