@@ -21,6 +21,7 @@ import numpy as np
 from scipy.signal import oaconvolve
 
 from airshipsim.guidance.paths import SampledReference, smooth_step_derivatives, assemble, half_step_times, smooth_step
+from airshipsim.jit import kernel
 
 
 HEADING_SMOOTHING = 2.0  # s, standard deviation of the Gaussian that smooths the heading reference
@@ -77,24 +78,34 @@ def _arc_length(t, v):
 
 def _oval(s, g: MissionGeometry):
     """Position (N, E), tangent and curvature vector (per unit arc length) on the oval at ``s``."""
-    L, R = g.leg, g.radius
-    s = np.mod(s, g.oval_length)
-    p, d1, d2 = np.zeros((len(s), 2)), np.zeros((len(s), 2)), np.zeros((len(s), 2))
-    seg1, seg2, seg3 = L, L + math.pi * R, 2 * L + math.pi * R
-    leg1, arc1, leg2, arc2 = s < seg1, (s >= seg1) & (s < seg2), (s >= seg2) & (s < seg3), s >= seg3
-    p[leg1] = np.stack([s[leg1], 0 * s[leg1]], 1)
-    d1[leg1] = (1.0, 0.0)
-    th = (s[arc1] - seg1) / R  # turn right around (L, R)
-    p[arc1] = np.stack([L + R * np.sin(th), R - R * np.cos(th)], 1)
-    d1[arc1] = np.stack([np.cos(th), np.sin(th)], 1)
-    d2[arc1] = np.stack([-np.sin(th), np.cos(th)], 1) / R
-    p[leg2] = np.stack([L - (s[leg2] - seg2), 0 * s[leg2] + 2 * R], 1)
-    d1[leg2] = (-1.0, 0.0)
-    th = (s[arc2] - seg3) / R  # turn right around (0, R)
-    p[arc2] = np.stack([-R * np.sin(th), R + R * np.cos(th)], 1)
-    d1[arc2] = np.stack([-np.cos(th), -np.sin(th)], 1)
-    d2[arc2] = np.stack([np.sin(th), -np.cos(th)], 1) / R
+    p, d1, d2 = np.empty((len(s), 2)), np.empty((len(s), 2)), np.empty((len(s), 2))
+    _oval_points(np.asarray(s, dtype=float), g.leg, g.radius, g.oval_length, p, d1, d2)
     return p, d1, d2
+
+
+@kernel
+def _oval_points(s, L, R, length, p, d1, d2):
+    """Rows of :func:`_oval`: the first leg along North from the origin, a right turn of radius
+    ``R`` around ``(L, R)``, the leg back, a right turn around ``(0, R)``; ``s`` taken modulo the
+    oval's ``length``.  As NumPy masks over the 99 001 samples of a 3-D mission the same values
+    took 8 ms."""
+    seg1, seg2, seg3 = L, L + math.pi * R, 2 * L + math.pi * R
+    for k in range(s.shape[0]):
+        x = s[k] % length
+        if x < seg1:  # first leg
+            p[k, 0], p[k, 1], d1[k, 0], d1[k, 1], d2[k, 0], d2[k, 1] = x, 0 * x, 1.0, 0.0, 0.0, 0.0
+        elif x < seg2:
+            th = (x - seg1) / R
+            sin, cos = math.sin(th), math.cos(th)
+            p[k, 0], p[k, 1], d1[k, 0], d1[k, 1] = L + R * sin, R - R * cos, cos, sin
+            d2[k, 0], d2[k, 1] = -sin / R, cos / R
+        elif x < seg3:  # the leg back
+            p[k, 0], p[k, 1], d1[k, 0], d1[k, 1], d2[k, 0], d2[k, 1] = L - (x - seg2), 0 * x + 2 * R, -1.0, 0.0, 0.0, 0.0
+        else:
+            th = (x - seg3) / R
+            sin, cos = math.sin(th), math.cos(th)
+            p[k, 0], p[k, 1], d1[k, 0], d1[k, 1] = -R * sin, R + R * cos, -cos, -sin
+            d2[k, 0], d2[k, 1] = sin / R, -cos / R
 
 
 def _altitude_bump(s, g: MissionGeometry):
