@@ -81,9 +81,11 @@ def small_pages_zeros(shape: tuple) -> np.ndarray:
 
     NumPy asks the kernel for huge pages on every large array; where the kernel then compacts
     memory to find them (``/sys/kernel/mm/transparent_hugepage/defrag`` = ``madvise``, the
-    common default), the first writes into a batch's fresh stack stalled at times: 7 to 52 ms a
-    3-D-mission member against 18 to 20 ms in ordinary pages, and ten members took 1.69 to 1.73 s
-    against 1.32 to 1.44 s (``benchmarks/bench_batch.py``, which also times one flight into fresh
+    common default), the first writes into a batch's fresh stack stalled at times on an older
+    machine: 7 to 52 ms a 3-D-mission member against 18 to 20 ms in ordinary pages, and ten members
+    took 1.69 to 1.73 s against 1.32 to 1.44 s.  Where huge pages come without compaction they are
+    faster (on the README's machine 70 to 79 ms a flight into them against 83 to 89 ms), but the
+    choice that cannot stall stays (``benchmarks/bench_batch.py`` times one flight into fresh
     memory as NumPy allocates it).  The memory is returned when the array is freed."""
     size = math.prod(shape)
     if size == 0:
