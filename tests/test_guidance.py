@@ -25,6 +25,8 @@ def test_mission_derivatives_match_finite_differences(mission):
     assert jumps.mean() < 1e-3  # only where a leg meets a turn (curvature steps)
     q_dot_fd = np.gradient(mission.eta[:, 3:], t, axis=0)
     assert np.abs(q_dot_fd - mission.eta_dot[:, 3:])[2:-2].max() < 1e-3  # a continuous attitude reference
+    q_ddot_fd = np.gradient(mission.eta_dot[:, 3:], t, axis=0)
+    assert np.abs(q_ddot_fd - mission.eta_ddot[:, 3:])[2:-2].max() < 1e-6  # of a peak near 1e-2 (1/s^2)
 
 
 def test_mission_phases_take_off_oval_altitude_change_landing(mission):
