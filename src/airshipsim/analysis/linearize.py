@@ -13,15 +13,20 @@ import control
 from airshipsim.analysis.trim import TrimPoint, trim
 from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES
 from airshipsim.model.dynamics import make_workspace
+from airshipsim.model.frames import cross
 from airshipsim.model.inputs import MODES, held_input_derivative
 
 EULER_STATE_NAMES = ("u_a", "v_a", "w_a", "p", "q", "r", "N", "E", "D", "phi", "theta", "psi")  # the 12 states of the linear model (Euler angles for the quaternion)
 
 
 def _quat_mul(a, b):
+    """``a (x) b``; the vector part's cross product compiled (``np.cross`` took half of a
+    linearisation's time, the same products)."""
     a0, av = a[0], a[1:]
     b0, bv = b[0], b[1:]
-    return np.concatenate([[a0 * b0 - av @ bv], a0 * bv + b0 * av + np.cross(av, bv)])
+    av_x_bv = np.empty(3)
+    cross(av, bv, av_x_bv)
+    return np.concatenate([[a0 * b0 - av @ bv], a0 * bv + b0 * av + av_x_bv])
 
 
 def _conjugate(q):
