@@ -44,7 +44,8 @@ def test_a_started_worker_reuses_the_pages_its_last_run_freed():
 
 @linux
 def test_importing_airshipsim_leaves_the_memory_as_it_was():
-    assert faults_of_the_third_run("import airshipsim.cli, airshipsim.sim.simulate, airshipsim.studies.engine") > GIVEN_BACK
+    imports = "import airshipsim.cli, airshipsim.sim.simulate, airshipsim.studies.engine"
+    assert faults_of_the_third_run(imports) > GIVEN_BACK
 
 
 def test_the_command_keeps_freed_memory_in_its_own_process(monkeypatch):

@@ -93,14 +93,16 @@ def _oval_points(s, L, R, length, p, d1, d2):
     for k in range(s.shape[0]):
         x = s[k] % length
         if x < seg1:  # first leg
-            p[k, 0], p[k, 1], d1[k, 0], d1[k, 1], d2[k, 0], d2[k, 1] = x, 0 * x, 1.0, 0.0, 0.0, 0.0
+            p[k, 0], p[k, 1] = x, 0 * x
+            d1[k, 0], d1[k, 1], d2[k, 0], d2[k, 1] = 1.0, 0.0, 0.0, 0.0
         elif x < seg2:
             th = (x - seg1) / R
             sin, cos = math.sin(th), math.cos(th)
             p[k, 0], p[k, 1], d1[k, 0], d1[k, 1] = L + R * sin, R - R * cos, cos, sin
             d2[k, 0], d2[k, 1] = -sin / R, cos / R
         elif x < seg3:  # the leg back
-            p[k, 0], p[k, 1], d1[k, 0], d1[k, 1], d2[k, 0], d2[k, 1] = L - (x - seg2), 0 * x + 2 * R, -1.0, 0.0, 0.0, 0.0
+            p[k, 0], p[k, 1] = L - (x - seg2), 0 * x + 2 * R
+            d1[k, 0], d1[k, 1], d2[k, 0], d2[k, 1] = -1.0, 0.0, 0.0, 0.0
         else:
             th = (x - seg3) / R
             sin, cos = math.sin(th), math.cos(th)
