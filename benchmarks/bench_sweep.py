@@ -7,7 +7,8 @@ Target (issue: Monte Carlo robustness): 1000 runs in at most 30 s on the 2-core 
 1.8 times from 1 to 2 workers, memory flat in the number of runs.  Each run draws its own
 turbulence and noise (a sample of the sweep seed); the flight's loop is the same compiled one as
 ``airshipsim simulate``.  This process keeps the memory its runs free, as each worker of the pool
-does (``airshipsim.memory``), so that one worker here and two in the pool fly alike.
+does (``airshipsim.memory``), so that one worker here and two in the pool fly alike; a run's parts
+and page faults are also printed as they were before it did.
 """
 
 import argparse
@@ -75,8 +76,9 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=1000)
     runs = parser.parse_args().runs
-    kept = keep_freed_memory()
     run(load_scenario("mission-3d", {"simulation.duration": 1.0, "mission.partial": True}), "bsmc")  # compile
+    given_back = run_parts()  # as glibc does by default, before this process is set as a worker
+    kept = keep_freed_memory()
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         small = timed(max(runs // 10, 1), 1, tmp / "small")
@@ -92,10 +94,12 @@ def main():
           f"scaling {one / two:4.2f} x (target >= 1.8)")
     print(f"target: {runs} runs in <= {30 * runs / 1000:.0f} s on 2 workers: {'met' if two <= 30 * runs / 1000 else 'not met'}"
           f" ({two / (30 * runs / 1000):.1f} x the target time)")
-    draw_ms, fly_ms, metrics_ms, full_ms, faults = run_parts()
-    print(f"a run in a worker (median of 10): draw {draw_ms:.1f} ms, flight {fly_ms:.1f} ms (into a record of the "
-          f"metrics' fields; {full_ms:.1f} ms into a full one), metrics from the record {metrics_ms:.1f} ms; "
-          f"{faults:.0f} page faults (freed memory {'kept' if kept else 'given back: no glibc mallopt'})")
+    for memory, parts in (("kept, as in a worker" if kept else "given back: no glibc mallopt", run_parts()),
+                          ("given back, as by default", given_back)):
+        draw_ms, fly_ms, metrics_ms, full_ms, faults = parts
+        print(f"a run (median of 10), freed memory {memory}: draw {draw_ms:.1f} ms, flight {fly_ms:.1f} ms (into a "
+              f"record of the metrics' fields; {full_ms:.1f} ms into a full one), metrics from the record "
+              f"{metrics_ms:.1f} ms; {faults:.0f} page faults")
     print(f"peak memory, 1 worker: {small_mb:.0f} MB after {max(runs // 10, 1)} runs ({small:.1f} s), {one_mb:.0f} MB after "
           f"{runs} more; a worker of the 2-worker pool: {two_mb:.0f} MB")
 

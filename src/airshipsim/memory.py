@@ -4,11 +4,11 @@ A run allocates some 25 MB of fresh arrays that it frees at its end: the draw's 
 and wind table, the metrics' elements.  glibc's ``malloc`` gives such memory back to the kernel
 when it is freed (``munmap`` of a block mapped of its own, or a trim of its heap's top once more
 than twice the largest such block is free there), so the next run faults every page in again, at
-about a microsecond a 4 KiB page on a virtual machine: some 1800 faults a 3-D-mission run.
+about a microsecond a 4 KiB page on a virtual machine: 1300 to 1800 faults a 3-D-mission run.
 :func:`keep_freed_memory` has ``malloc`` serve blocks below :data:`MMAPPED_FROM_BYTES` from its heap
 and keep up to :data:`KEPT_BYTES` free at the heap's top (``mallopt``'s ``M_MMAP_THRESHOLD`` and
-``M_TRIM_THRESHOLD``): 540 faults a run, its draw and metrics 2 to 3 ms shorter
-(``benchmarks/bench_sweep.py`` prints a run's faults and parts, in a process set as a worker).
+``M_TRIM_THRESHOLD``): hardly any faults, a run's draw and metrics 2 to 5 ms shorter
+(``benchmarks/bench_sweep.py`` prints a run's faults and parts both ways).
 
 The ``airshipsim`` command calls it in its own process, and the pools of ``airshipsim reproduce``
 and ``airshipsim sweep`` in each worker process they start

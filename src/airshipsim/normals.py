@@ -65,8 +65,8 @@ def ziggurat(raw, out, filled):
 
     One pass over the outputs, each an attempt at the next normal: 98.5 % are taken at once; the
     others try the base strip's tail or a wedge, and a rejected try leaves the next output to try
-    again (``start`` is where the normal being drawn began).  As one loop per normal with a loop
-    of tries inside, the same numbers took 3.4 against 2.7 ns each."""
+    again (``start`` is where the normal being drawn began): one predictable branch a number in
+    the common case, rather than a loop of tries inside a loop of normals."""
     pos, start = 0, 0
     while filled < out.shape[0]:
         if pos >= raw.shape[0]:

@@ -20,8 +20,8 @@ EULER_STATE_NAMES = ("u_a", "v_a", "w_a", "p", "q", "r", "N", "E", "D", "phi", "
 
 
 def _quat_mul(a, b):
-    """``a (x) b``; the vector part's cross product compiled (``np.cross`` took half of a
-    linearisation's time, the same products)."""
+    """``a (x) b``; the vector part's cross product by :func:`~airshipsim.model.frames.cross`,
+    the products ``np.cross`` forms, without its set-up for arrays of vectors."""
     a0, av = a[0], a[1:]
     b0, bv = b[0], b[1:]
     av_x_bv = np.empty(3)

@@ -87,8 +87,8 @@ def _oval(s, g: MissionGeometry):
 def _oval_points(s, L, R, length, p, d1, d2):
     """Rows of :func:`_oval`: the first leg along North from the origin, a right turn of radius
     ``R`` around ``(L, R)``, the leg back, a right turn around ``(0, R)``; ``s`` taken modulo the
-    oval's ``length``.  As NumPy masks over the 99 001 samples of a 3-D mission the same values
-    took 8 ms."""
+    oval's ``length``: the values NumPy's masks over the samples gave, in one pass without their
+    temporary arrays."""
     seg1, seg2, seg3 = L, L + math.pi * R, 2 * L + math.pi * R
     for k in range(s.shape[0]):
         x = s[k] % length

@@ -29,8 +29,8 @@ def _fill_reference(p, p_dot, p_ddot, psi, psi_dot, psi_ddot, eta, eta_dot, eta_
     """The rows of ``eta``, ``eta_dot`` and ``eta_ddot``: the path ``p`` and its derivatives in
     columns 0 to 2, and in columns 3 to 6 the level quaternion of heading ``psi`` and its first
     two time derivatives, ``q = (cos psi/2, 0, 0, sin psi/2)`` and ``q_dot = 1/2 q (x) [0; 0, 0,
-    psi_dot]``.  One pass: as NumPy columns of the (n, 7) arrays the same values took 10.6 ms of
-    a 3-D mission's 99 001 samples, against 1.9 ms here."""
+    psi_dot]``: the values NumPy's column expressions gave, in one pass over the rows instead of
+    some twenty strided columns."""
     for k in range(psi.shape[0]):
         for i in range(3):
             eta[k, i], eta_dot[k, i], eta_ddot[k, i] = p[k, i], p_dot[k, i], p_ddot[k, i]

@@ -76,7 +76,7 @@ def noise_table(rng, scale, m):
 @kernel
 def _scale_columns(noise, scale):
     """``noise *= scale``, the same products: NumPy's broadcast over three or six columns goes a
-    row at a time: 1.6 ms of a 3-D mission's draw against 0.6 ms here."""
+    row at a time."""
     for i in range(noise.shape[0]):
         for j in range(noise.shape[1]):
             noise[i, j] *= scale[j]
