@@ -17,7 +17,7 @@ from airshipsim.plots.interactive import trajectory_3d
 from airshipsim.reproduce.report import write_report
 from airshipsim.reproduce.cases import CONTROLLERS, DETERMINISTIC, Draw, all_cases, draw_cases, turbulent_groups
 from airshipsim.reproduce.claims import CLAIMS
-from airshipsim.reproduce.runner import compile_once, fly_draws, load_runs
+from airshipsim.reproduce.runner import check_not_in_worker_start, compile_once, fly_draws, load_runs
 from airshipsim.reproduce.statistics import claim_row
 
 DEFAULT_SEEDS = 40
@@ -137,6 +137,7 @@ def _clear_earlier(out: Path, say):
 def reproduce(out: Path, quick: bool = False, workers: int | None = None, progress: bool = True,
               seeds: int | None = None, sensitivity: bool = False, say=print) -> dict:
     """Run every draw, then write figures, metrics.csv, claims.csv and report.html into ``out``."""
+    check_not_in_worker_start("airshipsim.reproduce")
     out = check_output_folder(out, "reproduction")
     runs_dir = check_output_folder(out / "runs", "reproduction's run files")
     _clear_earlier(out, say)

@@ -8,16 +8,15 @@ does not depend on the engine or the number of workers: every run's randomness i
 
 import os
 import tomllib
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 from concurrent.futures.process import BrokenProcessPool
-from multiprocessing import get_context
 
 import pandas as pd
 from tqdm import tqdm
 
 from airshipsim.io.errors import InputError
 from airshipsim.io.outputs import check_output_folder
-from airshipsim.reproduce.runner import start_worker, stop_pool
+from airshipsim.reproduce.runner import WorkerPool, check_not_in_worker_start, stop_pool
 from airshipsim.sim.scenario import dump_toml
 from airshipsim.studies.flights import CRASHED, fly_chunk, run_row
 from airshipsim.studies.spec import SEED_KEY, SweepSpec, base_scenario, check_runs, expand, load_sweep
@@ -47,6 +46,7 @@ def sweep(spec, out, workers: int | None = None, scheduler: str | None = None, r
     in ``out/series`` (the runs on a ``member`` dimension, coordinate ``run_id``; on a cluster the
     workers write there, so ``out`` must be a folder they share).
     """
+    check_not_in_worker_start("airshipsim.sweep")
     spec, source = (spec, "sweep") if isinstance(spec, SweepSpec) else load_sweep(spec)
     base = base_scenario(spec, source)
     runs = expand(spec)
@@ -104,15 +104,14 @@ def _on_pool(tasks, done, workers):
 
 def _pool_round(tasks, pending, done, workers) -> list[int]:
     """Fly ``pending`` on a fresh pool; returns the chunks left when a worker died (else [])."""
-    pool = ProcessPoolExecutor(max_workers=min(workers, len(pending)), mp_context=get_context("spawn"),
-                               initializer=start_worker)
+    pool = WorkerPool(min(workers, len(pending)))
     left = set(pending)
     try:
         futures = {pool.submit(fly_chunk, *tasks[i]): i for i in pending}
         for future in as_completed(futures):
             index = futures[future]
             try:
-                rows = future.result()
+                rows = pool.result(future)
             except BrokenProcessPool:
                 break
             done(index, rows)
