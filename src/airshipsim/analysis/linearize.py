@@ -16,7 +16,8 @@ from airshipsim.model.dynamics import make_workspace
 from airshipsim.model.frames import cross
 from airshipsim.model.inputs import MODES, held_input_derivative
 
-EULER_STATE_NAMES = ("u_a", "v_a", "w_a", "p", "q", "r", "N", "E", "D", "phi", "theta", "psi")  # the 12 states of the linear model (Euler angles for the quaternion)
+# the 12 states of the linear model (Euler angles for the quaternion)
+EULER_STATE_NAMES = ("u_a", "v_a", "w_a", "p", "q", "r", "N", "E", "D", "phi", "theta", "psi")
 
 
 def _quat_mul(a, b):

@@ -163,6 +163,7 @@ def reader_attributes(scenario) -> dict:
     m, c, w = scenario.mission, scenario.controller, scenario.wind
     shift = (w.shift.time, w.shift.speed, w.shift.from_deg) if w.shift is not None else (math.nan,) * 3
     return {"mission_kind": m.kind, "wind_speed": float(w.speed), "wind_from_deg": float(w.from_deg),
-            "shift_time": float(shift[0]), "shift_speed": float(shift[1]), "shift_from_deg": float(shift[2]), "target_ned": [float(m.target[0]), float(m.target[1]), -float(m.target[2])],
+            "shift_time": float(shift[0]), "shift_speed": float(shift[1]), "shift_from_deg": float(shift[2]),
+            "target_ned": [float(m.target[0]), float(m.target[1]), -float(m.target[2])],
             "radius": float(m.radius), "K1": list(c.K1), "Lambda1": list(c.Lambda1), "Lambda2": list(c.Lambda2),
             "Lambda_s": list(c.Lambda_s), "epsilon": float(c.epsilon)}
