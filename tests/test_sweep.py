@@ -261,20 +261,22 @@ def test_a_worker_that_dies_is_replaced_and_its_runs_redone(tmp_path, monkeypatc
 
 UNGUARDED = """
 import airshipsim
-airshipsim.sweep(SWEEP, out=OUT, workers=2, progress=False, report=False)
+airshipsim.sweep(SWEEP, out=OUT, workers=2, scheduler=SCHEDULER, progress=False, report=False)
 """
 
 
-def test_a_script_without_the_main_guard_stops_at_once_with_the_fix(tmp_path):
+@pytest.mark.parametrize("scheduler, stopped", [(None, "no worker process could start"),
+                                                ("local", "the LocalCluster's workers could not start")])
+def test_a_script_without_the_main_guard_stops_at_once_with_the_fix(tmp_path, scheduler, stopped):
     """Each spawned worker imports the script, which starts the sweep again there: the workers
-    refuse before touching the folder, and the script stops at the first broken pool, naming the
-    guard (not four pool restarts and every run recorded as crashed)."""
+    refuse before touching the folder, and the script stops at once, naming the guard (not, on the
+    process pool, four pool restarts and every run recorded as crashed)."""
     script = tmp_path / "unguarded.py"
     script.write_text(UNGUARDED.replace("SWEEP", repr(str(write(tmp_path, SMALL))))
-                      .replace("OUT", repr(str(tmp_path / "out"))))
+                      .replace("OUT", repr(str(tmp_path / "out"))).replace("SCHEDULER", repr(scheduler)))
     done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert done.returncode != 0
-    assert "no worker process could start" in done.stderr
+    assert stopped in done.stderr
     assert "airshipsim.sweep was called while a worker process imported the main script" in done.stderr
     assert "if __name__ == \"__main__\":" in done.stderr
     assert _parts(tmp_path / "out") == 0

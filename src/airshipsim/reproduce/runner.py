@@ -116,9 +116,9 @@ def fly_draws(jobs: list[tuple[Draw, list[Case], str | None]], workers: int | No
     return {draw: results[draw] for draw, _, _ in jobs}
 
 
-MAIN_GUARD = ("a Python script that runs a sweep (or the reproduction) on more than one worker must make that "
-              "call under 'if __name__ == \"__main__\":', because each worker process imports the script first "
-              "(multiprocessing's spawn start method)")
+MAIN_GUARD = ("a Python script that runs a sweep (or the reproduction) in worker processes (more than one "
+              "worker, or a LocalCluster) must make that call under 'if __name__ == \"__main__\":', because each "
+              "worker process imports the script first (multiprocessing's spawn start method)")
 NOT_STARTED = f"no worker process could start (the errors they printed are above); {MAIN_GUARD}"
 
 

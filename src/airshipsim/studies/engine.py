@@ -16,7 +16,7 @@ from tqdm import tqdm
 
 from airshipsim.io.errors import InputError
 from airshipsim.io.outputs import check_output_folder
-from airshipsim.reproduce.runner import WorkerPool, check_not_in_worker_start, stop_pool
+from airshipsim.reproduce.runner import MAIN_GUARD, WorkerPool, check_not_in_worker_start, stop_pool
 from airshipsim.sim.scenario import dump_toml
 from airshipsim.studies.flights import CRASHED, fly_chunk, run_row
 from airshipsim.studies.spec import SEED_KEY, SweepSpec, base_scenario, check_runs, expand, load_sweep
@@ -132,8 +132,12 @@ def _on_dask(tasks, done, scheduler, workers):
         raise InputError("--scheduler needs Dask: pip install 'airshipsim[cluster]'") from None
     cluster = None
     if scheduler == "local":
-        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                               host="127.0.0.1", dashboard_address=None)
+        try:
+            cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                                   host="127.0.0.1", dashboard_address=None)
+        except RuntimeError as exc:  # "Nanny failed to start": its worker process died as it started
+            raise InputError(f"--scheduler local: the LocalCluster's workers could not start "
+                             f"({str(exc).rstrip('.')}; their errors are above); {MAIN_GUARD}") from None
     try:
         client = Client(cluster if cluster is not None else scheduler, timeout="30s")
     except (OSError, TimeoutError) as exc:
