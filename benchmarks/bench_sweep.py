@@ -8,11 +8,14 @@ Target (issue: Monte Carlo robustness): 1000 runs in at most 30 s on the 2-core 
 turbulence and noise (a sample of the sweep seed); the flight's loop is the same compiled one as
 ``airshipsim simulate``.  This process keeps the memory its runs free, as each worker of the pool
 does (``airshipsim.memory``), so that one worker here and two in the pool fly alike; a run's parts
-and page faults are also printed as they were before it did.
+and page faults are also printed as they were before it did, and what a new worker's start costs.
 """
 
 import argparse
+import json
 import resource
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -68,6 +71,26 @@ def run_parts(runs: int = 10) -> tuple:
     return (*(1e3 * np.median(parts, axis=0)), np.median(faults))
 
 
+WORKER_START = """
+import json, time
+start = time.perf_counter()
+from airshipsim.studies.flights import fly
+from airshipsim.sim.scenario import load_scenario
+from airshipsim.sim.simulate import prepare
+imported = time.perf_counter()
+prepare(load_scenario("mission-3d", {"config": "actual", "simulation.diagnostics": False}), "bsmc")
+print(json.dumps([imported - start, time.perf_counter() - imported]))
+"""
+
+
+def worker_start() -> tuple[float, float]:
+    """Seconds a new process takes, as a pool's worker does, to import what a run needs and to
+    prepare its first 3-D mission (the compiled code loaded from the cache, SciPy's signal
+    package for the heading reference)."""
+    out = subprocess.run([sys.executable, "-c", WORKER_START], capture_output=True, text=True, check=True).stdout
+    return tuple(json.loads(out))
+
+
 def peak_mb(who) -> float:
     return resource.getrusage(who).ru_maxrss / 1024
 
@@ -100,6 +123,8 @@ def main():
         print(f"a run (median of 10), freed memory {memory}: draw {draw_ms:.1f} ms, flight {fly_ms:.1f} ms (into a "
               f"record of the metrics' fields; {full_ms:.1f} ms into a full one), metrics from the record "
               f"{metrics_ms:.1f} ms; {faults:.0f} page faults")
+    imported_s, prepared_s = worker_start()
+    print(f"a worker's start: imports {imported_s:.2f} s, first preparation of the 3-D mission {prepared_s:.2f} s")
     print(f"peak memory, 1 worker: {small_mb:.0f} MB after {max(runs // 10, 1)} runs ({small:.1f} s), {one_mb:.0f} MB after "
           f"{runs} more; a worker of the 2-worker pool: {two_mb:.0f} MB")
 

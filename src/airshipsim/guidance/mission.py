@@ -170,8 +170,9 @@ def gaussian_smooth(x, sigma, truncate=4.0):
     the ends extended with their values: :func:`scipy.ndimage.gaussian_filter1d` with
     ``mode="nearest"``, computed by FFT overlap-add (the same sums in another order: equal to a
     few ulp, 1e-14 rad on the mission's heading; 20 times faster at the 400-sample sigma of a
-    0.01 s mission, where the direct sums took 0.1 to 0.16 s).  SciPy's signal package is imported
-    here, by the 3-D mission alone: half a second of every other program's start."""
+    0.01 s mission, where the direct sums took 0.1 to 0.16 s).  SciPy's signal package, which
+    brings most of SciPy with it, is imported here, by the 3-D mission alone: about a second of
+    every other program's start."""
     from scipy.signal import oaconvolve
 
     radius = int(truncate * sigma + 0.5)
