@@ -279,7 +279,7 @@ def test_a_script_without_the_main_guard_stops_at_once_with_the_fix(tmp_path, sc
     assert stopped in done.stderr
     assert "airshipsim.sweep was called while a worker process imported the main script" in done.stderr
     assert "if __name__ == \"__main__\":" in done.stderr
-    assert _parts(tmp_path / "out") == 0
+    assert not (tmp_path / "out" / "runs.parquet").exists()  # no table of runs recorded as crashed
 
 
 def test_the_report_shows_distributions_success_and_rerun_commands(small_table):

@@ -206,7 +206,7 @@ def reference_solution(P, X0, held, mode, wind_ned, t_end, rtol=1e-10, atol=1e-1
     """Integrate the same right-hand side with ``solve_ivp`` (RK45) under a constant input and wind.
 
     The quaternion is not renormalised (the exact flow keeps its norm).  Returns the
-    ``OdeResult`` of scipy (imported here, by the tests' oracle alone: 0.3 s of every start).
+    ``OdeResult`` of scipy (imported here, by the tests' oracle alone: about 0.4 s of every start).
     """
     from scipy.integrate import solve_ivp
 
