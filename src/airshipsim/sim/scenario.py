@@ -153,7 +153,7 @@ class Simulation(Strict):
     duration: float = key(..., "s", "simulated time", gt=0)
     dt: float = key(0.01, "s", "step (the control period and the RK4 step)", gt=0, le=0.1)
     seed: int = key(1, "", "seed of the turbulence and the sensor noise", ge=0)
-    diagnostics: bool = key(True, "", "compute lyapunov and lyapunov_dot (about 0.25 us a step)")
+    diagnostics: bool = key(True, "", "compute lyapunov and lyapunov_dot (5 to 10 % of a closed-loop step)")
 
     @model_validator(mode="after")
     def _at_least_one_step(self):
