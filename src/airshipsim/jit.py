@@ -66,7 +66,7 @@ def is_compiled() -> bool:
     return CACHE_DIR is not None and any(CACHE_DIR.rglob("*fly_steps*.nbi"))
 
 
-COMPILING = "compiling the simulation core, once, one to two minutes (later runs load it from the cache)"
+COMPILING = "compiling the simulation core, once, one to three minutes (later runs load it from the cache)"
 
 
 def kernel(function):
