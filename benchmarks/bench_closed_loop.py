@@ -12,6 +12,7 @@ With ``--keep-freed-memory`` this process keeps the memory its runs free for the
 """
 
 import argparse
+import resource
 import time
 
 import airshipsim
@@ -66,13 +67,16 @@ def main():
         airshipsim.simulate("mission-3d", controller="bsmc", config="actual")
 
     end_to_end = best_of(3, fresh)
+    faulted = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+    fresh()
+    faults = resource.getrusage(resource.RUSAGE_SELF).ru_minflt - faulted
     again = best_of(3, lambda: airshipsim.simulate("mission-3d", controller="bsmc", config="actual"))
     jsb_same = per_sim_s * simulated
     print(f"airshipsim.simulate('mission-3d', 'bsmc', 'actual') end to end (scenario, reference, inputs, flight, "
           f"labelled result; freed memory {'kept' if kept else 'given back, as by default'}): {end_to_end:.3f} s "
           f"for {simulated:.0f} s ({again:.3f} s called again, the reference and filters kept); JSBSim's open loop "
           f"for the same simulated time {jsb_same:.3f} s: {jsb_same / end_to_end:.1f}x faster "
-          f"({jsb_same / again:.1f}x called again; target >= 10x)")
+          f"({jsb_same / again:.1f}x called again; target >= 10x); {faults} page faults a fresh call")
 
 
 if __name__ == "__main__":
