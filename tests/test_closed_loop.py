@@ -300,5 +300,6 @@ def test_sensor_noise_tables_are_the_generators_normals_scaled():
     scale = np.array([0.3, 0.3, 0.5, 0.1, 0.1, 0.2])
     compiled, numpy_rng = np.random.default_rng(7), np.random.default_rng(7)
     for m in (1, 25, 20001):
-        np.testing.assert_array_equal(noise_table(compiled, scale, m), numpy_rng.standard_normal((m, 6)) * scale)
+        np.testing.assert_array_equal(noise_table(compiled, scale, np.empty((m, 6))),
+                                      numpy_rng.standard_normal((m, 6)) * scale)
     assert compiled.standard_normal() == numpy_rng.standard_normal()

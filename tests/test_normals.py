@@ -38,6 +38,23 @@ def test_other_draws_between_calls_follow_on():
     assert standard_normals(fast, (0, 3)).shape == (0, 3)
 
 
+def test_drawn_into_views_of_one_block_as_into_arrays_of_their_own():
+    """``out`` (a sensor noise table, a view of one allocation) is filled in place, table after
+    table as NumPy's ``standard_normal(out=...)`` would; an array the draw could not fill in place
+    is refused."""
+    from airshipsim.memory import arrays_in_one_block
+
+    fast, numpy_rng = np.random.default_rng(5), np.random.default_rng(5)
+    tables = arrays_in_one_block([(1001, 6), (1001, 3), (7, 3)], fill=np.nan)
+    for table in tables:
+        assert standard_normals(fast, out=table) is table
+        np.testing.assert_array_equal(table, numpy_rng.standard_normal(table.shape))
+    assert fast.bit_generator.state == numpy_rng.bit_generator.state
+    assert tables[0].base is tables[2].base  # one allocation
+    with pytest.raises(ValueError, match="C-contiguous float64"):
+        standard_normals(fast, out=np.empty((4, 6))[:, ::2])
+
+
 def test_another_bit_generator_is_refused_by_name():
     with pytest.raises(TypeError, match="PCG64 generator.*not MT19937"):
         standard_normals(np.random.Generator(np.random.MT19937(1)), 4)

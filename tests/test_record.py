@@ -27,6 +27,17 @@ def test_the_record_arrays_follow_the_fields():
         assert np.isnan(array).all()
 
 
+def test_the_record_is_one_allocation_its_fields_apart_and_contiguous():
+    """One block (so that NumPy's hint for huge pages covers it), each field a C-contiguous view
+    of rows of its own: writing one field leaves every other NaN."""
+    rec = make_record(50)
+    kept = [array for array in rec if array.size]
+    assert all(array.flags.c_contiguous and array.base is kept[0].base for array in kept)
+    assert kept[0].base.size == sum(array.size for array in rec)
+    rec.X[...] = 1.0
+    assert all(np.isnan(array).all() for name, array in zip(Record._fields, rec) if name != "X")
+
+
 def test_the_result_has_exactly_the_declared_variables_with_their_units():
     ds = airshipsim.simulate("positioning-actual", simulation__duration=1.0)
     expected = {v.name: v for v in RESULT_VARIABLES if v.kept in ("always", "diagnostics")}

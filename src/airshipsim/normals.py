@@ -27,13 +27,17 @@ SIGNS = np.array([1.0, -1.0])  # the sign bit's factor: x * -1.0 is -x exactly
 TO_DOUBLE = 1.0 / 9007199254740992.0  # 2**-53: a PCG64 double from the top 53 bits of an output
 
 
-def standard_normals(rng: np.random.Generator, shape) -> np.ndarray:
-    """``rng.standard_normal(shape)``, bit for bit, leaving ``rng`` where that call leaves it
-    (``rng`` a PCG64 generator, as ``np.random.default_rng`` and its ``spawn`` make)."""
+def standard_normals(rng: np.random.Generator, shape=None, out: np.ndarray | None = None) -> np.ndarray:
+    """``rng.standard_normal(shape, out=out)``, bit for bit, leaving ``rng`` where that call leaves
+    it (``rng`` a PCG64 generator, as ``np.random.default_rng`` and its ``spawn`` make); ``out``, if
+    given, a C-contiguous float64 array, is filled and returned (``shape`` is then its own)."""
     if not isinstance(rng.bit_generator, np.random.PCG64):
         raise TypeError(f"standard_normals: needs a PCG64 generator (np.random.default_rng), "
                         f"not {type(rng.bit_generator).__name__}")
-    out = np.empty(shape)
+    if out is None:
+        out = np.empty(shape)
+    elif out.dtype != np.float64 or not out.flags.c_contiguous:
+        raise ValueError("standard_normals: out must be a C-contiguous float64 array")
     _fill(rng, out.reshape(-1), np.empty(RAW_BLOCK, dtype=np.uint64))
     return out
 

@@ -14,6 +14,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from airshipsim.memory import arrays_in_one_block
+
 
 class RecordField(NamedTuple):
     name: str
@@ -66,8 +68,12 @@ def record_shapes(n: int, diagnostics: bool = True, actuator: bool = True, serie
 
 
 def make_record(n: int, diagnostics: bool = True, actuator: bool = True, series: bool = True) -> Record:
-    """The record of ``n`` steps, filled with NaN (:func:`record_shapes`)."""
-    return Record(*[np.full(shape, np.nan) for shape in record_shapes(n, diagnostics, actuator, series)])
+    """The record of ``n`` steps, filled with NaN (:func:`record_shapes`), in one allocation:
+    in huge pages (:mod:`airshipsim.memory`).  Where the kernel compacts memory to find them the
+    first writes could stall, which is why a batch's stack declines them (:func:`small_pages_zeros`),
+    but a single run's record no more than its state and references, which NumPy gives huge pages
+    anyway."""
+    return Record(*arrays_in_one_block(record_shapes(n, diagnostics, actuator, series), np.nan))
 
 
 def make_record_stack(members: int, n: int, diagnostics: bool = True, actuator: bool = True) -> Record:
@@ -84,7 +90,7 @@ def small_pages_zeros(shape: tuple) -> np.ndarray:
     common default), the first writes into a batch's fresh stack stalled at times on an older
     machine: 7 to 52 ms a 3-D-mission member against 18 to 20 ms in ordinary pages, and ten members
     took 1.69 to 1.73 s against 1.32 to 1.44 s.  Where huge pages come without compaction they are
-    faster (on the README's machine 70 to 79 ms a flight into them against 83 to 89 ms), but the
+    faster (on the README's machine 53 to 79 ms a flight into them against 83 to 91 ms), but the
     choice that cannot stall stays (``benchmarks/bench_batch.py`` times one flight into fresh
     memory as NumPy allocates it).  The memory is returned when the array is freed."""
     size = math.prod(shape)

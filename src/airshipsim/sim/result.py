@@ -8,6 +8,7 @@ import xarray as xr
 
 from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES
 from airshipsim.jit import block, kernel
+from airshipsim.memory import arrays_in_one_block
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
 from airshipsim.model.inputs import MODES
 from airshipsim.sim.record import RESULT_VARIABLES
@@ -102,7 +103,7 @@ def result_values(rec, k, wind) -> dict:
     velocity, air data; named apart from the record's fields, :data:`DERIVED`)."""
     values = {name: getattr(rec, name)[:k] for name in rec._fields}
     X = np.ascontiguousarray(values["X"])
-    derived, values["v_ground"] = np.empty((len(DERIVED), len(X))), np.empty((len(X), 3))
+    derived, values["v_ground"] = arrays_in_one_block([(len(DERIVED), len(X)), (len(X), 3)])  # in huge pages
     _derived_quantities(X, np.ascontiguousarray(values["eta_ref"]), np.ascontiguousarray(wind), np.empty((3, 3)),
                         np.empty(3), derived, values["v_ground"])
     values.update(zip(DERIVED, derived))

@@ -21,6 +21,7 @@ from typing import NamedTuple
 import numpy as np
 
 from airshipsim.jit import block, kernel
+from airshipsim.memory import arrays_in_one_block
 from airshipsim.model.frames import earth_to_body, normalize_quaternion
 from airshipsim.normals import standard_normals
 from airshipsim.sim.integrate import copy_into
@@ -57,20 +58,19 @@ def make_sensors(scenario, kind: str, dt: float, n: int, rng) -> SensorParams:
     if KINDS[kind] == TRUE_STATE:
         z3, z6 = np.zeros((1, 3)), np.zeros((1, 6))
         return SensorParams(TRUE_STATE, 1, 1, z6, z3, z3, z3)
-    m = n + 1
-    gps = noise_table(rng, np.array([s.gps_position_noise] * 3 + [s.gps_velocity_noise] * 3), m)
-    return SensorParams(NAVIGATION, int(s.air_data), every(s.gps_rate, dt), gps,
-                        noise_table(rng, np.full(3, s.pitot_noise), m),
-                        noise_table(rng, np.full(3, math.radians(s.attitude_noise_deg)), m),
-                        noise_table(rng, np.full(3, s.gyro_noise), m))
+    scales = (np.array([s.gps_position_noise] * 3 + [s.gps_velocity_noise] * 3), np.full(3, s.pitot_noise),
+              np.full(3, math.radians(s.attitude_noise_deg)), np.full(3, s.gyro_noise))
+    tables = arrays_in_one_block([(n + 1, len(scale)) for scale in scales])  # one block: in huge pages
+    return SensorParams(NAVIGATION, int(s.air_data), every(s.gps_rate, dt),
+                        *[noise_table(rng, scale, table) for scale, table in zip(scales, tables)])
 
 
-def noise_table(rng, scale, m):
-    """``(m, len(scale))`` noise, column ``j`` of standard deviation ``scale[j]``: the values of
-    ``rng.standard_normal((m, len(scale))) * scale``, drawn by :func:`airshipsim.normals.standard_normals`."""
-    noise = standard_normals(rng, (m, scale.shape[0]))
-    _scale_columns(noise, scale)
-    return noise
+def noise_table(rng, scale, out):
+    """``out`` (m, len(scale)) filled with noise, column ``j`` of standard deviation ``scale[j]``: the
+    values of ``rng.standard_normal((m, len(scale))) * scale``, drawn by
+    :func:`airshipsim.normals.standard_normals`."""
+    _scale_columns(standard_normals(rng, out=out), scale)
+    return out
 
 
 @kernel
