@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from airshipsim.jit import entry
+from airshipsim.memory import arrays_in_one_block
 from airshipsim.normals import standard_normals
 
 FT = 0.3048  # m per ft
@@ -139,14 +140,13 @@ class DrydenTurbulence:
         stationary distribution.  ``u_g`` lies along the mean wind blowing from ``mean_from_deg``.
         ``filters`` are :meth:`forming_filters` of the same arguments, if already computed."""
         filters = self.forming_filters(n, dt, airspeed) if filters is None else filters
-        gusts = np.empty((n, 3))
-        for axis, (Ad, Lq, c) in enumerate(filters):
-            m = Ad.shape[1]
-            state0 = rng.standard_normal(1) if m == 1 else 0.5 * rng.standard_normal(2)
-            _run_filter(Ad, Lq, c, state0, standard_normals(rng, (n, m)), gusts[:, axis])
+        # the white noise, the gusts and their NED axes in one block: in huge pages (airshipsim.memory)
+        *white, gusts, ned = arrays_in_one_block([(n, Ad.shape[1]) for Ad, _, _ in filters] + [(n, 3), (n, 3)])
+        for axis, ((Ad, Lq, c), noise) in enumerate(zip(filters, white)):
+            state0 = rng.standard_normal(1) if Ad.shape[1] == 1 else 0.5 * rng.standard_normal(2)
+            _run_filter(Ad, Lq, c, state0, standard_normals(rng, out=noise), gusts[:, axis])
         psi = math.radians(mean_from_deg + 180.0)  # direction the mean wind blows towards
         cos_psi, sin_psi = math.cos(psi), math.sin(psi)
-        ned = np.empty_like(gusts)
         ned[:, 0] = cos_psi * gusts[:, 0] - sin_psi * gusts[:, 1]
         ned[:, 1] = sin_psi * gusts[:, 0] + cos_psi * gusts[:, 1]
         ned[:, 2] = gusts[:, 2]
