@@ -27,7 +27,7 @@ SIGNS = np.array([1.0, -1.0])  # the sign bit's factor: x * -1.0 is -x exactly
 TO_DOUBLE = 1.0 / 9007199254740992.0  # 2**-53: a PCG64 double from the top 53 bits of an output
 
 
-def standard_normals(rng: np.random.Generator, shape=None, out: np.ndarray | None = None) -> np.ndarray:
+def standard_normals(rng: np.random.Generator, shape=(), out: np.ndarray | None = None) -> np.ndarray:
     """``rng.standard_normal(shape, out=out)``, bit for bit, leaving ``rng`` where that call leaves
     it (``rng`` a PCG64 generator, as ``np.random.default_rng`` and its ``spawn`` make); ``out``, if
     given, a C-contiguous float64 array, is filled and returned (``shape`` is then its own)."""
