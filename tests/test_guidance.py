@@ -120,3 +120,34 @@ def test_the_heading_smoothing_is_scipys_gaussian_filter():
         for sigma in (3.0, 400.0):
             expected = gaussian_filter1d(x, sigma, mode="nearest")
             np.testing.assert_allclose(gaussian_smooth(x, sigma), expected, rtol=0, atol=1e-13 * np.abs(x).max())
+
+
+def test_the_compiled_gradient_is_numpys_bit_for_bit():
+    """:func:`airshipsim.guidance.paths.gradient` gives ``np.gradient(f, t)``'s values exactly,
+    on even steps (NumPy's uniform formula) and on uneven ones (its three-point formula)."""
+    from airshipsim.guidance.paths import gradient
+
+    rng = np.random.default_rng(7)
+    f = np.cumsum(rng.standard_normal(1001))
+    even = np.arange(1001) * 0.25
+    for t in (even, np.cumsum(rng.uniform(0.1, 1.0, 1001)), even + rng.uniform(0, 1e-3, 1001)):
+        out = np.empty_like(f)
+        gradient(f, t, out)
+        assert np.array_equal(out, np.gradient(f, t))
+
+
+def test_the_path_heading_is_the_unwrapped_direction_of_the_path():
+    """The 3-D mission's path heading is continuous (``np.unwrap`` leaves it as it is, value for
+    value) and points along the path's horizontal velocity wherever the airship moves; it moves
+    horizontally only in the cruise, at the mission's altitude or above."""
+    from airshipsim.guidance.mission import _mission_path
+
+    g = MissionGeometry()
+    t, p, p_dot, p_ddot, psi_path, v_h, in_cruise = _mission_path(0.02, g, g.duration)
+    assert np.array_equal(np.unwrap(psi_path), psi_path)
+    assert psi_path[-1] - psi_path[0] == pytest.approx(2 * math.pi)  # once around the oval
+    moving = v_h > 1e-3
+    along = np.arctan2(p_dot[moving, 1], p_dot[moving, 0])
+    np.testing.assert_allclose(np.angle(np.exp(1j * (along - psi_path[moving]))), 0.0, atol=1e-9)
+    assert in_cruise[moving].all() and not in_cruise[0] and not in_cruise[-1]
+    assert p[in_cruise, 2].max() == pytest.approx(-g.altitude)

@@ -19,8 +19,10 @@ from functools import lru_cache
 
 import numpy as np
 
-from airshipsim.guidance.paths import SampledReference, smooth_step_derivatives, assemble, half_step_times, smooth_step
-from airshipsim.jit import kernel
+from airshipsim.guidance.paths import (SampledReference, assemble, gradient, half_step_count, smooth_step,
+                                       smooth_step_curvature, smooth_step_slope)
+from airshipsim.jit import block, kernel
+from airshipsim.memory import arrays_in_one_block
 
 
 HEADING_SMOOTHING = 2.0  # s, standard deviation of the Gaussian that smooths the heading reference
@@ -57,67 +59,97 @@ class MissionGeometry:
         return float(self.phase_times()[-1])
 
 
-def _speed_profile(t, start, duration, v_max, ramp):
-    """Speed and acceleration of a move that starts at rest at ``start``, lasts ``duration`` and
-    ramps to ``v_max`` and back in ``ramp`` seconds each (zero outside)."""
-    x_up = (t - start) / ramp
-    x_down = (start + duration - t) / ramp
+@block
+def _speed_at(t, start, end, v_max, ramp):
+    """Speed and acceleration at time ``t`` of a move at rest outside ``[start, end]`` that ramps
+    to ``v_max`` and back in ``ramp`` seconds each."""
+    if not (t >= start and t <= end):
+        return 0.0, 0.0
+    x_up, x_down = (t - start) / ramp, (end - t) / ramp
     up, down = smooth_step(x_up), smooth_step(x_down)
-    d_up, _ = smooth_step_derivatives(x_up, ramp)
-    d_down, _ = smooth_step_derivatives(x_down, ramp)
-    inside = (t >= start) & (t <= start + duration)
-    v = np.where(inside, v_max * np.minimum(up, down), 0.0)
-    a = np.where(inside, v_max * np.where(up < down, d_up, -d_down), 0.0)
-    return v, a
+    a = smooth_step_slope(x_up, ramp) if up < down else -smooth_step_slope(x_down, ramp)
+    return v_max * min(up, down), v_max * a
 
 
-def _arc_length(t, v):
-    return np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(t))])
+@block
+def _oval_point(s, L, R, length):
+    """Position (N, E), tangent and curvature vector (per unit arc length) at arc length ``s`` of
+    the oval of legs ``L`` and turns of radius ``R`` (m): the first leg along North from the
+    origin, a right turn around ``(L, R)``, the leg back, a right turn around ``(0, R)``; ``s``
+    taken modulo the oval's ``length``."""
+    seg1, seg2, seg3 = L, L + math.pi * R, 2 * L + math.pi * R
+    x = s % length
+    if x < seg1:  # first leg
+        return x, 0 * x, 1.0, 0.0, 0.0, 0.0
+    if x < seg2:
+        th = (x - seg1) / R
+        sin, cos = math.sin(th), math.cos(th)
+        return L + R * sin, R - R * cos, cos, sin, -sin / R, cos / R
+    if x < seg3:  # the leg back
+        return L - (x - seg2), 0 * x + 2 * R, -1.0, 0.0, 0.0, 0.0
+    th = (x - seg3) / R
+    sin, cos = math.sin(th), math.cos(th)
+    return -R * sin, R + R * cos, -cos, -sin, sin / R, -cos / R
 
 
-def _oval(s, g: MissionGeometry):
-    """Position (N, E), tangent and curvature vector (per unit arc length) on the oval at ``s``."""
-    p, d1, d2 = np.empty((len(s), 2)), np.empty((len(s), 2)), np.empty((len(s), 2))
-    _oval_points(np.asarray(s, dtype=float), g.leg, g.radius, g.oval_length, p, d1, d2)
-    return p, d1, d2
+@block
+def _bump_at(s, start, width, width2, hold, change):
+    """Extra altitude (m) at arc length ``s`` on the first leg and its first two derivatives in
+    ``s`` (``width2 = width**2``)."""
+    x_up, x_down = (s - start) / width, (s - start - width - hold) / width
+    h = change * (smooth_step(x_up) - smooth_step(x_down))
+    h1 = change * (smooth_step_slope(x_up, width) - smooth_step_slope(x_down, width))
+    return h, h1, change * (smooth_step_curvature(x_up, width2) - smooth_step_curvature(x_down, width2))
+
+
+@block
+def _unwrap_step(dd, correction):
+    """``np.unwrap``'s running correction after a difference ``dd`` between two samples (rad):
+    ``dd`` taken to ``[-pi, pi]`` (``pi`` for a positive ``dd`` on the boundary), nothing below
+    ``pi``."""
+    period, high = 2 * math.pi, math.pi
+    wrapped = (dd - -high) % period + -high
+    if wrapped == -high and dd > 0:
+        wrapped = high
+    return correction + (0.0 if abs(dd) < high else wrapped - dd)
 
 
 @kernel
-def _oval_points(s, L, R, length, p, d1, d2):
-    """Rows of :func:`_oval`: the first leg along North from the origin, a right turn of radius
-    ``R`` around ``(L, R)``, the leg back, a right turn around ``(0, R)``; ``s`` taken modulo the
-    oval's ``length``: the values NumPy's masks over the samples gave, in one pass without their
-    temporary arrays."""
-    seg1, seg2, seg3 = L, L + math.pi * R, 2 * L + math.pi * R
-    for k in range(s.shape[0]):
-        x = s[k] % length
-        if x < seg1:  # first leg
-            p[k, 0], p[k, 1] = x, 0 * x
-            d1[k, 0], d1[k, 1], d2[k, 0], d2[k, 1] = 1.0, 0.0, 0.0, 0.0
-        elif x < seg2:
-            th = (x - seg1) / R
-            sin, cos = math.sin(th), math.cos(th)
-            p[k, 0], p[k, 1], d1[k, 0], d1[k, 1] = L + R * sin, R - R * cos, cos, sin
-            d2[k, 0], d2[k, 1] = -sin / R, cos / R
-        elif x < seg3:  # the leg back
-            p[k, 0], p[k, 1] = L - (x - seg2), 0 * x + 2 * R
-            d1[k, 0], d1[k, 1], d2[k, 0], d2[k, 1] = -1.0, 0.0, 0.0, 0.0
-        else:
-            th = (x - seg3) / R
-            sin, cos = math.sin(th), math.cos(th)
-            p[k, 0], p[k, 1], d1[k, 0], d1[k, 1] = -R * sin, R + R * cos, -cos, -sin
-            d2[k, 0], d2[k, 1] = sin / R, -cos / R
+def _path_samples(half_dt, phases, speeds, oval, bump, t, p, p_dot, p_ddot, psi_path, v_h, in_cruise):
+    """The rows of :func:`_mission_path` at the times ``t[k] = half_dt k``, in one pass without
+    temporary arrays: the three moves' speeds and accelerations, their arc lengths (the
+    trapezoid rule, summed from the start), the oval with its altitude bump, and the path's
+    heading ``psi_path`` unwrapped as ``np.unwrap`` does (rad).
 
-
-def _altitude_bump(s, g: MissionGeometry):
-    """Extra altitude (m) on the first leg and its first two derivatives in ``s``."""
-    start = g.altitude_change_start
-    width, hold = g.altitude_change_length, g.altitude_change_hold
-    x_up, x_down = (s - start) / width, (s - start - width - hold) / width
-    h = g.altitude_change * (smooth_step(x_up) - smooth_step(x_down))
-    u1, u2 = smooth_step_derivatives(x_up, width)
-    w1, w2 = smooth_step_derivatives(x_down, width)
-    return h, g.altitude_change * (u1 - w1), g.altitude_change * (u2 - w2)
+    ``phases`` (s): the climb's, the landing's and the cruise's start and end (each end the start
+    plus the move's duration) and the cruise phase's end (the next hover's start, the same time
+    to the last bit or so); ``speeds``: the climb and cruise speeds (m/s), the vertical and
+    cruise ramps (s) and the mission's altitude (m); ``oval``: leg, radius, length (m);
+    ``bump``: start, width, width squared, hold, change (m)."""
+    up = down = s = v_up = v_down = v = heading = correction = 0.0
+    for k in range(t.shape[0]):
+        t[k] = half_dt * k
+        last_up, last_down, last_v, last_heading = v_up, v_down, v, heading
+        v_up, a_up = _speed_at(t[k], phases[0], phases[1], speeds[0], speeds[2])
+        v_down, a_down = _speed_at(t[k], phases[2], phases[3], speeds[0], speeds[2])
+        v, a = _speed_at(t[k], phases[4], phases[5], speeds[1], speeds[3])
+        if k > 0:
+            step = t[k] - t[k - 1]
+            up += 0.5 * (v_up + last_up) * step
+            down += 0.5 * (v_down + last_down) * step
+            s += 0.5 * (v + last_v) * step
+        N, E, tN, tE, cN, cE = _oval_point(s, oval[0], oval[1], oval[2])
+        h, h1, h2 = _bump_at(s, bump[0], bump[1], bump[2], bump[3], bump[4])
+        climbed = min(max(up, 0.0), speeds[4]) - min(max(down, 0.0), speeds[4])
+        p[k, 0], p[k, 1], p[k, 2] = N, E, -(climbed + h)
+        p_dot[k, 0], p_dot[k, 1], p_dot[k, 2] = tN * v, tE * v, -(v_up - v_down + h1 * v)
+        p_ddot[k, 0], p_ddot[k, 1] = cN * (v * v) + tN * a, cE * (v * v) + tE * a
+        p_ddot[k, 2] = -(a_up - a_down + h2 * (v * v) + h1 * a)
+        heading = math.atan2(tE, tN)
+        if k > 0:
+            correction = _unwrap_step(heading - last_heading, correction)
+        psi_path[k], v_h[k] = heading + correction, v
+        in_cruise[k] = t[k] > phases[4] and t[k] < phases[6]
 
 
 def _wrap(angle):
@@ -136,9 +168,9 @@ def mission_3d(dt: float, wind_from_deg: float, geometry: MissionGeometry = Miss
     (:func:`airshipsim.sim.blocks.reference.crab_heading`)."""
     g = geometry
     t_end = g.duration if t_end is None else t_end
-    t, p, p_dot, p_ddot, tangent, v_h, in_cruise = _mission_path(dt, g, max(t_end, g.duration))
-    psi, psi_dot, psi_ddot = _heading(t, tangent, v_h, in_cruise, math.radians(wind_from_deg), g)
-    n = len(half_step_times(dt, t_end))
+    t, p, p_dot, p_ddot, psi_path, v_h, in_cruise = _mission_path(dt, g, max(t_end, g.duration))
+    psi, psi_dot, psi_ddot = _heading(t, psi_path, v_h, in_cruise, math.radians(wind_from_deg), g)
+    n = half_step_count(dt, t_end)
     return assemble(*(x[:n] for x in (t, p, p_dot, p_ddot, psi, psi_dot, psi_ddot)))
 
 
@@ -146,23 +178,22 @@ def mission_3d(dt: float, wind_from_deg: float, geometry: MissionGeometry = Miss
 def _mission_path(dt: float, g: MissionGeometry, span: float):
     """What the wind does not change, at every ``dt/2`` over ``span`` seconds (at least the whole
     mission: a shorter run is its beginning): times (s), position, velocity, acceleration (NED),
-    the path's tangent, the horizontal speed (m/s) and where it cruises.  Kept, like
-    :func:`mission_3d`, read only."""
-    t = half_step_times(dt, span)
+    the path's heading (rad, unwrapped), the horizontal speed (m/s) and where it cruises.  Kept,
+    like :func:`mission_3d`, read only; the arrays of numbers are one allocation
+    (:func:`~airshipsim.memory.arrays_in_one_block`)."""
+    n = half_step_count(dt, span)
+    t, p, p_dot, p_ddot, psi_path, v_h = arrays_in_one_block([(n,), (n, 3), (n, 3), (n, 3), (n,), (n,)])
+    in_cruise = np.empty(n, dtype=bool)
     t_climb, t_hover1, t_cruise, t_hover2, t_land, _ = g.phase_times()
     climb_dur = t_hover1 - t_climb
-    v_up, a_up = _speed_profile(t, t_climb, climb_dur, g.climb_speed, g.ramp_vertical)
-    v_down, a_down = _speed_profile(t, t_land, climb_dur, g.climb_speed, g.ramp_vertical)
-    v_h, a_h = _speed_profile(t, t_cruise, t_hover2 - t_cruise, g.cruise_speed, g.ramp_cruise)
-    s = _arc_length(t, v_h)
-    horizontal, tangent, curvature = _oval(s, g)
-    bump, bump1, bump2 = _altitude_bump(s, g)
-    climbed = np.clip(_arc_length(t, v_up), 0.0, g.altitude) - np.clip(_arc_length(t, v_down), 0.0, g.altitude)
-    p = np.column_stack([horizontal, -(climbed + bump)])
-    p_dot = np.column_stack([tangent * v_h[:, None], -(v_up - v_down + bump1 * v_h)])
-    p_ddot = np.column_stack([curvature * (v_h**2)[:, None] + tangent * a_h[:, None],
-                              -(a_up - a_down + bump2 * v_h**2 + bump1 * a_h)])
-    return t, p, p_dot, p_ddot, tangent, v_h, (t > t_cruise) & (t < t_hover2)
+    phases = np.array([t_climb, t_climb + climb_dur, t_land, t_land + climb_dur, t_cruise,
+                       t_cruise + (t_hover2 - t_cruise), t_hover2])
+    speeds = np.array([g.climb_speed, g.cruise_speed, g.ramp_vertical, g.ramp_cruise, g.altitude])
+    oval = np.array([g.leg, g.radius, g.oval_length])
+    width = g.altitude_change_length
+    bump = np.array([g.altitude_change_start, width, width**2, g.altitude_change_hold, g.altitude_change])
+    _path_samples(0.5 * dt, phases, speeds, oval, bump, t, p, p_dot, p_ddot, psi_path, v_h, in_cruise)
+    return t, p, p_dot, p_ddot, psi_path, v_h, in_cruise
 
 
 def gaussian_smooth(x, sigma, truncate=4.0):
@@ -181,26 +212,47 @@ def gaussian_smooth(x, sigma, truncate=4.0):
     return oaconvolve(np.pad(x, radius, mode="edge"), weights / weights.sum(), mode="valid")
 
 
-def _heading(t, tangent, v_h, in_cruise, psi_wind, g: MissionGeometry):
-    """Yaw reference: into the wind, blended with the cruise speed towards the path tangent.
+def _heading(t, psi_path, v_h, in_cruise, psi_wind, g: MissionGeometry):
+    """Yaw reference: into the wind, blended with the cruise speed towards the path's heading
+    ``psi_path`` (unwrapped).
 
-    The tangent turns by 2 pi around the oval; half way the target heading is moved back by
-    2 pi (the same attitude), so that the landing faces the wind again after a short turn.  The
-    reference itself is that target unwrapped: continuous, ending 2 pi from where it started (a
-    quaternion of opposite sign, which the law's nearest-sign rule takes on the short arc), so
-    that its rates are the rates of a continuous heading.  Where a leg meets a turn the tangent's
-    rate steps from 0 to ``v / R``; the heading is smoothed by a zero-phase Gaussian of
+    The path's heading turns by 2 pi around the oval; half way the target heading is moved back
+    by 2 pi (the same attitude), so that the landing faces the wind again after a short turn.
+    The reference itself is that target unwrapped: continuous, ending 2 pi from where it started
+    (a quaternion of opposite sign, which the law's nearest-sign rule takes on the short arc), so
+    that its rates are the rates of a continuous heading.  Where a leg meets a turn the path's
+    heading rate steps from 0 to ``v / R``; the heading is smoothed by a zero-phase Gaussian of
     :data:`HEADING_SMOOTHING` seconds, so that its acceleration stays bounded (the nose
     anticipates each turn by about that time) instead of being an impulse.
     """
-    psi_path = np.unwrap(np.arctan2(tangent[:, 1], tangent[:, 0]))
     cruise = np.nonzero(in_cruise)[0]
     first, last = cruise[0], cruise[-1]
-    relative = psi_path - psi_path[first] + _wrap(psi_path[first] - psi_wind)
-    turns = relative[last] - _wrap(relative[last])  # whole turns made around the oval
-    blend = np.clip(v_h / g.cruise_speed, 0.0, 1.0)
-    second_half = in_cruise & (t > 0.5 * (t[first] + t[last]))
-    target = psi_wind + np.where(in_cruise, blend * (relative - np.where(second_half, turns, 0.0)), 0.0)
-    psi = gaussian_smooth(np.unwrap(target), HEADING_SMOOTHING / (t[1] - t[0]))
-    psi_dot = np.gradient(psi, t)
-    return psi, psi_dot, np.gradient(psi_dot, t)
+    offset = _wrap(psi_path[first] - psi_wind)
+    relative_last = psi_path[last] - psi_path[first] + offset
+    turns = relative_last - _wrap(relative_last)  # whole turns made around the oval
+    target = np.empty(len(t))
+    _heading_target(t, psi_path, v_h, in_cruise, psi_wind, psi_path[first], offset, turns,
+                    0.5 * (t[first] + t[last]), g.cruise_speed, target)
+    psi = gaussian_smooth(target, HEADING_SMOOTHING / (t[1] - t[0]))
+    psi_dot, psi_ddot = arrays_in_one_block([(len(t),), (len(t),)])
+    gradient(psi, t, psi_dot)
+    gradient(psi_dot, t, psi_ddot)
+    return psi, psi_dot, psi_ddot
+
+
+@kernel
+def _heading_target(t, psi_path, v_h, in_cruise, psi_wind, start, offset, turns, t_mid, cruise_speed, target):
+    """The rows of :func:`_heading`'s target heading, unwrapped (rad): ``psi_wind`` plus, in
+    cruise, the path's heading relative to ``start`` (``offset`` from the wind's at the start of
+    the cruise, ``turns`` less after ``t_mid``) blended by ``v_h / cruise_speed`` (clipped to
+    ``[0, 1]``), unwrapped as ``np.unwrap`` does."""
+    raw = correction = 0.0
+    for k in range(t.shape[0]):
+        last_raw = raw
+        relative = psi_path[k] - start + offset
+        blend = min(max(v_h[k] / cruise_speed, 0.0), 1.0)
+        moved = relative - (turns if in_cruise[k] and t[k] > t_mid else 0.0)
+        raw = psi_wind + (blend * moved if in_cruise[k] else 0.0)
+        if k > 0:
+            correction = _unwrap_step(raw - last_raw, correction)
+        target[k] = raw + correction

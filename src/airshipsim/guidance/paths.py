@@ -11,7 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from airshipsim.jit import kernel
+from airshipsim.jit import block, kernel
+from airshipsim.memory import arrays_in_one_block
 
 
 @dataclass(frozen=True)
@@ -54,14 +55,19 @@ def assemble(t, p, p_dot, p_ddot, psi, psi_dot, psi_ddot) -> SampledReference:
     if not abs(psi_dot[worst]) <= MAX_HEADING_RATE:
         raise ValueError(f"heading reference rate {psi_dot[worst]:.3g} rad/s at t = {t[worst]:.2f} s exceeds "
                          f"{MAX_HEADING_RATE} rad/s: the heading reference must be continuous")
-    eta, eta_dot, eta_ddot = (np.empty((len(t), 7)) for _ in range(3))
+    eta, eta_dot, eta_ddot = arrays_in_one_block([(len(t), 7)] * 3)
     _fill_reference(*(np.asarray(x, dtype=float) for x in (p, p_dot, p_ddot, psi, psi_dot, psi_ddot)), eta, eta_dot,
                     eta_ddot)
     return SampledReference(t, eta, eta_dot, eta_ddot)
 
 
+def half_step_count(dt, t_end) -> int:
+    """The number of half steps ``dt/2`` from 0 to ``t_end`` (s), both ends included."""
+    return 2 * int(round(t_end / dt)) + 1
+
+
 def half_step_times(dt, t_end):
-    return 0.5 * dt * np.arange(2 * int(round(t_end / dt)) + 1)
+    return 0.5 * dt * np.arange(half_step_count(dt, t_end))
 
 
 def hold_point(dt, t_end, point_ned, psi=0.0) -> SampledReference:
@@ -83,23 +89,44 @@ def straight_line(dt, t_end, start_ned, velocity_ned) -> SampledReference:
     return assemble(t, p, np.tile(v, (n, 1)), zero3, np.full(n, math.atan2(v[1], v[0])), zero, zero)
 
 
+@block
 def smooth_step(x):
     """``0 -> 1`` on ``[0, 1]`` with zero first and second derivatives at both ends (quintic):
-    exactly 0 below and 1 above, the polynomial evaluated only inside (a ramp is a few per cent
-    of a mission's samples)."""
-    out = (x >= 1.0).astype(float)
-    inside = (x > 0) & (x < 1)
-    xi = x[inside]
-    out[inside] = xi**3 * (10 - 15 * xi + 6 * xi**2)
-    return out
+    exactly 0 below and 1 above."""
+    if not (x > 0 and x < 1):
+        return 1.0 if x >= 1.0 else 0.0
+    return math.pow(x, 3.0) * (10 - 15 * x + 6 * (x * x))
 
 
-def smooth_step_derivatives(x, width):
-    """First and second derivatives of ``smooth_step((y - y0) / width)`` with respect to ``y``,
-    at ``x = (y - y0) / width`` (0 outside the ramp)."""
-    inside = (x > 0) & (x < 1)
-    xi = x[inside]
-    d1, d2 = np.zeros(np.shape(x)), np.zeros(np.shape(x))
-    d1[inside] = 30 * xi**2 * (1 - xi) ** 2 / width
-    d2[inside] = 60 * xi * (1 - xi) * (1 - 2 * xi) / width**2
-    return d1, d2
+@block
+def smooth_step_slope(x, width):
+    """First derivative of ``smooth_step((y - y0) / width)`` with respect to ``y`` at
+    ``x = (y - y0) / width`` (0 outside the ramp)."""
+    return 30 * (x * x) * ((1 - x) * (1 - x)) / width if x > 0 and x < 1 else 0.0
+
+
+@block
+def smooth_step_curvature(x, width2):
+    """Second derivative of ``smooth_step((y - y0) / width)`` with respect to ``y`` at
+    ``x = (y - y0) / width``, ``width2 = width**2`` (0 outside the ramp)."""
+    return 60 * x * (1 - x) * (1 - 2 * x) / width2 if x > 0 and x < 1 else 0.0
+
+
+@kernel
+def gradient(f, t, out):
+    """``out = np.gradient(f, t)`` bit for bit, without its temporary arrays: second-order central
+    differences inside (NumPy's formula for uneven spacing unless every step of ``t`` is the
+    same), first-order ones at the ends."""
+    n = f.shape[0]
+    even = True
+    for k in range(1, n - 1):
+        even = even and t[k + 1] - t[k] == t[1] - t[0]
+    for k in range(1, n - 1):
+        if even:
+            out[k] = (f[k + 1] - f[k - 1]) / (2. * (t[1] - t[0]))
+        else:
+            dx1, dx2 = t[k] - t[k - 1], t[k + 1] - t[k]
+            a, b, c = -dx2 / (dx1 * (dx1 + dx2)), (dx2 - dx1) / (dx1 * dx2), dx1 / (dx2 * (dx1 + dx2))
+            out[k] = a * f[k - 1] + b * f[k] + c * f[k + 1]
+    out[0] = (f[1] - f[0]) / (t[1] - t[0])
+    out[n - 1] = (f[n - 1] - f[n - 2]) / (t[n - 1] - t[n - 2])

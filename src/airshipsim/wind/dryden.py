@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from airshipsim.jit import entry
+from airshipsim.jit import entry, kernel
 from airshipsim.memory import arrays_in_one_block
 from airshipsim.normals import standard_normals
 
@@ -58,29 +58,44 @@ def mil_8785c_intensities(altitude_m: float, w20: float) -> tuple[float, float, 
 def _first_order_steps(h):
     """Exact steps of ``dx/dtheta = -x + n`` over ``h = ds / L`` (n,): transition (n, 1, 1) and
     noise factor (n, 1, 1) for a unit stationary variance."""
-    a = np.exp(-h)
-    return a[:, None, None], np.sqrt(1.0 - a * a)[:, None, None]
+    Ad, Lq = arrays_in_one_block([(len(h), 1, 1)] * 2)
+    _fill_first_order_steps(np.ascontiguousarray(h, dtype=float), Ad, Lq)
+    return Ad, Lq
+
+
+@kernel
+def _fill_first_order_steps(h, Ad, Lq):
+    """The rows of :func:`_first_order_steps`: ``a = e^-h`` and ``sqrt(1 - a^2)``."""
+    for k in range(h.shape[0]):
+        a = math.exp(-h[k])
+        Ad[k, 0, 0], Lq[k, 0, 0] = a, math.sqrt(1.0 - a * a)
 
 
 def _second_order_steps(h):
     """Exact steps of the critically damped Dryden filter ``x'' + 2 x' + x = n`` (``' = d/dtheta``,
     ``theta = s / L``) over ``h`` (n,): transition ``e^-h [[1 + h, h], [-h, 1 - h]]`` and the
     Cholesky factor of ``Q = P - Ad P Ad^T``, ``P = I / 4`` (its stationary covariance); the
-    output ``x + sqrt(3) x'`` then has unit variance.  ``Ad Ad^T`` is written out element by
-    element: the same values on every machine (a batched ``matmul`` rounds as the CPU's BLAS
-    kernel does) and 10 ms faster a filter at 10^5 steps."""
-    e = np.exp(-h)
-    a00, a01, a10, a11 = e * (1 + h), e * h, -e * h, e * (1 - h)
-    Ad = np.empty((len(h), 2, 2))
-    Ad[:, 0, 0], Ad[:, 0, 1], Ad[:, 1, 0], Ad[:, 1, 1] = a00, a01, a10, a11
-    q00 = 0.25 * (1.0 - (a00 * a00 + a01 * a01))
-    q10 = 0.25 * -(a10 * a00 + a11 * a01)
-    q11 = 0.25 * (1.0 - (a10 * a10 + a11 * a11))
-    L = np.zeros_like(Ad)
-    L[:, 0, 0] = np.sqrt(q00)
-    L[:, 1, 0] = q10 / L[:, 0, 0]
-    L[:, 1, 1] = np.sqrt(np.maximum(q11 - L[:, 1, 0] ** 2, 0.0))
-    return Ad, L
+    output ``x + sqrt(3) x'`` then has unit variance."""
+    Ad, Lq = arrays_in_one_block([(len(h), 2, 2)] * 2)
+    _fill_second_order_steps(np.ascontiguousarray(h, dtype=float), Ad, Lq)
+    return Ad, Lq
+
+
+@kernel
+def _fill_second_order_steps(h, Ad, Lq):
+    """The rows of :func:`_second_order_steps`, ``Ad Ad^T`` written out element by element (the
+    same values on every machine, where a batched ``matmul`` rounds as the CPU's BLAS kernel
+    does)."""
+    for k in range(h.shape[0]):
+        e = math.exp(-h[k])
+        a00, a01, a10, a11 = e * (1 + h[k]), e * h[k], -e * h[k], e * (1 - h[k])
+        Ad[k, 0, 0], Ad[k, 0, 1], Ad[k, 1, 0], Ad[k, 1, 1] = a00, a01, a10, a11
+        q00 = 0.25 * (1.0 - (a00 * a00 + a01 * a01))
+        q10 = 0.25 * -(a10 * a00 + a11 * a01)
+        q11 = 0.25 * (1.0 - (a10 * a10 + a11 * a11))
+        Lq[k, 0, 0], Lq[k, 0, 1] = math.sqrt(q00), 0.0
+        Lq[k, 1, 0] = q10 / Lq[k, 0, 0]
+        Lq[k, 1, 1] = math.sqrt(max(q11 - Lq[k, 1, 0] * Lq[k, 1, 0], 0.0))
 
 
 @dataclass(frozen=True)
