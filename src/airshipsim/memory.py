@@ -5,9 +5,11 @@ NumPy asks the kernel for transparent huge pages on an allocation of 4 MiB or mo
 record (31 MB in 18 fields for the 3-D mission), its sensors' noise tables (6 MB in four), its
 gusts' white noise and axes (4.4 MB in five) and its result's derived quantities (5 MB in two) are
 each one allocation (:func:`arrays_in_one_block`), so they fault in 2 MiB pages instead of 4 KiB
-ones: a fresh ``airshipsim.simulate`` of the 3-D mission faults 3.8 to 4.3 thousand pages instead
-of 10.1 to 11.2 thousand, and took 0.119 to 0.127 s instead of 0.138 to 0.193 s on the README's
-machine (``benchmarks/bench_closed_loop.py`` prints both).
+ones: a fresh ``airshipsim.simulate`` of the 3-D mission then faulted 3.8 to 4.3 thousand pages
+instead of 10.1 to 11.2 thousand, and took 0.119 to 0.127 s instead of 0.138 to 0.193 s on the
+README's machine (``benchmarks/bench_closed_loop.py`` prints both).  So are the 3-D mission's
+path and reference and the gusts' forming filters, which compiled passes fill without
+temporary arrays (:mod:`airshipsim.guidance.mission`, :mod:`airshipsim.wind.dryden`).
 
 glibc's ``malloc`` gives freed memory back to the kernel (``munmap`` of a block mapped of its own,
 or a trim of its heap's top once more than twice the largest such block freed is free there), and
