@@ -104,7 +104,8 @@ def test_second_order_step_noise_is_the_exact_discrete_covariance():
     from airshipsim.wind.dryden import _second_order_steps
 
     h = np.array([1e-3, 1e-2, 0.1, 1.0, 5.0])
-    Ad, Lq = _second_order_steps(h)
+    Ad, Lq = np.empty((5, 2, 2)), np.empty((5, 2, 2))
+    _second_order_steps(h, Ad, Lq)
     Q = Lq @ Lq.transpose(0, 2, 1)
     e = np.exp(-2 * h)
     q00, q10 = 0.25 * gammainc(3, 2 * h), 0.5 * h**2 * e

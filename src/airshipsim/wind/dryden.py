@@ -55,37 +55,24 @@ def mil_8785c_intensities(altitude_m: float, w20: float) -> tuple[float, float, 
     return sigma_uv, sigma_uv, sigma_w
 
 
-def _first_order_steps(h):
-    """Exact steps of ``dx/dtheta = -x + n`` over ``h = ds / L`` (n,): transition (n, 1, 1) and
-    noise factor (n, 1, 1) for a unit stationary variance."""
-    Ad, Lq = arrays_in_one_block([(len(h), 1, 1)] * 2)
-    _fill_first_order_steps(np.ascontiguousarray(h, dtype=float), Ad, Lq)
-    return Ad, Lq
-
-
 @kernel
-def _fill_first_order_steps(h, Ad, Lq):
-    """The rows of :func:`_first_order_steps`: ``a = e^-h`` and ``sqrt(1 - a^2)``."""
+def _first_order_steps(h, Ad, Lq):
+    """Exact steps of ``dx/dtheta = -x + n`` over ``h = ds / L`` (n,) into ``Ad`` and ``Lq``
+    (n, 1, 1): the transitions ``a = e^-h`` and the noise factors ``sqrt(1 - a^2)`` of a unit
+    stationary variance."""
     for k in range(h.shape[0]):
         a = math.exp(-h[k])
         Ad[k, 0, 0], Lq[k, 0, 0] = a, math.sqrt(1.0 - a * a)
 
 
-def _second_order_steps(h):
-    """Exact steps of the critically damped Dryden filter ``x'' + 2 x' + x = n`` (``' = d/dtheta``,
-    ``theta = s / L``) over ``h`` (n,): transition ``e^-h [[1 + h, h], [-h, 1 - h]]`` and the
-    Cholesky factor of ``Q = P - Ad P Ad^T``, ``P = I / 4`` (its stationary covariance); the
-    output ``x + sqrt(3) x'`` then has unit variance."""
-    Ad, Lq = arrays_in_one_block([(len(h), 2, 2)] * 2)
-    _fill_second_order_steps(np.ascontiguousarray(h, dtype=float), Ad, Lq)
-    return Ad, Lq
-
-
 @kernel
-def _fill_second_order_steps(h, Ad, Lq):
-    """The rows of :func:`_second_order_steps`, ``Ad Ad^T`` written out element by element (the
-    same values on every machine, where a batched ``matmul`` rounds as the CPU's BLAS kernel
-    does)."""
+def _second_order_steps(h, Ad, Lq):
+    """Exact steps of the critically damped Dryden filter ``x'' + 2 x' + x = n`` (``' = d/dtheta``,
+    ``theta = s / L``) over ``h`` (n,) into ``Ad`` and ``Lq`` (n, 2, 2): the transitions
+    ``e^-h [[1 + h, h], [-h, 1 - h]]`` and the Cholesky factors of ``Q = P - Ad P Ad^T``,
+    ``P = I / 4`` (the stationary covariance); the output ``x + sqrt(3) x'`` then has unit
+    variance.  ``Ad Ad^T`` is written out element by element: the same values on every machine
+    (a batched ``matmul`` rounds as the CPU's BLAS kernel does)."""
     for k in range(h.shape[0]):
         e = math.exp(-h[k])
         a00, a01, a10, a11 = e * (1 + h[k]), e * h[k], -e * h[k], e * (1 - h[k])
@@ -96,6 +83,9 @@ def _fill_second_order_steps(h, Ad, Lq):
         Lq[k, 0, 0], Lq[k, 0, 1] = math.sqrt(q00), 0.0
         Lq[k, 1, 0] = q10 / Lq[k, 0, 0]
         Lq[k, 1, 1] = math.sqrt(max(q11 - Lq[k, 1, 0] * Lq[k, 1, 0], 0.0))
+
+
+ORDERS = (1, 2, 2)  # the forming filters' orders: u, then v and w
 
 
 @dataclass(frozen=True)
@@ -139,13 +129,16 @@ class DrydenTurbulence:
         (see :meth:`speeds`): per axis ``(Ad, Lq, c)``, the transitions, the Cholesky factors of
         the step noise and the output row.  No randomness: a batch of seeds computes them once."""
         ds = self.speeds(n, airspeed) * dt
+        steps = arrays_in_one_block([(n, m, m) for m in ORDERS for _ in range(2)])  # one allocation: huge pages
         filters = []
-        for axis, (sigma, L) in enumerate(zip(self.sigma, self.L)):
-            h = ds / L
-            if axis == 0:
-                filters.append((*_first_order_steps(h), np.array([sigma])))
+        for axis, (sigma, L, m) in enumerate(zip(self.sigma, self.L, ORDERS)):
+            Ad, Lq = steps[2 * axis], steps[2 * axis + 1]
+            if m == 1:
+                _first_order_steps(ds / L, Ad, Lq)
+                filters.append((Ad, Lq, np.array([sigma])))
             else:
-                filters.append((*_second_order_steps(h), sigma * np.array([1.0, math.sqrt(3.0)])))
+                _second_order_steps(ds / L, Ad, Lq)
+                filters.append((Ad, Lq, sigma * np.array([1.0, math.sqrt(3.0)])))
         return tuple(filters)
 
     def sample(self, n: int, dt: float, rng: np.random.Generator, mean_from_deg: float = 0.0,
