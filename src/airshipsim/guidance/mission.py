@@ -78,7 +78,7 @@ def _oval_point(s, L, R, length):
     origin, a right turn around ``(L, R)``, the leg back, a right turn around ``(0, R)``; ``s``
     taken modulo the oval's ``length``."""
     seg1, seg2, seg3 = L, L + math.pi * R, 2 * L + math.pi * R
-    x = s % length
+    x = s if 0.0 <= s < length else s % length  # the same value: the remainder only past one lap
     if x < seg1:  # first leg
         return x, 0 * x, 1.0, 0.0, 0.0, 0.0
     if x < seg2:
@@ -108,10 +108,12 @@ def _unwrap_step(dd, correction):
     ``dd`` taken to ``[-pi, pi]`` (``pi`` for a positive ``dd`` on the boundary), nothing below
     ``pi``."""
     period, high = 2 * math.pi, math.pi
+    if abs(dd) < high:
+        return correction + 0.0
     wrapped = (dd - -high) % period + -high
     if wrapped == -high and dd > 0:
         wrapped = high
-    return correction + (0.0 if abs(dd) < high else wrapped - dd)
+    return correction + (wrapped - dd)
 
 
 @kernel
