@@ -3,7 +3,8 @@ actual configuration, beside the open-loop plant and JSBSim's ZLT-NT stepped in 
 
 Target: at most 3 us per closed-loop step, i.e. a 350 s mission in about 0.1 s once compiled; and
 ``airshipsim.simulate`` end to end at least 10 times faster than JSBSim's open loop for the same
-simulated time.
+simulated time.  Also prints that call's page faults and what its preparation alone costs
+(``sim/simulate.py::prepare``, the 3-D reference and the forming filters built anew).
 
     pip install ".[bench]" && python benchmarks/bench_closed_loop.py [--keep-freed-memory]
 
@@ -58,25 +59,31 @@ def main():
     print(f"JSBSim ZLT-NT open loop: {jsb / m * 1e6:.2f} us/step; JSBSim / airshipsim closed loop per simulated "
           f"second: {per_sim_s / (seconds / simulated):.1f}x")
     from airshipsim.guidance.mission import _mission_path, mission_3d
-    from airshipsim.sim.simulate import _forming_filters
+    from airshipsim.sim.simulate import _forming_filters, prepare, resolve_scenario
 
-    def fresh():  # as a first call: the 3-D reference and the gusts' forming filters built anew
+    def cleared():  # as in a first call: the 3-D reference and the gusts' forming filters built anew
         mission_3d.cache_clear()
         _mission_path.cache_clear()
         _forming_filters.cache_clear()
+
+    def fresh():
+        cleared()
         airshipsim.simulate("mission-3d", controller="bsmc", config="actual")
 
     end_to_end = best_of(3, fresh)
     faulted = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
     fresh()
     faults = resource.getrusage(resource.RUSAGE_SELF).ru_minflt - faulted
+    actual = resolve_scenario("mission-3d", "actual")
+    preparation = best_of(3, lambda: (cleared(), prepare(actual, "bsmc")))  # after: it warms the heap
     again = best_of(3, lambda: airshipsim.simulate("mission-3d", controller="bsmc", config="actual"))
     jsb_same = per_sim_s * simulated
     print(f"airshipsim.simulate('mission-3d', 'bsmc', 'actual') end to end (scenario, reference, inputs, flight, "
           f"labelled result; freed memory {'kept' if kept else 'given back, as by default'}): {end_to_end:.3f} s "
           f"for {simulated:.0f} s ({again:.3f} s called again, the reference and filters kept); JSBSim's open loop "
           f"for the same simulated time {jsb_same:.3f} s: {jsb_same / end_to_end:.1f}x faster "
-          f"({jsb_same / again:.1f}x called again; target >= 10x); {faults} page faults a fresh call")
+          f"({jsb_same / again:.1f}x called again; target >= 10x); {faults} page faults a fresh call; "
+          f"its preparation alone (airship, gains, reference, actuation, forming filters) {preparation * 1e3:.0f} ms")
 
 
 if __name__ == "__main__":
