@@ -205,19 +205,58 @@ def test_stacked_members_read_nan_after_their_end_and_where_none_was_added():
 
 
 @pytest.mark.parametrize("name", ["pid", "lqr"])
-def test_a_baselines_cached_loop_flies_as_the_generic_one(name):
-    """A baseline carries its own cached loop (compiled once for every process); it flies the run
-    the generic loop compiled around any law flies, value for value."""
+def test_a_baselines_cached_callback_flies_as_its_law_stepped_from_python(name):
+    """A baseline brings its own C callback, cached on disk (compiled once for every process); it
+    flies the run of the callback compiled around its function for any law, and the run of the
+    step API with its function called from Python at each step, value for value."""
     from airshipsim.sim.simulate import baseline
 
     scenario = load_scenario("positioning-actual", {"simulation.duration": 10.0})
     cached = baseline(name, scenario)  # each law anew: the PID's integral is state
-    assert cached.loop is not None
-    generic = baseline(name, scenario)._replace(loop=None)
-    flown, again = airshipsim.simulate(scenario, controller=cached), airshipsim.simulate(scenario, controller=generic)
-    assert flown.attrs["status"] == "completed" and flown.attrs["controller"] == name
+    assert cached.callback is not None
+    flown = airshipsim.simulate(scenario, controller=cached)
+    generic = airshipsim.simulate(scenario, controller=baseline(name, scenario)._replace(callback=None))
+    law, sim = baseline(name, scenario), Simulator(scenario, label=name)
+    m, status = sim.reset(), "running"
+    while status == "running":
+        m, status = sim.step(law.function(m.t, m, law.params))
+    stepped = sim.result()
+    assert flown.attrs["status"] == stepped.attrs["status"] == "completed" and flown.attrs["controller"] == name
     for variable in flown.data_vars:
-        np.testing.assert_array_equal(flown[variable].values, again[variable].values, err_msg=variable)
+        np.testing.assert_array_equal(flown[variable].values, generic[variable].values, err_msg=variable)
+        np.testing.assert_array_equal(flown[variable].values, stepped[variable].values, err_msg=variable)
+
+
+def test_a_laws_parameters_reach_its_callback_as_they_are():
+    """``pack_params`` words rebuild the named tuple in compiled code: numbers of each kind, arrays
+    of any dimension and strides (views of the caller's memory: a write stays), nested tuples; a
+    field of another kind, or parameters of another type than the callback reads, are refused by
+    name."""
+    from collections import namedtuple
+
+    from airshipsim.sim.blocks.own_law import pack_params, unpack_params
+
+    Inner = namedtuple("Inner", "scale flag")
+    Params = namedtuple("Params", "gain count on cube column inner pair")
+    cube = np.arange(24.0).reshape(2, 3, 4)
+    params = Params(-0.1, -7, True, cube, cube[:, 1, ::2], Inner(np.float32(2.5), False), (1.5, np.arange(3.0)))
+    kind = numba.typeof(params)
+
+    @numba.njit
+    def read(address):
+        p = unpack_params(address, kind)
+        seen = (p.gain, p.count, p.on, p.cube.sum(), p.cube[1, 2, 3], p.column.shape, p.column[1, 1],
+                p.inner.scale, p.inner.flag, p.pair[0], p.pair[1][2])
+        p.column[1, 1] = -1.0
+        return seen
+
+    words = pack_params(params)
+    assert read(words.ctypes.data) == (-0.1, -7, True, 276.0, 23.0, (2, 2), 18.0, 2.5, False, 1.5, 2.0)
+    assert cube[1, 1, 2] == -1.0  # the law's write is in the caller's array
+    with pytest.raises(TypeError, match="params.inner.flag is a unicode"):
+        pack_params(params._replace(inner=Inner(1.0, "no")))
+    with pytest.raises(TypeError, match="where its callback reads"):
+        pack_params(params._replace(gain=np.zeros(2)), kind)
 
 
 @pytest.mark.parametrize("baseline", ["pid", "lqr"])
@@ -347,11 +386,10 @@ def test_a_numba_law_that_diverges_or_returns_nan_is_reported():
         airshipsim.simulate("positioning-actual", controller=nan_after_a_second, simulation__duration=5.0)
 
 
-def test_a_numba_law_called_back_from_the_papers_loop_flies_as_in_the_step_apis_loop():
-    """A Numba ``law(t, m)`` is called back from the paper's compiled loop (its C callback); the
-    same function flown as a ``CompiledLaw`` goes through the step API's loop, which calls the
-    loop's kernel once per step with the wrench it computed: the two flights agree bit for bit,
-    every variable and the status."""
+def test_a_numba_law_and_the_same_law_with_parameters_fly_alike():
+    """A Numba ``law(t, m)`` and the same function in a ``CompiledLaw`` with parameters are called
+    back from the paper's compiled loop, each through its own C callback (the second unpacks its
+    parameters): the two flights agree bit for bit, every variable and the status."""
     from collections import namedtuple
 
     from airshipsim.sim.stepper import CompiledLaw

@@ -7,7 +7,7 @@ allocates nothing, and it does not pay the atomic reference-count updates that N
 emits for every array held in a NamedTuple such as :class:`~airshipsim.model.airship.PlantParams`
 (measured: about 15 ns per array member and call).  ``entry`` compiles the functions called
 from Python that allocate or return NumPy arrays, which needs the runtime.  A kernel that returns
-only numbers is called from Python as it is (the loop's ``fly_steps``, the baselines' loops),
+only numbers is called from Python as it is (the loop's ``fly_steps``),
 with C-contiguous arrays: a wrapper would compile everything it calls once more (Numba compiles
 a caller together with the code of its callees), about 10 s of the first compile each.  Division follows IEEE
 (``error_model="numpy"``): a division by zero gives an infinity or a NaN, which the loop's
@@ -94,3 +94,12 @@ def block(function):
 def entry(function):
     """Compile a loop called from Python (may allocate; keep allocations outside its loop)."""
     return njit(cache=True, nogil=True)(function)
+
+
+def callback(signature):
+    """Compile a C callback of ``signature`` that the loop calls at its address (a baseline's law,
+    :mod:`airshipsim.sim.blocks.own_law`), cached on disk and like a :func:`kernel`: no
+    reference counting, IEEE division.  Each is a function of its module: one made by a factory
+    is never found in the cache again (Numba keys a closure by the pickle of its variables, which
+    differs from one process to the next)."""
+    return numba.cfunc(signature, cache=True, _nrt=False, error_model="numpy")

@@ -1,5 +1,6 @@
 """LQR baseline, gain-scheduled on the reference airspeed, through the compiled law contract
-``function(t, m, params)`` of :class:`airshipsim.sim.stepper.CompiledLaw`.
+``function(t, m, params)`` of :class:`airshipsim.sim.stepper.CompiledLaw` (called back from the
+compiled loop at :func:`lqr_callback`).
 
 At each airspeed of ``[controller.lqr] airspeeds`` the airship is trimmed in level flight and
 linearised (:func:`airshipsim.linearize`: states ``u_a .. r, N, E, D, phi, theta, psi``, inputs
@@ -16,14 +17,15 @@ import math
 from typing import NamedTuple
 
 import control
+import numba
 import numpy as np
 
 from airshipsim.analysis.linearize import linearize
 from airshipsim.analysis.trim import trim
-from airshipsim.jit import block, entry, kernel
+from airshipsim.jit import block, callback, entry, kernel
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
-from airshipsim.sim.closed_loop import RUNNING
-from airshipsim.sim.stepper import CompiledLaw, law_step, measurement
+from airshipsim.sim.blocks.own_law import SIGNATURE, unpack_params
+from airshipsim.sim.stepper import CompiledLaw, LawCallback, give_wrench, measured
 
 
 def schedule(airship, gains):
@@ -91,17 +93,17 @@ def lqr_into(m, p):
         out[row] = p.f_trim[i, row] - acc
 
 
-@kernel
-def fly_lqr(params, s, X, heading, t):
-    """A whole run with :func:`lqr_wrench`: the loop of ``stepper._fly_with_law`` with the law named
-    and inlined in a kernel, cached like the rest of the core (not compiled again in every process)
-    and without reference counting; called from Python as it is (it returns no array)."""
-    for k in range(s.n + 1):
-        lqr_into(measurement(s, t[k]), params)
-        heading, code = law_step(s, X, k, heading, params.out)
-        if code != RUNNING:
-            return k, code
-    return s.n, RUNNING
+LQR_PARAMS = numba.typeof(LQRParams(np.zeros(1), np.zeros((1, 6, 12)), np.zeros((1, 6)), np.empty((3, 3)),
+                                    np.empty(12), np.empty(6)))  # the Numba type of every LQRParams
+
+
+@callback(SIGNATURE)
+def lqr_callback(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cmd, params):
+    """:func:`lqr_wrench` as the loop's C callback, its parameters :data:`LQR_PARAMS` at
+    ``params``: cached on disk like the rest of the core (not compiled again in every process)."""
+    p = unpack_params(params, LQR_PARAMS)
+    lqr_into(measured(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot), p)
+    give_wrench(p.out, f_cmd)
 
 
 def law(scenario) -> CompiledLaw:
@@ -113,4 +115,5 @@ def law(scenario) -> CompiledLaw:
     airship = load_airship(scenario.airship, scenario.airship_changes)
     airspeeds, K, f_trim = schedule(airship.with_params(law_model(airship, scenario)), scenario.controller.lqr)
     return CompiledLaw(lqr_wrench, LQRParams(airspeeds, np.ascontiguousarray(K), np.ascontiguousarray(f_trim),
-                                             np.empty((3, 3)), np.empty(12), np.empty(6)), "lqr", fly_lqr)
+                                             np.empty((3, 3)), np.empty(12), np.empty(6)), "lqr",
+                       LawCallback(lqr_callback, LQR_PARAMS))

@@ -1,6 +1,7 @@
 """Cascaded PID baseline: position to velocity to force, attitude PD (the structure ArduPilot's
 Blimp firmware flies), through the compiled law contract ``function(t, m, params)`` of
-:class:`airshipsim.sim.stepper.CompiledLaw` (it flies inside the compiled loop).
+:class:`airshipsim.sim.stepper.CompiledLaw` (it flies inside the compiled loop, called back at
+:func:`pid_callback`).
 
     v_cmd = v_d - K_p (p - p_d)                  (NED; clipped at max_speed, max_climb)
     F     = S [ -K_v (v_g - v_cmd) - K_i int (v_g - v_cmd) dt ]     (body axes; v_g = S' v_a + w_hat)
@@ -13,12 +14,14 @@ are the scenario's ``[controller.pid]`` table.
 import math
 from typing import NamedTuple
 
+import numba
 import numpy as np
 
-from airshipsim.jit import block, entry, kernel
+from airshipsim.jit import block, callback, entry
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
-from airshipsim.sim.closed_loop import RUNNING
-from airshipsim.sim.stepper import CompiledLaw, law_step, measurement
+from airshipsim.sim.blocks.own_law import SIGNATURE, unpack_params
+from airshipsim.sim.scenario import PIDGains
+from airshipsim.sim.stepper import CompiledLaw, LawCallback, give_wrench, measured
 
 
 class PIDParams(NamedTuple):
@@ -86,19 +89,19 @@ def pid_into(m, p):
     out[5] = -p.attitude_gain[2] * yaw_error - p.rate_gain[2] * m.x_hat[5]
 
 
-@kernel
-def fly_pid(params, s, X, heading, t):
-    """A whole run with :func:`pid_wrench`: the loop of ``stepper._fly_with_law`` with the law named
-    and inlined in a kernel, cached like the rest of the core (not compiled again in every process)
-    and without reference counting; called from Python as it is (it returns no array)."""
-    for k in range(s.n + 1):
-        pid_into(measurement(s, t[k]), params)
-        heading, code = law_step(s, X, k, heading, params.out)
-        if code != RUNNING:
-            return k, code
-    return s.n, RUNNING
+PID_PARAMS = numba.typeof(pid_params(PIDGains(), 0.01))  # the Numba type of every PIDParams
+
+
+@callback(SIGNATURE)
+def pid_callback(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cmd, params):
+    """:func:`pid_wrench` as the loop's C callback, its parameters :data:`PID_PARAMS` at
+    ``params``: cached on disk like the rest of the core (not compiled again in every process)."""
+    p = unpack_params(params, PID_PARAMS)
+    pid_into(measured(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot), p)
+    give_wrench(p.out, f_cmd)
 
 
 def law(scenario) -> CompiledLaw:
     """The registry's factory: a PID with the scenario's ``[controller.pid]`` gains."""
-    return CompiledLaw(pid_wrench, pid_params(scenario.controller.pid, scenario.simulation.dt), "pid", fly_pid)
+    return CompiledLaw(pid_wrench, pid_params(scenario.controller.pid, scenario.simulation.dt), "pid",
+                       LawCallback(pid_callback, PID_PARAMS))

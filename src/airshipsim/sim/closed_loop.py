@@ -223,26 +223,28 @@ def outside_command(s, X):
 
 
 @block
-def law_at(s, X, k, law):
+def law_at(s, X, k, law, params):
     """The law of step ``k`` on what the loop measured, its wrench into ``bus.f_cmd``: the paper's
     (``law = PAPER_LAW``), a law outside the loop that gave its command before the step
-    (:data:`OUTSIDE`), or the user's compiled law at the address ``law``
-    (:mod:`~airshipsim.sim.blocks.own_law`).  Returns whether its command is finite."""
+    (:data:`OUTSIDE`), or the compiled law whose C callback is at the address ``law``, with its
+    parameters at the address ``params`` (:mod:`~airshipsim.sim.blocks.own_law`).  Returns whether
+    its command is finite."""
     if law == PAPER_LAW:
         unified_law(s)
         return True
     if law == OUTSIDE:
         return outside_command(s, X)
-    return own_law(s, law, k * s.dt)
+    return own_law(s, law, params, k * s.dt)
 
 
 @kernel
-def fly_steps(s, X, law, first, last, heading):
+def fly_steps(s, X, law, params, first, last, heading):
     """Steps ``first`` to ``last`` of the loop from ``X`` (in place), every block inlined into one
-    kernel; fills ``s.rec``.  Step ``k`` is the law (:func:`law_at`), :func:`advance`, and the
+    kernel; fills ``s.rec``.  Step ``k`` is the law (:func:`law_at`: ``law`` and ``params`` the
+    addresses of a compiled law's callback and parameters, 0 for none), :func:`advance`, and the
     observation of step ``k + 1``; step -1 is the observation of step 0 alone.  The paper's flight
-    is steps -1 to ``s.n`` in one call; the step API calls it for step -1, then once per step, with
-    ``law = OUTSIDE``.  Returns the last step flown, :data:`RUNNING` (all of them),
+    is steps -1 to ``s.n`` in one call, and so is a compiled law's; the step API calls it for step
+    -1, then once per step, with ``law = OUTSIDE``.  Returns the last step flown, :data:`RUNNING` (all of them),
     :data:`DIVERGED` (the state after it is recorded) or :data:`NOT_FINITE` (the law's command at
     that step: nothing done), and the reference heading.
 
@@ -251,7 +253,7 @@ def fly_steps(s, X, law, first, last, heading):
     ``s.P`` is the plant, ``s.Pc`` the model the law believes (the same, or with model errors)."""
     for k in range(first, last + 1):
         if k >= 0:
-            if not law_at(s, X, k, law):
+            if not law_at(s, X, k, law, params):
                 return k, NOT_FINITE, heading
             if advance(s, X, k, heading):
                 return k, DIVERGED, heading

@@ -190,21 +190,14 @@ class Loop:
 
     def fly(self) -> int:
         """Run the compiled loop from ``X0`` with the paper's law (fills ``record``); returns the
-        steps completed (see :meth:`fly_with`)."""
-        return self.fly_with(PAPER_LAW)[0]
-
-    def fly_with(self, law: int) -> tuple[int, int]:
-        """Run the compiled loop from ``X0`` with the paper's law (``PAPER_LAW``) or the user's
-        compiled law at the address ``law`` (:func:`airshipsim.sim.stepper.c_callback`); returns
-        the steps completed and how the flight ended (``closed_loop.RUNNING``: all of them;
-        ``DIVERGED``; ``NOT_FINITE``: the user's wrench at the step after the last completed).
-        The rows the loop did not reach are NaN (a record may be reused, :func:`draw`)."""
-        k, code, _ = cl.fly_steps(self.spec, self.X0.copy(), law, -1, self.spec.n, 0.0)
+        steps completed (all of them, or up to the divergence, whose state is the last row).  The
+        rows the loop did not reach are NaN (a record may be reused, :func:`draw`)."""
+        k, code, _ = cl.fly_steps(self.spec, self.X0.copy(), PAPER_LAW, 0, -1, self.spec.n, 0.0)
         done = k + 1 if code == cl.DIVERGED else k
         if done < len(self.t) - 1:
             for name, values in zip(self.record._fields, self.record):
                 values[done + (name == "X"):] = np.nan
-        return done, code
+        return done
 
 
 @dataclass

@@ -24,7 +24,7 @@ import xarray as xr
 from airshipsim.io.errors import InputError
 from airshipsim.jit import block
 from airshipsim.sim import closed_loop as cl
-from airshipsim.sim.blocks.own_law import SIGNATURE
+from airshipsim.sim.blocks.own_law import SIGNATURE, pack_params, signal, unpack_params
 from airshipsim.model.inputs import MODES
 from airshipsim.sim.open_loop import divergence_message
 from airshipsim.sim.result import ExitStatus, labelled_result
@@ -53,9 +53,9 @@ class CompiledLaw(NamedTuple):
     the same types: gains designed per run (the LQR baseline's) cost no compilation."""
 
     function: object  # a numba.njit function
-    params: tuple  # a named tuple of numbers and arrays
+    params: tuple  # a named tuple of numbers, arrays and tuples of them
     name: str  # the result's controller attribute
-    loop: object = None  # a cached loop(params, s, X, heading, t) flying ``function`` (see fly_to_the_end)
+    callback: object = None  # a LawCallback of its own (a baseline's, cached on disk); else law_callback compiles one
 
 
 class Simulator:
@@ -91,8 +91,8 @@ class Simulator:
         self.loop = loop
         self.X = self.loop.X0.copy()
         self.k, self.status = 0, RUNNING
-        self._step = _compiled(cl.fly_steps, (spec, self.X, cl.OUTSIDE, -1, -1, 0.0))
-        _, _, self.heading = self._step(spec, self.X, cl.OUTSIDE, -1, -1, 0.0)  # observe step 0
+        self._step = None  # the kernel's entry for these types, at the first step (_compiled)
+        _, _, self.heading = cl.fly_steps(spec, self.X, cl.OUTSIDE, 0, -1, -1, 0.0)  # observe step 0
         return self._measurement()
 
     def step(self, command) -> tuple[Measurement, str]:
@@ -114,7 +114,9 @@ class Simulator:
             spec.bus.f_cmd[:], spec.AWk.direct[0] = values, 0.0
         else:
             raise ValueError(f"a law must return 6 values Fx, Fy, Fz, Mx, My, Mz{self._or_actuators}; got {command!r}")
-        _, code, self.heading = self._step(spec, self.X, cl.OUTSIDE, self.k, self.k, self.heading)
+        if self._step is None:
+            self._step = _compiled(cl.fly_steps, (spec, self.X, cl.OUTSIDE, 0, self.k, self.k, self.heading))
+        _, code, self.heading = self._step(spec, self.X, cl.OUTSIDE, 0, self.k, self.k, self.heading)
         if code == cl.NOT_FINITE:
             raise ValueError(f"a law must return finite values; got {command!r}")
         if code == cl.DIVERGED:
@@ -172,63 +174,81 @@ def fly_law(scenario: Scenario, law) -> xr.Dataset:
 
 
 def fly_compiled_law(scenario: Scenario, law) -> xr.Dataset:
-    """Fly a Numba-compiled ``law(t, m)`` or a :class:`CompiledLaw` with no Python per step: a
-    ``law(t, m)`` is called back from the paper's own compiled loop (:func:`fly_callback`), a
-    :class:`CompiledLaw` flies in its own loop or in the step API's loop compiled around it
-    (once per law and process)."""
-    if isinstance(law, CPUDispatcher):
-        return fly_callback(scenario, law)
-    sim = Simulator(scenario, label=law_name(law))
+    """Fly a Numba-compiled ``law(t, m)`` or a :class:`CompiledLaw` with no Python per step,
+    called back from the paper's own compiled loop (:func:`fly_to_the_end`); the recorded errors
+    and diagnostics are those of the scenario's BSMC gains, as with the step API."""
+    compiled = law if isinstance(law, CompiledLaw) else CompiledLaw(_with_params(law), (), law.__name__)
+    sim = Simulator(scenario, label=compiled.name)
     sim.reset()
-    fly_to_the_end(sim, law)
+    fly_to_the_end(sim, compiled)
     return sim.result()
 
 
-def fly_callback(scenario: Scenario, law) -> xr.Dataset:
-    """Fly the Numba ``law(t, m)`` inside the paper's compiled loop, called back at each step
-    through :func:`c_callback` (:mod:`airshipsim.sim.blocks.own_law`); the recorded errors and
-    diagnostics are those of the scenario's BSMC gains, as with the step API.  A law that raises
-    raises here, with its own exception; one that returns a wrench that is not finite raises a
-    ``ValueError`` naming the time."""
-    from airshipsim.sim.simulate import build_loop, flight_message
-
-    loop = build_loop(scenario, "bsmc")
-    done, code = loop.fly_with(c_callback(law).address)
-    if code == cl.NOT_FINITE:
-        t = float(loop.t[done])
-        bus = loop.spec.bus
-        law(t, Measurement(t, bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot, bus.eta_d_ddot))
-        raise ValueError(f"the law {law_name(law)} returned a wrench that is not finite at t = {t:.2f} s")
-    return labelled_result(loop.scenario, law_name(law), loop.airship, loop.t[: done + 1], loop.wind[: done + 1, 0:3],
-                           loop.record, done, loop.mode, flight_message(loop, done))
+_WITH_PARAMS = weakref.WeakKeyDictionary()  # Numba law(t, m) -> the function(t, m, params) that calls it
 
 
-_CALLBACKS = weakref.WeakKeyDictionary()  # Numba law -> its C callback (compiled once per law and process)
+def _with_params(law):
+    """The Numba ``function(t, m, params)`` of a ``law(t, m)`` (its parameters the empty tuple)."""
+    function = _WITH_PARAMS.get(law)
+    if function is None:
+        function = _WITH_PARAMS[law] = numba.njit(lambda t, m, params: law(t, m))
+    return function
 
 
-def c_callback(law):
-    """The C callback of :data:`airshipsim.sim.blocks.own_law.SIGNATURE` that calls the Numba
-    ``law(t, m)`` with the loop's signals as a :class:`Measurement` and writes its 6 values; a
-    law that raises leaves NaN (the exception is not lost: :func:`fly_callback` calls the law
-    again from Python at that step).  Compiled once per law and process (not cached on disk: the
-    cache's index would name the user's module)."""
-    callback = _CALLBACKS.get(law)
-    if callback is None:
-        @numba.cfunc(SIGNATURE)
-        def callback(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cmd):
-            f = numba.carray(f_cmd, 6)
-            f[:] = np.nan
-            try:
-                wrench = law(t, Measurement(t, numba.carray(x_hat, 6), numba.carray(eta_hat, 7),
-                                            numba.carray(wind_hat, 3), numba.carray(eta_d, 7),
-                                            numba.carray(eta_d_dot, 7), numba.carray(eta_d_ddot, 7)))
-            except Exception:  # noqa: BLE001 - the NaN tells the loop; fly_callback raises it again
-                return
-            for i in range(6):
-                f[i] = wrench[i]
+class LawCallback(NamedTuple):
+    """A compiled law's C callback (:data:`~airshipsim.sim.blocks.own_law.SIGNATURE`) and the Numba
+    type of the parameters it unpacks."""
 
-        _CALLBACKS[law] = callback
+    cfunc: object  # a numba.cfunc
+    params_type: object
+
+
+_CALLBACKS = {}  # (function, parameters' Numba type) -> LawCallback, compiled once per process
+
+
+def law_callback(law: CompiledLaw) -> LawCallback:
+    """The C callback of ``law``: its own (a baseline's, cached on disk), or one that calls
+    ``law.function`` with the measurement and the parameters it unpacks and writes its 6 values;
+    a law that raises leaves NaN (the exception is not lost: :func:`fly_to_the_end` calls the law
+    again from Python at that step).  Compiled once per function, parameters' type and process
+    (not cached on disk: the cache's index would name the user's module)."""
+    if law.callback is not None:
+        return law.callback
+    kind = numba.typeof(law.params)
+    key = (law.function, kind)
+    if key not in _CALLBACKS:
+        _CALLBACKS[key] = LawCallback(_compile_callback(law.function, kind), kind)
+    return _CALLBACKS[key]
+
+
+def _compile_callback(function, kind):
+    @numba.cfunc(SIGNATURE)
+    def callback(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cmd, params):
+        signal(f_cmd, 6)[:] = np.nan
+        try:
+            wrench = function(t, measured(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot),
+                              unpack_params(params, kind))
+        except Exception:  # noqa: BLE001 - the NaN tells the loop; fly_to_the_end raises it again
+            return
+        give_wrench(wrench, f_cmd)
+
     return callback
+
+
+@block
+def measured(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot):
+    """The :class:`Measurement` at time ``t`` (s) of a law's C callback, from the pointers to the
+    loop's signals it is given (:data:`~airshipsim.sim.blocks.own_law.SIGNATURE`)."""
+    return Measurement(t, signal(x_hat, 6), signal(eta_hat, 7), signal(wind_hat, 3), signal(eta_d, 7),
+                       signal(eta_d_dot, 7), signal(eta_d_ddot, 7))
+
+
+@block
+def give_wrench(wrench, f_cmd):
+    """The 6 values of ``wrench`` into the callback's ``f_cmd`` pointer."""
+    f = signal(f_cmd, 6)
+    for i in range(6):
+        f[i] = wrench[i]
 
 
 def law_name(law) -> str:
@@ -237,61 +257,18 @@ def law_name(law) -> str:
 
 
 def fly_to_the_end(sim: Simulator, law: CompiledLaw):
-    """Fly the started ``sim`` to its end (or divergence) with a :class:`CompiledLaw`, inside the
-    compiled loop (its own, or :func:`_fly_with_law`); a wrench that is not finite raises."""
+    """Fly the started ``sim`` to its end (or divergence) with a :class:`CompiledLaw`, called
+    back from inside the paper's compiled loop (:func:`law_callback`, its parameters passed as
+    :func:`~airshipsim.sim.blocks.own_law.pack_params` words); a law that raised raises its own
+    exception, and a wrench that is not finite a ``ValueError`` naming the time."""
     spec = sim.loop.spec
-    if law.loop is not None:
-        done, code = law.loop(law.params, spec, sim.X, sim.heading, sim.loop.t)
-    else:
-        done, code = _fly_with_law(law.function, law.params, spec, sim.X, sim.heading, sim.loop.t,
-                                   sim._measurement(), spec.bus.f_cmd)
+    callback = law_callback(law)
+    words = pack_params(law.params, callback.params_type)
+    done, code, sim.heading = cl.fly_steps(spec, sim.X, callback.cfunc.address, words.ctypes.data, sim.k, spec.n,
+                                           sim.heading)
     if code == cl.NOT_FINITE:
-        raise ValueError(f"the law {law_name(law)} returned a wrench that is not finite at "
-                         f"t = {sim.loop.t[done]:.2f} s")
+        t = float(sim.loop.t[done])
+        sim.k = done
+        law.function(t, sim._measurement(), law.params)
+        raise ValueError(f"the law {law_name(law)} returned a wrench that is not finite at t = {t:.2f} s")
     sim.k, sim.status = (done + 1, DIVERGED) if code == cl.DIVERGED else (done, COMPLETED)
-
-
-@numba.njit  # not cached: the cache's index would name the user's module, unimportable in another program
-def _fly_with_law(law, params, s, X, heading, t, m, f_cmd):
-    """Steps 0..n with the wrench of ``law(t, m, params)`` held in ``f_cmd`` (``s.bus.f_cmd``);
-    returns the last step and its code.  ``m`` is the loop's measurement: its arrays and ``f_cmd``
-    come alone because this loop counts references (a user's law may allocate), and reading them
-    through ``s.bus`` would count those of the whole bus every step.  A law of this package has
-    its own cached loop, a kernel (:attr:`CompiledLaw.loop`, :func:`law_step`); a ``law(t, m)``
-    without parameters is called back from the paper's loop instead (:func:`fly_callback`)."""
-    for k in range(s.n + 1):
-        f = law(t[k], Measurement(t[k], m.x_hat, m.eta_hat, m.wind_hat, m.eta_d, m.eta_d_dot, m.eta_d_ddot), params)
-        for i in range(6):
-            f_cmd[i] = f[i]
-        code, heading = step_from_outside(s, X, k, heading)
-        if code != cl.RUNNING:
-            return k, code
-    return s.n, cl.RUNNING
-
-
-@block
-def measurement(s, t):
-    """What the law sees at time ``t`` (s), from the loop's signals."""
-    bus = s.bus
-    return Measurement(t, bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot, bus.eta_d_ddot)
-
-
-@block
-def step_from_outside(s, X, k, heading):
-    """Step ``k`` with the command a law outside the loop put in the signals, in a compiled loop:
-    the loop's kernel (:func:`cl.fly_steps`) called for one step, not inlined, so that each such
-    loop does not compile the plant and the blocks again (a minute each, in every worker of a first
-    reproduction); returns the code and the heading.  ``np.int64`` keeps the law's code from being
-    typed as a literal, which would compile the kernel a second time."""
-    _, code, heading = cl.fly_steps(s, X, np.int64(cl.OUTSIDE), k, k, heading)
-    return code, heading
-
-
-@block
-def law_step(s, X, k, heading, f):
-    """Step ``k`` with the law's wrench ``f`` (6,), in a kernel's loop (a package's cached law
-    loop, :func:`step_from_outside`); returns the heading and its code."""
-    for i in range(6):
-        s.bus.f_cmd[i] = f[i]
-    code, heading = step_from_outside(s, X, k, heading)
-    return heading, code
