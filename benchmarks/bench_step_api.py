@@ -6,11 +6,13 @@ Prints microseconds per step of: the compiled closed loop (the paper's law insid
 with a constant wrench (the loop's own cost from Python), the tutorial's PD compiled with Numba
 (run inside the compiled loop), the PID baseline (a ``CompiledLaw``) and the same PD in Python,
 through ``airshipsim.simulate(..., controller=law)``; and the ratios to the compiled loop.  Targets: the step API at most 20 us per
-step; a compiled user law within 10 % of the built-in one.
+step; a compiled user law within 10 % of the built-in one.  Also the first flight of a user's
+``CompiledLaw`` (a PD whose gain is a parameter), which compiles its C callback in this process.
 """
 
 import sys
 import time
+from collections import namedtuple
 from pathlib import Path
 
 import numpy as np
@@ -21,7 +23,7 @@ import airshipsim  # noqa: E402
 from airshipsim.sim.scenario import load_scenario  # noqa: E402
 from airshipsim.sim.simulate import build_loop  # noqa: E402
 from airshipsim.sim.stepper import Simulator  # noqa: E402
-from test_step_api import pd_law  # noqa: E402
+from test_step_api import _gained_pd, pd_law  # noqa: E402
 
 
 HOVER = np.zeros(6)  # N, N m: the empty law's wrench (a constant array, frozen into the compiled law)
@@ -63,8 +65,12 @@ def main():
     airshipsim.simulate(scenario, controller=hover)
     contract = per_step(lambda: airshipsim.simulate(scenario, controller=hover), steps)
     flight = per_step(lambda: airshipsim.simulate(scenario, controller="bsmc"), steps)
-    airshipsim.simulate(scenario, controller="pid")  # compile its loop
+    airshipsim.simulate(scenario, controller="pid")  # load its callback
     baseline = per_step(lambda: airshipsim.simulate(scenario, controller="pid"), steps)
+    gains = namedtuple("Gains", "gain out")(1.0, np.zeros(6))
+    start = time.perf_counter()
+    airshipsim.simulate(scenario, controller=airshipsim.CompiledLaw(_gained_pd, gains, "pd"), simulation__duration=1.0)
+    first_flight = time.perf_counter() - start
     print(f"positioning-actual, {steps} steps, us per step (best of runs)")
     print(f"compiled loop, paper's law   {compiled:7.2f}")
     print(f"step API, constant wrench    {stepped:7.2f}  ({stepped / compiled:5.1f} x compiled; target <= 20 us)")
@@ -74,6 +80,8 @@ def main():
     print(f"compiled user law (PD), run  {user_compiled:7.2f}  ({user_compiled / flight:5.2f} x; the PD allocates "
           "its arrays each step)")
     print(f"PID baseline (CompiledLaw)   {baseline:7.2f}  ({baseline / flight:5.2f} x the built-in law's run)")
+    print(f"a CompiledLaw of yours: its first flight (1 s of positioning) {first_flight:.2f} s, compiling its "
+          "C callback in this process")
     print(f"Python law (tutorial PD)     {python_law:7.2f}  ({python_law / compiled:5.1f} x compiled)")
 
 
