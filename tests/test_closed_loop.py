@@ -195,19 +195,22 @@ def test_scenarios_lists_the_bundled_ones(capsys):
 
 
 def test_uncompiled_run_gives_the_same_flight():
-    """NUMBA_DISABLE_JIT=1 runs the very same functions as plain Python (debugging, coverage)."""
+    """NUMBA_DISABLE_JIT=1 runs the very same functions as plain Python (debugging, coverage),
+    the paper's law and a baseline (a ``CompiledLaw``, stepped from Python there)."""
     import os
     import subprocess
     import sys
 
-    code = ("import airshipsim; ds = airshipsim.simulate('positioning-actual', controller='bsmc', "
-            "simulation__duration=0.3); print(repr(float(ds.N[-1])), repr(float(ds.force[-1, 1])))")
+    code = ("import airshipsim\nfor law in ('bsmc', 'pid'):\n"
+            "    ds = airshipsim.simulate('positioning-actual', controller=law, simulation__duration=0.3)\n"
+            "    print(repr(float(ds.N[-1])), repr(float(ds.force[-1, 1])))")
     env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
     plain = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
     assert plain.returncode == 0, plain.stderr[-2000:]
-    ds = airshipsim.simulate("positioning-actual", controller="bsmc", simulation__duration=0.3)
-    N, Fy = (float(v) for v in plain.stdout.split())
-    assert N == pytest.approx(float(ds.N[-1]), abs=1e-9) and Fy == pytest.approx(float(ds.force[-1, 1]), abs=1e-7)
+    for law, line in zip(("bsmc", "pid"), plain.stdout.splitlines()):  # the PID: a CompiledLaw, stepped
+        ds = airshipsim.simulate("positioning-actual", controller=law, simulation__duration=0.3)
+        N, Fy = (float(v) for v in line.split())
+        assert N == pytest.approx(float(ds.N[-1]), abs=1e-9) and Fy == pytest.approx(float(ds.force[-1, 1]), abs=1e-7)
 
 
 def test_a_diverging_flight_stops_with_time_and_state_and_keeps_its_data(tmp_path, capsys):

@@ -101,5 +101,8 @@ def callback(signature):
     :mod:`airshipsim.sim.blocks.own_law`), cached on disk and like a :func:`kernel`: no
     reference counting, IEEE division.  Each is a function of its module: one made by a factory
     is never found in the cache again (Numba keys a closure by the pickle of its variables, which
-    differs from one process to the next)."""
+    differs from one process to the next).  In plain Python (``NUMBA_DISABLE_JIT=1``) the function
+    itself: the loop there cannot call a C function, and a compiled law is stepped from Python."""
+    if numba.config.DISABLE_JIT:
+        return lambda function: function
     return numba.cfunc(signature, cache=True, _nrt=False, error_model="numpy")

@@ -155,7 +155,10 @@ class Simulator:
 def _compiled(dispatcher, args):
     """The compiled entry point of ``dispatcher`` for these arguments (compiled or loaded from the
     cache once): calling it skips Numba's per-call type dispatch, which would type the whole
-    LoopSpec (a hundred arrays) at every step (it cost 24 us of a step's 42 when measured)."""
+    LoopSpec (a hundred arrays) at every step (it cost 24 us of a step's 42 when measured).  With
+    ``NUMBA_DISABLE_JIT=1`` (plain Python, :mod:`airshipsim.jit`) the function itself."""
+    if numba.config.DISABLE_JIT:
+        return dispatcher
     return dispatcher.compile(tuple(numba.typeof(a) for a in args))
 
 
@@ -260,7 +263,13 @@ def fly_to_the_end(sim: Simulator, law: CompiledLaw):
     """Fly the started ``sim`` to its end (or divergence) with a :class:`CompiledLaw`, called
     back from inside the paper's compiled loop (:func:`law_callback`, its parameters passed as
     :func:`~airshipsim.sim.blocks.own_law.pack_params` words); a law that raised raises its own
-    exception, and a wrench that is not finite a ``ValueError`` naming the time."""
+    exception, and a wrench that is not finite a ``ValueError`` naming the time.  In plain Python
+    (``NUMBA_DISABLE_JIT=1``) the loop cannot call a C function: the law is stepped from Python."""
+    if numba.config.DISABLE_JIT:
+        m = sim._measurement()
+        while sim.status == RUNNING:
+            m, _ = sim.step(law.function(m.t, m, law.params))
+        return
     spec = sim.loop.spec
     callback = law_callback(law)
     words = pack_params(law.params, callback.params_type)
