@@ -118,6 +118,30 @@ def test_a_batch_is_the_same_on_one_thread_or_several():
     assert len(set(one.N.values[:, -1])) == 6
 
 
+@pytest.mark.parametrize("controller", ["pid", "lqr", "numba", "python"])
+def test_a_batch_of_a_law_from_outside_is_its_single_runs_on_any_number_of_threads(controller):
+    """A baseline, a Numba ``law(t, m)`` or a Python law in a batch: each member is bit for bit the
+    ``simulate`` of its seed, whether the members fly one after another or on two threads (each
+    with its own copy of a ``CompiledLaw``'s parameters: the PID's integral is state); the ideal
+    preset is flown sampled, as ``simulate`` flies it."""
+    law = {"numba": numba.njit(pd_law), "python": pd_law}.get(controller, controller)
+    scenario = load_scenario("positioning-actual", {"simulation.duration": 8.0})
+    one = airshipsim.batch(scenario, controller=law, seeds=[3, 8, 5], workers=1)
+    two = airshipsim.batch(scenario, controller=law, seeds=[3, 8, 5], workers=2)
+    name = controller if controller in ("pid", "lqr") else "pd_law"
+    assert one.attrs["controller"] == name and list(one.status.values) == ["completed"] * 3
+    for i, seed in enumerate((3, 8, 5)):
+        single = airshipsim.simulate(scenario, controller=law, seed=seed)
+        for variable in single.data_vars:
+            np.testing.assert_array_equal(one[variable].values[i], single[variable].values, err_msg=variable)
+            np.testing.assert_array_equal(two[variable].values[i], single[variable].values, err_msg=variable)
+    assert not np.array_equal(one.N.values[0], one.N.values[1])  # each member its seed's noise
+    ideal = airshipsim.batch("positioning-ideal", controller=law, seeds=[1], simulation__duration=1.0)
+    single = airshipsim.simulate("positioning-ideal", controller=law, seed=1, simulation__duration=1.0)
+    assert 'control = "sampled"' in single.attrs["scenario"]
+    np.testing.assert_array_equal(ideal.force_cmd.values[0], single.force_cmd.values)
+
+
 def test_on_threads_raises_a_calls_exception_and_cancels_the_calls_not_started():
     from airshipsim.sim.simulate import on_threads
 

@@ -89,33 +89,58 @@ def resolve_scenario(scenario, config=None, seed=None, overrides=None) -> Scenar
     return load_scenario(scenario, dotted)
 
 
-def batch(scenario, controller: str = "bsmc", seeds=range(1, 11), config: str | None = None,
+def batch(scenario, controller="bsmc", seeds=range(1, 11), config: str | None = None,
           workers: int | None = None, **overrides) -> xr.Dataset:
     """Fly the scenario once per seed: what no seed changes (airship, gains, reference, actuation,
     the wind's mean and forming filters) is prepared once, then each member draws its wind,
     turbulence and noise and flies into its own rows of one stacked record, labelled once for all
-    members at the end.  The members fly on ``workers`` threads (default: one per core; the
-    compiled code releases the GIL), each from its own seed: the result is the same for any number.
-    The results are stacked on a ``member`` dimension (coordinate ``seed``) over the scenario's
-    time; ``status`` and ``message`` are per member, and a member that diverged is NaN after its
-    end."""
-    prep = prepare(resolve_scenario(scenario, config, None, overrides), controller)
+    members at the end.  ``controller`` is any of :func:`simulate`'s (a law of the framework, a
+    baseline, your own law); each member flies its own copy of a ``CompiledLaw``'s parameters.
+    The members fly on ``workers`` threads (default: one per core; the compiled code releases
+    the GIL), each from its own seed: the result is the same for any number.  The results are
+    stacked on a ``member`` dimension (coordinate ``seed``) over the scenario's time; ``status``
+    and ``message`` are per member, and a member that diverged is NaN after its end."""
+    scenario = resolve_scenario(scenario, config, None, overrides)
     seeds = [int(s) for s in seeds]
     if not seeds:
         raise ValueError("batch: no seeds to fly (seeds is empty)")
+    own = not isinstance(controller, str) or controller in BASELINES  # a law from outside the paper's
+    law, name = None, controller
+    if own:
+        from airshipsim.sim.stepper import law_name
+
+        scenario = sampled(scenario)
+        law = baseline(controller, scenario) if isinstance(controller, str) else controller
+        name = law_name(law)
+    prep = prepare(scenario, "bsmc" if own else controller)
     _check_size(prep.scenario, prep.n, len(seeds))
     records = make_record_stack(len(seeds), prep.n, *prep.record_kind())
     winds = np.empty((len(seeds), prep.n + 1, 3))
 
     def fly_member(i: int) -> tuple[str, int]:
         loop = draw(prep, seeds[i], member_record(records, i))
-        done = loop.fly()
+        if own:
+            message, done = _fly_own(loop, law, name)
+        else:
+            done = loop.fly()
+            message = flight_message(loop, done)
         winds[i] = loop.wind[:, 0:3]
-        return flight_message(loop, done), done + 1
+        return message, done + 1
 
     messages, ends = zip(*on_threads(fly_member, len(seeds), workers or os.cpu_count() or 1))
-    return stacked_result(prep.scenario, controller, prep.airship, prep.t, winds, records, prep.act.mode, "seed",
+    return stacked_result(prep.scenario, name, prep.airship, prep.t, winds, records, prep.act.mode, "seed",
                           seeds, list(messages), list(ends))
+
+
+def _fly_own(loop: "Loop", law, name: str) -> tuple[str, int]:
+    """Fly the drawn ``loop`` with a law from outside the paper's (through the step API's
+    :class:`~airshipsim.sim.stepper.Simulator`); returns its message and last step."""
+    from airshipsim.sim.stepper import Simulator, fly_rest, with_own_state
+
+    sim = Simulator(loop.scenario, label=name)
+    sim.start(loop)
+    fly_rest(sim, with_own_state(law))
+    return sim.outcome()[0], sim.k
 
 
 def on_threads(function, count: int, workers: int) -> list:

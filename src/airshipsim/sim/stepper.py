@@ -13,6 +13,7 @@ lag, or allocation to the actuators) like the paper's law's.  Sensors, wind esti
 reference are the scenario's.  A law from outside is sampled: each wrench is held over one step.
 """
 
+import copy
 import weakref
 from typing import NamedTuple
 
@@ -163,28 +164,41 @@ def _compiled(dispatcher, args):
 
 
 def fly_law(scenario: Scenario, law) -> xr.Dataset:
-    """Fly ``law(t, m)`` returning the 6 wrench values: a Numba function (or a :class:`CompiledLaw`)
-    inside the compiled loop (:func:`fly_compiled_law`), any other callable through the step API,
-    one call per period."""
-    if isinstance(law, (CPUDispatcher, CompiledLaw)):
-        return fly_compiled_law(scenario, law)
-    sim = Simulator(scenario, label=getattr(law, "__name__", "user"))
-    m = sim.reset()
-    status = RUNNING
-    while status == RUNNING:
-        m, status = sim.step(law(m.t, m))
-    return sim.result()
-
-
-def fly_compiled_law(scenario: Scenario, law) -> xr.Dataset:
-    """Fly a Numba-compiled ``law(t, m)`` or a :class:`CompiledLaw` with no Python per step,
-    called back from the paper's own compiled loop (:func:`fly_to_the_end`); the recorded errors
-    and diagnostics are those of the scenario's BSMC gains, as with the step API."""
-    compiled = law if isinstance(law, CompiledLaw) else CompiledLaw(_with_params(law), (), law.__name__)
-    sim = Simulator(scenario, label=compiled.name)
+    """Fly ``law(t, m)`` returning the 6 wrench values (:func:`fly_rest`); the recorded errors and
+    diagnostics are those of the scenario's BSMC gains, as with the step API."""
+    sim = Simulator(scenario, label=law_name(law))
     sim.reset()
-    fly_to_the_end(sim, compiled)
+    fly_rest(sim, law)
     return sim.result()
+
+
+def fly_rest(sim: Simulator, law):
+    """Fly the started ``sim`` to its end (or divergence) with ``law``: a Numba function or a
+    :class:`CompiledLaw` called back from inside the paper's compiled loop (:func:`fly_to_the_end`;
+    in plain Python, ``NUMBA_DISABLE_JIT=1``, the loop cannot call a C function and it is stepped
+    from Python), any other callable ``law(t, m)`` through the step API, one call per period."""
+    compiled = as_compiled(law)
+    if compiled is not None and not numba.config.DISABLE_JIT:
+        fly_to_the_end(sim, compiled)
+        return
+    step = law if compiled is None else (lambda t, m: compiled.function(t, m, compiled.params))
+    m = sim._measurement()
+    while sim.status == RUNNING:
+        m, _ = sim.step(step(m.t, m))
+
+
+def as_compiled(law) -> "CompiledLaw | None":
+    """A :class:`CompiledLaw` as it is, a Numba ``law(t, m)`` as one without parameters, any other
+    law None."""
+    if isinstance(law, CompiledLaw):
+        return law
+    return CompiledLaw(_with_params(law), (), law.__name__) if isinstance(law, CPUDispatcher) else None
+
+
+def with_own_state(law):
+    """``law`` with its own copy of a :class:`CompiledLaw`'s parameters (a batch's members each
+    start from them, and members flown on threads share no state); any other law as it is."""
+    return law._replace(params=copy.deepcopy(law.params)) if isinstance(law, CompiledLaw) else law
 
 
 _WITH_PARAMS = weakref.WeakKeyDictionary()  # Numba law(t, m) -> the function(t, m, params) that calls it
@@ -255,21 +269,15 @@ def give_wrench(wrench, f_cmd):
 
 
 def law_name(law) -> str:
-    """The name a compiled law gives its results."""
-    return law.name if isinstance(law, CompiledLaw) else law.__name__
+    """The name a law gives its results."""
+    return law.name if isinstance(law, CompiledLaw) else getattr(law, "__name__", "user")
 
 
 def fly_to_the_end(sim: Simulator, law: CompiledLaw):
     """Fly the started ``sim`` to its end (or divergence) with a :class:`CompiledLaw`, called
     back from inside the paper's compiled loop (:func:`law_callback`, its parameters passed as
     :func:`~airshipsim.sim.blocks.own_law.pack_params` words); a law that raised raises its own
-    exception, and a wrench that is not finite a ``ValueError`` naming the time.  In plain Python
-    (``NUMBA_DISABLE_JIT=1``) the loop cannot call a C function: the law is stepped from Python."""
-    if numba.config.DISABLE_JIT:
-        m = sim._measurement()
-        while sim.status == RUNNING:
-            m, _ = sim.step(law.function(m.t, m, law.params))
-        return
+    exception, and a wrench that is not finite a ``ValueError`` naming the time."""
     spec = sim.loop.spec
     callback = law_callback(law)
     words = pack_params(law.params, callback.params_type)

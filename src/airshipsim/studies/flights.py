@@ -17,7 +17,7 @@ from airshipsim.sim.scenario import Scenario
 from airshipsim.sim.result import exit_status
 from airshipsim.sim.simulate import (BASELINES, baseline, draw, flight_message, label, prepare, sampled, simulate,
                                      stack_members)
-from airshipsim.sim.stepper import Simulator, fly_to_the_end, law_name
+from airshipsim.sim.stepper import Simulator, fly_rest, law_name
 from airshipsim.studies.spec import Run, run_scenario
 from airshipsim.studies.store import write_durably
 
@@ -66,7 +66,7 @@ def fly(scenario: Scenario, controller: str, keep: bool = True):
         law = baseline(controller, scenario)
         sim = Simulator(scenario, label=law_name(law))
         sim.start(_drawn(scenario, sim.gains_of, keep))
-        fly_to_the_end(sim, law)
+        fly_rest(sim, law)
         loop, done, (message, status) = sim.loop, sim.k, sim.outcome()
         result = sim.result() if keep else None
     else:
