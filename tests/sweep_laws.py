@@ -1,9 +1,13 @@
 """Users' laws for the sweep tests (``module:function`` controllers)."""
 
 import os
+from collections import namedtuple
 from pathlib import Path
 
+import numba
 import numpy as np
+
+from airshipsim.sim.stepper import CompiledLaw
 
 KILL_MARKER = "AIRSHIPSIM_TEST_KILL_MARKER"
 
@@ -36,3 +40,20 @@ def kills_its_worker_once(t, m):
 def pushes_hard(t, m):
     """A wrench no airship survives unsaturated (the ideal configuration): it diverges."""
     return np.array([1e5, 0.0, 0.0, 0.0, 0.0, 0.0])
+
+
+IntegralParams = namedtuple("IntegralParams", "integral out")
+
+
+@numba.njit
+def _integrating(t, m, p):
+    """:func:`hold` plus an integral of the position error, kept in ``p.integral``: a state."""
+    for i in range(3):
+        e = m.eta_d[i] - m.eta_hat[i]
+        p.integral[i] += e * 0.01
+        p.out[i] = 20.0 * e + 2.0 * p.integral[i] - 40.0 * m.x_hat[i]
+        p.out[3 + i] = -200.0 * m.x_hat[3 + i]
+    return p.out
+
+
+integrating = CompiledLaw(_integrating, IntegralParams(np.zeros(3), np.zeros(6)), "integrating")

@@ -242,6 +242,40 @@ def test_a_run_that_raises_or_diverges_is_recorded_and_the_sweep_goes_on(tmp_pat
     assert "from sweep_laws import raising" in page  # a user's law reruns through Python
 
 
+def test_a_compiled_law_with_a_state_starts_each_run_afresh(tmp_path):
+    """A ``CompiledLaw`` named ``module:function`` whose parameters hold a state (an integral):
+    each run flies its own copy, so the same seed flown again after other runs in the same
+    worker gives the same row, the law's own parameters are untouched, and a run is the
+    ``simulate`` of a fresh copy of the law."""
+    import sweep_laws
+
+    path = write(tmp_path, """
+        name = "stateful"
+        scenario = "positioning-actual"
+        controllers = ["sweep_laws:integrating"]
+        chunk_size = 3
+        [set]
+        "simulation.duration" = 20.0
+        [[cases]]
+        "simulation.seed" = 1
+        [[cases]]
+        "simulation.seed" = 2
+        [[cases]]
+        "simulation.seed" = 1
+    """)
+    table = airshipsim.sweep(path, out=tmp_path / "out", workers=1, progress=False, report=False)
+    metrics = [c for c in table.columns if c.endswith(("_m", "_s", "_index"))]
+    assert list(table.status) == ["completed"] * 3 and table.rms_distance_m[0] != table.rms_distance_m[1]
+    pd.testing.assert_series_equal(table.loc[0, metrics], table.loc[2, metrics], check_names=False)
+    assert not sweep_laws.integrating.params.integral.any()
+    law = sweep_laws.integrating._replace(params=sweep_laws.IntegralParams(np.zeros(3), np.zeros(6)))
+    ds = airshipsim.simulate("positioning-actual", controller=law, seed=1, simulation__duration=20.0)
+    assert law.params.integral.any()  # simulate flies the law's own parameters
+    from airshipsim.reproduce.metrics import run_metrics
+
+    assert run_metrics(ds, np.asarray(ds.attrs["wrench_limits"]))["rms_distance_m"] == table.rms_distance_m[0]
+
+
 def test_a_worker_that_dies_is_replaced_and_its_runs_redone(tmp_path, monkeypatch):
     monkeypatch.setenv("AIRSHIPSIM_TEST_KILL_MARKER", str(tmp_path / "killed"))
     path = write(tmp_path, """

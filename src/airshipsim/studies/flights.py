@@ -15,9 +15,9 @@ from airshipsim.sim.files import compressed
 from airshipsim.sim.record import make_record
 from airshipsim.sim.scenario import Scenario
 from airshipsim.sim.result import exit_status
-from airshipsim.sim.simulate import (BASELINES, baseline, draw, flight_message, label, prepare, sampled, simulate,
+from airshipsim.sim.simulate import (BASELINES, baseline, draw, flight_message, label, prepare, sampled,
                                      stack_members)
-from airshipsim.sim.stepper import Simulator, fly_rest, law_name
+from airshipsim.sim.stepper import Simulator, fly_rest, law_name, with_own_state
 from airshipsim.studies.spec import Run, run_scenario
 from airshipsim.studies.store import write_durably
 
@@ -50,28 +50,28 @@ def user_law(reference: str):
 
 def fly(scenario: Scenario, controller: str, keep: bool = True):
     """One flight: what its metrics read (:class:`~airshipsim.reproduce.metrics.Flown`), its
-    status and message, and with ``keep`` its labelled result (else None).  The framework's laws
-    and the baselines fly from a prepared loop kept per worker (what no seed changes is built
-    once; a baseline's is that of the gains it records, BSMC's); without ``keep`` into the record
-    of the worker's last flight of the same size (whatever its scenario), and the metrics read the
-    record itself (no labelled result is built).  User laws go through ``simulate``."""
+    status and message, and with ``keep`` its labelled result (else None).  Every law flies from
+    a prepared loop kept per worker (what no seed changes is built once; a baseline's or a user's
+    law's is that of the gains it records, BSMC's); without ``keep`` into the record of the
+    worker's last flight of the same size (whatever its scenario), and the metrics read the record
+    itself (no labelled result is built).  A baseline or a user's law (``module:function``) flies
+    through the step API's :class:`~airshipsim.sim.stepper.Simulator` started on that loop, with
+    its own copy of a ``CompiledLaw``'s parameters: a law's state does not pass from one run to
+    the next, whatever runs a worker flew before."""
     if controller in VARIANTS:
         loop = _drawn(scenario, controller, keep)
         done = loop.fly()
         message = flight_message(loop, done)
         status = exit_status(message)
         result = label(loop, done, message) if keep else None
-    elif controller in BASELINES:
+    else:
         scenario = sampled(scenario)
-        law = baseline(controller, scenario)
+        law = baseline(controller, scenario) if controller in BASELINES else user_law(controller)
         sim = Simulator(scenario, label=law_name(law))
         sim.start(_drawn(scenario, sim.gains_of, keep))
-        fly_rest(sim, law)
+        fly_rest(sim, with_own_state(law))
         loop, done, (message, status) = sim.loop, sim.k, sim.outcome()
         result = sim.result() if keep else None
-    else:
-        result = simulate(scenario, controller=user_law(controller))
-        return flown(result), result.attrs["status"], result.attrs["message"], result
     if result is not None:
         return flown(result), status.value, message, result
     run = flown_from_record(loop.scenario, loop.airship, loop.t, loop.wind[:, 0:3], loop.record, done + 1)
