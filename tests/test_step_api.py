@@ -279,6 +279,11 @@ def test_a_laws_parameters_reach_its_callback_as_they_are():
     assert cube[1, 1, 2] == -1.0  # the law's write is in the caller's array
     with pytest.raises(TypeError, match="params.inner.flag is a unicode"):
         pack_params(params._replace(inner=Inner(1.0, "no")))
+    from airshipsim.sim.stepper import CompiledLaw
+
+    named = CompiledLaw(_gained_pd, namedtuple("Gains", "gain out name")(1.0, np.zeros(6), "soft"), "pd")
+    with pytest.raises(TypeError, match="params.name is a unicode"):  # before any callback is compiled
+        airshipsim.simulate("positioning-actual", controller=named, simulation__duration=1.0)
     with pytest.raises(TypeError, match="where its callback reads"):
         pack_params(params._replace(gain=np.zeros(2)), kind)
 

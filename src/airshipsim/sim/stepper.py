@@ -279,8 +279,8 @@ def fly_to_the_end(sim: Simulator, law: CompiledLaw):
     :func:`~airshipsim.sim.blocks.own_law.pack_params` words); a law that raised raises its own
     exception, and a wrench that is not finite a ``ValueError`` naming the time."""
     spec = sim.loop.spec
+    words = pack_params(law.params, law.callback.params_type if law.callback is not None else None)  # checked first
     callback = law_callback(law)
-    words = pack_params(law.params, callback.params_type)
     done, code, sim.heading = cl.fly_steps(spec, sim.X, callback.cfunc.address, words.ctypes.data, sim.k, spec.n,
                                            sim.heading)
     if code == cl.NOT_FINITE:
