@@ -107,7 +107,7 @@ def batch(scenario, controller="bsmc", seeds=range(1, 11), config: str | None = 
     own = not isinstance(controller, str) or controller in BASELINES  # a law from outside the paper's
     law, name = None, controller
     if own:
-        from airshipsim.sim.stepper import law_name
+        from airshipsim.sim.stepper import fly_drawn, law_name
 
         scenario = sampled(scenario)
         law = baseline(controller, scenario) if isinstance(controller, str) else controller
@@ -120,7 +120,8 @@ def batch(scenario, controller="bsmc", seeds=range(1, 11), config: str | None = 
     def fly_member(i: int) -> tuple[str, int]:
         loop = draw(prep, seeds[i], member_record(records, i))
         if own:
-            message, done = _fly_own(loop, law, name)
+            sim = fly_drawn(loop, law, name)
+            message, done = sim.outcome()[0], sim.k
         else:
             done = loop.fly()
             message = flight_message(loop, done)
@@ -130,17 +131,6 @@ def batch(scenario, controller="bsmc", seeds=range(1, 11), config: str | None = 
     messages, ends = zip(*on_threads(fly_member, len(seeds), workers or os.cpu_count() or 1))
     return stacked_result(prep.scenario, name, prep.airship, prep.t, winds, records, prep.act.mode, "seed",
                           seeds, list(messages), list(ends))
-
-
-def _fly_own(loop: "Loop", law, name: str) -> tuple[str, int]:
-    """Fly the drawn ``loop`` with a law from outside the paper's (through the step API's
-    :class:`~airshipsim.sim.stepper.Simulator`); returns its message and last step."""
-    from airshipsim.sim.stepper import Simulator, fly_rest, with_own_state
-
-    sim = Simulator(loop.scenario, label=name)
-    sim.start(loop)
-    fly_rest(sim, with_own_state(law))
-    return sim.outcome()[0], sim.k
 
 
 def on_threads(function, count: int, workers: int) -> list:

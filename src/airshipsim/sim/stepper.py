@@ -195,6 +195,17 @@ def as_compiled(law) -> "CompiledLaw | None":
     return CompiledLaw(_with_params(law), (), law.__name__) if isinstance(law, CPUDispatcher) else None
 
 
+def fly_drawn(loop, law, label: str) -> Simulator:
+    """Fly a drawn loop (:func:`airshipsim.sim.simulate.draw`, the gains of BSMC) with a law from
+    outside the paper's, with its own copy of a :class:`CompiledLaw`'s parameters, through a
+    :class:`Simulator` started on it (:func:`fly_rest`); returns that simulator, flown: a batch's
+    member and a sweep's run."""
+    sim = Simulator(loop.scenario, label=label)
+    sim.start(loop)
+    fly_rest(sim, with_own_state(law))
+    return sim
+
+
 def with_own_state(law):
     """``law`` with its own copy of a :class:`CompiledLaw`'s parameters (a batch's members each
     start from them, and members flown on threads share no state); any other law as it is."""

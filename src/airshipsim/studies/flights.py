@@ -17,7 +17,7 @@ from airshipsim.sim.scenario import Scenario
 from airshipsim.sim.result import exit_status
 from airshipsim.sim.simulate import (BASELINES, baseline, draw, flight_message, label, prepare, sampled,
                                      stack_members)
-from airshipsim.sim.stepper import Simulator, fly_rest, law_name, with_own_state
+from airshipsim.sim.stepper import fly_drawn, law_name
 from airshipsim.studies.spec import Run, run_scenario
 from airshipsim.studies.store import write_durably
 
@@ -67,9 +67,7 @@ def fly(scenario: Scenario, controller: str, keep: bool = True):
     else:
         scenario = sampled(scenario)
         law = baseline(controller, scenario) if controller in BASELINES else user_law(controller)
-        sim = Simulator(scenario, label=law_name(law))
-        sim.start(_drawn(scenario, sim.gains_of, keep))
-        fly_rest(sim, with_own_state(law))
+        sim = fly_drawn(_drawn(scenario, "bsmc", keep), law, law_name(law))
         loop, done, (message, status) = sim.loop, sim.k, sim.outcome()
         result = sim.result() if keep else None
     if result is not None:
