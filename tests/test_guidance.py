@@ -108,7 +108,7 @@ def test_the_turn_radius_sets_the_curvature_of_the_oval():
 
 
 def test_the_heading_smoothing_is_scipys_gaussian_filter():
-    """The FFT overlap-add smoothing of the 3-D mission's heading is ``gaussian_filter1d`` with
+    """The FFT smoothing of the 3-D mission's heading is ``gaussian_filter1d`` with
     ``mode="nearest"`` to round-off, ends included (a step, a ramp and a random walk)."""
     from scipy.ndimage import gaussian_filter1d
 

@@ -201,17 +201,18 @@ def _mission_path(dt: float, g: MissionGeometry, span: float):
 def gaussian_smooth(x, sigma, truncate=4.0):
     """``x`` convolved with a normalised Gaussian of ``sigma`` samples, cut at ``truncate`` sigmas,
     the ends extended with their values: :func:`scipy.ndimage.gaussian_filter1d` with
-    ``mode="nearest"``, computed by FFT overlap-add (the same sums in another order: equal to a
-    few ulp, 1e-14 rad on the mission's heading; 20 times faster at the 400-sample sigma of a
-    0.01 s mission, where the direct sums took 0.1 to 0.16 s).  SciPy's signal package, which
-    brings most of SciPy with it, is imported here, by the 3-D mission alone: about a second of
-    every other program's start."""
-    from scipy.signal import oaconvolve
-
+    ``mode="nearest"``, computed as one product of NumPy's real FFTs (the same sums in another
+    order: equal to a few ulp, 1e-14 rad on the mission's heading; 20 times faster at the
+    400-sample sigma of a 0.01 s mission, where the direct sums took 0.1 to 0.16 s).  SciPy's
+    signal and FFT packages, whose convolutions would do the same, cost a new process 0.5 to 1 s
+    of imports: every sweep worker and every program that flies the 3-D mission paid it."""
     radius = int(truncate * sigma + 0.5)
     k = np.arange(-radius, radius + 1)
     weights = np.exp(-0.5 / sigma**2 * k**2)
-    return oaconvolve(np.pad(x, radius, mode="edge"), weights / weights.sum(), mode="valid")
+    padded = np.pad(x, radius, mode="edge")
+    size = 1 << (padded.size + weights.size - 2).bit_length()  # a power of two: no circular wrap, a fast FFT
+    full = np.fft.irfft(np.fft.rfft(padded, size) * np.fft.rfft(weights / weights.sum(), size), size)
+    return full[2 * radius: 2 * radius + len(x)]  # the "valid" part: each output's whole window inside
 
 
 def _heading(t, psi_path, v_h, in_cruise, psi_wind, g: MissionGeometry):
