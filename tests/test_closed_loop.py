@@ -295,6 +295,21 @@ def test_the_record_keeps_what_the_law_saw(ideal_runs):
     assert 0.05 < np.sqrt(np.mean(error**2)) < 1.0  # 0.3 m GPS noise, dead-reckoned between fixes
 
 
+def test_a_gps_fix_reads_its_own_row_of_the_fixes_noise():
+    """The GPS noise table has one row per fix (every ``gps_every`` steps), and the position the
+    law sees at a fix is the true one plus that fix's row: nothing is drawn for the steps between."""
+    from airshipsim.sim.scenario import load_scenario
+    from airshipsim.sim.simulate import draw, label, prepare
+
+    loop = draw(prepare(load_scenario("positioning-actual", {"simulation.duration": 20.0}), "bsmc"), 4)
+    every, noise = loop.spec.sensors.gps_every, loop.spec.sensors.gps_noise
+    assert every > 1 and noise.shape == (loop.spec.n // every + 1, 6)
+    ds = label(loop, loop.fly(), "completed")
+    seen = ds.eta_hat.sel(eta=["N", "E", "D"]).values[::every] - np.column_stack([ds.N, ds.E, ds.D])[::every]
+    np.testing.assert_allclose(seen, noise[:, 0:3], rtol=0, atol=1e-11)  # (N + n) - N rounds
+    assert 0.1 < np.std(noise[:, 0:3]) < 1.0
+
+
 def test_sensor_noise_tables_are_the_generators_normals_scaled():
     """The compiled draw of a noise table gives ``rng.standard_normal((m, k)) * scale`` value for
     value, and leaves the generator where NumPy's draw would (the next table follows on)."""

@@ -6,7 +6,7 @@ Kinds (``configuration.sensing``):
 * ``measured`` (:data:`NAVIGATION`): GPS fixes of position and ground velocity every
   ``gps_every`` steps (the position dead-reckoned between fixes), attitude with small-rotation
   noise, gyro rates and the air-data probe's (or Pitot's) body air velocity, each with its noise
-  table drawn from the run's seed.
+  table drawn from the run's seed: one row per fix for the GPS, one per step for the others.
 
 Contract: :func:`sense` fills ``eta_hat`` and the body rates ``x_hat[3:6]`` of the
 :class:`~airshipsim.sim.blocks.signals.Signals`, and the raw measurements the estimator uses in
@@ -34,7 +34,7 @@ class SensorParams(NamedTuple):
     kind: int  # TRUE_STATE or NAVIGATION
     air_data: int  # 1: the law's air velocity is the measured one (an air-data probe; always with TRUE_STATE)
     gps_every: int  # steps between GPS fixes
-    gps_noise: np.ndarray  # (n + 1, 6) position and velocity noise, m and m/s
+    gps_noise: np.ndarray  # (n // gps_every + 1, 6) position and velocity noise of each fix, m and m/s
     air_noise: np.ndarray  # (n + 1, 3) m/s, air-data probe (its x component is the Pitot's)
     attitude_noise: np.ndarray  # (n + 1, 3) small rotations, rad
     gyro_noise: np.ndarray  # (n + 1, 3) rad/s
@@ -53,15 +53,19 @@ def make_sensor_work() -> SensorWork:
 
 def make_sensors(scenario, kind: str, dt: float, n: int, rng) -> SensorParams:
     """The sensors of ``scenario`` (``kind`` its resolved ``configuration.sensing``): ``measured``
-    draws the noise tables of the ``n + 1`` step boundaries from ``rng``."""
+    draws from ``rng`` the noise tables of the GPS fixes (every ``gps_every`` step boundaries) and
+    of the ``n + 1`` step boundaries for the others: a step's 15 noise values drawn but read only at
+    a fix made 0.29 M of a 3-D mission's 0.99 M normal numbers."""
     s = scenario.sensors
     if KINDS[kind] == TRUE_STATE:
         z3, z6 = np.zeros((1, 3)), np.zeros((1, 6))
         return SensorParams(TRUE_STATE, 1, 1, z6, z3, z3, z3)
     scales = (np.array([s.gps_position_noise] * 3 + [s.gps_velocity_noise] * 3), np.full(3, s.pitot_noise),
               np.full(3, math.radians(s.attitude_noise_deg)), np.full(3, s.gyro_noise))
-    tables = arrays_in_one_block([(n + 1, len(scale)) for scale in scales])  # one block: in huge pages
-    return SensorParams(NAVIGATION, int(s.air_data), every(s.gps_rate, dt),
+    gps_every = every(s.gps_rate, dt)
+    rows = (n // gps_every + 1, n + 1, n + 1, n + 1)
+    tables = arrays_in_one_block([(m, len(scale)) for m, scale in zip(rows, scales)])  # one block: in huge pages
+    return SensorParams(NAVIGATION, int(s.air_data), gps_every,
                         *[noise_table(rng, scale, table) for scale, table in zip(scales, tables)])
 
 
@@ -103,10 +107,11 @@ def navigation(Sp, X, k, dt, wind_true, bus, SW):
     S_true, gps = SW.S_true, SW.gps
     since_fix = (k % Sp.gps_every) * dt
     if k % Sp.gps_every == 0:
+        fix = k // Sp.gps_every
         for i in range(3):
-            gps[i] = X[6 + i] + Sp.gps_noise[k, i]
+            gps[i] = X[6 + i] + Sp.gps_noise[fix, i]
             gps[3 + i] = (S_true[0, i] * X[0] + S_true[1, i] * X[1] + S_true[2, i] * X[2] + wind_true[i]
-                          + Sp.gps_noise[k, 3 + i])
+                          + Sp.gps_noise[fix, 3 + i])
     for i in range(3):  # position dead-reckoned from the last fix
         bus.eta_hat[i] = gps[i] + gps[3 + i] * since_fix
     q_hat = bus.eta_hat[3:7]
