@@ -15,7 +15,7 @@ def held_input_derivative(P, X, held, mode, W, Xdot):
     mode) in the wind ``W.wind, W.wind_rate, W.air_mass_rate``
     (:func:`airshipsim.sim.integrate.stage_wind`)."""
     held_virtual_inputs(held, mode, W)
-    held_virtual_derivative(P, X, held, mode, W, Xdot)
+    held_virtual_derivative(P, X, air_density(P, X), held, mode, W, Xdot)
 
 
 @block
@@ -26,10 +26,11 @@ def held_virtual_inputs(held, mode, W):
 
 
 @block
-def held_virtual_derivative(P, X, held, mode, W, Xdot):
-    """:func:`held_input_derivative` once :func:`held_virtual_inputs` has put the held actuators'
-    virtual inputs in ``W.nu``: what an integrator's stages call, the inputs held over the step."""
-    rho = air_density(P, X)
+def held_virtual_derivative(P, X, rho, held, mode, W, Xdot):
+    """:func:`held_input_derivative` at the air density ``rho`` (kg/m^3) of ``X``, once
+    :func:`held_virtual_inputs` has put the held actuators' virtual inputs in ``W.nu``: what an
+    integrator's stages call, the inputs held over the step (and the density from the series about
+    the step's start, :func:`airshipsim.model.atmosphere.isa_density_near`)."""
     f = held
     if mode == ACTUATOR_MODE:
         virtual_wrench(P, X[0:6], rho, W.nu, W.B, W.f_stage)
