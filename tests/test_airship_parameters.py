@@ -6,7 +6,7 @@ import pytest
 from airshipsim.io.errors import InputError
 from airshipsim.model.added_mass import lamb_factors
 from airshipsim.model.airship import default_airship_path, load_airship
-from airshipsim.model.atmosphere import isa_density, isa_density_near, isa_pressure
+from airshipsim.model.atmosphere import isa_density, isa_density_anchored, isa_pressure
 
 
 EQUAL_VOLUME_FINENESS = 5.5 / np.sqrt(3 * 40.0 / (4 * np.pi * 5.5))  # 4.17, the bundled hull
@@ -26,19 +26,24 @@ def test_isa_density_matches_the_table(h, rho):
     assert isa_density(h, 0.0) == pytest.approx(rho, abs=6e-5)
 
 
-def test_the_density_near_a_known_pressure_is_the_isa_density_to_its_rounding():
-    """The series an RK4 step's stages take from the pressure at the step's start: within 1 m it
-    is the ISA density to 2 ulp (the series cut at ``e^3``), at the start itself bit for bit, and
-    farther away the ISA formula itself (a step of several seconds)."""
+def test_the_anchored_density_is_the_isa_density_to_its_rounding():
+    """The series the plant's RK4 stages and the law take from the pressure at an anchor: a new
+    anchor is set at the first altitude (bit for bit the ISA density there), within 1 m of it the
+    ISA density to 2 ulp (the series cut at ``e^3``) with the anchor kept, and 1 m or more away the
+    anchor moves there."""
     rng = np.random.default_rng(5)
     for h0, dT in zip(rng.uniform(-200.0, 3000.0, 400), rng.uniform(-10.0, 20.0, 400)):
-        p0 = isa_pressure(h0)
-        assert isa_density_near(h0, h0, p0, dT) == isa_density(h0, dT)
+        anchor = np.full(2, np.nan)
+        assert isa_density_anchored(h0, dT, anchor) == isa_density(h0, dT)
+        assert anchor[0] == h0 and anchor[1] == isa_pressure(h0)
         for dh in np.concatenate([rng.uniform(-1.0, 1.0, 20), [-0.999999, 0.999999]]):
-            assert isa_density_near(h0 + dh, h0, p0, dT) == pytest.approx(isa_density(h0 + dh, dT), rel=4.5e-16)
-        for dh in (-1.0, 1.0, 37.0, -500.0):
-            assert isa_density_near(h0 + dh, h0, p0, dT) == isa_density(h0 + dh, dT)
-    assert isa_density_near(100.5, 100.0, isa_pressure(100.0)) != isa_density_near(100.5, 100.0, isa_pressure(100.0) * 1.01)
+            assert isa_density_anchored(h0 + dh, dT, anchor) == pytest.approx(isa_density(h0 + dh, dT), rel=4.5e-16)
+        assert anchor[0] == h0
+        for dh in (-1.0, 37.0):
+            assert isa_density_anchored(h0 + dh, dT, anchor) == isa_density(h0 + dh, dT)
+            assert anchor[0] == h0 + dh
+    assert isa_density_anchored(100.5, 0.0, np.array([100.0, isa_pressure(100.0) * 1.01])) == pytest.approx(
+        1.01 * isa_density(100.5), rel=1e-15)  # the anchor's pressure is what the series starts from
 
 
 def test_noamay_is_slightly_heavy_with_cg_below_cv(airship):

@@ -32,10 +32,11 @@ class LawWork(NamedTuple):
     six: np.ndarray  # (6,)
     term: np.ndarray  # (6,)
     g: np.ndarray  # (3,)
+    anchor: np.ndarray  # (2,) altitude (m) and pressure (Pa) of the law's densities (atmosphere.isa_density_anchored)
 
 
 def make_law_work() -> LawWork:
-    return LawWork(np.zeros((3, 3)), np.zeros(7), np.zeros(7), np.zeros(6), np.zeros(6), np.zeros(3))
+    return LawWork(np.zeros((3, 3)), np.zeros(7), np.zeros(7), np.zeros(6), np.zeros(6), np.zeros(3), np.full(2, np.nan))
 
 
 @block

@@ -3,8 +3,8 @@
 ``rho = p / (R (T + dT))`` with ``T = T0 - lambda h`` and ``p = p0 (T/T0)^(g/(R lambda))``;
 ``dT`` is a hot-day offset applied to the temperature only (pressure unchanged).
 
-Near a known altitude :func:`isa_density_near` gives the same density from the pressure there by
-a short series instead of an ``exp`` and a ``log``: what an RK4 step's later stages use.
+Near an altitude whose pressure is known, :func:`isa_density_anchored` gives the same density by a
+short series instead of an ``exp`` and a ``log``: what the plant's RK4 stages and the law use.
 """
 
 import math
@@ -35,20 +35,22 @@ def isa_density(h_m, dT_K=0.0):
 
 
 @kernel
-def isa_density_near(h_m, h0_m, p0_Pa, dT_K=0.0):
-    """:func:`isa_density` ``(h_m, dT_K)`` from the pressure ``p0_Pa = isa_pressure(h0_m)`` at an
-    altitude ``h0_m`` within 1 m (else computed anew): ``p = p0 (1 + e)^c`` with
-    ``1 + e = T(h) / T(h0)`` and ``c = g / (R lambda)``, by its binomial series to ``e^3``.
-    ``|e| < 2.3e-5`` within 1 m, where the first term left out (``6.9 e^4``) is below 2e-18 of
-    the sum: the density to its rounding, without the ``exp(c log)`` that was a tenth of a closed-loop
-    step.  At ``h0_m`` itself (``e = 0``) it is :func:`isa_density` bit for bit."""
-    if abs(h_m - h0_m) >= 1.0:
-        return isa_density(h_m, dT_K)
-    e = -LAPSE_K_PER_M * (h_m - h0_m) / (T0_K - LAPSE_K_PER_M * h0_m)
+def isa_density_anchored(h_m, dT_K, anchor):
+    """:func:`isa_density` ``(h_m, dT_K)`` from the pressure at the altitude of ``anchor``
+    (``[h_a, p_a]``: m and Pa, NaN when not yet set): ``p = p_a (1 + e)^c`` with
+    ``1 + e = T(h) / T(h_a)`` and ``c = g / (R lambda)``, by its binomial series to ``e^3``.  The
+    anchor moves to ``h_m`` (its pressure computed anew) once ``h_m`` is 1 m or more from it.
+    ``|e| < 2.3e-5`` within 1 m, where the first term left out (``6.9 e^4``) is below 2e-18 of the
+    sum: the density to its rounding, without the ``exp(c log)`` of each call, which was a tenth of
+    a closed-loop step.  Where the anchor has just moved it is :func:`isa_density` bit for bit."""
+    if not abs(h_m - anchor[0]) < 1.0:
+        anchor[0] = h_m
+        anchor[1] = isa_pressure(h_m)
+    e = -LAPSE_K_PER_M * (h_m - anchor[0]) / (T0_K - LAPSE_K_PER_M * anchor[0])
     c = _PRESSURE_EXPONENT
     ratio = 1.0 + e * (c + e * (c * (c - 1.0) / 2.0 + e * (c * (c - 1.0) * (c - 2.0) / 6.0)))
     T = T0_K - LAPSE_K_PER_M * h_m + dT_K
-    return p0_Pa * ratio / (R_AIR * T)
+    return anchor[1] * ratio / (R_AIR * T)
 
 
 def helium_density(h_m, dT_K=0.0):

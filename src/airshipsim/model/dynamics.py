@@ -55,12 +55,13 @@ class Workspace(NamedTuple):
     B: np.ndarray  # (6, 10) actuator effectiveness
     nu: np.ndarray  # (10,) virtual actuator inputs
     f_stage: np.ndarray  # (6,) wrench at a stage
+    anchor: np.ndarray  # (2,) altitude (m) and pressure (Pa) of the stages' densities (atmosphere.isa_density_anchored)
 
 
 def make_workspace() -> Workspace:
     return Workspace(np.zeros((3, 3)), np.zeros(6), np.zeros(6), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3),
                      np.zeros(N_STATE), np.zeros(N_STATE), np.zeros(N_STATE), np.zeros(N_STATE),
-                     np.zeros(N_STATE), np.zeros((6, 10)), np.zeros(10), np.zeros(6))
+                     np.zeros(N_STATE), np.zeros((6, 10)), np.zeros(10), np.zeros(6), np.full(2, np.nan))
 
 
 @block

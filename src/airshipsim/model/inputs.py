@@ -29,8 +29,8 @@ def held_virtual_inputs(held, mode, W):
 def held_virtual_derivative(P, X, rho, held, mode, W, Xdot):
     """:func:`held_input_derivative` at the air density ``rho`` (kg/m^3) of ``X``, once
     :func:`held_virtual_inputs` has put the held actuators' virtual inputs in ``W.nu``: what an
-    integrator's stages call, the inputs held over the step (and the density from the series about
-    the step's start, :func:`airshipsim.model.atmosphere.isa_density_near`)."""
+    integrator's stages call, the inputs held over the step (and the density from a series,
+    :func:`airshipsim.model.atmosphere.isa_density_anchored`)."""
     f = held
     if mode == ACTUATOR_MODE:
         virtual_wrench(P, X[0:6], rho, W.nu, W.B, W.f_stage)

@@ -25,7 +25,7 @@ import numpy as np
 from airshipsim.control.airship_law import airship_law, tracking_errors
 from airshipsim.control.framework import lyapunov_function
 from airshipsim.jit import block, kernel
-from airshipsim.model.atmosphere import isa_density
+from airshipsim.model.atmosphere import isa_density_anchored
 from airshipsim.model.dynamics import air_density, plant_derivative
 from airshipsim.model.frames import quaternion_rate
 from airshipsim.model.kinodynamics import D_Omega7_C_x
@@ -157,7 +157,7 @@ def unified_law(s):
     """The paper's law (Table 2) on what the loop measured: the wrench into ``bus.f_cmd``."""
     bus = s.bus
     airship_law(s.Pc, s.G, bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot, bus.eta_d_ddot,
-                isa_density(-bus.eta_hat[2], s.Pc.temperature_offset), bus.f_cmd, bus.z1, bus.z1_dot, bus.z2,
+                isa_density_anchored(-bus.eta_hat[2], s.Pc.temperature_offset, s.LW.anchor), bus.f_cmd, bus.z1, bus.z1_dot, bus.z2,
                 bus.sigma, s.LW)
 
 

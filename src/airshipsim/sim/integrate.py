@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from airshipsim.jit import block, entry, kernel
-from airshipsim.model.atmosphere import isa_density_near, isa_pressure
+from airshipsim.model.atmosphere import isa_density_anchored
 from airshipsim.model.dynamics import N_STATE, make_workspace
 from airshipsim.model.frames import normalize_quaternion
 from airshipsim.model.inputs import ACTUATOR_MODE, held_input_derivative, held_virtual_derivative, held_virtual_inputs
@@ -85,12 +85,10 @@ def rk4_step(P, X, held, mode, wind0, wind1, dt, W):
     The four stages are one loop around one (inlined) evaluation of the plant, so the compiled
     step holds the plant once and calls nothing per stage.  What the held input and the wind
     table fix for the whole step (the wind's rates, the virtual inputs of held actuators) is
-    computed once, before the stages, and so is the pressure at the step's start, from which each
-    stage's air density follows by a series (:func:`~airshipsim.model.atmosphere.isa_density_near`)."""
+    computed once, before the stages.  Each stage's air density follows from the pressure at the
+    workspace's anchor by a series (:func:`~airshipsim.model.atmosphere.isa_density_anchored`)."""
     wind_rates(wind0, wind1, dt, W)
     held_virtual_inputs(held, mode, W)
-    h0 = -X[8]
-    p0 = isa_pressure(h0)
     for stage in range(4):
         if stage == 0:
             at, k, frac = X, W.k1, 0.0
@@ -103,7 +101,7 @@ def rk4_step(P, X, held, mode, wind0, wind1, dt, W):
         else:
             stage_state(X, W.k3, dt, W.X_stage)
             at, k, frac = W.X_stage, W.k4, 1.0
-        _stage(P, at, held, mode, wind0, wind1, frac, isa_density_near(-at[8], h0, p0, P.temperature_offset), k, W)
+        _stage(P, at, held, mode, wind0, wind1, frac, isa_density_anchored(-at[8], P.temperature_offset, W.anchor), k, W)
     rk4_combine(X, dt, W)
 
 

@@ -9,7 +9,7 @@ built-in loop's flight bit for bit).
 import numpy as np
 
 from airshipsim.control.airship_law import airship_law, make_law_work
-from airshipsim.model.atmosphere import isa_density
+from airshipsim.model.atmosphere import isa_density_anchored
 
 
 class PaperLaw:
@@ -27,7 +27,7 @@ class PaperLaw:
         self.LW = make_law_work()
 
     def __call__(self, t, m) -> np.ndarray:
-        rho = isa_density(-m.eta_hat[2], self.Pc.temperature_offset)
+        rho = isa_density_anchored(-m.eta_hat[2], self.Pc.temperature_offset, self.LW.anchor)
         airship_law(self.Pc, self.G, m.x_hat, m.eta_hat, m.wind_hat, m.eta_d, m.eta_d_dot, m.eta_d_ddot, rho, self.f,
                     *self.errors, self.LW)
         return self.f
