@@ -19,6 +19,7 @@ import numpy as np
 
 import airshipsim
 from airshipsim.normals import standard_normals
+from airshipsim.sim.blocks.sensors import every
 from airshipsim.sim.record import Record, make_record_stack, member_record, record_shapes
 from airshipsim.sim.result import stacked_result
 from airshipsim.sim.simulate import draw, flight_message, prepare, resolve_scenario
@@ -52,7 +53,9 @@ def main():
     _, hinted_s = timed(draw(prep, 1, hinted).fly)  # fresh memory as NumPy allocates it: huge pages hinted
     draw_s, fly_s, again_s = np.median(parts, axis=0)
     overhead_ms = (draw_s + label_s / len(SEEDS)) * 1e3
-    normals = 20 * (prep.n + 1)  # 15 sensor noise and 5 gust numbers a step
+    sensors = prep.scenario.sensors
+    gps_fixes = prep.n // every(sensors.gps_rate, prep.dt) + 1
+    normals = 14 * (prep.n + 1) + 6 * gps_fixes  # 9 sensor noise and 5 gust numbers a step, 6 a GPS fix
     out = np.empty(normals)
     rng = np.random.default_rng(0)
     numpy_s = min(timed(lambda: rng.standard_normal(out=out))[1] for _ in range(5))
