@@ -183,6 +183,34 @@ def test_bands_are_the_5_to_95_percent_range_across_seeds(quick):
     assert sum(len(ax.collections) for ax in fig.axes[1:]) == 9  # a band per controller and panel
 
 
+def test_every_sensitivity_prepares_every_scenario_it_changes():
+    """Each variant's overrides make a valid run of every scenario of the reproduction: the 150 m
+    turns lengthen the 3-D mission, which therefore flies longer, while the shortened 3-D mission
+    of ``--quick`` stays short.  Before, that variant stopped the whole ``--sensitivity`` run: the
+    495 s duration cut its 556.5 s mission."""
+    from airshipsim.guidance.mission import MissionGeometry
+    from airshipsim.reproduce.cases import QUICK_DURATION, turbulent_groups
+    from airshipsim.sim.scenario import load_scenario
+    from airshipsim.sim.simulate import prepare
+
+    cases = all_cases()
+    draws = [main.Draw(main.DETERMINISTIC)] + [main.Draw(g, 1) for g in turbulent_groups(cases)]
+    for name, (_, overrides) in main.SENSITIVITIES.items():
+        first = {}
+        for d in draws:
+            for case in main.draw_cases(cases, d, overrides):
+                first.setdefault(case.scenario, case)
+        assert len(first) == 5
+        for case in first.values():
+            prepare(load_scenario(case.scenario, case.overrides), "bsmc")
+    turns = main.SENSITIVITIES["turns-150m"][1]
+    quick = main.draw_cases(all_cases(quick=True), main.Draw("mission", 1), turns)[0].overrides
+    full = main.draw_cases(cases, main.Draw("mission", 1), turns)[0].overrides
+    assert quick["mission.turn_radius"] == full["mission.turn_radius"] == 150.0
+    assert quick["simulation.duration"] == QUICK_DURATION["mission-3d"]
+    assert full["simulation.duration"] == MissionGeometry(radius=150.0).duration > 495.0
+
+
 def test_sensitivity_names_the_assumption_a_verdict_hangs_on(monkeypatch):
     """With the law's buoyancy exact, BS keeps no altitude offset: claim 6 is contradicted, and its
     note in claims.csv says so."""

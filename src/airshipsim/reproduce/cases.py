@@ -97,12 +97,21 @@ def turbulent_groups(cases: list[Case]) -> list[str]:
 
 
 def draw_cases(cases: list[Case], draw: Draw, overrides: dict | None = None) -> list[Case]:
-    """The cases of ``draw`` with its seed or calm wind (and ``overrides``, a sensitivity's)."""
+    """The cases of ``draw`` with its seed or calm wind (and ``overrides``, a sensitivity's: the keys
+    of ``overrides["*"]`` for every scenario and of ``overrides[name]`` for the scenario ``name``)."""
     chosen = [c for c in cases if draw_group(c) == draw.group and (draw.figure or c.controller not in FIGURE_ONLY
                                                                    or draw.group == DETERMINISTIC)]
-    extra = dict(overrides or {})
+    extra = {}
     if draw.seed is not None:
         extra["simulation.seed"] = draw.seed
     if draw.calm:
         extra["wind.turbulence.sigma"] = 0.0
-    return [c.with_overrides(extra) for c in chosen]
+    overrides = overrides or {}
+    return [c.with_overrides({**_not_its_own(c, {**overrides.get("*", {}), **overrides.get(c.scenario, {})}), **extra})
+            for c in chosen]
+
+
+def _not_its_own(case: Case, overrides: dict) -> dict:
+    """``overrides`` less the keys ``case`` sets itself (a ``--quick`` run's shortened duration wins
+    over a sensitivity's whole 3-D mission)."""
+    return {key: value for key, value in overrides.items() if key not in case.overrides}

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from airshipsim.guidance.mission import MissionGeometry
 from airshipsim.io.outputs import check_output_folder, write_csv
 from airshipsim.jit import COMPILING, is_compiled
 from airshipsim.reproduce.figures import BANDED, WITH_BASELINES, save_all
@@ -24,19 +25,25 @@ DEFAULT_SEEDS = 40
 QUICK_SEEDS = 3
 SENSITIVITY_SEEDS = 10  # per variant: a share to 10 %, enough to see which assumption flips a verdict
 
-# One departure from the paper or unpublished parameter at a time: (what changes, scenario overrides).
+# One departure from the paper or unpublished parameter at a time: (what changes, scenario overrides
+# for every scenario, "*", and for one scenario by its name).  Turns of 150 m lengthen the 3-D
+# mission to 556.5 s: it flies whole, as with 100 m turns.
 SENSITIVITIES = {
     "pitot-only": ("the paper's sensing: a Pitot along the nose, no three-axis air-data probe",
-                   {"sensors.air_data": False}),
+                   {"*": {"sensors.air_data": False}}),
     "cg-0.4m": ("CG 0.40 m below the CV instead of 0.80 m (gondola raised from z = 1.6 to 0.69 m)",
-                {"airship_changes": {"mass.component.2.position": [0.6, 0.0, 0.69]}}),
+                {"*": {"airship_changes": {"mass.component.2.position": [0.6, 0.0, 0.69]}}}),
     "munk-0.3": ("hull efficiency eta_k (Munk) 0.3 instead of 0.6",
-                 {"airship_changes": {"aerodynamics.munk_efficiency": 0.3}}),
-    "exact-buoyancy": ("the law's buoyancy exact (no 0.3 kg model error)", {"controller.model_error.weighting_mass": 0.0}),
-    "turns-150m": ("3-D mission turns of 150 m instead of 100 m", {"mission.turn_radius": 150.0}),
-    "heading-path": ("3-D mission nose on the path (the paper's reference)", {"mission.heading": "path"}),
-    "heading-crab": ("3-D mission full crab heading", {"mission.heading": "crab"}),
-    "per-axis": ("the paper's per-axis clipping instead of the attitude priority", {"actuation.saturation": "per-axis"}),
+                 {"*": {"airship_changes": {"aerodynamics.munk_efficiency": 0.3}}}),
+    "exact-buoyancy": ("the law's buoyancy exact (no 0.3 kg model error)",
+                       {"*": {"controller.model_error.weighting_mass": 0.0}}),
+    "turns-150m": ("3-D mission turns of 150 m instead of 100 m",
+                   {"mission-3d": {"mission.turn_radius": 150.0,
+                                   "simulation.duration": MissionGeometry(radius=150.0).duration}}),
+    "heading-path": ("3-D mission nose on the path (the paper's reference)", {"*": {"mission.heading": "path"}}),
+    "heading-crab": ("3-D mission full crab heading", {"*": {"mission.heading": "crab"}}),
+    "per-axis": ("the paper's per-axis clipping instead of the attitude priority",
+                 {"*": {"actuation.saturation": "per-axis"}}),
 }
 
 
