@@ -31,9 +31,10 @@ def test_every_output_is_written(quick):
     groups = turbulent_groups(cases)
     deterministic = [c for c in cases if c.group not in groups]
     figure_only = [c for c in cases if c.group in groups and c.controller in FIGURE_ONLY]  # median seed only
-    assert len(metrics) == len(deterministic) + len(groups) * (QUICK_SEEDS + 1) * len(CONTROLLERS) + len(figure_only)
+    assert len(metrics) == len(deterministic) + len(groups) * 2 * QUICK_SEEDS * len(CONTROLLERS) + len(figure_only)
     assert {"actual-pid", "mission-lqr"} <= {r["case"] for r in metrics}
-    assert {r["draw"] for r in metrics} == {"deterministic", "calm"} | {f"seed {s}" for s in range(1, QUICK_SEEDS + 1)}
+    assert {r["draw"] for r in metrics} == {"deterministic"} | {f"{calm}seed {s}" for s in range(1, QUICK_SEEDS + 1)
+                                                               for calm in ("", "calm, ")}
     for column in ("rms_distance_m", "max_distance_m", "final_distance_m", "overshoot_N_m", "overshoot_N_s",
                    "rise_time_s", "settling_time_s", "steady_altitude_error_m", "rms_velocity_error_m_s",
                    "effort_Fx", "saturated_Fy_s", "chattering_index", "sliding_reached_s"):
@@ -41,11 +42,11 @@ def test_every_output_is_written(quick):
     claims = list(csv.DictReader(open(out / "claims.csv")))
     assert [int(r["id"]) for r in claims] == list(range(1, 25))
     assert list(claims[0]) == ["id", "section", "claim", "metric", "seeds", "share_holds", "effect", "ci_low",
-                               "ci_high", "verdict", "verdict_calm", "note"]
+                               "ci_high", "verdict", "share_holds_calm", "verdict_calm", "note"]
     for row in claims:
         assert row["verdict"] in VERDICTS and row["verdict_calm"] in VERDICTS and row["note"]
         assert int(row["seeds"]) == (1 if row["section"] == "IV.A" else QUICK_SEEDS)
-        assert 0.0 <= float(row["share_holds"]) <= 1.0
+        assert 0.0 <= float(row["share_holds"]) <= 1.0 and 0.0 <= float(row["share_holds_calm"]) <= 1.0
         assert float(row["ci_low"]) <= float(row["effect"]) <= float(row["ci_high"])
     html = (out / "report.html").read_text()
     assert html.count("<img src='data:image/png;base64,") == len(F.FIGURES)
@@ -112,8 +113,8 @@ def test_a_draw_flies_every_controller_in_the_same_seed_and_calm_turns_turbulenc
     seeded = draw_cases(cases, Draw("actual", 5))
     assert sorted(c.controller for c in seeded) == sorted(CONTROLLERS)
     assert all(c.overrides["simulation.seed"] == 5 and c.scenario == "positioning-actual" for c in seeded)
-    calm = draw_cases(cases, Draw("mission", calm=True))
-    assert all(c.overrides["wind.turbulence.sigma"] == 0.0 for c in calm)
+    calm = draw_cases(cases, Draw("mission", 4, calm=True))
+    assert all(c.overrides["wind.turbulence.sigma"] == 0.0 and c.overrides["simulation.seed"] == 4 for c in calm)
     assert "bsmc1" in {c.controller for c in draw_cases(cases, Draw("mission", 2, figure=True))}
     assert set(turbulent_groups(cases)) == {"actual", "windshift", "mission", "velocity"}
 
@@ -264,7 +265,7 @@ def test_metrics_sums_are_numpys_bit_for_bit(scenario, controller, changes):
 
 def test_metrics_rows_follow_the_draws_not_the_workers(quick):
     """metrics.csv lists the draws in the order they are defined (deterministic, then each turbulent
-    group calm and per seed, then the median-seed figure runs), whatever order two workers
+    group per seed, calm and turbulent, then the median-seed figure runs), whatever order two workers
     finished them in: a rerun writes the same file."""
     from airshipsim.reproduce.main import draw_jobs
 

@@ -3,7 +3,8 @@
 A case is a bundled scenario, a controller and overrides; ``quick`` shortens the runs (for CI)
 without dropping any of them.  A *draw* is what is flown together: the deterministic cases (no
 turbulence) once, and each turbulent group (every controller of one scenario) once per seed, the
-same seed for every controller so that their comparison is paired, and once calm (no turbulence).
+same seed for every controller so that their comparison is paired, and calm (no turbulence) with
+each seed's sensor noise.
 """
 
 from dataclasses import dataclass, field
@@ -71,13 +72,15 @@ DETERMINISTIC = "ideal"  # the draw of every case without turbulence
 @dataclass(frozen=True)
 class Draw:
     group: str  # DETERMINISTIC or the group of a turbulent scenario
-    seed: int | None = None  # the turbulence and noise seed (None: deterministic or calm)
+    seed: int | None = None  # the turbulence and noise seed (None: deterministic)
     calm: bool = False  # turbulence off
     figure: bool = False  # also the extra controller, and keep the run files
 
     @property
     def label(self) -> str:
-        return "calm" if self.calm else ("deterministic" if self.seed is None else f"seed {self.seed}")
+        if self.seed is None:
+            return "deterministic"
+        return f"calm, seed {self.seed}" if self.calm else f"seed {self.seed}"
 
 
 @cache

@@ -1,7 +1,7 @@
 """``airshipsim reproduce``: every figure, metric and claim of section IV from one command.
 
-Every turbulent case flies over ``seeds`` seeds (the same seed for every controller) and once
-calm; the deterministic cases fly once.  The figures draw the median seed of each turbulent group
+Every turbulent case flies over ``seeds`` seeds (the same seed for every controller), and calm
+with the same seeds (their sensor noise); the deterministic cases fly once.  The figures draw the median seed of each turbulent group
 (the seed whose mean RMS distance to the reference over the controllers is the median).
 """
 
@@ -61,8 +61,9 @@ def claim_rows(results: dict, seeds: list[int]) -> list[dict]:
         if claim.group == DETERMINISTIC:
             rows.append(claim_row(claim, [results[Draw(DETERMINISTIC)]["claims"][claim.id][1]], None))
         else:
-            draws = [results[Draw(claim.group, s)]["claims"][claim.id][1] for s in seeds]
-            rows.append(claim_row(claim, draws, results[Draw(claim.group, calm=True)]["claims"][claim.id][1]))
+            draws, calm = ([results[Draw(claim.group, s, calm)]["claims"][claim.id][1] for s in seeds]
+                           for calm in (False, True))
+            rows.append(claim_row(claim, draws, calm))
     return rows
 
 
@@ -102,9 +103,10 @@ def seed_bands(results: dict, groups: list[str], seeds: list[int]) -> dict:
 
 
 def draw_jobs(cases: list, seeds: list[int], runs_dir: str | None, overrides: dict | None = None) -> list:
-    """The deterministic draw (its runs kept in ``runs_dir``), and each turbulent group calm and per seed."""
+    """The deterministic draw (its runs kept in ``runs_dir``), and each turbulent group per seed, calm
+    and turbulent."""
     groups = turbulent_groups(cases)
-    draws = [Draw(DETERMINISTIC)] + [d for g in groups for d in [Draw(g, calm=True)] + [Draw(g, s) for s in seeds]]
+    draws = [Draw(DETERMINISTIC)] + [Draw(g, s, calm) for g in groups for calm in (True, False) for s in seeds]
     return [(d, draw_cases(cases, d, overrides), runs_dir if d.group == DETERMINISTIC else None) for d in draws]
 
 
@@ -183,7 +185,8 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
     figures_s = time.perf_counter() - start
     counts = {v: sum(r["verdict"] == v for r in claims) for v in ("holds", "indeterminate", "contradicted")}
     summary = (f"{sum(len(c) for _, c, _ in jobs + figure_jobs)} flights{' (quick: shortened runs)' if quick else ''}: "
-               f"{len(seed_list)} seeds for each turbulent group, the deterministic cases once; figures of "
+               f"{len(seed_list)} seeds for each turbulent group, turbulent and calm (their sensor noise), the "
+               f"deterministic cases once; figures of "
                f"turbulent cases draw the median seed ({', '.join(f'{g}: {s}' for g, s in medians.items())}). "
                f"Compilation or cache load {compile_s:.1f} s, flights {flights_s:.1f} s, statistics "
                f"{statistics_s:.1f} s, figures {figures_s:.1f} s.")

@@ -38,7 +38,7 @@ def table_html(rows: list[dict], columns: list[str]) -> str:
 
 
 CLAIM_COLUMNS = ["id", "section", "claim", "metric", "seeds", "share_holds", "effect", "ci_low", "ci_high", "verdict",
-                 "verdict_calm", "note"]
+                 "share_holds_calm", "verdict_calm", "note"]
 
 
 def _sensitivity_table(rows: list[dict]) -> list[dict]:

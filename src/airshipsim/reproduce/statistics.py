@@ -10,7 +10,8 @@ BS"), computed per seed from runs that share the seed's turbulence and noise.  O
 - **indeterminate** otherwise: an interval that contains 0, which includes exact ties, such as two
   controllers both held at a saturation limit.
 
-With one draw (the deterministic ideal cases, and the calm runs) the interval is the value itself.
+With one draw (the deterministic ideal cases) the interval is the value itself.  The calm verdict
+is the same rule over the same seeds flown without turbulence (their sensor noise still drawn).
 The part that decides (the reported ``effect``, ``ci_low``, ``ci_high``) is the one with the
 smallest t statistic (the smallest margin with one draw): the weakest link of the claim.
 """
@@ -74,9 +75,9 @@ def share_holding(margins_by_part: dict) -> float:
     return float(np.mean(np.all(table > 0, axis=0)))
 
 
-def claim_row(claim, margins_by_seed: list[dict], calm_margins: dict | None) -> dict:
+def claim_row(claim, margins_by_seed: list[dict], calm_by_seed: list[dict] | None) -> dict:
     """One row of ``claims.csv`` from a claim's margins over the seeds (one dict per draw) and
-    without turbulence (None for a deterministic claim)."""
+    over the same seeds without turbulence (None for a deterministic claim)."""
     names = list(margins_by_seed[0])
     by_part = {name: [draw[name] for draw in margins_by_seed] for name in names}
     parts = [summarise_part(name, values) for name, values in by_part.items()]
@@ -84,13 +85,15 @@ def claim_row(claim, margins_by_seed: list[dict], calm_margins: dict | None) -> 
     verdict = verdict_of(parts)
     seeds = len(margins_by_seed)
     share = share_holding(by_part)
-    if calm_margins is None:
-        verdict_calm = verdict
+    if calm_by_seed is None:
+        verdict_calm, share_calm = verdict, share
         note = f"deterministic; weakest part '{decided.name}' = {decided.mean:.3g}"
     else:
-        verdict_calm = verdict_of([summarise_part(name, [calm_margins[name]]) for name in names])
-        note = (f"holds in {share:.0%} of {seeds} seeds, {verdict_calm} without turbulence; weakest part "
-                f"'{decided.name}'")
+        calm = {name: [draw[name] for draw in calm_by_seed] for name in names}
+        verdict_calm = verdict_of([summarise_part(name, values) for name, values in calm.items()])
+        share_calm = share_holding(calm)
+        note = (f"holds in {share:.0%} of {seeds} seeds, {verdict_calm} without turbulence (holds in "
+                f"{share_calm:.0%}); weakest part '{decided.name}'")
     return {"id": claim.id, "section": claim.section, "claim": claim.claim, "metric": claim.metric, "seeds": seeds,
             "share_holds": share, "effect": decided.mean, "ci_low": decided.low, "ci_high": decided.high,
-            "verdict": verdict, "verdict_calm": verdict_calm, "note": note}
+            "verdict": verdict, "share_holds_calm": share_calm, "verdict_calm": verdict_calm, "note": note}
