@@ -1,8 +1,9 @@
 """``airshipsim reproduce``: every figure, metric and claim of section IV from one command.
 
 Every turbulent case flies over ``seeds`` seeds (the same seed for every controller), and calm
-with the same seeds (their sensor noise); the deterministic cases fly once.  The figures draw the median seed of each turbulent group
-(the seed whose mean RMS distance to the reference over the controllers is the median).
+with the same seeds (their sensor noise); the deterministic cases fly once.  The figures draw the
+median seed of each turbulent group (the seed whose mean RMS distance to the reference over the
+controllers is the median).
 """
 
 import time
