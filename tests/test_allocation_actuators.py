@@ -7,7 +7,8 @@ import pytest
 from scipy.optimize import lsq_linear
 
 from airshipsim.model.airship import load_airship
-from airshipsim.model.allocation import (GROUPINGS, allocate_wrench, bounded_least_squares, grouping_matrix,
+from airshipsim.model.allocation import (GROUPINGS, allocate_wrench, allocation_normal_equations,
+                                         bounded_least_squares, bounded_normal_least_squares, grouping_matrix,
                                          make_allocation_work)
 from airshipsim.model.propulsion import actuator_wrench, effectiveness_matrix
 from airshipsim.sim.open_loop import fly, initial_state
@@ -24,6 +25,26 @@ def test_active_set_matches_scipy_bounded_least_squares(rng):
         bounded_least_squares(A, b, lower, upper, x, make_allocation_work())
         ref = lsq_linear(A, b, bounds=(lower, upper), method="bvls", tol=1e-14).x
         np.testing.assert_allclose(x, ref, atol=1e-9)
+
+
+def test_the_allocations_normal_equations_are_the_stacked_problems_bit_for_bit(rng):
+    """The allocation forms ``A'A + gamma diag(1/upper^2)`` and ``A'rhs`` from the six wrench rows
+    alone, each symmetric pair once: the very sums of the stacked least-squares matrix (wrench
+    rows over the penalty's diagonal rows), which the general solver forms, and the same solution."""
+    for n in (2, 6, 10):
+        A, rhs = rng.standard_normal((6, n)), rng.standard_normal(6) * 10
+        A[:, 0] = 0.0  # a tail surface without airspeed: its column is zero
+        gamma, upper = 1e-6, rng.uniform(0.2, 30.0, n)
+        stacked = np.vstack([A, np.diag(np.sqrt(gamma) / upper)])
+        general, own = make_allocation_work(), make_allocation_work()
+        x = np.zeros(n)
+        bounded_least_squares(stacked, np.concatenate([rhs, np.zeros(n)]), -upper, upper, x, general)
+        H, c = allocation_normal_equations(A, rhs, gamma, upper, own)
+        np.testing.assert_array_equal(H[:n, :n], general.H[:n, :n])
+        np.testing.assert_array_equal(c[:n], general.c[:n])
+        y = np.zeros(n)
+        bounded_normal_least_squares(H, c, n, -upper, upper, y, own)
+        np.testing.assert_array_equal(y, x)
 
 
 def _allocate(P, f, grouping="independent", x=CRUISE):

@@ -5,7 +5,8 @@ virtual inputs ``nu``; a weighted least-squares problem with bounds (Haerkegaard
 
     min ||W_v (B G nu_g - f)||^2 + gamma ||nu_g / nu_max||^2   s.t.  nu_min <= nu_g <= nu_max
 
-is solved by a compiled active-set method (:func:`bounded_least_squares`), tested against
+is solved by a compiled active-set method (:func:`bounded_least_squares`, from the normal
+equations :func:`allocation_normal_equations` forms), tested against
 ``scipy.optimize.lsq_linear``.  ``G`` expands the grouped inputs of the thrust grouping (the
 thrusters commanded alike) to the four thrusters:
 
@@ -66,9 +67,9 @@ def grouped_bounds(P, G):
 class AllocationWork(NamedTuple):
     """Scratch of the allocation, sized for up to ``N_MAX`` grouped inputs."""
 
-    Bg: np.ndarray  # (6, N_MAX)
-    A: np.ndarray  # (6 + N_MAX, N_MAX)
-    rhs: np.ndarray  # (6 + N_MAX,)
+    Bg: np.ndarray  # (6, N_MAX) B G
+    A: np.ndarray  # (6, N_MAX) W_v B G, the wrench rows of the least-squares matrix
+    rhs: np.ndarray  # (6,) W_v f
     nu_g: np.ndarray  # (N_MAX,)
     nu: np.ndarray  # (10,)
     H: np.ndarray  # (N_MAX, N_MAX)
@@ -86,7 +87,7 @@ N_MAX = 10
 
 def make_allocation_work(n_max: int = N_MAX) -> AllocationWork:
     z = np.zeros
-    return AllocationWork(z((6, n_max)), z((6 + n_max, n_max)), z(6 + n_max), z(n_max), z(10), z((n_max, n_max)),
+    return AllocationWork(z((6, n_max)), z((6, n_max)), z(6), z(n_max), z(10), z((n_max, n_max)),
                           z(n_max), np.zeros(n_max, dtype=np.int64), np.zeros(n_max, dtype=np.int64),
                           z((n_max, n_max)), z(n_max), z((n_max, n_max)), z(n_max))
 
@@ -120,7 +121,7 @@ def bounded_least_squares(A, b, lower, upper, x, AW, max_iter=100):
     iterations used (``max_iter`` if it did not converge).
     """
     m, n = A.shape
-    H, c, state, free, Hf, gf, L, y = AW.H, AW.c, AW.state, AW.free, AW.Hf, AW.gf, AW.L, AW.y
+    H, c = AW.H, AW.c
     for i in range(n):  # normal equations H = A'A, c = A'b
         acc = 0.0
         for r in range(m):
@@ -131,6 +132,15 @@ def bounded_least_squares(A, b, lower, upper, x, AW, max_iter=100):
             for r in range(m):
                 acc += A[r, i] * A[r, j]
             H[i, j] = acc
+    return bounded_normal_least_squares(H, c, n, lower, upper, x, AW, max_iter)
+
+
+@kernel
+def bounded_normal_least_squares(H, c, n, lower, upper, x, AW, max_iter=100):
+    """:func:`bounded_least_squares` from its normal equations ``H = A'A`` and ``c = A'b``
+    (``H[:n, :n]``, ``c[:n]``); ``AW`` holds the active set's work."""
+    state, free, Hf, gf, L, y = AW.state, AW.free, AW.Hf, AW.gf, AW.L, AW.y
+    for i in range(n):
         state[i] = 0
     for it in range(max_iter):
         nf = 0
@@ -194,7 +204,7 @@ def allocate(P, x, rho, f_desired, G, weights, gamma, lower, upper, B, u_out, er
     """
     effectiveness_matrix(P, x, rho, B)
     ng = G.shape[1]
-    Bg, A, rhs, nu_g, nu = AW.Bg[:, :ng], AW.A[: 6 + ng, :ng], AW.rhs[: 6 + ng], AW.nu_g[:ng], AW.nu
+    Bg, A, rhs, nu_g, nu = AW.Bg[:, :ng], AW.A[:, :ng], AW.rhs, AW.nu_g[:ng], AW.nu
     for i in range(6):
         for j in range(ng):
             acc = 0.0
@@ -203,13 +213,10 @@ def allocate(P, x, rho, f_desired, G, weights, gamma, lower, upper, B, u_out, er
             Bg[i, j] = acc
             A[i, j] = weights[i] * acc
         rhs[i] = weights[i] * f_desired[i]
-    root_gamma = math.sqrt(gamma)
     for j in range(ng):
-        rhs[6 + j] = 0.0
-        for jj in range(ng):
-            A[6 + j, jj] = root_gamma / upper[j] if j == jj else 0.0
         nu_g[j] = min(max(0.0, lower[j]), upper[j])
-    bounded_least_squares(A, rhs, lower, upper, nu_g, AW)
+    H, c = allocation_normal_equations(A, rhs, gamma, upper, AW)
+    bounded_normal_least_squares(H, c, ng, lower, upper, nu_g, AW)
     for k in range(10):
         acc = 0.0
         for j in range(ng):
@@ -221,6 +228,33 @@ def allocate(P, x, rho, f_desired, G, weights, gamma, lower, upper, B, u_out, er
         for k in range(10):
             acc += B[i, k] * nu[k]
         error_out[i] = f_desired[i] - acc
+
+
+@kernel
+def allocation_normal_equations(A, rhs, gamma, upper, AW):
+    """``AW.H = A'A + gamma diag(1/upper^2)`` and ``AW.c = A'rhs``: the normal equations of the
+    least squares whose rows are the weighted wrench rows ``A`` (6, n_g) and the input penalty
+    ``sqrt(gamma) / upper`` on the diagonal, formed without the penalty's zeros and each
+    symmetric pair once (the same sums as over the whole stacked matrix, bit for bit: its zeros
+    add nothing, and ``a b = b a``; 390 products instead of 1760 for four thruster pairs)."""
+    n = A.shape[1]
+    H, c = AW.H, AW.c
+    root_gamma = math.sqrt(gamma)
+    for i in range(n):
+        acc = 0.0
+        for r in range(6):
+            acc += A[r, i] * rhs[r]
+        c[i] = acc
+        for j in range(i, n):
+            acc = 0.0
+            for r in range(6):
+                acc += A[r, i] * A[r, j]
+            if j == i:
+                penalty = root_gamma / upper[i]
+                acc += penalty * penalty
+            H[i, j] = acc
+            H[j, i] = acc
+    return H, c
 
 
 def allocate_wrench(P, x, rho, f_desired, grouping="independent", gamma=ALLOCATION_GAMMA, weights=None):
