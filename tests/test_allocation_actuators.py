@@ -7,8 +7,9 @@ import pytest
 from scipy.optimize import lsq_linear
 
 from airshipsim.model.airship import load_airship
-from airshipsim.model.allocation import (GROUPINGS, allocate_wrench, allocation_normal_equations,
-                                         bounded_least_squares, bounded_normal_least_squares, grouping_matrix,
+from airshipsim.model.allocation import (ALLOCATION_GAMMA, GROUPINGS, allocate, allocate_wrench,
+                                         allocation_normal_equations, bounded_least_squares,
+                                         bounded_normal_least_squares, grouped_bounds, grouping_matrix,
                                          make_allocation_work)
 from airshipsim.model.propulsion import actuator_wrench, effectiveness_matrix
 from airshipsim.sim.open_loop import fly, initial_state
@@ -45,6 +46,27 @@ def test_the_allocations_normal_equations_are_the_stacked_problems_bit_for_bit(r
         y = np.zeros(n)
         bounded_normal_least_squares(H, c, n, -upper, upper, y, own)
         np.testing.assert_array_equal(y, x)
+
+
+@pytest.mark.parametrize("grouping", ["independent", "collective"])
+def test_a_warm_started_allocation_is_the_cold_one_bit_for_bit(P, rng, grouping):
+    """Each step's allocation starts from the last one's solution and active set: along a random
+    walk of the asked wrench into and out of saturation, every allocation equals the one started
+    afresh (all inputs free at 0), bit for bit."""
+    G = grouping_matrix(grouping)
+    lower, upper = grouped_bounds(P, G)
+    warm, f, saturated = make_allocation_work(), np.array([10.0, 0.0, -5.0, 0.0, 2.0, 0.0]), 0
+    for _ in range(400):
+        f = f + rng.standard_normal(6) * np.array([8.0, 4.0, 8.0, 2.0, 8.0, 4.0])
+        results = []
+        for AW in (warm, make_allocation_work()):
+            u, error = np.zeros(10), np.zeros(6)
+            allocate(P, CRUISE, 1.2, f, G, np.ones(6), ALLOCATION_GAMMA, lower, upper, np.zeros((6, 10)), u, error, AW)
+            results.append((u, error))
+        np.testing.assert_array_equal(results[0][0], results[1][0])
+        np.testing.assert_array_equal(results[0][1], results[1][1])
+        saturated += np.any(warm.state[: G.shape[1]] != 0)
+    assert 50 < saturated < 350  # the walk spends time both saturated and free
 
 
 def _allocate(P, f, grouping="independent", x=CRUISE):

@@ -70,7 +70,7 @@ class AllocationWork(NamedTuple):
     Bg: np.ndarray  # (6, N_MAX) B G
     A: np.ndarray  # (6, N_MAX) W_v B G, the wrench rows of the least-squares matrix
     rhs: np.ndarray  # (6,) W_v f
-    nu_g: np.ndarray  # (N_MAX,)
+    nu_g: np.ndarray  # (N_MAX,) the last solution, where the next one starts (NaN: none yet)
     nu: np.ndarray  # (10,)
     H: np.ndarray  # (N_MAX, N_MAX)
     c: np.ndarray  # (N_MAX,)
@@ -87,7 +87,7 @@ N_MAX = 10
 
 def make_allocation_work(n_max: int = N_MAX) -> AllocationWork:
     z = np.zeros
-    return AllocationWork(z((6, n_max)), z((6, n_max)), z(6), z(n_max), z(10), z((n_max, n_max)),
+    return AllocationWork(z((6, n_max)), z((6, n_max)), z(6), np.full(n_max, np.nan), z(10), z((n_max, n_max)),
                           z(n_max), np.zeros(n_max, dtype=np.int64), np.zeros(n_max, dtype=np.int64),
                           z((n_max, n_max)), z(n_max), z((n_max, n_max)), z(n_max))
 
@@ -122,7 +122,8 @@ def bounded_least_squares(A, b, lower, upper, x, AW, max_iter=100):
     """
     m, n = A.shape
     H, c = AW.H, AW.c
-    for i in range(n):  # normal equations H = A'A, c = A'b
+    for i in range(n):  # normal equations H = A'A, c = A'b; every variable free at the start
+        AW.state[i] = 0
         acc = 0.0
         for r in range(m):
             acc += A[r, i] * b[r]
@@ -138,10 +139,11 @@ def bounded_least_squares(A, b, lower, upper, x, AW, max_iter=100):
 @kernel
 def bounded_normal_least_squares(H, c, n, lower, upper, x, AW, max_iter=100):
     """:func:`bounded_least_squares` from its normal equations ``H = A'A`` and ``c = A'b``
-    (``H[:n, :n]``, ``c[:n]``); ``AW`` holds the active set's work."""
+    (``H[:n, :n]``, ``c[:n]``), started from ``x`` and the active set ``AW.state`` (0 free, -1 at
+    lower, +1 at upper; ``x`` at those bounds): a solution started anywhere ends on the same
+    bits where it ends on the same active set, since its free variables are then the last solve
+    itself (a full step sets them to it rather than adding the step)."""
     state, free, Hf, gf, L, y = AW.state, AW.free, AW.Hf, AW.gf, AW.L, AW.y
-    for i in range(n):
-        state[i] = 0
     for it in range(max_iter):
         nf = 0
         for i in range(n):
@@ -173,7 +175,7 @@ def bounded_normal_least_squares(H, c, n, lower, upper, x, AW, max_iter=100):
                 step, blocking = t, i
         for a in range(nf):
             i = free[a]
-            x[i] += step * (y[a] - x[i])
+            x[i] = y[a] if step == 1.0 else x[i] + step * (y[a] - x[i])
         if blocking >= 0:
             state[blocking] = -1 if x[blocking] - lower[blocking] < upper[blocking] - x[blocking] else 1
             x[blocking] = lower[blocking] if state[blocking] < 0 else upper[blocking]
@@ -213,8 +215,7 @@ def allocate(P, x, rho, f_desired, G, weights, gamma, lower, upper, B, u_out, er
             Bg[i, j] = acc
             A[i, j] = weights[i] * acc
         rhs[i] = weights[i] * f_desired[i]
-    for j in range(ng):
-        nu_g[j] = min(max(0.0, lower[j]), upper[j])
+    warm_start(nu_g, lower, upper, AW.state[:ng])
     H, c = allocation_normal_equations(A, rhs, gamma, upper, AW)
     bounded_normal_least_squares(H, c, ng, lower, upper, nu_g, AW)
     for k in range(10):
@@ -228,6 +229,20 @@ def allocate(P, x, rho, f_desired, G, weights, gamma, lower, upper, B, u_out, er
         for k in range(10):
             acc += B[i, k] * nu[k]
         error_out[i] = f_desired[i] - acc
+
+
+@kernel
+def warm_start(x, lower, upper, state):
+    """Start the active set from the last solution ``x`` and its ``state`` (the wrench asked
+    changes little from one step to the next: one or two iterations instead of up to one per
+    bound), or, if that is not finite (none yet: NaN), from every input free at
+    ``clip(0)``."""
+    for j in range(x.shape[0]):
+        if not math.isfinite(x[j]):
+            for jj in range(x.shape[0]):
+                x[jj] = min(max(0.0, lower[jj]), upper[jj])
+                state[jj] = 0
+            return
 
 
 @kernel
