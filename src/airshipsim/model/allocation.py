@@ -235,8 +235,8 @@ def allocate(P, x, rho, f_desired, G, weights, gamma, lower, upper, B, u_out, er
 def warm_start(x, lower, upper, state):
     """Start the active set from the last solution ``x`` and its ``state`` (the wrench asked
     changes little from one step to the next: one or two iterations instead of up to one per
-    bound), or, if that is not finite (none yet: NaN), from every input free at
-    ``clip(0)``."""
+    bound; the bounds are a run's, so that start is feasible), or, if that is not finite (none
+    yet: NaN), from every input free at ``clip(0)``."""
     for j in range(x.shape[0]):
         if not math.isfinite(x[j]):
             for jj in range(x.shape[0]):
