@@ -114,6 +114,5 @@ def test_D_Omega7_C_x_equals_the_matrix_product_and_T_dot_x(rng):
 
 def test_K_is_minus_Minv_Omega6_M(airship, rng):
     x = rng.standard_normal(6)
-    out = np.empty(6)
-    omega6_M_x(airship.M, x, out)
+    out = np.array(omega6_M_x(airship.M, x))
     np.testing.assert_allclose(airship.M @ K_matrix(airship.M, x[3:6]) @ x, -out, atol=1e-11)

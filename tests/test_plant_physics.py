@@ -88,8 +88,7 @@ def test_pendulum_moment_restores_and_buoyancy_has_no_moment(airship, P):
     for theta in (0.1, -0.1):
         q = np.array([math.cos(theta / 2), 0.0, math.sin(theta / 2), 0.0])
         earth_to_body(q, S)
-        out = np.empty(6)
-        gravity_wrench(P.mass, P.volume, P.cg, airship.rho_ref, S, np.array([0.0, 0.0, 9.80665]), out)
+        out = gravity_wrench(P.mass, P.volume, P.cg, airship.rho_ref, S, (0.0, 0.0, 9.80665))
         assert np.sign(out[4]) == -np.sign(theta)
         assert out[4] == pytest.approx(-P.mass * 9.80665 * P.cg[2] * math.sin(theta), rel=1e-12)
         assert out[2] == pytest.approx(airship.weighting_mass * 9.80665 * math.cos(theta), rel=1e-9)
@@ -97,8 +96,7 @@ def test_pendulum_moment_restores_and_buoyancy_has_no_moment(airship, P):
 
 def _pitch_moment(P, alpha, V=5.0, q=0.0):
     x = np.array([V * math.cos(alpha), 0.0, V * math.sin(alpha), 0.0, q, 0.0])
-    out = np.empty(6)
-    aerodynamic_wrench(P, x, 1.2, out)
+    out = aerodynamic_wrench(P, x, 1.2)
     return out
 
 
@@ -114,8 +112,7 @@ def test_munk_moment_destabilises_and_fins_stabilise(P):
     x = np.array([5.0, 5.0 * math.sin(0.1), 0.0, 0.0, 0.0, 0.0])  # positive sideslip
     yaw = {}
     for name, params in (("hull", hull_only), ("fins", fins_only)):
-        out = np.empty(6)
-        aerodynamic_wrench(params, x, 1.2, out)
+        out = aerodynamic_wrench(params, x, 1.2)
         yaw[name] = out[5]
     assert yaw["hull"] < 0 < yaw["fins"]  # Munk turns the nose away from the wind, fins into it
     crossflow_only = P._replace(fin_lift=0.0, fin_crossflow=0.0, potential_area=0.0, potential_volume=0.0)
@@ -144,8 +141,7 @@ def test_hull_potential_flow_is_munk_for_the_whole_hull_and_lifts_ahead_of_separ
     P = airship.params
     for sign in (1.0, -1.0):  # reversed flow: the force keeps its sense, the moment stays destabilising
         x = np.array([sign * 5.0 * math.cos(0.03), 0.0, 5.0 * math.sin(0.03), 0.0, 0.0, 0.0])
-        out = np.empty(6)
-        aerodynamic_wrench(P._replace(fin_lift=0.0, fin_crossflow=0.0), x, 1.2, out)
+        out = aerodynamic_wrench(P._replace(fin_lift=0.0, fin_crossflow=0.0), x, 1.2)
         assert out[2] < 0 and sign * out[4] > 0
         lift_slope = -out[2] / (0.5 * 1.2 * 25.0 * airship.volume ** (2 / 3)) / 0.03
         assert 0.2 < lift_slope < 0.5  # per rad, on V^(2/3); ZLT-NT's hull: about 0.31 at 2 deg
@@ -168,8 +164,7 @@ def test_fin_and_hull_damping_oppose_the_rates(P):
         for rate in (0.2, -0.2):
             x = np.array([5.0, 0, 0, 0, 0, 0])
             x[axis] = rate
-            out = np.empty(6)
-            aerodynamic_wrench(P, x, 1.2, out)
+            out = aerodynamic_wrench(P, x, 1.2)
             assert out[axis] * rate < 0
 
 

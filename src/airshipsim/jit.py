@@ -81,7 +81,7 @@ def block(function):
     value, copying every array's descriptor: the blocks called as functions cost +1 us a step, and
     the plant's aerodynamics, density and RK4 step, the law and the sensors as kernels 0.3 us of
     1.06.  LLVM inlines most small kernels by itself; it left the 6x6 products of the plant and
-    the law (``matvec6``, ``omega6_M_x``: five call sites each in a step) and the divergence check
+    the law (``omega6_M_x`` and the products by ``M`` and ``M^-1``: five call sites each in a step) and the divergence check
     as calls, which as blocks cost 6 to 7 % less a step (1.50 to 1.52 against 1.61 to 1.64 us, the
     same results bit for bit).  Their row product ``mat6_vec`` stays a kernel: LLVM inlines it,
     and as a block it only lengthened the first compile (72 against 67 s for the closed loop, the

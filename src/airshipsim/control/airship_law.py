@@ -21,7 +21,7 @@ from airshipsim.jit import block
 from airshipsim.model.aerodynamics import aerodynamic_wrench
 from airshipsim.model.frames import earth_to_body, quaternion_rate
 from airshipsim.model.kinodynamics import (D_Omega7_C_x, T_pinv_times, coupling_correction, gravity_wrench,
-                                           matvec6, omega6_M_x, position_rate)
+                                           mat6_vec, omega6_M_x, position_rate)
 
 class LawWork(NamedTuple):
     """Scratch arrays of the law, allocated once per simulation."""
@@ -30,13 +30,11 @@ class LawWork(NamedTuple):
     a: np.ndarray  # (7,)
     d: np.ndarray  # (7,) D Omega7 C x
     six: np.ndarray  # (6,)
-    term: np.ndarray  # (6,)
-    g: np.ndarray  # (3,)
     anchor: np.ndarray  # (2,) altitude (m) and pressure (Pa) of the law's densities (atmosphere.isa_density_anchored)
 
 
 def make_law_work() -> LawWork:
-    return LawWork(np.zeros((3, 3)), np.zeros(7), np.zeros(7), np.zeros(6), np.zeros(6), np.zeros(3), np.full(2, np.nan))
+    return LawWork(np.zeros((3, 3)), np.zeros(7), np.zeros(7), np.zeros(6), np.full(2, np.nan))
 
 
 @block
@@ -72,20 +70,10 @@ def airship_law(P, G, x, eta, wind, eta_d, eta_d_dot, eta_d_ddot, rho, f, z1, z1
         a[i] -= d[i]
     xdot = LW.six
     T_pinv_times(eta[3:7], S, a, xdot)
-    matvec6(P.M, xdot, f)  # f = M x_dot_cmd + Omega6 M x - E_g S g - F_a1 - F_c
-    term = LW.term
-    omega6_M_x(P.M, x, term)
+    x0, x1, x2, x3, x4, x5 = xdot[0], xdot[1], xdot[2], xdot[3], xdot[4], xdot[5]
+    c = omega6_M_x(P.M, x)  # f = M x_dot_cmd + Omega6 M x - E_g S g - F_a1 - F_c
+    g = gravity_wrench(P.mass, P.volume, P.cg, rho, S, (0.0, 0.0, P.gravity))
+    w = aerodynamic_wrench(P, x, rho)
+    k = coupling_correction(P.mass, P.cg, P.coupling, x)
     for i in range(6):
-        f[i] += term[i]
-    LW.g[0] = 0.0
-    LW.g[1] = 0.0
-    LW.g[2] = P.gravity
-    gravity_wrench(P.mass, P.volume, P.cg, rho, S, LW.g, term)
-    for i in range(6):
-        f[i] -= term[i]
-    aerodynamic_wrench(P, x, rho, term)
-    for i in range(6):
-        f[i] -= term[i]
-    coupling_correction(P.mass, P.cg, P.coupling, x, term)
-    for i in range(6):
-        f[i] -= term[i]
+        f[i] = (((mat6_vec(P.M, x0, x1, x2, x3, x4, x5, i) + c[i]) - g[i]) - w[i]) - k[i]

@@ -67,8 +67,8 @@ def _fin_velocity(x, r):
 
 
 @block
-def aerodynamic_wrench(P, x, rho, out):
-    """``F_a1(v_a, omega)`` (N, N m) at air density ``rho`` (kg/m^3), written into ``out`` (6,)."""
+def aerodynamic_wrench(P, x, rho):
+    """``F_a1(v_a, omega)`` (N, N m; a 6-tuple) at air density ``rho`` (kg/m^3)."""
     u, v, w, q, r = x[0], x[1], x[2], x[4], x[5]  # roll damping comes from the fins alone
     half_rho = 0.5 * rho
     cross_speed = math.sqrt(v * v + w * w)
@@ -76,19 +76,26 @@ def aerodynamic_wrench(P, x, rho, out):
     Z = -half_rho * P.crossflow_area * w * cross_speed
     potential = rho * P.potential_area * abs(u)
     munk = rho * P.potential_volume * u
-    out[0] = -half_rho * P.drag_area * u * abs(u)
-    out[1] = Y - potential * v
-    out[2] = Z - potential * w
-    out[3] = 0.0
-    out[4] = munk * w - P.crossflow_arm * Z - half_rho * P.crossflow_moment * q * abs(q)
-    out[5] = -munk * v + P.crossflow_arm * Y - half_rho * P.crossflow_moment * r * abs(r)
-    for i in range(4):
+    X_a = -half_rho * P.drag_area * u * abs(u)
+    Y_a = Y - potential * v
+    Z_a = Z - potential * w
+    L_a = 0.0
+    M_a = munk * w - P.crossflow_arm * Z - half_rho * P.crossflow_moment * q * abs(q)
+    N_a = -munk * v + P.crossflow_arm * Y - half_rho * P.crossflow_moment * r * abs(r)
+    for i in range(4):  # each fin's force at its centre of pressure rf, and its moment rf x F
         rf = P.fin_position[i]
         n = P.fin_normal[i]
         uf, vf, wf = _fin_velocity(x, rf)
         vn = n[0] * uf + n[1] * vf + n[2] * wf
         force = -half_rho * (P.fin_lift * abs(uf) * vn + P.fin_crossflow * vn * abs(vn))
-        _add_moment(rf, force * n[0], force * n[1], force * n[2], out)
+        F0, F1, F2 = force * n[0], force * n[1], force * n[2]
+        X_a += F0
+        Y_a += F1
+        Z_a += F2
+        L_a += rf[1] * F2 - rf[2] * F1
+        M_a += rf[2] * F0 - rf[0] * F2
+        N_a += rf[0] * F1 - rf[1] * F0
+    return X_a, Y_a, Z_a, L_a, M_a, N_a
 
 
 @block

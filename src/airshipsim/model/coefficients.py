@@ -35,13 +35,13 @@ def static_coefficients(airship, airspeed: float = 5.0, alphas_deg=DEFAULT_ANGLE
     rho, V = airship.rho_ref, airship.volume
     qbar = 0.5 * rho * airspeed**2
     force_ref, moment_ref = qbar * V ** (2 / 3), qbar * V
-    rows, out = [], np.empty(6)
+    rows = []
     for part, P in part_parameters(airship.params).items():
         for alpha_deg in alphas_deg:
             for beta_deg in betas_deg:
                 a, b = math.radians(alpha_deg), math.radians(beta_deg)
                 x = airspeed * np.array([math.cos(a) * math.cos(b), math.sin(b), math.sin(a) * math.cos(b), 0, 0, 0])
-                aerodynamic_wrench(P, x, rho, out)
+                out = np.array(aerodynamic_wrench(P, x, rho))
                 coefficients = np.concatenate([out[0:3] / force_ref, out[3:6] / moment_ref])
                 rows.append(dict(zip(COLUMNS, (part, float(alpha_deg), float(beta_deg), *map(float, coefficients)))))
     return rows

@@ -31,7 +31,7 @@ from airshipsim.jit import block, kernel
 from airshipsim.model.aerodynamics import aerodynamic_wrench
 from airshipsim.model.atmosphere import isa_density
 from airshipsim.model.frames import earth_to_body, quaternion_rate
-from airshipsim.model.kinodynamics import coupling_correction, gravity_wrench, matvec6, omega6_M_x, position_rate
+from airshipsim.model.kinodynamics import coupling_correction, gravity_wrench, mat6_vec, omega6_M_x, position_rate
 
 STATE_NAMES = ("u_a", "v_a", "w_a", "p", "q", "r", "N", "E", "D", "q0", "q1", "q2", "q3")
 N_STATE = 13
@@ -41,9 +41,6 @@ class Workspace(NamedTuple):
     """Scratch arrays of the compiled step, allocated once per simulation."""
 
     S: np.ndarray  # (3, 3) earth-to-body rotation
-    wrench: np.ndarray  # (6,) sum of the right-hand side terms
-    term: np.ndarray  # (6,) one term
-    g_eff: np.ndarray  # (3,) apparent gravity g - w_dot, NED
     wind: np.ndarray  # (3,) wind at the stage time, NED
     wind_rate: np.ndarray  # (3,) rate of the wind met along the path over the step, NED
     air_mass_rate: np.ndarray  # (3,) acceleration a_w of the air mass as a whole, NED (part of wind_rate)
@@ -59,7 +56,7 @@ class Workspace(NamedTuple):
 
 
 def make_workspace() -> Workspace:
-    return Workspace(np.zeros((3, 3)), np.zeros(6), np.zeros(6), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3),
+    return Workspace(np.zeros((3, 3)), np.zeros(3), np.zeros(3), np.zeros(3),
                      np.zeros(N_STATE), np.zeros(N_STATE), np.zeros(N_STATE), np.zeros(N_STATE),
                      np.zeros(N_STATE), np.zeros((6, 10)), np.zeros(10), np.zeros(6), np.full(2, np.nan))
 
@@ -80,45 +77,45 @@ def plant_derivative(P, X, f, wind_ned, wind_rate_ned, air_mass_rate_ned, Xdot, 
 
 @block
 def derivative_at_density(P, X, rho, f, wind_ned, wind_rate_ned, air_mass_rate_ned, Xdot, W):
-    """:func:`plant_derivative` at the air density ``rho = air_density(P, X)`` (kg/m^3) already known."""
+    """:func:`plant_derivative` at the air density ``rho = air_density(P, X)`` (kg/m^3) already known.
+
+    The right-hand side's terms are summed as numbers, in the order written above, and only
+    ``M^-1`` of their sum is stored (:func:`~airshipsim.model.kinodynamics.omega6_M_x` says why)."""
     x = X[0:6]
     q = X[9:13]
-    S, total, term, g_eff = W.S, W.wrench, W.term, W.g_eff
+    S = W.S
     earth_to_body(q, S)
-    omega6_M_x(P.M, x, term)
+    g_eff = (-air_mass_rate_ned[0], -air_mass_rate_ned[1], P.gravity - air_mass_rate_ned[2])
+    terms = (omega6_M_x(P.M, x), gravity_wrench(P.mass, P.volume, P.cg, rho, S, g_eff),
+             frozen_field_wrench(P.M, S, wind_rate_ned, air_mass_rate_ned), aerodynamic_wrench(P, x, rho),
+             coupling_correction(P.mass, P.cg, P.coupling, x))
+    t0, t1, t2, t3, t4, t5 = _right_hand_side(f, *terms)
     for i in range(6):
-        total[i] = f[i] - term[i]
-    g_eff[0] = -air_mass_rate_ned[0]
-    g_eff[1] = -air_mass_rate_ned[1]
-    g_eff[2] = P.gravity - air_mass_rate_ned[2]
-    gravity_wrench(P.mass, P.volume, P.cg, rho, S, g_eff, term)
-    _accumulate(total, term)
-    frozen_field_wrench(P.M, S, wind_rate_ned, air_mass_rate_ned, term)
-    _accumulate(total, term)
-    aerodynamic_wrench(P, x, rho, term)
-    _accumulate(total, term)
-    coupling_correction(P.mass, P.cg, P.coupling, x, term)
-    _accumulate(total, term)
-    matvec6(P.M_inv, total, Xdot[0:6])
+        Xdot[i] = mat6_vec(P.M_inv, t0, t1, t2, t3, t4, t5, i)
     position_rate(S, x, wind_ned, Xdot[6:9])
     quaternion_rate(q, X[3:6], Xdot[9:13])
 
 
 @kernel
-def frozen_field_wrench(M, S, wind_rate_ned, air_mass_rate_ned, out):
-    """``-M [S w_dot_f; 0]`` (6,), ``w_dot_f = w_dot - a_w``: flying through a frozen wind field
-    changes the air velocity, not the ground momentum of hull and virtual masses."""
+def _right_hand_side(f, coriolis, gravity, frozen, aerodynamic, coupling):
+    """``f - Omega6 M x + E_g S (g - a_w) - M [S w_dot_f; 0] + F_a1 + F_c`` (a 6-tuple) of the
+    control wrench ``f`` (6,) and the terms (6-tuples), added one after another in this order."""
+    c, g, w, a, k = coriolis, gravity, frozen, aerodynamic, coupling
+    return (((((f[0] - c[0]) + g[0]) + w[0]) + a[0]) + k[0], ((((f[1] - c[1]) + g[1]) + w[1]) + a[1]) + k[1],
+            ((((f[2] - c[2]) + g[2]) + w[2]) + a[2]) + k[2], ((((f[3] - c[3]) + g[3]) + w[3]) + a[3]) + k[3],
+            ((((f[4] - c[4]) + g[4]) + w[4]) + a[4]) + k[4], ((((f[5] - c[5]) + g[5]) + w[5]) + a[5]) + k[5])
+
+
+@kernel
+def frozen_field_wrench(M, S, wind_rate_ned, air_mass_rate_ned):
+    """``-M [S w_dot_f; 0]`` (a 6-tuple), ``w_dot_f = w_dot - a_w``: flying through a frozen wind
+    field changes the air velocity, not the ground momentum of hull and virtual masses."""
     d0 = wind_rate_ned[0] - air_mass_rate_ned[0]
     d1 = wind_rate_ned[1] - air_mass_rate_ned[1]
     d2 = wind_rate_ned[2] - air_mass_rate_ned[2]
     b0 = S[0, 0] * d0 + S[0, 1] * d1 + S[0, 2] * d2
     b1 = S[1, 0] * d0 + S[1, 1] * d1 + S[1, 2] * d2
     b2 = S[2, 0] * d0 + S[2, 1] * d1 + S[2, 2] * d2
-    for i in range(6):
-        out[i] = -(M[i, 0] * b0 + M[i, 1] * b1 + M[i, 2] * b2)
-
-
-@kernel
-def _accumulate(total, term):
-    for i in range(6):
-        total[i] += term[i]
+    return (-(M[0, 0] * b0 + M[0, 1] * b1 + M[0, 2] * b2), -(M[1, 0] * b0 + M[1, 1] * b1 + M[1, 2] * b2),
+            -(M[2, 0] * b0 + M[2, 1] * b1 + M[2, 2] * b2), -(M[3, 0] * b0 + M[3, 1] * b1 + M[3, 2] * b2),
+            -(M[4, 0] * b0 + M[4, 1] * b1 + M[4, 2] * b2), -(M[5, 0] * b0 + M[5, 1] * b1 + M[5, 2] * b2))
