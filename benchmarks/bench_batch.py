@@ -10,9 +10,16 @@ memory cost) and one into fresh memory as NumPy allocates it (with its hint for 
 the stack declines: `record.small_pages_zeros`), and ten members of `airshipsim.batch` on one and on two threads against ten
 `airshipsim.simulate` calls.
 
-    python benchmarks/bench_batch.py
+The whole measurement (preparation, ten members, labelling) is repeated (``--repeats``, 3 by
+default) and the pass with the least overhead is printed, with the range of all passes: on a
+shared machine a neighbour's load moves a pass by up to twice (9.2 to 23.2 ms a member in three
+passes within ten minutes of 2026-12-20), and the least is the code's own cost, as
+``timeit`` takes it.
+
+    python benchmarks/bench_batch.py [--repeats 3]
 """
 
+import argparse
 import time
 
 import numpy as np
@@ -34,9 +41,10 @@ def timed(function):
     return value, time.perf_counter() - start
 
 
-def main():
-    scenario = resolve_scenario("mission-3d", "actual")
-    airshipsim.simulate(scenario, "bsmc", simulation__duration=1.0, mission__partial=True)  # compile or load
+def member_pass(scenario) -> tuple:
+    """One pass: seconds of the preparation, of a member's drawing, flight into its fresh rows and
+    into rows written before (medians over the members), of labelling the members, and of a
+    flight into fresh memory as NumPy allocates it; and the preparation."""
     prep, prepare_s = timed(lambda: prepare(scenario, "bsmc"))
     records = make_record_stack(len(SEEDS), prep.n, *prep.record_kind())
     winds, messages, parts = np.empty((len(SEEDS), prep.n + 1, 3)), [], []
@@ -52,7 +60,25 @@ def main():
     hinted = Record(*[np.empty(shape) for shape in record_shapes(prep.n, *prep.record_kind())])
     _, hinted_s = timed(draw(prep, 1, hinted).fly)  # fresh memory as NumPy allocates it: huge pages hinted
     draw_s, fly_s, again_s = np.median(parts, axis=0)
-    overhead_ms = (draw_s + label_s / len(SEEDS)) * 1e3
+    return (prepare_s, draw_s, fly_s, again_s, label_s, hinted_s), prep
+
+
+def overhead_ms(timing: tuple) -> float:
+    """A member's overhead beside its flight (ms): its drawing and its share of the labelling."""
+    _, draw_s, _, _, label_s, _ = timing
+    return (draw_s + label_s / len(SEEDS)) * 1e3
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3, help="passes of the whole measurement (the least is printed)")
+    repeats = max(parser.parse_args().repeats, 1)
+    scenario = resolve_scenario("mission-3d", "actual")
+    airshipsim.simulate(scenario, "bsmc", simulation__duration=1.0, mission__partial=True)  # compile or load
+    passes = [member_pass(scenario) for _ in range(repeats)]
+    overheads = [overhead_ms(timing) for timing, _ in passes]
+    (prepare_s, draw_s, fly_s, again_s, label_s, hinted_s), prep = passes[int(np.argmin(overheads))]
+    overhead = min(overheads)
     sensors = prep.scenario.sensors
     gps_fixes = prep.n // every(sensors.gps_rate, prep.dt) + 1
     normals = 14 * (prep.n + 1) + 6 * gps_fixes  # 9 sensor noise and 5 gust numbers a step, 6 a GPS fix
@@ -60,13 +86,14 @@ def main():
     rng = np.random.default_rng(0)
     numpy_s = min(timed(lambda: rng.standard_normal(out=out))[1] for _ in range(5))
     fast_s = min(timed(lambda: standard_normals(rng, normals))[1] for _ in range(5))
-    print(f"mission-3d ({prep.n} steps): prepared once in {prepare_s * 1e3:.0f} ms; per member (median of "
-          f"{len(SEEDS)}): draw {draw_s * 1e3:.1f} ms, flight {fly_s * 1e3:.1f} ms into its fresh rows of the stack "
-          f"({again_s * 1e3:.1f} ms into rows written before, {hinted_s * 1e3:.1f} ms into fresh memory as NumPy "
-          f"allocates it, with huge pages hinted); labelling the {len(SEEDS)} members "
+    print(f"mission-3d ({prep.n} steps), the least of {repeats} passes: prepared once in {prepare_s * 1e3:.0f} ms; "
+          f"per member (median of {len(SEEDS)}): draw {draw_s * 1e3:.1f} ms, flight {fly_s * 1e3:.1f} ms into its fresh "
+          f"rows of the stack ({again_s * 1e3:.1f} ms into rows written before, {hinted_s * 1e3:.1f} ms into fresh memory "
+          f"as NumPy allocates it, with huge pages hinted); labelling the {len(SEEDS)} members "
           f"{label_s * 1e3:.1f} ms ({label_s / len(SEEDS) * 1e3:.1f} ms each)")
-    print(f"overhead beside the flight: {overhead_ms:.1f} ms per member ({overhead_ms / TARGET_MS:.1f} x the "
-          f"target of {TARGET_MS:g} ms); the member's {normals / 1e6:.2f} M normal numbers alone: "
+    print(f"overhead beside the flight: {overhead:.1f} ms per member ({overhead / TARGET_MS:.1f} x the target of "
+          f"{TARGET_MS:g} ms: {'met' if overhead <= TARGET_MS else 'not met'}; passes "
+          f"{', '.join(f'{o:.1f}' for o in overheads)} ms); the member's {normals / 1e6:.2f} M normal numbers alone: "
           f"{fast_s * 1e3:.1f} ms as the draw takes them (airshipsim.normals), {numpy_s * 1e3:.1f} ms from NumPy's "
           f"standard_normal (the same numbers)")
     _, one_s = timed(lambda: airshipsim.batch(scenario, "bsmc", seeds=SEEDS, workers=1))

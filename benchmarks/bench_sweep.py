@@ -1,7 +1,7 @@
 """Sweep throughput: runs of mission-3d (actual configuration, BSMC, metrics only, no series) at 1
 and 2 workers, their scaling, and the memory against the number of runs.
 
-    python benchmarks/bench_sweep.py [--runs 1000]
+    python benchmarks/bench_sweep.py [--runs 1000] [--repeats 2]
 
 Target (issue: Monte Carlo robustness): 1000 runs in at most 30 s on the 2-core machine, at least
 1.8 times from 1 to 2 workers, memory flat in the number of runs.  Each run draws its own
@@ -9,6 +9,9 @@ turbulence and noise (a sample of the sweep seed); the flight's loop is the same
 ``airshipsim simulate``.  This process keeps the memory its runs free, as each worker of the pool
 does (``airshipsim.memory``), so that one worker here and two in the pool fly alike; a run's parts
 and page faults are also printed as they were before it did, and what a new worker's start costs.
+The 1- and 2-worker timings are repeated in alternation and the least of each is judged, as
+``timeit`` takes it: on a shared machine a neighbour's load moved the 2-worker timing from 25.2
+to 37.9 s within two hours of 2026-12-20, and the same flight from 24 to 52 ms.
 """
 
 import argparse
@@ -91,6 +94,10 @@ def worker_start() -> tuple[float, float]:
     return tuple(json.loads(out))
 
 
+def listed(seconds) -> str:
+    return ", ".join(f"{t:.1f}" for t in seconds)
+
+
 def peak_mb(who) -> float:
     return resource.getrusage(who).ru_maxrss / 1024
 
@@ -98,23 +105,30 @@ def peak_mb(who) -> float:
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=1000)
-    runs = parser.parse_args().runs
+    parser.add_argument("--repeats", type=int, default=2, help="timings at 1 and at 2 workers, in alternation "
+                        "(the least of each is judged)")
+    args = parser.parse_args()
+    runs, repeats = args.runs, max(args.repeats, 1)
     run(load_scenario("mission-3d", {"simulation.duration": 1.0, "mission.partial": True}), "bsmc")  # compile
     given_back = run_parts()  # as glibc does by default, before this process is set as a worker
     kept = keep_freed_memory()
+    ones, twos = [], []
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         small = timed(max(runs // 10, 1), 1, tmp / "small")
         small_mb = peak_mb(resource.RUSAGE_SELF)
-        one = timed(runs, 1, tmp / "one")
+        for repeat in range(repeats):
+            ones.append(timed(runs, 1, tmp / f"one-{repeat}"))
+            twos.append(timed(runs, 2, tmp / f"two-{repeat}"))
         one_mb = peak_mb(resource.RUSAGE_SELF)
-        two = timed(runs, 2, tmp / "two")
         two_mb = peak_mb(resource.RUSAGE_CHILDREN)
+    one, two = min(ones), min(twos)
     steps = runs * (int(round(495.0 / 0.01)) + 1)
-    print(f"mission-3d, actual, bsmc: {runs} runs of 495 s (metrics only)")
-    print(f"1 worker   {one:7.1f} s   {runs / one:6.2f} runs/s   {steps / one / 1e6:5.2f} M steps/s")
+    print(f"mission-3d, actual, bsmc: {runs} runs of 495 s (metrics only), the least of {repeats} timings "
+          f"in alternation")
+    print(f"1 worker   {one:7.1f} s   {runs / one:6.2f} runs/s   {steps / one / 1e6:5.2f} M steps/s   (timings {listed(ones)} s)")
     print(f"2 workers  {two:7.1f} s   {runs / two:6.2f} runs/s   {steps / two / 1e6:5.2f} M steps/s   "
-          f"scaling {one / two:4.2f} x (target >= 1.8)")
+          f"scaling {one / two:4.2f} x (target >= 1.8)   (timings {listed(twos)} s)")
     print(f"target: {runs} runs in <= {30 * runs / 1000:.0f} s on 2 workers: {'met' if two <= 30 * runs / 1000 else 'not met'}"
           f" ({two / (30 * runs / 1000):.1f} x the target time)")
     for memory, parts in (("kept, as in a worker" if kept else "given back: no glibc mallopt", run_parts()),
@@ -126,7 +140,7 @@ def main():
     imported_s, prepared_s = worker_start()
     print(f"a worker's start: imports {imported_s:.2f} s, first preparation of the 3-D mission {prepared_s:.2f} s")
     print(f"peak memory, 1 worker: {small_mb:.0f} MB after {max(runs // 10, 1)} runs ({small:.1f} s), {one_mb:.0f} MB after "
-          f"{runs} more; a worker of the 2-worker pool: {two_mb:.0f} MB")
+          f"{repeats * runs} more; a worker of the 2-worker pool: {two_mb:.0f} MB")
 
 
 if __name__ == "__main__":
