@@ -32,8 +32,11 @@ RENAMED = "airshipsim_ab"
 
 def extract(commit: str, folder: Path) -> None:
     """The package of ``commit`` as ``folder/airshipsim_ab``, every import of ``airshipsim`` renamed."""
-    archive = subprocess.run(["git", "-C", str(REPOSITORY), "archive", commit, "src/airshipsim"], check=True,
-                             capture_output=True).stdout
+    done = subprocess.run(["git", "-C", str(REPOSITORY), "archive", commit, "src/airshipsim"], capture_output=True)
+    if done.returncode != 0:
+        sys.exit(f"bench_ab.py: cannot extract the package of commit {commit!r} from {REPOSITORY}: "
+                 f"{done.stderr.decode().strip()}")
+    archive = done.stdout
     subprocess.run(["tar", "-x", "-C", str(folder)], input=archive, check=True)
     package = folder / RENAMED
     (folder / "src" / "airshipsim").rename(package)
