@@ -31,7 +31,8 @@ RENAMED = "airshipsim_ab"
 
 
 def extract(commit: str, folder: Path) -> None:
-    """The package of ``commit`` as ``folder/airshipsim_ab``, every import of ``airshipsim`` renamed."""
+    """The package of ``commit`` as ``folder/airshipsim_ab``, every import of ``airshipsim`` and its
+    bundled data (airships, scenarios, sweeps) renamed, so that it flies its own."""
     done = subprocess.run(["git", "-C", str(REPOSITORY), "archive", commit, "src/airshipsim"], capture_output=True)
     if done.returncode != 0:
         sys.exit(f"bench_ab.py: cannot extract the package of commit {commit!r} from {REPOSITORY}: "
@@ -44,6 +45,7 @@ def extract(commit: str, folder: Path) -> None:
         text = path.read_text()
         text = re.sub(r"\bairshipsim\.", f"{RENAMED}.", text)
         text = re.sub(r"\bfrom airshipsim import\b", f"from {RENAMED} import", text)
+        text = text.replace('resources.files("airshipsim")', f'resources.files("{RENAMED}")')  # its own data files
         path.write_text(text)
 
 

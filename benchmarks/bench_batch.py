@@ -13,7 +13,7 @@ the stack declines: `record.small_pages_zeros`), and ten members of `airshipsim.
 The whole measurement (preparation, ten members, labelling) is repeated (``--repeats``, 3 by
 default) and the pass with the least overhead is printed, with the range of all passes: on a
 shared machine a neighbour's load moves a pass by up to twice (9.2 to 23.2 ms a member in three
-passes within ten minutes of 2026-12-20), and the least is the code's own cost, as
+single-pass runs within ten minutes of 2026-12-20), and the least is the code's own cost, as
 ``timeit`` takes it.
 
     python benchmarks/bench_batch.py [--repeats 3]

@@ -35,8 +35,8 @@ def omega6_M_x(M, x):
 
     The wrench terms of the plant and the law are returned as numbers, not written into arrays:
     an array written between the loads of ``M`` could alias it, so LLVM would load ``M`` again
-    after every store (the plant's derivative takes about 20 % less time this way, the same
-    results bit for bit)."""
+    after every store (the open-loop plant runs 3 to 7 % faster this way, the same results bit for
+    bit: ``benchmarks/bench_ab.py``)."""
     x0, x1, x2, p, q, r = x[0], x[1], x[2], x[3], x[4], x[5]
     a0 = mat6_vec(M, x0, x1, x2, p, q, r, 0)
     a1 = mat6_vec(M, x0, x1, x2, p, q, r, 1)
