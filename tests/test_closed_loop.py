@@ -321,3 +321,26 @@ def test_sensor_noise_tables_are_the_generators_normals_scaled():
         np.testing.assert_array_equal(noise_table(compiled, scale, np.empty((m, 6))),
                                       numpy_rng.standard_normal((m, 6)) * scale)
     assert compiled.standard_normal() == numpy_rng.standard_normal()
+
+
+@pytest.mark.parametrize("scenario, controller, overrides", [
+    ("positioning-ideal", "smc", {}), ("positioning-ideal", "bsmc", {}), ("positioning-ideal", "bs", {}),
+    ("positioning-ideal", "smc", {"configuration__switching": "sat", "controller__epsilon": 0.5}),
+    ("positioning-actual", "bsmc", {}), ("positioning-actual", "bsmc", {"actuation__mode": "actuator"}),
+    ("mission-3d", "smc", {"mission__partial": True}), ("positioning-actual", "pid", {})])
+def test_the_records_last_sample_is_the_same_kind_of_value_as_the_others(scenario, controller, overrides):
+    """No recorded variable jumps at the end: the change into the last sample is no larger than
+    the largest change between two samples before it (with sign switching, the ideal law's wrench
+    at a single RK4 stage is a spike of the switching gain's size: 208 N m in My against 2 N m)."""
+    ds = airshipsim.simulate(scenario, controller=controller, simulation__duration=20.0, **overrides)
+    checked = 0
+    for name, variable in ds.data_vars.items():
+        if variable.dims[:1] != ("time",) or variable.dtype.kind != "f":
+            continue
+        x = variable.values.reshape(ds.sizes["time"], -1)
+        assert np.isfinite(x[-1]).all() == np.isfinite(x[-2]).all(), name
+        steps = np.abs(np.diff(x, axis=0))
+        before = np.nanmax(steps[:-1], axis=0)
+        assert np.all(~(steps[-1] > 1.5 * before + 1e-9)), (name, steps[-1], before)
+        checked += 1
+    assert checked >= 20

@@ -80,8 +80,8 @@ def law_on_true_state(Pc, G, X, wind, bus, LW):
 def _continuous_stage(s, X, k, frac, weight, heading, Xdot):
     """One RK4 stage of continuous control; adds ``weight`` times the stage's wrench to ``bus.f_acting``."""
     W, bus = s.W, s.bus
-    wind_at(s.wind[k], s.wind[k + 1], frac, W)
-    reference_at(s.reference, 2 * k + int(2 * frac), X[6:13], heading, bus, s.RW)
+    wind_at(s.wind[k], s.wind[min(k + 1, s.n)], frac, W)
+    reference_at(s.reference, min(2 * k + int(2 * frac), 2 * s.n), X[6:13], heading, bus, s.RW)
     law_on_true_state(s.Pc, s.G, X, W.wind, bus, s.LW)
     plant_derivative(s.P, X, bus.f_cmd, W.wind, W.wind_rate, W.air_mass_rate, Xdot, W)
     for i in range(6):
@@ -94,11 +94,12 @@ def rk4_step_continuous(s, X, k, heading):
 
     ``bus.f_acting`` receives the wrench that acts over the step: the RK4-weighted mean
     ``(f1 + 2 f2 + 2 f3 + f4) / 6`` of the stages' wrenches (the state advances by exactly the
-    same weights), not the first stage's, which with sign switching chatters between stages."""
+    same weights), not the first stage's, which with sign switching chatters between stages.
+    From the last sample (``k = s.n``) the wind and the reference are held at their last rows."""
     W, dt = s.W, s.dt
     for i in range(6):
         s.bus.f_acting[i] = 0.0
-    wind_rates(s.wind[k], s.wind[k + 1], dt, W)
+    wind_rates(s.wind[k], s.wind[min(k + 1, s.n)], dt, W)
     for stage in range(4):  # one loop around one (inlined) stage, as in rk4_step
         if stage == 0:
             at, Xdot, frac, weight = X, W.k1, 0.0, 1.0 / 6.0
@@ -185,13 +186,18 @@ def advance(s, X, k, heading):
     else:
         actuate(s.act, s.P, X, k, bus, s.AWk)
     record_actuation(s.act, k, bus, s.AWk, rec)
-    if k == n:  # no step left: the derivative for V_dot is computed on its own
-        last_derivative(s.P, X, held_input(s.act, bus, s.AWk), s.act.mode, s.wind[k], s.dt, W)
-    elif s.act.continuous:
+    if s.act.continuous:
+        # what acts over the step is the RK4 mean of the stages' wrenches; the last sample records
+        # the same mean over a step from it, which is not kept: one stage's wrench alone, with sign
+        # switching, is a spike of the switching gain's size
         rk4_step_continuous(s, X, k, heading)
-        copy_into(bus.f_acting, rec.f_cmd[k])  # what acted over the step (RK4 mean of the stages)
+        copy_into(bus.f_acting, rec.f_cmd[k])
         copy_into(bus.f_acting, rec.f[k])
         reference_at(s.reference, 2 * k, rec.X[k, 6:13], heading, bus, s.RW)  # the stages moved it
+        if k == n:
+            copy_into(rec.X[k], X)
+    elif k == n:  # no step left: the derivative for V_dot is computed on its own
+        last_derivative(s.P, X, held_input(s.act, bus, s.AWk), s.act.mode, s.wind[k], s.dt, W)
     else:
         rk4_step(s.P, X, held_input(s.act, bus, s.AWk), s.act.mode, s.wind[k], s.wind[k + 1], s.dt, W)
     if rec.V.shape[0] > 0:  # W.k1 is the plant derivative at the step's start: V_dot along the true trajectory
