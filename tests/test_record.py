@@ -145,7 +145,7 @@ def test_a_record_without_series_holds_the_metrics_fields_as_the_full_one():
     slim = draw(prep, scenario.simulation.seed, make_record(prep.n, True, True, series=False))
     slim.fly()
     kept = {f.name for f in RECORD_FIELDS if f.metrics}
-    assert kept == {"X", "f_cmd", "f", "z1", "sigma", "eta_ref", "v_ref"}
+    assert kept == {"X", "f_cmd", "f", "f_demand", "z1", "sigma", "eta_ref", "v_ref"}
     for field, values, reference in zip(RECORD_FIELDS, slim.record, full.record):
         if field.name in kept:
             np.testing.assert_array_equal(values, reference, err_msg=field.name)

@@ -179,9 +179,13 @@ def test_a_batch_member_that_diverged_is_its_single_run_then_nan():
 
 
 def test_a_batch_too_big_to_stack_is_refused_before_it_flies():
-    """300 members of the 495 s mission would stack about 10 GB of records: an input error that says
-    how many fit, raised before any member is drawn."""
-    with pytest.raises(InputError, match=r"300 members of 49500 steps stack about 1\d\.\d GB.*at most 2\d\d members"):
+    """300 members of the 495 s mission would stack more than 8 GiB of records: an input error that
+    says how many fit (those of 8 GiB of records), raised before any member is drawn."""
+    from airshipsim.sim.record import record_bytes_per_step
+    from airshipsim.sim.simulate import MAX_BATCH_BYTES
+
+    fit = MAX_BATCH_BYTES // (49501 * record_bytes_per_step())
+    with pytest.raises(InputError, match=rf"300 members of 49500 steps stack about 1\d\.\d GB.*at most {fit} members"):
         airshipsim.batch("mission-3d", controller="bsmc", seeds=range(300), config="actual")
 
 

@@ -17,19 +17,22 @@ def _nan_max(current, value):
 
 
 @entry
-def metric_elements(position, position_ref, v_ground, v_ref, force, force_cmd, limits, tail_start):
+def metric_elements(position, position_ref, v_ground, v_ref, force, force_cmd, force_demand, limits, tail_start,
+                    merge_steps):
     """What :func:`airshipsim.reproduce.metrics.run_metrics` sums over a flight of ``k`` rows.
 
     ``position`` and ``position_ref`` are (N, E, D) triples of (k,) arrays (m), ``v_ground`` and
-    ``v_ref`` (k, 3) m/s, ``force`` and ``force_cmd`` (k, 6) N and N m, ``limits`` (6,);
-    ``tail_start`` is the first row of the last fifth of the flight.  Returns, with ``d`` the
-    distance to the reference ``sqrt(sum((x - x_ref)**2))``:
+    ``v_ref`` (k, 3) m/s, ``force``, ``force_cmd`` and ``force_demand`` (the wrench entering the
+    saturation) (k, 6) N and N m, ``limits`` (6,); ``tail_start`` is the first row of the last
+    fifth of the flight; saturation episodes apart by fewer than ``merge_steps`` samples are one.
+    Returns, with ``d`` the distance to the reference ``sqrt(sum((x - x_ref)**2))``:
 
     * ``d**2`` (k,), ``d.max()`` and ``d[-1]``;
     * ``-(D - D_ref)`` over the tail (k - tail_start,);
     * ``np.sum((v_ground - v_ref)**2, axis=1)`` (k,);
-    * ``np.abs(force).T`` (6, k), each row contiguous like ``np.abs(force[:, j])``, and the
-      count of ``np.abs(force[:, j]) >= 0.999 * limits[j]`` (6,);
+    * ``np.abs(force).T`` (6, k), each row contiguous like ``np.abs(force[:, j])``, the count of
+      samples with ``np.abs(force_demand[:, j]) > limits[j]`` (6,), and the number of episodes
+      of such samples (6,);
     * ``np.abs(force) / limits`` (k, 6) and ``np.abs(np.diff(force_cmd, n=2, axis=0)) / limits``
       (k - 2, 6).
     """
@@ -49,16 +52,19 @@ def metric_elements(position, position_ref, v_ground, v_ref, force, force_cmd, l
         e0, e1, e2 = v_ground[i, 0] - v_ref[i, 0], v_ground[i, 1] - v_ref[i, 1], v_ground[i, 2] - v_ref[i, 2]
         v_error2[i] = (e0 * e0 + e1 * e1) + e2 * e2
     abs_force, saturated, over_limits = np.empty((6, k)), np.zeros(6), np.empty((k, 6))
-    threshold = 0.999 * limits
+    episodes, last_beyond = np.zeros(6), np.full(6, -1 - merge_steps)
     for i in range(k):
         for j in range(6):
             a = abs(force[i, j])
             abs_force[j, i] = a
             over_limits[i, j] = a / limits[j]
-            saturated[j] += a >= threshold[j]
+            if abs(force_demand[i, j]) > limits[j]:
+                saturated[j] += 1
+                episodes[j] += i - last_beyond[j] > merge_steps
+                last_beyond[j] = i
     chattering = np.empty((max(k - 2, 0), 6))
     for i in range(k - 2):
         for j in range(6):
             second = (force_cmd[i + 2, j] - force_cmd[i + 1, j]) - (force_cmd[i + 1, j] - force_cmd[i, j])
             chattering[i, j] = abs(second) / limits[j]
-    return d2, d_max, d, tail, v_error2, abs_force, saturated, over_limits, chattering
+    return d2, d_max, d, tail, v_error2, abs_force, saturated, episodes, over_limits, chattering

@@ -13,8 +13,15 @@ from airshipsim.sim.result import airspeed, ground_velocities, reader_attributes
 
 AXES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 POSITION_AXES = ("N", "E", "D")
-OVERSHOOT_THRESHOLD = 0.05  # m: beyond the target by more than this counts as overshoot
+OVERSHOOT_THRESHOLD = 0.05  # m: an excursion past the target smaller than this is no overshoot
 SLIDING_BAND = 0.01  # m/s: |sigma_N| below this is "on the sliding surface"
+# s: saturation episodes closer than the actuators' first-order time constant (0.5 s, results.tex)
+# are one: the lagged actuator has not left its limit in between
+SATURATION_MERGE_S = 0.5
+# s: the airspeed's extremes are read on its centred moving mean over this window, the signal a
+# figure of the run shows: four actuator time constants, the shortest time over which the
+# controls change the airspeed; the gusts' faster part is not the law's doing
+AIRSPEED_WINDOW_S = 2.0
 
 
 class Flown(NamedTuple):
@@ -27,6 +34,7 @@ class Flown(NamedTuple):
     v_ref: np.ndarray  # (k, 3) NED, m/s
     force: np.ndarray  # (k, 6) acting wrench, N and N m
     force_cmd: np.ndarray  # (k, 6) the law's wrench
+    force_demand: np.ndarray  # (k, 6) the wrench entering the saturation
     sigma_N: np.ndarray  # (k,) sliding variable, N component (m/s)
     z1_N: np.ndarray  # (k,) backstepping error, N component (m)
     airspeed: np.ndarray  # (k,) m/s
@@ -40,7 +48,8 @@ def flown(ds) -> Flown:
     """What the metrics read of a labelled result."""
     return Flown(ds.time.values, tuple(ds[a].values for a in POSITION_AXES),
                  tuple(ds[f"{a}_ref"].values for a in POSITION_AXES), ds.v_ground.values, ds.v_ref.values,
-                 ds.force.values, ds.force_cmd.values, ds.sigma.sel(eta="N").values, ds.z1.sel(eta="N").values,
+                 ds.force.values, ds.force_cmd.values, ds.force_demand.values, ds.sigma.sel(eta="N").values,
+                 ds.z1.sel(eta="N").values,
                  ds.airspeed.values, ds.attrs["mission_kind"], ds.attrs["target_ned"], float(ds.attrs["radius"]),
                  np.asarray(ds.attrs["wrench_limits"], dtype=float))
 
@@ -51,7 +60,8 @@ def flown_from_record(scenario, airship, t, wind, rec, k) -> Flown:
     X = rec.X[:k]
     attrs = reader_attributes(scenario)
     return Flown(t[:k], tuple(X[:, 6 + i] for i in range(3)), tuple(rec.eta_ref[:k, i] for i in range(3)),
-                 ground_velocities(X, wind[:k])[1], rec.v_ref[:k], rec.f[:k], rec.f_cmd[:k], rec.sigma[:k, 0],
+                 ground_velocities(X, wind[:k])[1], rec.v_ref[:k], rec.f[:k], rec.f_cmd[:k], rec.f_demand[:k],
+                 rec.sigma[:k, 0],
                  rec.z1[:k, 0], airspeed(X), attrs["mission_kind"],
                  attrs["target_ned"], float(attrs["radius"]), airship.params.wrench_max)
 
@@ -91,14 +101,46 @@ def rise_time(t, distance):
     return float(t[reached[0]]) if len(reached) and distance[0] > 0 else math.nan
 
 
-def overshoot(t, error):
-    """``(overshoot, duration)`` of an error that starts on one side of zero (m, s)."""
+def overshoot(t, error, threshold=OVERSHOOT_THRESHOLD):
+    """``(overshoot, duration)`` (m, s) of an error that starts on one side of zero: the first
+    excursion past zero, from the sample that crosses to the first one back on the starting side
+    (or the run's end), its peak and its length; ``(0, 0)`` if the error never crosses, or if that
+    first excursion peaks within ``threshold`` (m) of zero."""
     side = np.sign(error[0])
-    if side == 0:
-        return 0.0, 0.0
     beyond = -side * error
-    dt = t[1] - t[0]
-    return float(max(beyond.max(), 0.0)), float(np.sum(beyond > OVERSHOOT_THRESHOLD) * dt)
+    crossed = np.nonzero(beyond > 0)[0]
+    if side == 0 or len(crossed) == 0:
+        return 0.0, 0.0
+    start = crossed[0]
+    back = np.nonzero(beyond[start:] <= 0)[0]
+    end = start + back[0] if len(back) else len(t) - 1
+    peak = float(beyond[start:end + 1].max())
+    if peak <= threshold:
+        return 0.0, 0.0
+    return peak, float(t[end] - t[start])
+
+
+def moving_mean(t, values, window):
+    """Centred moving mean of ``values`` sampled at the times ``t`` over ``window`` seconds
+    (shorter windows at the ends, where the centred one leaves the run)."""
+    n = max(1, int(round(window / (t[1] - t[0]))))
+    half = n // 2
+    total = np.concatenate(([0.0], np.cumsum(values)))
+    index = np.arange(len(values))
+    low, high = np.maximum(index - half, 0), np.minimum(index - half + n, len(values))
+    return (total[high] - total[low]) / (high - low)
+
+
+def saturation_episodes(t, demand, limit, merge_s=SATURATION_MERGE_S):
+    """``[(start, end), ...]`` (s) of the episodes in which ``|demand| > limit``, episodes apart by
+    less than ``merge_s`` joined: the intervals :func:`run_metrics` counts."""
+    beyond = np.nonzero(np.abs(demand) > limit)[0]
+    if len(beyond) == 0:
+        return []
+    merge = int(round(merge_s / (t[1] - t[0])))
+    breaks = np.nonzero(np.diff(beyond) - 1 >= merge)[0]
+    starts, ends = np.concatenate(([beyond[0]], beyond[breaks + 1])), np.concatenate((beyond[breaks], [beyond[-1]]))
+    return [(float(t[a]), float(t[b])) for a, b in zip(starts, ends)]
 
 
 def run_metrics(ds, limits) -> dict:
@@ -106,17 +148,23 @@ def run_metrics(ds, limits) -> dict:
 
     What the metrics sum over the flight is formed in one compiled pass (:func:`metric_elements`)
     and summed by NumPy: the values of NumPy's expressions, bit for bit (``tests/test_reproduce.py``).
-    The chattering index is the roughness of the commanded wrench: the mean over steps and axes of
-    its second difference ``|f[k+1] - 2 f[k] + f[k-1]|`` relative to the axis limit (a smooth
-    command, however large its transients, scores about ``dt^2 |f''|``, near 0; switching from step
-    to step scores the size of the switch)."""
+    Saturation is the wrench entering the saturation beyond its limit (``force_demand``: what the
+    actuation clips, not the lagged wrench that reaches the limit later and leaves it sooner):
+    ``saturated_<axis>_s`` its total time, ``saturation_episodes_<axis>`` the number of episodes
+    (:func:`saturation_episodes`); in the ideal configuration nothing is clipped, and they count
+    the command beyond the limits a real actuator would have.  The airspeed's extremes are those of
+    its :data:`AIRSPEED_WINDOW_S` moving mean.  The chattering index is the roughness of the
+    commanded wrench: the mean over steps and axes of its second difference
+    ``|f[k+1] - 2 f[k] + f[k-1]|`` relative to the axis limit (a smooth command, however large its
+    transients, scores about ``dt^2 |f''|``, near 0; switching from step to step scores the size of
+    the switch)."""
     run = ds if isinstance(ds, Flown) else flown(ds)
     t = run.t
     dt = t[1] - t[0]
     tail_start = int(np.argmax(t >= 0.8 * t[-1]))  # the last fifth of the flight
-    d2, d_max, d_final, tail, v_error2, abs_force, saturated, over_limits, chattering = metric_elements(
-        run.position, run.position_ref, run.v_ground, run.v_ref, run.force, run.force_cmd,
-        np.asarray(limits, dtype=float), tail_start)
+    d2, d_max, d_final, tail, v_error2, abs_force, saturated, episodes, over_limits, chattering = metric_elements(
+        run.position, run.position_ref, run.v_ground, run.v_ref, run.force, run.force_cmd, run.force_demand,
+        np.asarray(limits, dtype=float), tail_start, int(round(SATURATION_MERGE_S / dt)))
     row = {"rms_distance_m": float(np.sqrt(np.mean(d2))), "max_distance_m": float(d_max),
            "final_distance_m": float(d_final)}
     target, radius = _positioning_target(run)
@@ -140,10 +188,12 @@ def run_metrics(ds, limits) -> dict:
     row["effort_over_limits_s"] = float(np.sum(over_limits) * dt)
     for i, axis in enumerate(AXES):
         row[f"saturated_{axis}_s"] = float(saturated[i] * dt)
+        row[f"saturation_episodes_{axis}"] = int(episodes[i])
     row["chattering_index"] = float(np.mean(chattering)) if chattering.size else math.nan  # fewer than 3 steps
     reach = held_from(run.sigma_N, SLIDING_BAND)
     row["sliding_reached_s"] = float(t[reach]) if reach < len(t) else math.nan
     row["distance_at_sliding_m"] = float(np.abs(run.z1_N[reach])) if reach < len(t) else math.nan
-    row["max_airspeed_m_s"] = float(run.airspeed.max())
-    row["min_airspeed_m_s"] = float(run.airspeed.min())
+    airspeed_mean = moving_mean(t, run.airspeed, AIRSPEED_WINDOW_S)
+    row["max_airspeed_m_s"] = float(airspeed_mean.max())
+    row["min_airspeed_m_s"] = float(airspeed_mean.min())
     return row

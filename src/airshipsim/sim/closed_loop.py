@@ -193,6 +193,7 @@ def advance(s, X, k, heading):
         rk4_step_continuous(s, X, k, heading)
         copy_into(bus.f_acting, rec.f_cmd[k])
         copy_into(bus.f_acting, rec.f[k])
+        copy_into(bus.f_acting, rec.f_demand[k])
         reference_at(s.reference, 2 * k, rec.X[k, 6:13], heading, bus, s.RW)  # the stages moved it
         if k == n:
             copy_into(rec.X[k], X)

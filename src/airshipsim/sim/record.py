@@ -30,6 +30,7 @@ RECORD_FIELDS = (
     RecordField("X", 13, "always", "plant", "true state x = (u_a, v_a, w_a, p, q, r, N, E, D, q0..q3)", metrics=True),
     RecordField("f_cmd", 6, "always", "law", "the law's wrench", metrics=True),
     RecordField("f", 6, "always", "actuation", "wrench acting on the airship", metrics=True),
+    RecordField("f_demand", 6, "always", "actuation", "the wrench entering the saturation", metrics=True),
     RecordField("z1", 7, "always", "law", "backstepping error z1", metrics=True),
     RecordField("z2", 7, "always", "law", "backstepping error z2"),
     RecordField("sigma", 7, "always", "law", "sliding variable", metrics=True),
@@ -147,6 +148,8 @@ RESULT_VARIABLES = (
     Variable("v_ground", NED, "m/s", "ground velocity (NED)", "v_ground"),
     Variable("force_cmd", AX, "N or N m", "control wrench commanded by the law", "f_cmd"),
     Variable("force", AX, "N or N m", "wrench acting on the airship (after saturation and lag)", "f"),
+    Variable("force_demand", AX, "N or N m", "wrench entering the saturation: the law's, its moments corrected by "
+             "the attitude priority (the law's in actuator mode and in continuous control)", "f_demand"),
     Variable("z1", ETA, "m or 1", "backstepping error z1 = eta - eta_d", "z1"),
     Variable("z2", ETA, "m/s or 1/s", "backstepping error z2 = z1_dot + K1 z1", "z2"),
     Variable("sigma", ETA, "m/s or 1/s", "sliding variable of the controller", "sigma"),

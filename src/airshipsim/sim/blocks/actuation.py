@@ -11,7 +11,7 @@ Kinds (``actuation.mode``, :data:`airshipsim.model.inputs.MODES`):
 
 Contract: :func:`actuate` reads ``f_cmd`` (and ``x_hat`` for the allocation) of the
 :class:`~airshipsim.sim.blocks.signals.Signals` and writes the lagged input ``AWk.lagged`` and
-``f_acting``; :func:`held_input` is what the plant integrates.  Records ``f``, and in actuator
+``f_acting``; :func:`held_input` is what the plant integrates.  Records ``f`` and ``f_demand``, and in actuator
 mode ``u_cmd``, ``u`` and ``alloc_error`` (:func:`record_actuation`).  The ideal configuration's continuous law bypasses it
 (no saturation, no lag).
 """
@@ -166,8 +166,10 @@ def held_input(Ap, bus, AWk):
 
 @block
 def record_actuation(Ap, k, bus, AWk, rec):
-    """The actuation's record fields at step ``k`` (the actuators' if kept)."""
+    """The actuation's record fields at step ``k`` (the actuators' if kept): the wrench acting,
+    and the wrench entering the saturation (what saturates is this beyond its limits)."""
     copy_into(bus.f_acting, rec.f[k])
+    copy_into(AWk.command if Ap.mode == WRENCH_MODE else bus.f_cmd, rec.f_demand[k])
     if Ap.mode == ACTUATOR_MODE and rec.u.shape[0] > 0:
         copy_into(AWk.u_cmd, rec.u_cmd[k])
         copy_into(AWk.lagged, rec.u[k])
