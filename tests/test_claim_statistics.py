@@ -8,7 +8,8 @@ import pytest
 from scipy import stats
 
 from airshipsim.reproduce.claims import CLAIMS
-from airshipsim.reproduce.statistics import deciding_part, share_holding, summarise_part, verdict_of
+from airshipsim.reproduce.statistics import (VERDICTS, Margin, claim_row, claim_verdict, deciding_part, joint_share,
+                                             mean_interval, summarise_part)
 
 PAPER = Path(__file__).resolve().parents[2] / "shared" / "paper" / "000_abcc58b98b353b69.txt"
 
@@ -18,30 +19,83 @@ def _letters(text):
     return re.sub(r"[^a-z0-9]", "", re.sub(r"\\(matr|boldsymbol|text)", "", text.lower()))
 
 
-def test_interval_is_the_student_t_interval_of_the_mean(rng):
+def _margins(values, relevance=0.1, unit="m"):
+    return [Margin(float(v), unit, relevance, "test") for v in values]
+
+
+def test_the_t_alternative_is_the_student_t_interval_and_the_bootstrap_is_seeded(rng):
     x = rng.normal(0.4, 1.0, 40)
-    part = summarise_part("p", x)
     low, high = stats.t.interval(0.95, len(x) - 1, loc=x.mean(), scale=stats.sem(x))
-    assert np.isclose(part.low, low) and np.isclose(part.high, high) and np.isclose(part.mean, x.mean())
+    assert np.allclose(mean_interval(x, "t"), (low, high))
+    first, again = mean_interval(x), mean_interval(x)
+    assert first == again  # the bootstrap's own seeded stream
+    assert first[0] < x.mean() < first[1] and abs((first[1] - first[0]) / (high - low) - 1) < 0.2
 
 
-def test_verdicts_from_the_side_of_the_interval(rng):
-    clear = summarise_part("clear", rng.normal(1.0, 0.5, 40))
-    noisy = summarise_part("noisy", rng.normal(0.002, 0.5, 40))  # claim 14's case: noise dwarfs the effect
-    wrong = summarise_part("wrong", rng.normal(-1.0, 0.5, 40))
-    tie = summarise_part("tie", np.zeros(40))  # both controllers held at a saturation limit
-    assert verdict_of([clear]) == "holds"
-    assert verdict_of([noisy]) == "indeterminate"
-    assert verdict_of([clear, wrong]) == "contradicted"
-    assert verdict_of([tie]) == "indeterminate"
-    assert verdict_of([summarise_part("one draw", [0.3])]) == "holds"
-    assert verdict_of([summarise_part("one draw", [-0.3])]) == "contradicted"
-    assert deciding_part([clear, noisy]).name == "noisy"
+def test_the_sign_interval_is_the_order_statistics_that_cover_the_median():
+    """For 40 values the sign test's 95 % interval of the median is the 14th to 27th smallest
+    (P(B <= 13) = 0.019 for B ~ Bin(40, 1/2)); failed runs as -inf stay in the lowest ranks."""
+    x = np.arange(40.0)
+    assert mean_interval(x, "sign") == (13.0, 26.0)
+    assert stats.binom.cdf(13, 40, 0.5) <= 0.025 < stats.binom.cdf(14, 40, 0.5)
 
 
-def test_share_counts_seeds_where_every_part_holds():
-    margins = {"a": [1.0, 1.0, -1.0, 1.0], "b": [1.0, -1.0, 1.0, 1.0]}
-    assert share_holding(margins) == 0.5
+def test_verdicts_need_the_effect_to_clear_its_relevance(rng):
+    clear = summarise_part("clear", _margins(rng.normal(1.0, 0.5, 40)))
+    small = summarise_part("small", _margins(rng.normal(0.01, 0.01, 40)))  # real but below 0.1: no effect
+    noisy = summarise_part("noisy", _margins(rng.normal(0.002, 0.5, 40)))
+    wrong = summarise_part("wrong", _margins(rng.normal(-1.0, 0.5, 40)))
+    assert (clear.verdict, small.verdict, noisy.verdict, wrong.verdict) == \
+        ("holds", "no effect", "indeterminate", "contradicted")
+    assert small.low > 0  # the old rule (interval above zero) called this 'holds'
+    assert claim_verdict([clear, small], 1.0, False) == "no effect"
+    assert claim_verdict([clear, wrong], 1.0, False) == "contradicted"
+    assert claim_verdict([clear, noisy], 1.0, False) == "indeterminate"
+    assert deciding_part([clear, small], "no effect").name == "small"
+
+
+def test_a_mean_carried_by_a_few_seeds_does_not_hold():
+    """Heavy tails: 12 seeds of 40 with a large margin, the rest slightly negative. The mean's
+    interval lies above the relevance, but the typical seed does not hold: the share's 95 % interval
+    (30 % of the seeds) is below one half, so the part is not 'holds'."""
+    values = np.r_[np.full(12, 10.0), np.full(28, -0.05)] + np.linspace(0, 0.01, 40)
+    part = summarise_part("tail", _margins(values))
+    assert part.low > 0.1 and part.share_high < 0.5
+    assert part.verdict == "indeterminate"
+
+
+def test_one_draw_is_judged_against_its_relevance_within_a_numerical_tolerance():
+    assert summarise_part("p", _margins([0.3])).verdict == "holds"
+    assert summarise_part("p", _margins([0.05])).verdict == "no effect"  # below the 0.1 relevance
+    assert summarise_part("p", _margins([-0.3])).verdict == "contradicted"
+    assert summarise_part("p", _margins([0.1])).verdict == "indeterminate"  # on the bound, within tolerance
+    band = summarise_part("band", _margins([0.02], relevance=0.0))
+    assert band.verdict == "holds" and band.low > 0  # a band's margin: inside by 2 cm
+
+
+def test_a_failed_seed_is_left_out_of_the_interval_and_the_share_alike():
+    values = [1.0] * 10 + [np.nan] * 3
+    part = summarise_part("p", _margins(values))
+    assert (part.seeds, part.failed, part.share) == (10, 3, 1.0)
+    assert part.low == part.high == 1.0
+
+
+def test_the_share_counts_seeds_where_every_part_clears_its_relevance():
+    by_part = {"a": _margins([1.0, 1.0, -1.0, 1.0]), "b": _margins([1.0, 0.05, 1.0, 1.0])}
+    assert joint_share(by_part)[0] == 0.5
+
+
+def test_a_claim_row_names_its_parts_the_alternatives_and_the_halves(rng):
+    """claims.csv's row and the parts' rows: every part in its unit; the verdicts of the two halves
+    of the seeds (the first 20 with an effect, the last 20 without: seed-dependent)."""
+    claim = CLAIMS[11]
+    draws = [{"bigger": Margin(v, "m", 0.3, "position"), "longer": Margin(w, "s", 0.5, "time")}
+             for v, w in zip(np.r_[rng.normal(2.0, 0.2, 20), rng.normal(0.0, 0.05, 20)], rng.normal(3.0, 0.5, 40))]
+    row, parts = claim_row(claim, draws, draws)
+    assert [p["part"] for p in parts] == ["bigger", "longer"] and [p["unit"] for p in parts] == ["m", "s"]
+    assert row["seed_dependent"] and row["verdict_halves"] == "holds / no effect"
+    assert row["deciding_part"] == "bigger" and row["unit"] == "m"
+    assert row["verdict"] in VERDICTS and set(row) >= {"share_low", "share_high", "depends_on_interval"}
 
 
 def test_every_claim_quotes_the_sentence_of_the_paper_it_tests():

@@ -1,19 +1,31 @@
 """The verdict rule of ``claims.csv``, fixed before any run and the same for every claim.
 
-A claim is one or more *parts*, each a paired margin in the metric's unit, positive on the
+A claim is one or more *parts*, each a paired margin in its metric's unit, positive on the
 claimed side (for instance ``overshoot_BS - overshoot_BSMC`` for "the overshoot is bigger with
-BS"), computed per seed from runs that share the seed's turbulence and noise.  Over the seeds:
+BS"), computed per seed from runs that share the seed's turbulence and noise, with a *relevance*
+``r >= 0`` stated before the runs in the same unit (:data:`airshipsim.reproduce.claims.RELEVANCE`:
+a sensor's noise, the actuators' time constant, a share of a limit): the smallest effect that
+matters.  Over the seeds, each part gets
 
-- each part's mean margin gets a 95 % Student-t interval;
-- **holds** when every part's interval lies above 0 (strictly);
-- **contradicted** when some part's interval lies below 0 (strictly);
-- **indeterminate** otherwise: an interval that contains 0, which includes exact ties, such as two
-  controllers both held at a saturation limit.
+- a 95 % interval of its mean margin: a seeded bias-corrected and accelerated bootstrap
+  (:func:`mean_interval`), since margins are skewed or bimodal (an overshoot that is there or not);
+- its *share*: the fraction of the seeds whose margin exceeds ``r``, with its 95 % Clopper-Pearson
+  interval.
 
-With one draw (the deterministic ideal cases) the interval is the value itself.  The calm verdict
-is the same rule over the same seeds flown without turbulence (their sensor noise still drawn).
-The part that decides (the reported ``effect``, ``ci_low``, ``ci_high``) is the one with the
-smallest t statistic (the smallest margin with one draw): the weakest link of the claim.
+A part **holds** when its interval lies above ``r`` and its share's interval above one half (the
+mean and the typical seed agree), is **contradicted** when its interval lies below ``-r`` and the
+share of seeds below ``-r`` has its interval above one half, shows **no effect** when its interval
+lies within ``[-r, r]``, and is **indeterminate** otherwise.  A claim is contradicted when a part
+is; holds when every part holds and the share of the seeds in which every part exceeds its
+relevance has its interval above one half; shows no effect when a part does; else is
+indeterminate.  With one draw (the deterministic ideal cases) the interval is the margin plus or
+minus a numerical tolerance (:data:`NUMERICAL_TOLERANCE` of the relevance) and no share is needed.
+
+A seed whose margin is not finite (a flight that failed, or never reached what the metric reads)
+is left out of the interval and of the share alike, and counted (``failed``).  Each claim also
+reports what the verdict would be with a Student-t interval or a sign-test interval of the median
+instead (``depends_on_interval``), and whether the two halves of the seeds give the same verdict
+(``seed_dependent``).
 """
 
 from dataclasses import dataclass
@@ -22,78 +34,190 @@ import numpy as np
 from scipy import stats
 
 CONFIDENCE = 0.95
-VERDICTS = ("holds", "contradicted", "indeterminate")
+VERDICTS = ("holds", "no effect", "indeterminate", "contradicted")
+BOOTSTRAP_RESAMPLES = 9999
+BOOTSTRAP_SEED = 20261221  # the bootstrap's own stream: the same margins give the same intervals
+NUMERICAL_TOLERANCE = 1e-3  # of the relevance: a deterministic margin's interval (rounding and RK4 error far below)
+INTERVALS = ("bootstrap", "t", "sign")  # the rule's interval, then the alternatives reported beside it
+
+
+@dataclass(frozen=True)
+class Margin:
+    """One part's margin in one draw: positive on the claimed side, in ``unit``; ``relevance``
+    (same unit) is the smallest effect that matters, its reason named by ``kind``."""
+
+    value: float
+    unit: str
+    relevance: float
+    kind: str
 
 
 @dataclass(frozen=True)
 class PartSummary:
     name: str
+    unit: str
+    relevance: float
+    kind: str
     mean: float
     low: float
     high: float
-
-    @property
-    def t(self) -> float:
-        half = 0.5 * (self.high - self.low)
-        if half > 0:
-            return self.mean / half
-        return np.inf * np.sign(self.mean) if self.mean != 0 else 0.0
-
-
-def summarise_part(name: str, margins) -> PartSummary:
-    """Mean and 95 % t interval of one part's margins over the seeds (the value itself for one)."""
-    x = np.asarray(margins, dtype=float)
-    x = x[np.isfinite(x)]
-    if len(x) == 0:
-        return PartSummary(name, np.nan, np.nan, np.nan)
-    mean = float(np.mean(x))
-    if len(x) == 1:
-        return PartSummary(name, mean, mean, mean)
-    half = float(stats.t.ppf(0.5 + CONFIDENCE / 2, len(x) - 1) * np.std(x, ddof=1) / np.sqrt(len(x)))
-    return PartSummary(name, mean, mean - half, mean + half)
+    seeds: int  # finite margins
+    failed: int  # seeds whose margin is not finite
+    share: float  # of the finite seeds whose margin exceeds the relevance
+    share_low: float
+    share_high: float
+    verdict: str
 
 
-def verdict_of(parts: list[PartSummary]) -> str:
-    """The rule of the module docstring."""
-    if any(not np.isfinite(p.mean) for p in parts):
+def mean_interval(x: np.ndarray, method: str = "bootstrap") -> tuple[float, float]:
+    """95 % interval of the mean of ``x`` (finite, two or more values): the seeded BCa bootstrap,
+    a Student-t interval, or (``sign``) the sign-test interval of the median (order statistics)."""
+    if np.ptp(x) == 0:
+        return float(x[0]), float(x[0])
+    if method == "t":
+        half = float(stats.t.ppf(0.5 + CONFIDENCE / 2, len(x) - 1) * np.std(x, ddof=1) / np.sqrt(len(x)))
+        return float(np.mean(x) - half), float(np.mean(x) + half)
+    if method == "sign":  # the order statistics j and n-1-j (from 0) cover the median with >= 95 %
+        ordered, tail = np.sort(x), (1 - CONFIDENCE) / 2
+        j = int(stats.binom.ppf(tail, len(x), 0.5))
+        j = max(j - 1 if stats.binom.cdf(j, len(x), 0.5) > tail else j, 0)
+        return float(ordered[j]), float(ordered[len(x) - 1 - j])
+    result = stats.bootstrap((x,), np.mean, confidence_level=CONFIDENCE, n_resamples=BOOTSTRAP_RESAMPLES,
+                             method="BCa", rng=np.random.default_rng(BOOTSTRAP_SEED))
+    low, high = result.confidence_interval
+    if not (np.isfinite(low) and np.isfinite(high)):  # BCa undefined (too few distinct values)
+        low, high = np.percentile(x, [50 * (1 - CONFIDENCE), 50 * (1 + CONFIDENCE)])
+    return float(low), float(high)
+
+
+def share_interval(count: int, n: int) -> tuple[float, float, float]:
+    """``(share, low, high)``: ``count / n`` and its 95 % Clopper-Pearson interval."""
+    if n == 0:
+        return np.nan, np.nan, np.nan
+    ci = stats.binomtest(count, n).proportion_ci(confidence_level=CONFIDENCE, method="exact")
+    return count / n, float(ci.low), float(ci.high)
+
+
+def part_verdict(low, high, relevance, above_low, below_low, one_draw) -> str:
+    """The rule of the module docstring for one part (``above_low``, ``below_low``: the lower
+    ends of the intervals of the shares above ``r`` and below ``-r``)."""
+    if not (np.isfinite(low) and np.isfinite(high)):
         return "indeterminate"
-    if all(p.low > 0 for p in parts):
+    if low > relevance and (one_draw or above_low > 0.5):
         return "holds"
-    if any(p.high < 0 for p in parts):
+    if high < -relevance and (one_draw or below_low > 0.5):
         return "contradicted"
+    if relevance > 0 and low >= -relevance and high <= relevance:
+        return "no effect"
     return "indeterminate"
 
 
-def deciding_part(parts: list[PartSummary]) -> PartSummary:
-    """The weakest part: the smallest t statistic (the smallest margin with one draw)."""
-    return min(parts, key=lambda p: (p.t if p.low != p.high else p.mean) if np.isfinite(p.mean) else -np.inf)
-
-
-def share_holding(margins_by_part: dict) -> float:
-    """Fraction of the seeds in which every part's margin is positive."""
-    table = np.array([np.asarray(m, dtype=float) for m in margins_by_part.values()])
-    return float(np.mean(np.all(table > 0, axis=0)))
-
-
-def claim_row(claim, margins_by_seed: list[dict], calm_by_seed: list[dict] | None) -> dict:
-    """One row of ``claims.csv`` from a claim's margins over the seeds (one dict per draw) and
-    over the same seeds without turbulence (None for a deterministic claim)."""
-    names = list(margins_by_seed[0])
-    by_part = {name: [draw[name] for draw in margins_by_seed] for name in names}
-    parts = [summarise_part(name, values) for name, values in by_part.items()]
-    decided = deciding_part(parts)
-    verdict = verdict_of(parts)
-    seeds = len(margins_by_seed)
-    share = share_holding(by_part)
-    if calm_by_seed is None:
-        verdict_calm, share_calm = verdict, share
-        note = f"deterministic; weakest part '{decided.name}' = {decided.mean:.3g}"
+def summarise_part(name: str, margins: list[Margin], method: str = "bootstrap") -> PartSummary:
+    """A part's interval, share and verdict over the draws (one :class:`Margin` each)."""
+    first = margins[0]
+    x = np.array([m.value for m in margins], dtype=float)
+    finite = x[np.isfinite(x)]
+    r = first.relevance
+    one_draw = len(margins) == 1
+    if len(finite) == 0:
+        return PartSummary(name, first.unit, r, first.kind, np.nan, np.nan, np.nan, 0, len(x), np.nan, np.nan,
+                           np.nan, "indeterminate")
+    mean = float(np.mean(finite))
+    if one_draw:
+        tolerance = NUMERICAL_TOLERANCE * r if r > 0 else 1e-9 * max(1.0, abs(mean))
+        low, high = mean - tolerance, mean + tolerance
+    elif len(finite) == 1:
+        low = high = mean
     else:
-        calm = {name: [draw[name] for draw in calm_by_seed] for name in names}
-        verdict_calm = verdict_of([summarise_part(name, values) for name, values in calm.items()])
-        share_calm = share_holding(calm)
-        note = (f"holds in {share:.0%} of {seeds} seeds, {verdict_calm} without turbulence (holds in "
-                f"{share_calm:.0%}); weakest part '{decided.name}'")
-    return {"id": claim.id, "section": claim.section, "claim": claim.claim, "metric": claim.metric, "seeds": seeds,
-            "share_holds": share, "effect": decided.mean, "ci_low": decided.low, "ci_high": decided.high,
-            "verdict": verdict, "share_holds_calm": share_calm, "verdict_calm": verdict_calm, "note": note}
+        low, high = mean_interval(finite, method)
+    share, share_low, share_high = share_interval(int(np.sum(finite > r)), len(finite))
+    below_low = share_interval(int(np.sum(finite < -r)), len(finite))[1]
+    verdict = part_verdict(low, high, r, share_low, below_low, one_draw)
+    return PartSummary(name, first.unit, r, first.kind, mean, low, high, len(finite), len(x) - len(finite), share,
+                       share_low, share_high, verdict)
+
+
+def joint_share(by_part: dict) -> tuple[float, float, float]:
+    """Share (and interval) of the draws in which every part's margin exceeds its relevance, over
+    the draws where every margin is finite."""
+    table = np.array([[m.value for m in margins] for margins in by_part.values()], dtype=float)
+    relevance = np.array([[margins[0].relevance] for margins in by_part.values()])
+    finite = np.all(np.isfinite(table), axis=0)
+    holding = np.all(table[:, finite] > relevance, axis=0)
+    return share_interval(int(np.sum(holding)), int(np.sum(finite)))
+
+
+def claim_verdict(parts: list[PartSummary], share_low: float, one_draw: bool) -> str:
+    """The claim's verdict from its parts' (the rule of the module docstring)."""
+    verdicts = [p.verdict for p in parts]
+    if "contradicted" in verdicts:
+        return "contradicted"
+    if all(v == "holds" for v in verdicts) and (one_draw or share_low > 0.5):
+        return "holds"
+    if "no effect" in verdicts:
+        return "no effect"
+    return "indeterminate"
+
+
+def deciding_part(parts: list[PartSummary], verdict: str) -> PartSummary:
+    """The part that decides the verdict: a contradicted or no-effect part, else the weakest (the
+    lowest end of its interval above its relevance, in units of the interval's width)."""
+    for p in parts:
+        if p.verdict == verdict and verdict in ("contradicted", "no effect"):
+            return p
+
+    def weakness(p):
+        if not np.isfinite(p.low):
+            return -np.inf
+        return (p.low - p.relevance) / max(p.high - p.low, 1e-12 * max(1.0, abs(p.mean)))
+
+    return min(parts, key=weakness)
+
+
+def judge(margins_by_draw: list[dict], method: str = "bootstrap") -> tuple[str, list[PartSummary], tuple]:
+    """``(verdict, parts, joint share)`` of a claim's margins over the draws (one dict of
+    :class:`Margin` by part name per draw)."""
+    by_part = {name: [draw[name] for draw in margins_by_draw] for name in margins_by_draw[0]}
+    parts = [summarise_part(name, margins, method) for name, margins in by_part.items()]
+    share = joint_share(by_part)
+    return claim_verdict(parts, share[1], len(margins_by_draw) == 1), parts, share
+
+
+def claim_row(claim, margins_by_seed: list[dict], calm_by_seed: list[dict] | None) -> tuple[dict, list[dict]]:
+    """The row of ``claims.csv`` and the rows of ``claim_parts.csv`` of a claim, from its margins
+    over the seeds (one dict per draw) and over the same seeds without turbulence (None for a
+    deterministic claim)."""
+    verdict, parts, (share, share_low, share_high) = judge(margins_by_seed)
+    if calm_by_seed is None:  # one draw: its share is 0 or 1, and no interval is needed
+        share_low = share_high = share
+    decided = deciding_part(parts, verdict)
+    seeds = len(margins_by_seed)
+    alternatives = {m: judge(margins_by_seed, m)[0] for m in INTERVALS[1:]} if seeds > 1 else {}
+    differing = "; ".join(f"{m}: {v}" for m, v in alternatives.items() if v != verdict)
+    half = seeds // 2
+    halves = (judge(margins_by_seed[:half])[0], judge(margins_by_seed[half:])[0]) if seeds >= 4 else (verdict,) * 2
+    failed = sum(p.failed for p in parts)
+    if calm_by_seed is None:
+        verdict_calm, calm_parts, share_calm = verdict, parts, share
+        note = f"deterministic; deciding part '{decided.name}' = {decided.mean:.3g} {decided.unit}"
+    else:
+        verdict_calm, calm_parts, (share_calm, _, _) = judge(calm_by_seed)
+        note = (f"holds in {share:.0%} of {seeds} seeds (95 %: {share_low:.0%} to {share_high:.0%}), {verdict_calm} "
+                f"without turbulence; deciding part '{decided.name}'")
+    if differing:
+        note += f"; with another interval: {differing}"
+    if failed:
+        note += f"; {failed} part-seeds not finite, left out"
+    row = {"id": claim.id, "section": claim.section, "claim": claim.claim, "metric": claim.metric, "seeds": seeds,
+           "verdict": verdict, "deciding_part": decided.name, "unit": decided.unit, "effect": decided.mean,
+           "ci_low": decided.low, "ci_high": decided.high, "relevance": decided.relevance,
+           "share_holds": share, "share_low": share_low, "share_high": share_high,
+           "verdict_calm": verdict_calm, "share_holds_calm": share_calm,
+           "seed_dependent": halves[0] != halves[1], "verdict_halves": f"{halves[0]} / {halves[1]}",
+           "depends_on_interval": differing, "note": note}
+    part_rows = [{"id": claim.id, "part": p.name, "unit": p.unit, "relevance": p.relevance, "relevance_kind": p.kind,
+                  "effect": p.mean, "ci_low": p.low, "ci_high": p.high, "seeds": p.seeds, "failed": p.failed,
+                  "share": p.share, "share_low": p.share_low, "share_high": p.share_high, "verdict": p.verdict,
+                  "effect_calm": c.mean, "ci_low_calm": c.low, "ci_high_calm": c.high, "verdict_calm": c.verdict}
+                 for p, c in zip(parts, calm_parts)]
+    return row, part_rows
