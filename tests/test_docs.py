@@ -65,8 +65,8 @@ def test_every_page_is_in_the_site():
 def test_the_claims_page_lists_every_claim_as_the_code_states_it():
     from airshipsim.reproduce.claims import CLAIMS
 
-    rows = [line.split(" | ") for line in (ROOT / "docs" / "claims.md").read_text().splitlines()
-            if re.match(r"\| \d+ \|", line)]
+    claims = (ROOT / "docs" / "claims.md").read_text().split("## Claims")[1].split("## Every part")[0]
+    rows = [line.split(" | ") for line in claims.splitlines() if re.match(r"\| \d+ \|", line)]
     assert [int(r[0].strip("| ")) for r in rows] == sorted(c.id for c in CLAIMS)
     by_id = {c.id: c for c in CLAIMS}
     for r in rows:

@@ -15,7 +15,7 @@ from airshipsim.reproduce import figures as F
 from airshipsim.reproduce.cases import CONTROLLERS, FIGURE_ONLY, Draw, all_cases, draw_cases, turbulent_groups
 from airshipsim.reproduce.claims import evaluate_group
 from airshipsim.reproduce import main
-from airshipsim.reproduce.main import DEFAULT_SEEDS, QUICK_SEEDS, median_seed, seed_bands
+from airshipsim.reproduce.main import DEFAULT_SEEDS, FIGURE_CLAIMS, QUICK_SEEDS, figure_seed, seed_bands
 from airshipsim.reproduce.metrics import run_metrics
 from airshipsim.reproduce.statistics import VERDICTS
 
@@ -23,40 +23,49 @@ from airshipsim.reproduce.statistics import VERDICTS
 def test_every_output_is_written(quick):
     out, stdout, runs = quick
     cases = all_cases(quick=True)
-    assert set(runs) == {c.name for c in cases}  # the deterministic cases and every median-seed run
+    assert set(runs) == {c.name for c in cases}  # the deterministic cases and every figure-seed run
+    seeded = {p.stem.rsplit("-seed", 1)[0] for p in (out / "runs").glob("*-seed*.nc")}
+    assert seeded == {c.name for c in cases if c.group in turbulent_groups(cases)}
     for name in F.FIGURES:
         assert (out / "figures" / f"{name}.png").stat().st_size > 5_000
         assert (out / "figures" / f"{name}.pdf").stat().st_size > 5_000
     metrics = list(csv.DictReader(open(out / "metrics.csv")))
     groups = turbulent_groups(cases)
     deterministic = [c for c in cases if c.group not in groups]
-    figure_only = [c for c in cases if c.group in groups and c.controller in FIGURE_ONLY]  # median seed only
-    assert len(metrics) == len(deterministic) + len(groups) * 2 * QUICK_SEEDS * len(CONTROLLERS) + len(figure_only)
+    figure_only = [c for c in cases if c.group in groups and c.controller in FIGURE_ONLY]  # figures' seeds only
+    assert len(metrics) >= len(deterministic) + len(groups) * 2 * QUICK_SEEDS * len(CONTROLLERS) + len(figure_only)
     assert {"actual-pid", "mission-lqr"} <= {r["case"] for r in metrics}
     assert {r["draw"] for r in metrics} == {"deterministic"} | {f"{calm}seed {s}" for s in range(1, QUICK_SEEDS + 1)
                                                                for calm in ("", "calm, ")}
     for column in ("rms_distance_m", "max_distance_m", "final_distance_m", "overshoot_N_m", "overshoot_N_s",
                    "rise_time_s", "settling_time_s", "steady_altitude_error_m", "rms_velocity_error_m_s",
-                   "effort_Fx", "saturated_Fy_s", "chattering_index", "sliding_reached_s"):
+                   "effort_Fx", "saturated_Fy_s", "saturation_episodes_Fy", "chattering_index", "sliding_reached_s"):
         assert column in metrics[0]
     claims = list(csv.DictReader(open(out / "claims.csv")))
     assert [int(r["id"]) for r in claims] == list(range(1, 25))
-    assert list(claims[0]) == ["id", "section", "claim", "metric", "seeds", "share_holds", "effect", "ci_low",
-                               "ci_high", "verdict", "share_holds_calm", "verdict_calm", "note"]
+    assert list(claims[0]) == ["id", "section", "claim", "metric", "seeds", "verdict", "deciding_part", "unit", "effect",
+                               "ci_low", "ci_high", "relevance", "share_holds", "share_low", "share_high",
+                               "verdict_calm", "share_holds_calm", "seed_dependent", "verdict_halves",
+                               "depends_on_interval", "note"]
+    parts = list(csv.DictReader(open(out / "claim_parts.csv")))
     for row in claims:
         assert row["verdict"] in VERDICTS and row["verdict_calm"] in VERDICTS and row["note"]
         assert int(row["seeds"]) == (1 if row["section"] == "IV.A" else QUICK_SEEDS)
-        assert 0.0 <= float(row["share_holds"]) <= 1.0 and 0.0 <= float(row["share_holds_calm"]) <= 1.0
+        assert float(row["share_low"]) <= float(row["share_holds"]) <= float(row["share_high"])
+        assert 0.0 <= float(row["share_holds_calm"]) <= 1.0
         assert float(row["ci_low"]) <= float(row["effect"]) <= float(row["ci_high"])
+        own = [p for p in parts if p["id"] == row["id"]]
+        assert row["deciding_part"] in {p["part"] for p in own} and all(float(p["relevance"]) >= 0 for p in own)
     html = (out / "report.html").read_text()
+    assert "<a href='metrics.csv'>" in html and html.count("<tr>") < 40 + 2 * len(parts)  # no metrics table
     assert html.count("<img src='data:image/png;base64,") == len(F.FIGURES)
     assert not re.search(r"<script[^>]*\bsrc\s*=", html)  # plotly's JavaScript is inline
     outside_images = re.sub(r"data:image/png;base64,[A-Za-z0-9+/=]+", "", html)
     markup = re.sub(r"<script[^>]*>.*?</script>", "", outside_images, flags=re.S)  # the inline library's code
     assert not re.search(r"(src|href)\s*=\s*['\"]?https?:|url\(", markup)  # self-contained: nothing to fetch
     counts = {v: sum(r["verdict"] == v for r in claims) for v in VERDICTS}
-    assert (f"{counts['holds']} of 24 claims hold, {counts['indeterminate']} indeterminate, "
-            f"{counts['contradicted']} contradicted (over {QUICK_SEEDS} seeds)") in stdout
+    assert (f"{counts['holds']} of 24 claims hold, {counts['no effect']} no effect, {counts['indeterminate']} "
+            f"indeterminate, {counts['contradicted']} contradicted (over {QUICK_SEEDS} seeds;") in stdout
     assert "compiling the simulation core" in stdout or "loading the compiled simulation core" in stdout
 
 
@@ -74,8 +83,9 @@ def test_claims_follow_the_data(quick):
     perturbed["ideal-bs"] = bs
     metrics["ideal-bs"] = run_metrics(bs, limits)
     after = evaluate_group("ideal", perturbed, metrics)
-    assert all(v > 0 for v in before[6][1].values()) and all(v < 0 for v in after[6][1].values())
-    assert after[10][1]["smc_worse_0.5"] > before[10][1]["smc_worse_0.5"]
+    offset_before, offset_after = before[6][1]["bs_offset"], after[6][1]["bs_offset"]
+    assert offset_before.value > offset_before.relevance and offset_after.value == 0.0
+    assert after[10][1]["smc_worse_0.5"].value > before[10][1]["smc_worse_0.5"].value
     assert {k: v[1] for k, v in before.items() if k not in (4, 6, 10)} == \
         {k: v[1] for k, v in after.items() if k not in (4, 6, 10)}
 
@@ -116,15 +126,20 @@ def test_a_draw_flies_every_controller_in_the_same_seed_and_calm_turns_turbulenc
     calm = draw_cases(cases, Draw("mission", 4, calm=True))
     assert all(c.overrides["wind.turbulence.sigma"] == 0.0 and c.overrides["simulation.seed"] == 4 for c in calm)
     assert "bsmc1" in {c.controller for c in draw_cases(cases, Draw("mission", 2, figure=True))}
-    assert set(turbulent_groups(cases)) == {"actual", "windshift", "mission", "velocity"}
+    assert set(turbulent_groups(cases)) == {"actual", "windshift", "mission"}
 
 
-def test_the_figures_draw_the_median_seed():
-    scores = {1: 5.0, 2: 1.0, 3: 9.0, 4: 3.0, 5: 7.0}  # sorted: 2, 4, 1, 5, 3
-    results = {Draw("g", s): {"metrics": {f"g-{c}": {"rms_distance_m": v} for c in CONTROLLERS}}
-               for s, v in scores.items()}
-    assert median_seed(results, "g", list(scores)) == 1
-    assert median_seed(results, "g", [1, 2, 3, 4]) == 4  # the lower median of an even count
+def test_a_figure_draws_the_seed_median_on_the_margins_of_its_claims():
+    """Two parts: seed 1 is the median of the first and the lowest of the second; seed 3 the median
+    of the second and next to the median of the first: the closest to the median in both, drawn."""
+    from airshipsim.reproduce.statistics import Margin
+
+    a = {1: 3.0, 2: 1.0, 3: 4.0, 4: 2.0, 5: 5.0}  # ranks: 1 median
+    b = {1: 1.0, 2: 5.0, 3: 3.0, 4: 2.0, 5: 4.0}  # ranks: 3 median
+    results = {Draw("g", s): {"claims": {7: ({}, {"a": Margin(a[s], "m", 0, "t"), "b": Margin(b[s], "m", 0, "t")})}}
+               for s in a}
+    assert figure_seed(results, "g", (7,), list(a)) == 3
+    assert set(FIGURE_CLAIMS) <= set(F.FIGURES)
 
 
 @pytest.mark.slow
@@ -132,7 +147,7 @@ def test_full_reproduction(tmp_path):
     run = subprocess.run([sys.executable, "-m", "airshipsim.cli", "reproduce", "--out", str(tmp_path)],
                          capture_output=True, text=True)
     assert run.returncode == 0, run.stderr[-3000:]
-    assert len(list((tmp_path / "runs").glob("*.nc"))) == len(all_cases())
+    assert len(list((tmp_path / "runs").glob("*.nc"))) >= len(all_cases())
     assert f"over {DEFAULT_SEEDS} seeds" in run.stdout
 
 
@@ -201,7 +216,7 @@ def test_every_sensitivity_prepares_every_scenario_it_changes():
         for d in draws:
             for case in main.draw_cases(cases, d, overrides):
                 first.setdefault(case.scenario, case)
-        assert len(first) == 5
+        assert len(first) == 4
         for case in first.values():
             prepare(load_scenario(case.scenario, case.overrides), "bsmc")
     turns = main.SENSITIVITIES["turns-150m"][1]
@@ -213,14 +228,14 @@ def test_every_sensitivity_prepares_every_scenario_it_changes():
 
 
 def test_sensitivity_names_the_assumption_a_verdict_hangs_on(monkeypatch):
-    """With the law's buoyancy exact, BS keeps no altitude offset: claim 6 is contradicted, and its
-    note in claims.csv says so."""
+    """With the law's buoyancy exact, BS keeps no altitude offset the figure could show: claim 6
+    shows no effect, and its note in claims.csv says so."""
     monkeypatch.setattr(main, "SENSITIVITIES", {"exact-buoyancy": main.SENSITIVITIES["exact-buoyancy"]})
     cases = all_cases(quick=True)
-    baseline = main.claim_rows(main.fly_draws(main.draw_jobs(cases, [1], None), 1, False), [1])
+    baseline = main.claim_rows(main.fly_draws(main.draw_jobs(cases, [1], None), 1, False), [1])[0]
     rows = main.sensitivity_rows(cases, baseline, [1], 1, False)
     verdict = {(r["variant"], r["id"]): r["verdict"] for r in rows}
-    assert verdict[("baseline", 6)] == "holds" and verdict[("exact-buoyancy", 6)] == "contradicted"
+    assert verdict[("baseline", 6)] == "holds" and verdict[("exact-buoyancy", 6)] == "no effect"
     main._flips(baseline, rows)
     assert "exact-buoyancy" in baseline[5]["note"]
 
@@ -237,7 +252,7 @@ def _numpy_sums(run, limits):
             "chattering_index": np.mean(np.abs(np.diff(run.force_cmd, n=2, axis=0)) / limits) if len(run.t) > 2
             else np.nan,
             **{f"effort_{a}": np.sum(np.abs(force[:, i])) * (run.t[1] - run.t[0]) for i, a in enumerate("XYZ")},
-            **{f"saturated_F{a}_s": np.sum(np.abs(force[:, i]) >= 0.999 * limits[i]) * (run.t[1] - run.t[0])
+            **{f"saturated_F{a}_s": np.sum(np.abs(run.force_demand[:, i]) > limits[i]) * (run.t[1] - run.t[0])
                for i, a in enumerate("xyz")}}
 
 

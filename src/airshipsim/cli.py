@@ -210,12 +210,15 @@ def _reproduce(args):
     result = reproduce(Path(args.out), quick=args.quick, workers=_workers(args.workers), seeds=args.seeds,
                        sensitivity=args.sensitivity)
     for row in result["claims"]:
+        dependent = ", seed-dependent" if row["seed_dependent"] else ""
         print(f"  claim {row['id']:2d} ({row['section']}): {row['verdict']:13s} holds in {row['share_holds']:4.0%} "
-              f"of {row['seeds']:2d} seed(s), calm: {row['verdict_calm']:13s} {row['claim']}")
+              f"of {row['seeds']:2d} seed(s){dependent}, calm: {row['verdict_calm']:13s} {row['claim']}")
     print(result["summary"])
     c = result["counts"]
-    print(f"{c['holds']} of {len(result['claims'])} claims hold, {c['indeterminate']} indeterminate, "
-          f"{c['contradicted']} contradicted (over {result['seeds']} seeds); report: {Path(args.out) / 'report.html'}")
+    dependent = sum(bool(row["seed_dependent"]) for row in result["claims"])
+    print(f"{c['holds']} of {len(result['claims'])} claims hold, {c['no effect']} no effect, {c['indeterminate']} "
+          f"indeterminate, {c['contradicted']} contradicted (over {result['seeds']} seeds; {dependent} seed-dependent) "
+          f"in {result['flights']} flights; report: {Path(args.out) / 'report.html'}")
 
 
 def _sweep(args):

@@ -18,14 +18,13 @@ FIGURE_ONLY = (EXTRA, *BASELINES)  # flown in the median-seed draws only
 EPSILONS = (0.1, 0.5, 1.0)
 INCREASED_LAMBDA1 = [0.25, 0.25, 0.25, 0.2, 0.2, 0.2, 0.2]
 
-QUICK_DURATION = {"positioning-ideal": 40.0, "positioning-actual": 60.0, "windshift": 60.0, "mission-3d": 200.0,
-                  "velocity-tracking": 30.0}
+QUICK_DURATION = {"positioning-ideal": 40.0, "positioning-actual": 60.0, "windshift": 60.0, "mission-3d": 200.0}
 
 
 @dataclass(frozen=True)
 class Case:
     name: str  # unique, also the file name of its result
-    group: str  # what it reproduces: ideal, epsilon, gains-a, gains-b, actual, windshift, mission, velocity
+    group: str  # what it reproduces: ideal, epsilon, gains-a, gains-b, actual, windshift, mission
     scenario: str
     controller: str
     overrides: dict = field(default_factory=dict)
@@ -36,14 +35,15 @@ class Case:
 
 
 def all_cases(quick: bool = False) -> list[Case]:
-    """Every case; ``quick`` shortens the runs."""
+    """Every case; ``quick`` shortens the runs.  The paper's velocity tracking is that of its 3-D
+    mission (IV.C): the bundled ``velocity-tracking`` scenario feeds none of its figures or claims,
+    and is not flown here."""
     cases = []
     for c in CONTROLLERS + (EXTRA,):
         cases.append(Case(f"ideal-{c}", "ideal", "positioning-ideal", c))
         cases.append(Case(f"actual-{c}", "actual", "positioning-actual", c))
         cases.append(Case(f"windshift-{c}", "windshift", "windshift", c))
         cases.append(Case(f"mission-{c}", "mission", "mission-3d", c))
-        cases.append(Case(f"velocity-{c}", "velocity", "velocity-tracking", c))
     scenarios = {"actual": "positioning-actual", "windshift": "windshift", "mission": "mission-3d"}
     for group in BASELINE_GROUPS:
         cases += [Case(f"{group}-{b}", group, scenarios[group], b) for b in BASELINES]

@@ -164,22 +164,49 @@ def ideal_forces(runs):
     return _force_panels(runs, "ideal", ("Fx", "My", "Fz"), 3.4)
 
 
+# with K1 = 2.0 the three laws' phase curves nearly coincide: BS is drawn wide and pale beneath
+# the others, BSMC dashed above, so that each stays visible
+GAINS_STYLES = {"bs": {"lw": 3.0, "alpha": 0.45}, "smc": {"lw": 1.0}, "bsmc": {"lw": 1.0, "ls": "--"}}
+
+
 def ideal_gains(runs):
-    fig, axes = figure(1, 2, 2.0)
+    """The phase planes with K1 = 2.0 (fig:increased); the y-range is the curves' (the sliding
+    line leaves it), the legend above the panels."""
+    fig, axes = figure(1, 2, 2.3)
     for ax, group, title in zip(axes, ("gains-a", "gains-b"), ("(a) Lambda1 default", "(b) Lambda1 = 0.25 (N, E, D)")):
-        _phase_plane(ax, runs, group)
-        ax.set_title(title)
-    fig.suptitle("K1 = 2.0 I", fontsize=7)
-    fig.legend(*axes[0].get_legend_handles_labels(), loc="lower center", ncol=4, frameon=False)
+        for c in CONTROLLERS:
+            trace(ax, *north_phase(runs[f"{group}-{c}"]), c, **GAINS_STYLES[c])
+        rate = np.concatenate([line.get_ydata() for line in ax.get_lines()])
+        sliding_line(ax, runs[f"{group}-bsmc"].attrs["K1"][0])
+        pad = 0.1 * max(np.ptp(rate), 1e-6)
+        ax.set_ylim(rate.min() - pad, rate.max() + pad)
+        ax.set_title(title, fontsize=6)
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside upper center", ncol=4, frameon=False,
+               title="K1 = 2.0 I", title_fontsize=6)
     return fig
 
 
+ZOOM_HALF_WIDTH_M = 5.0  # the actual path's inset: around the resting point, where the North overshoot is
+
+
 def actual_path(runs):
+    """The paths, with an inset around the paper's laws' resting point (their mean final position),
+    where claims 11 and 12 read the North overshoot."""
     fig, ax = figure(1, 1, 3.0)
+    north = float(np.mean([runs[f"actual-{c}"].N.values[-1] for c in CONTROLLERS]))
+    east = float(np.mean([runs[f"actual-{c}"].E.values[-1] for c in CONTROLLERS]))
+    inset = ax.inset_axes([0.05, 0.52, 0.4, 0.4])
     for c in _compared(runs, "actual"):
         ds = runs[f"actual-{c}"]
         trace(ax, ds.E.values, ds.N.values, c, **_style(c))
+        inset.plot(ds.E.values, ds.N.values, color=COLORS[c], lw=0.6, **({"ls": "--"} if c in BASELINES else {}))
     ax.add_patch(_circle(runs["actual-bsmc"]))
+    inset.add_patch(_circle(runs["actual-bsmc"]))
+    inset.set_xlim(east - ZOOM_HALF_WIDTH_M, east + ZOOM_HALF_WIDTH_M)
+    inset.set_ylim(north - ZOOM_HALF_WIDTH_M, north + ZOOM_HALF_WIDTH_M)
+    inset.set_aspect("equal")
+    inset.tick_params(labelsize=4.5, pad=1, length=2)
+    inset.set_title("resting point, zoom", fontsize=5, pad=2)
     ax.set_xlabel("East (m)")
     ax.set_ylabel("North (m)")
     ax.set_aspect("equal", adjustable="datalim")
@@ -188,7 +215,17 @@ def actual_path(runs):
     return fig
 
 
+def _paper_laws_ylim(ax, runs, group, values_of, margin=0.1):
+    """Set the y-range of ``ax`` from the paper's laws' curves alone (the baselines clipped)."""
+    values = np.concatenate([values_of(runs[f"{group}-{c}"]) for c in CONTROLLERS])
+    low, high = float(np.nanmin(values)), float(np.nanmax(values))
+    pad = margin * max(high - low, 1e-6)
+    ax.set_ylim(low - pad, high + pad)
+
+
 def actual_responses(runs, bands=None):
+    """Yaw rate, airspeed, North and altitude; each axis spans the paper's laws (the baselines
+    may leave it: claim 14 reads the altitude errors of the paper's laws)."""
     fig, axes = figure(4, 1, 4.4, sharex=True)
     for c in _compared(runs, "actual"):
         ds = runs[f"actual-{c}"]
@@ -196,6 +233,9 @@ def actual_responses(runs, bands=None):
             trace(ax, _time(ds), values, c, **_style(c))
         for ax, variable, sign in zip(axes[1:], ("airspeed", "N", "D"), (1.0, 1.0, -1.0)):
             _band(ax, bands, f"actual-{c}", variable, c, sign)
+    for ax, values_of in zip(axes, (lambda d: d.r.values, lambda d: d.airspeed.values, lambda d: d.N.values,
+                                    lambda d: -d.D.values)):
+        _paper_laws_ylim(ax, runs, "actual", values_of)
     for ax, label in zip(axes, ("r (rad/s)", "V_t (m/s)", "N (m)", "-D (m)")):
         ax.set_ylabel(label)
     axes[-1].set_xlabel("time (s)")
@@ -205,6 +245,33 @@ def actual_responses(runs, bands=None):
 
 def actual_forces(runs):
     return _force_panels(runs, "actual", WRENCH_NAMES, 6.0, limits=True)
+
+
+START_WINDOW_S = (0.0, 20.0)  # claims 16 to 18 read the first 20 s (claim 17 the first 10)
+
+
+def actual_forces_start(runs):
+    """Fz, My and Mz over the first 20 s, with the paper's dashed bars: each controller's My range
+    (claim 16), and the windows of claims 17 (Fz, 0-10 s) and 18 (Mz, 0-20 s; r near 10 s)."""
+    fig = _force_panels(runs, "actual", ("Fz", "My", "Mz"), 3.4, limits=True)
+    axes = fig.axes
+    for ax in axes:
+        ax.set_xlim(*START_WINDOW_S)
+    axes[0].axvspan(0.0, 10.0, color="0.9", zorder=0, lw=0)
+    for i, c in enumerate(CONTROLLERS):
+        ds = runs[f"actual-{c}"]
+        my = ds.force.sel(axis="My").sel(time=slice(*START_WINDOW_S)).values
+        x = START_WINDOW_S[1] * (0.55 + 0.15 * i)
+        for value in (my.min(), my.max()):
+            axes[1].hlines(value, x - 2.0, x + 2.0, colors=COLORS[c], linestyles="--", lw=0.8)
+        axes[1].vlines(x, my.min(), my.max(), colors=COLORS[c], linestyles="--", lw=0.6)
+    for ax in axes:  # the y-range of the window, not of the whole run
+        values = [line.get_ydata()[(line.get_xdata() >= 0) & (line.get_xdata() <= START_WINDOW_S[1])]
+                  for line in ax.lines if len(line.get_xdata()) > 2]
+        values = np.concatenate(values) if values else np.zeros(1)
+        pad = 0.1 * max(np.ptp(values), 1e-6)
+        ax.set_ylim(values.min() - pad, values.max() + pad)
+    return fig
 
 
 def windshift(runs):
@@ -328,6 +395,9 @@ FIGURES = {
     "actual-path": (actual_path, "fig:pairado:pos:ned1", "Hovering flight path in East x North. Actual controllers."),
     "actual-responses": (actual_responses, "fig:pairado:pos:ned2", "Hovering flight: yaw rate r, airspeed V_t, positions N, -D."),
     "actual-forces": (actual_forces, "fig:pairado:FM:bs", "Control force/moment signals for hovering flight. Actual controllers."),
+    "actual-forces-start": (actual_forces_start, "fig:pairado:FM:bs",
+                            "The same, 0 to 20 s: Fz (shaded: the first 10 s), My with each controller's range "
+                            "(dashed bars) and Mz, the windows claims 16 to 18 read."),
     "windshift": (windshift, "fig:pairado:real:traj",
                   "Left: hovering with windshift disturbance. Right: phase plot for North errors. Actual controllers case."),
     "mission-3d": (mission_3d, "fig:per:ned1", "Airship 3D trajectory and position errors for complete flight mission."),
@@ -339,12 +409,13 @@ FIGURES = {
 }
 
 
-BANDED = {"actual-responses", "mission-3d", "mission-air"}
-WITH_BASELINES = {"actual-path", "actual-responses", "windshift", "mission-3d"}  # draw the PID and LQR too  # figures that draw the 5-95 % range across seeds
+BANDED = {"actual-responses", "mission-3d", "mission-air"}  # figures that draw the 5-95 % range across seeds
+WITH_BASELINES = {"actual-path", "actual-responses", "windshift", "mission-3d"}  # draw the PID and LQR too
 
 
-def save_all(runs, folder, bands=None, progress=False):
-    """Draw every figure and write it as PNG and PDF; returns ``{name: png path}``.  ``bands``
+def save_all(runs_by_figure, folder, bands=None, progress=False):
+    """Draw every figure from its runs (``{figure: {case: Dataset}}``, each turbulent figure's from
+    its own seed) and write it as PNG and PDF; returns ``{name: png path}``.  ``bands``
     (``{case: {variable: (t, low, high)}}``) shades the spread across seeds where it reads well."""
     import matplotlib.pyplot as plt
     from tqdm import tqdm
@@ -353,6 +424,7 @@ def save_all(runs, folder, bands=None, progress=False):
     written = {}
     for name, (function, _label, _caption) in tqdm(FIGURES.items(), desc="figures", unit="figure",
                                                     disable=not progress):
+        runs = runs_by_figure[name]
         fig = function(runs, bands) if name in BANDED else function(runs)
         save_figure(fig, folder / f"{name}.png")
         save_figure(fig, folder / f"{name}.pdf")

@@ -1,9 +1,9 @@
 """``airshipsim reproduce``: every figure, metric and claim of section IV from one command.
 
 Every turbulent case flies over ``seeds`` seeds (the same seed for every controller), and calm
-with the same seeds (their sensor noise); the deterministic cases fly once.  The figures draw the
-median seed of each turbulent group (the seed whose mean RMS distance to the reference over the
-controllers is the median).
+with the same seeds (their sensor noise); the deterministic cases fly once.  Each turbulent figure
+draws the seed that is median on the margins of the claims it illustrates (:data:`FIGURE_CLAIMS`,
+:func:`figure_seed`).
 """
 
 import time
@@ -14,13 +14,13 @@ import numpy as np
 from airshipsim.guidance.mission import MissionGeometry
 from airshipsim.io.outputs import check_output_folder, write_csv
 from airshipsim.jit import COMPILING, is_compiled
-from airshipsim.reproduce.figures import BANDED, WITH_BASELINES, save_all
+from airshipsim.reproduce.figures import BANDED, FIGURES, WITH_BASELINES, save_all
 from airshipsim.plots.interactive import trajectory_3d
 from airshipsim.reproduce.report import write_report
 from airshipsim.reproduce.cases import CONTROLLERS, DETERMINISTIC, Draw, all_cases, draw_cases, turbulent_groups
 from airshipsim.reproduce.claims import CLAIMS
 from airshipsim.reproduce.runner import check_not_in_worker_start, compile_once, fly_draws, load_runs
-from airshipsim.reproduce.statistics import claim_row
+from airshipsim.reproduce.statistics import VERDICTS, claim_row
 
 DEFAULT_SEEDS = 40
 QUICK_SEEDS = 3
@@ -48,24 +48,56 @@ SENSITIVITIES = {
 }
 
 
-def median_seed(results: dict, group: str, seeds: list[int]) -> int:
-    """The seed whose mean RMS distance to the reference over the controllers is the (lower) median."""
-    score = {s: np.mean([results[Draw(group, s)]["metrics"][f"{group}-{c}"]["rms_distance_m"] for c in CONTROLLERS])
-             for s in seeds}
-    ordered = sorted(seeds, key=lambda s: (score[s], s))
-    return ordered[(len(ordered) - 1) // 2]
+# The claims each turbulent figure illustrates (docs/claims.md): its seed is median on their margins.
+FIGURE_CLAIMS = {"actual-path": (11, 12), "actual-responses": (11, 12, 13, 14), "actual-forces": (15, 16, 17, 18),
+                 "actual-forces-start": (16, 17, 18), "windshift": (19, 20), "mission-3d": (21,),
+                 "mission-velocities": (21, 22), "mission-euler": (21,), "mission-air": (23,), "mission-forces": (24,),
+                 "mission-moments": (24,)}
 
 
-def claim_rows(results: dict, seeds: list[int]) -> list[dict]:
-    rows = []
+def figure_seed(results: dict, group: str, claims: tuple, seeds: list[int]) -> int:
+    """The seed median on the margins of ``claims``: each part's margins ranked over the seeds
+    (0 lowest, 1 highest), the seed whose ranks lie closest to one half in sum (the lowest seed of
+    a tie)."""
+    score = dict.fromkeys(seeds, 0.0)
+    for claim_id in claims:
+        per_seed = {s: results[Draw(group, s)]["claims"][claim_id][1] for s in seeds}
+        for part in per_seed[seeds[0]]:
+            values = np.array([per_seed[s][part].value for s in seeds], dtype=float)
+            ranks = np.argsort(np.argsort(np.where(np.isfinite(values), values, -np.inf), kind="stable"), kind="stable")
+            for s, rank in zip(seeds, ranks):
+                score[s] += abs(rank / max(len(seeds) - 1, 1) - 0.5)
+    return min(seeds, key=lambda s: (score[s], s))
+
+
+def figure_seeds(results: dict, seeds: list[int]) -> dict:
+    """``{figure: seed}`` of every turbulent figure (:data:`FIGURE_CLAIMS`)."""
+    group_of = {name: name.split("-")[0] for name in FIGURE_CLAIMS}
+    return {name: figure_seed(results, group_of[name], claims, seeds) for name, claims in FIGURE_CLAIMS.items()}
+
+
+def claim_rows(results: dict, seeds: list[int]) -> tuple[list[dict], list[dict]]:
+    """The rows of ``claims.csv`` and of ``claim_parts.csv``."""
+    rows, parts = [], []
     for claim in sorted(CLAIMS, key=lambda c: c.id):
         if claim.group == DETERMINISTIC:
-            rows.append(claim_row(claim, [results[Draw(DETERMINISTIC)]["claims"][claim.id][1]], None))
+            row, part_rows = claim_row(claim, [results[Draw(DETERMINISTIC)]["claims"][claim.id][1]], None)
         else:
             draws, calm = ([results[Draw(claim.group, s, calm)]["claims"][claim.id][1] for s in seeds]
                            for calm in (False, True))
-            rows.append(claim_row(claim, draws, calm))
-    return rows
+            row, part_rows = claim_row(claim, draws, calm)
+        rows.append(row)
+        parts += part_rows
+    return rows, parts
+
+
+def figure_runs(runs: dict, seed: int | None) -> dict:
+    """``{case: Dataset}`` a figure draws: the deterministic runs, and those of ``seed`` (files
+    ``CASE-seedN.nc``) under their cases' names."""
+    suffix = f"-seed{seed}"
+    chosen = {name: ds for name, ds in runs.items() if "-seed" not in name}
+    chosen.update({name[: -len(suffix)]: ds for name, ds in runs.items() if name.endswith(suffix)})
+    return chosen
 
 
 def metric_rows(results: dict, cases: list) -> list[dict]:
@@ -119,7 +151,7 @@ def sensitivity_rows(cases: list, baseline: list[dict], seeds: list[int], worker
     for name, (change, overrides) in SENSITIVITIES.items():
         results = fly_draws(draw_jobs(cases, seeds, None, overrides), workers, progress, f"sensitivity {name}")
         rows += [{"variant": name, "change": change, "seeds": len(seeds), "id": r["id"], "share_holds": r["share_holds"],
-                  "verdict": r["verdict"], "verdict_calm": r["verdict_calm"]} for r in claim_rows(results, seeds)]
+                  "verdict": r["verdict"], "verdict_calm": r["verdict_calm"]} for r in claim_rows(results, seeds)[0]]
     return rows
 
 
@@ -131,7 +163,7 @@ def _flips(claims: list[dict], sensitivity: list[dict]):
         row["note"] += f"; verdict differs with: {', '.join(flipped)}" if flipped else "; no sensitivity changes it"
 
 
-OUTPUTS = ("metrics.csv", "claims.csv", "sensitivity.csv", "report.html")
+OUTPUTS = ("metrics.csv", "claims.csv", "claim_parts.csv", "sensitivity.csv", "report.html")
 
 
 def _clear_earlier(out: Path, say):
@@ -159,47 +191,55 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
     start = time.perf_counter()
     jobs = draw_jobs(cases, seed_list, str(runs_dir))
     results = fly_draws(jobs, workers, progress)
-    figure_draws = [Draw(g, median_seed(results, g, seed_list), figure=True) for g in groups]
+    seeds_by_figure = {name: seed for name, seed in figure_seeds(results, seed_list).items()
+                       if name.split("-")[0] in groups}
+    figure_draws = sorted({Draw(name.split("-")[0], seed, figure=True) for name, seed in seeds_by_figure.items()},
+                          key=lambda d: (d.group, d.seed))
     figure_jobs = [(d, draw_cases(cases, d), str(runs_dir)) for d in figure_draws]
-    results.update(fly_draws(figure_jobs, workers, progress, "median-seed runs for the figures"))
+    results.update(fly_draws(figure_jobs, workers, progress, "runs of the figures' seeds"))
     flights_s = time.perf_counter() - start
     start = time.perf_counter()
     metrics = metric_rows(results, cases)
     write_csv(out / "metrics.csv", metrics)
-    claims = claim_rows(results, seed_list)
+    claims, parts = claim_rows(results, seed_list)
+    write_csv(out / "claim_parts.csv", parts)
     statistics_s = time.perf_counter() - start
     sensitivity_s, table = 0.0, []
     if sensitivity:
         start = time.perf_counter()
         sensitivity_seeds = seed_list[:SENSITIVITY_SEEDS]
-        table = sensitivity_rows(cases, claim_rows(results, sensitivity_seeds), sensitivity_seeds, workers, progress)
+        table = sensitivity_rows(cases, claim_rows(results, sensitivity_seeds)[0], sensitivity_seeds, workers,
+                                 progress)
         write_csv(out / "sensitivity.csv", table)
         _flips(claims, table)
         sensitivity_s = time.perf_counter() - start
     write_csv(out / "claims.csv", claims)
     start = time.perf_counter()
-    medians = {d.group: d.seed for d in figure_draws}
     runs = load_runs(runs_dir)
-    figures = save_all(runs, out / "figures", seed_bands(results, groups, seed_list), progress)
-    mission = {name: ds for name, ds in runs.items() if name.startswith("mission-")}
-    interactive = trajectory_3d(mission, "3-D mission (results.tex), median seed") if mission else None
+    runs_by_figure = {name: figure_runs(runs, seeds_by_figure.get(name)) for name in FIGURES}
+    figures = save_all(runs_by_figure, out / "figures", seed_bands(results, groups, seed_list), progress)
+    mission = {name: ds for name, ds in runs_by_figure["mission-3d"].items() if name.startswith("mission-")}
+    interactive = trajectory_3d(mission, f"3-D mission (results.tex), seed {seeds_by_figure.get('mission-3d')}") \
+        if mission else None
     figures_s = time.perf_counter() - start
-    counts = {v: sum(r["verdict"] == v for r in claims) for v in ("holds", "indeterminate", "contradicted")}
-    summary = (f"{sum(len(c) for _, c, _ in jobs + figure_jobs)} flights{' (quick: shortened runs)' if quick else ''}: "
+    counts = {v: sum(r["verdict"] == v for r in claims) for v in VERDICTS}
+    flights = sum(len(c) for _, c, _ in jobs + figure_jobs)
+    summary = (f"{flights} flights{' (quick: shortened runs)' if quick else ''}: "
                f"{len(seed_list)} seeds for each turbulent group, turbulent and calm (their sensor noise), the "
-               f"deterministic cases once; figures of "
-               f"turbulent cases draw the median seed ({', '.join(f'{g}: {s}' for g, s in medians.items())}). "
+               f"deterministic cases once, and the figures' seeds again with the baselines. "
                f"Compilation or cache load {compile_s:.1f} s, flights {flights_s:.1f} s, statistics "
                f"{statistics_s:.1f} s, figures {figures_s:.1f} s.")
-    notes = {name: f"Turbulent case: the run of the median seed ({medians[name.split('-')[0]]} of {len(seed_list)})"
-             + (f", shaded: the 5 to 95 % range across the {len(seed_list)} seeds" if name in BANDED else "")
+    notes = {name: f"Turbulent case: seed {seed}, median of {len(seed_list)} on the margins of claims "
+             + ", ".join(str(i) for i in FIGURE_CLAIMS[name])
+             + (f"; shaded: the 5 to 95 % range across the {len(seed_list)} seeds" if name in BANDED else "")
              + "; claims.csv judges every seed."
              + (" Dashed: the PID and LQR baselines, beside the paper's laws (in no claim)." if name in WITH_BASELINES
-                else "") for name in figures if name.split("-")[0] in medians}
+                else "") for name, seed in seeds_by_figure.items()}
     if sensitivity:
         summary += (f" Sensitivity: {len(SENSITIVITIES)} variants with {len(sensitivity_seeds)} seeds each, "
                     f"{sensitivity_s:.1f} s.")
-    write_report(out / "report.html", figures, metrics, claims, summary, notes, table, interactive)
-    return {"counts": counts, "claims": claims, "summary": summary, "compile_s": compile_s, "flights_s": flights_s,
+    write_report(out / "report.html", figures, claims, parts, summary, notes, table, interactive)
+    return {"counts": counts, "claims": claims, "parts": parts, "summary": summary, "flights": flights,
+            "figure_seeds": seeds_by_figure, "compile_s": compile_s, "flights_s": flights_s,
             "statistics_s": statistics_s, "figures_s": figures_s, "sensitivity_s": sensitivity_s,
             "seeds": len(seed_list)}

@@ -66,7 +66,8 @@ def fly_draw(draw: Draw, cases: list[Case], runs_dir: str | None) -> dict:
         if draw.seed is not None and not draw.figure:
             series[case.name] = band_series(result)
         if runs_dir is not None:
-            _write_run(result, Path(runs_dir) / f"{case.name}.nc")
+            _write_run(result, Path(runs_dir) / (f"{case.name}.nc" if draw.seed is None else
+                                                 f"{case.name}-seed{draw.seed}.nc"))
     return {"metrics": metrics, "claims": evaluate_group(draw.group, runs, metrics), "series": series}
 
 
