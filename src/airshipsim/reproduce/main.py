@@ -156,10 +156,13 @@ def sensitivity_rows(cases: list, baseline: list[dict], seeds: list[int], worker
 
 
 def _flips(claims: list[dict], sensitivity: list[dict]):
-    """Add to each claim's note the variants whose verdict differs from the full run's."""
+    """Add to each claim's note the variants whose verdict differs from the baseline's over the same
+    seeds (the sensitivity's fewer seeds can give the unchanged scenarios another verdict than the
+    full run's)."""
+    baseline = {s["id"]: s["verdict"] for s in sensitivity if s["variant"] == "baseline"}
     for row in claims:
         flipped = [s["variant"] for s in sensitivity if s["id"] == row["id"] and s["variant"] != "baseline"
-                   and s["verdict"] != row["verdict"]]
+                   and s["verdict"] != baseline[row["id"]]]
         row["note"] += f"; verdict differs with: {', '.join(flipped)}" if flipped else "; no sensitivity changes it"
 
 
