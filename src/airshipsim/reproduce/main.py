@@ -237,7 +237,9 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
              + (f"; shaded: the 5 to 95 % range across the {len(seed_list)} seeds" if name in BANDED else "")
              + "; claims.csv judges every seed."
              + (" Dashed: the PID and LQR baselines, beside the paper's laws (in no claim)." if name in WITH_BASELINES
-                else "") for name, seed in seeds_by_figure.items()}
+                else "")
+             + (" Each axis spans the paper's laws; a baseline may leave it." if name == "actual-responses" else "")
+             for name, seed in seeds_by_figure.items()}
     if sensitivity:
         summary += (f" Sensitivity: {len(SENSITIVITIES)} variants with {len(sensitivity_seeds)} seeds each, "
                     f"{sensitivity_s:.1f} s.")
