@@ -38,7 +38,7 @@ def browser():
     driver.quit()
 
 
-def check_page(driver, page: Path, name: str, images: int, tables: int):
+def check_page(driver, page: Path, name: str, images: int, tables: int, trajectory: bool = True):
     driver.get(page.resolve().as_uri())
     for _ in range(100):  # plotly draws after the page's load
         if driver.execute_script("const g = document.getElementById('trajectory-3d'); return !!(g && g._fullLayout)"):
@@ -48,10 +48,11 @@ def check_page(driver, page: Path, name: str, images: int, tables: int):
     assert len(rendered) >= images and all(rendered), rendered
     rows = driver.execute_script("return Array.from(document.querySelectorAll('table')).map(t => t.rows.length)")
     assert len(rows) >= tables and all(r > 1 for r in rows), rows
-    traces = driver.execute_script("const g = document.getElementById('trajectory-3d'); "
-                                   "return g && g._fullData ? g._fullData.length : 0")
-    assert traces >= 3  # the reference, a path, its attitude cones
-    assert driver.execute_script("return document.querySelectorAll('#trajectory-3d canvas').length") >= 1
+    if trajectory:
+        traces = driver.execute_script("const g = document.getElementById('trajectory-3d'); "
+                                       "return g && g._fullData ? g._fullData.length : 0")
+        assert traces >= 3  # the reference, a path, its attitude cones
+        assert driver.execute_script("return document.querySelectorAll('#trajectory-3d canvas').length") >= 1
     errors = [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]
     assert not errors, errors
     ARTIFACTS.mkdir(exist_ok=True)
@@ -68,3 +69,10 @@ def test_the_sweep_report_renders_in_chromium(browser, tmp_path):
                      set={"simulation.duration": 20.0}, random=Random(count=2))
     airshipsim.sweep(spec, out=tmp_path, workers=1, progress=False)
     check_page(browser, tmp_path / "report.html", "sweep-report", images=1, tables=3)
+
+
+def test_the_tuning_report_renders_in_chromium(browser, tmp_path):
+    """History, importances and validation figures, the gains and validation tables."""
+    airshipsim.tune("positioning-actual", "bsmc", 4, [1, 2], tmp_path, validate_seeds=[9, 10], workers=1,
+                    overrides={"simulation.duration": 8.0}, progress=False, say=lambda *_: None)
+    check_page(browser, tmp_path / "report.html", "tune-report", images=3, tables=2, trajectory=False)

@@ -24,6 +24,7 @@ _PUBLIC = {
     "Simulator": "airshipsim.sim.stepper",
     "CompiledLaw": "airshipsim.sim.stepper",
     "sweep": "airshipsim.studies.engine",
+    "tune": "airshipsim.studies.tune",
 }
 
 __all__ = [*_PUBLIC, "__version__"]

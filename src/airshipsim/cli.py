@@ -236,6 +236,34 @@ def _sweep(args):
     return 0
 
 
+def _tune(args):
+    from airshipsim.studies.tune import parse_range, tune
+
+    if args.study is not None:
+        from airshipsim.studies.fair import fair_comparison
+
+        fair_comparison(Path(args.out), trials=args.trials, workers=_workers(args.workers), scheduler=args.scheduler,
+                        resume=args.resume)
+        return 0
+    if args.scenario is None or args.controller is None or args.seeds is None or args.trials is None:
+        raise InputError("tune: give SCENARIO, --controller, --trials and --seeds (or --study fair-comparison)")
+    result = tune(args.scenario, args.controller, args.trials, args.seeds, args.out,
+                  validate_seeds=args.validate_seeds, workers=_workers(args.workers), scheduler=args.scheduler,
+                  resume=args.resume, cost=args.cost, sampler_seed=args.sampler_seed, overrides=_parse_sets(args.set),
+                  ranges=dict(parse_range(r) for r in args.range or []))
+    gains = ", ".join(f"{name} {value:.4g}" for name, value in result["best"].items())
+    print(f"best of {result['trials']} trials: mean cost {result['best_cost']:.4g} m over the training seeds; {gains}")
+    validation = result["validation"]
+    if validation:
+        v = validation["improvement"]
+        print(f"validation on {validation['seeds']} unseen seeds: scenario's gains "
+              f"{validation['cost_scenario_gains']['mean']:.4g} m, tuned {validation['cost_tuned']['mean']:.4g} m, "
+              f"improvement {v['mean']:.4g} m (95 %: {v['low']:.4g} to {v['high']:.4g})")
+    print(f"wrote {Path(args.out) / 'trials.parquet'}, tuned.toml, {'validation.csv, ' if validation else ''}"
+          "report.html")
+    return 0
+
+
 def _export(args):
     from airshipsim.io.outputs import check_output_file
     from airshipsim.sim.files import export_result, open_result
@@ -340,6 +368,29 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--keep-series", action="store_true", help="also keep every run's time series "
                     "(OUT/series/chunk-NNNNN.nc, one NetCDF file per chunk; large: ~50 MB per 495 s run)")
     sw.set_defaults(run=_sweep)
+
+    tn = sub.add_parser("tune", help="tune a controller's gains (Optuna TPE) on training seeds, validated on others")
+    tn.add_argument("scenario", nargs="?", help="a bundled scenario name or a TOML file")
+    tn.add_argument("--controller", choices=("bs", "smc", "bsmc", "bsmc1", "pid", "lqr"),
+                    help="the controller whose gains are searched (its search space: docs/tuning.md)")
+    tn.add_argument("--trials", type=number(int), help="trials of the study (each flies every training seed)")
+    tn.add_argument("--seeds", metavar="A-B", help="training seeds (A-B inclusive, or A,B,C), flown by every trial")
+    tn.add_argument("--validate-seeds", metavar="A-B", help="seeds the best gains and the scenario's own are flown "
+                    "on afterwards (validation.csv), disjoint from the training seeds")
+    tn.add_argument("--out", required=True, help="output folder (its journal.log resumes a killed study)")
+    tn.add_argument("--workers", type=number(int, 1), default=None, help="processes (default: every core)")
+    tn.add_argument("--scheduler", metavar="ADDRESS|local", help="a Dask scheduler address or 'local' "
+                    "(needs airshipsim[cluster])")
+    tn.add_argument("--resume", action="store_true", help="continue the study in OUT, keeping its finished trials")
+    tn.add_argument("--cost", metavar="MODULE:FUNCTION", help="a cost(result) -> float of the labelled result "
+                    "instead of the default J (docs/tuning.md)")
+    tn.add_argument("--sampler-seed", type=number(int, 0), default=0, help="the TPE sampler's seed (default 0)")
+    tn.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scenario key (repeatable)")
+    tn.add_argument("--range", action="append", metavar="NAME=LOW:HIGH", help="a gain's search range over the "
+                    "declared one (repeatable), e.g. K1_position=0.05:1")
+    tn.add_argument("--study", choices=("fair-comparison",), help="the bundled study: BS, SMC, BSMC, PID and LQR "
+                    "tuned alike on positioning-actual and mission-3d (--trials each, default 100)")
+    tn.set_defaults(run=_tune)
 
     export = sub.add_parser("export", help="a result (NetCDF) as CSV, MATLAB .mat or Parquet")
     export.add_argument("result", help="a result file written by 'airshipsim simulate' (.nc)")

@@ -153,7 +153,8 @@ def run_metrics(ds, limits) -> dict:
     ``saturated_<axis>_s`` its total time, ``saturation_episodes_<axis>`` the number of episodes
     (:func:`saturation_episodes`); in the ideal configuration nothing is clipped, and they count
     the command beyond the limits a real actuator would have.  The airspeed's extremes are those of
-    its :data:`AIRSPEED_WINDOW_S` moving mean.  The chattering index is the roughness of the
+    its :data:`AIRSPEED_WINDOW_S` moving mean.  ``rms_command_over_limits`` is the RMS of the law's
+    command over its limit, summed over the six axes (dimensionless).  The chattering index is the roughness of the
     commanded wrench: the mean over steps and axes of its second difference
     ``|f[k+1] - 2 f[k] + f[k-1]|`` relative to the axis limit (a smooth command, however large its
     transients, scores about ``dt^2 |f''|``, near 0; switching from step to step scores the size of
@@ -186,6 +187,8 @@ def run_metrics(ds, limits) -> dict:
     for i, axis in enumerate(AXES):
         row[f"effort_{axis}"] = float(np.sum(abs_force[i]) * dt)
     row["effort_over_limits_s"] = float(np.sum(over_limits) * dt)
+    command_share = run.force_cmd / np.asarray(limits, dtype=float)
+    row["rms_command_over_limits"] = float(np.sum(np.sqrt(np.mean(command_share * command_share, axis=0))))
     for i, axis in enumerate(AXES):
         row[f"saturated_{axis}_s"] = float(saturated[i] * dt)
         row[f"saturation_episodes_{axis}"] = int(episodes[i])

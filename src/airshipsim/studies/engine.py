@@ -8,6 +8,7 @@ does not depend on the engine or the number of workers: every run's randomness i
 
 import os
 import tomllib
+from contextlib import contextmanager
 from concurrent.futures import as_completed
 from concurrent.futures.process import BrokenProcessPool
 
@@ -123,11 +124,13 @@ def _pool_round(tasks, pending, done, workers) -> list[int]:
     return sorted(left)
 
 
-def _on_dask(tasks, done, scheduler, workers):
-    """A Dask cluster: ``"local"`` starts a ``LocalCluster`` on this machine (loopback), else the
-    scheduler at the given address.  Dask reschedules the tasks of a worker that dies."""
+@contextmanager
+def dask_client(scheduler: str, workers: int | None):
+    """A Dask client: ``"local"`` starts a ``LocalCluster`` of ``workers`` processes on this
+    machine (loopback), else the scheduler at the given address; closed (and the cluster with it)
+    on leaving."""
     try:
-        from dask.distributed import Client, LocalCluster, as_completed as dask_completed
+        from dask.distributed import Client, LocalCluster
     except ImportError:
         raise InputError("--scheduler needs Dask: pip install 'airshipsim[cluster]'") from None
     cluster = None
@@ -141,8 +144,22 @@ def _on_dask(tasks, done, scheduler, workers):
     try:
         client = Client(cluster if cluster is not None else scheduler, timeout="30s")
     except (OSError, TimeoutError) as exc:
+        if cluster is not None:
+            cluster.close()
         raise InputError(f"--scheduler {scheduler}: cannot reach the Dask scheduler ({exc})") from None
     try:
+        yield client
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _on_dask(tasks, done, scheduler, workers):
+    """A Dask cluster (:func:`dask_client`).  Dask reschedules the tasks of a worker that dies."""
+    from dask.distributed import as_completed as dask_completed
+
+    with dask_client(scheduler, workers) as client:
         futures = {client.submit(fly_chunk, *task, pure=False, retries=POOL_RESTARTS): i for i, task in tasks.items()}
         for future in dask_completed(futures):
             index = futures[future]
@@ -151,8 +168,3 @@ def _on_dask(tasks, done, scheduler, workers):
             except Exception as exc:  # noqa: BLE001 - a chunk whose workers kept dying (KilledWorker)
                 rows = [run_row(run, CRASHED, f"{type(exc).__name__}: {exc}") for run in tasks[index][1]]
             done(index, rows)
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
-

@@ -1,0 +1,322 @@
+"""``airshipsim tune``: a controller's gains searched by a seeded Optuna TPE sampler, every trial
+flown over the same training seeds (paired) on the sweep's workers, the best flown again on
+validation seeds it never saw, beside the scenario's own gains (the paper's).
+
+The cost of one flight (docs/tuning.md) is, by default,
+``J = rms_distance_m + COMMAND_WEIGHT_M * rms_command_over_limits``: the RMS distance to the
+reference (m) plus 1 m times the RMS of the commanded wrench over its limits summed over the six
+axes (a law that sits at its limits on one axis pays 1 m, as much as a metre of tracking error);
+a flight that does not complete costs :data:`PENALTY_COST`.  A trial's cost is the mean over the
+training seeds.  ``cost="module:function"`` takes ``function(result) -> float`` of the labelled
+result instead.
+
+Trials run one after another (the sampler sees every finished trial, and a fixed sampler seed
+gives the same study whatever the number of workers); a trial's seeds are split over the workers:
+local processes, or a Dask cluster.  The study lives in ``DIR/journal.log`` (Optuna's journal
+file storage): a killed study resumes with ``resume=True`` and loses no finished trial.
+"""
+
+import json
+import math
+import os
+import time
+from contextlib import contextmanager
+from importlib import import_module
+from pathlib import Path
+
+import numpy as np
+
+from airshipsim.io.errors import InputError
+from airshipsim.io.outputs import atomic_output, check_output_folder, write_csv
+from airshipsim.model.airship import load_airship
+from airshipsim.reproduce.runner import WorkerPool, check_not_in_worker_start, stop_pool
+from airshipsim.reproduce.statistics import mean_interval, share_interval
+from airshipsim.sim.scenario import load_scenario, scenario_toml
+from airshipsim.sim.simulate import resolve_scenario
+from airshipsim.sim import search_space
+from airshipsim.studies.engine import dask_client
+
+COMMAND_WEIGHT_M = 1.0  # m per unit of summed RMS command over limits
+# a flight that does not complete: ten times the largest RMS distance of any completed bundled run
+# of the robustness sweep (under 20 m), so that a failed seed outweighs any flown one
+PENALTY_COST = 1000.0
+MAX_TRIALS = 10_000
+STUDY_NAME = "tune"
+SETTINGS_FILE = "tune.json"
+JOURNAL_FILE = "journal.log"
+
+
+def parse_seeds(text: str, option: str = "--seeds") -> list[int]:
+    """``"A-B"`` (inclusive), ``"A"`` or ``"A,B,C"``: the seeds, non-negative integers."""
+    try:
+        if "-" in text:
+            first, last = (int(x) for x in text.split("-", 1))
+            seeds = list(range(first, last + 1))
+        else:
+            seeds = [int(x) for x in text.split(",")]
+    except ValueError:
+        raise InputError(f"{option} {text!r}: expected A-B, A or A,B,C (non-negative integers)") from None
+    if not seeds or min(seeds) < 0 or len(set(seeds)) != len(seeds):
+        raise InputError(f"{option} {text!r}: expected at least one seed, none negative or repeated")
+    return seeds
+
+
+def parse_range(text: str) -> tuple[str, tuple[float, float]]:
+    """``NAME=LOW:HIGH`` of ``--range``."""
+    name, sep, bounds = text.partition("=")
+    low, colon, high = bounds.partition(":")
+    try:
+        if not (sep and colon and name):
+            raise ValueError
+        return name.strip(), (float(low), float(high))
+    except ValueError:
+        raise InputError(f"--range {text!r}: expected NAME=LOW:HIGH, for example K1_position=0.05:1") from None
+
+
+def load_cost(reference: str | None):
+    """The user's cost ``module:function`` (None: the default cost)."""
+    if reference is None:
+        return None
+    module, colon, name = reference.partition(":")
+    if not colon:
+        raise InputError(f"--cost {reference!r}: expected module:function")
+    try:
+        function = getattr(import_module(module), name)
+    except (ImportError, AttributeError) as exc:
+        raise InputError(f"--cost {reference!r}: cannot import it ({exc})") from None
+    if not callable(function):
+        raise InputError(f"--cost {reference!r}: not callable")
+    return function
+
+
+def default_cost(row: dict) -> float:
+    """``J`` of one flight's metrics row (module docstring)."""
+    if row["status"] != "completed":
+        return PENALTY_COST
+    cost = row["rms_distance_m"] + COMMAND_WEIGHT_M * row["rms_command_over_limits"]
+    return cost if math.isfinite(cost) else PENALTY_COST
+
+
+def flight_cost(scenario, controller: str, cost_reference: str | None) -> dict:
+    """One flight's cost, status and message (in a worker)."""
+    from airshipsim.reproduce.metrics import run_metrics
+    from airshipsim.studies.flights import fly
+
+    user = load_cost(cost_reference)
+    try:
+        flight, status, message, result = fly(scenario, controller, keep=user is not None)
+        if user is None:
+            row = {"status": status, **run_metrics(flight, flight.wrench_limits)}
+            return {"cost": default_cost(row), "status": status, "message": message}
+        value = float(user(result)) if status == "completed" else PENALTY_COST
+        if not math.isfinite(value):
+            raise ValueError(f"the cost {cost_reference} returned {value}")
+        return {"cost": value, "status": status, "message": message}
+    except Exception as exc:  # noqa: BLE001 - a failed flight is a trial's penalty, the study goes on
+        return {"cost": PENALTY_COST, "status": "error", "message": f"{type(exc).__name__}: {exc}"}
+
+
+def seed_costs(base, controller: str, keys: dict, seeds: list[int], cost_reference: str | None) -> list[dict]:
+    """A worker's task: the costs of the gains ``keys`` (dotted scenario keys) over ``seeds``."""
+    rows = []
+    for seed in seeds:
+        start = time.perf_counter()
+        row = flight_cost(resolve_scenario(base, seed=seed, overrides=keys), controller, cost_reference)
+        rows.append({"seed": seed, **row, "seconds": time.perf_counter() - start})
+    return rows
+
+
+@contextmanager
+def executor(workers: int, scheduler: str | None):
+    """``run(tasks) -> results``: each task ``(function, *args)`` on the workers, results in order.
+    One process pool (or Dask client) for the whole study, its workers' compiled code and kept
+    preparations reused from trial to trial."""
+    if scheduler is not None:
+        with dask_client(scheduler, workers) as client:
+            yield lambda tasks: client.gather([client.submit(*task, pure=False) for task in tasks])
+    elif workers == 1:
+        yield lambda tasks: [task[0](*task[1:]) for task in tasks]
+    else:
+        pool = WorkerPool(workers)
+        try:
+            yield lambda tasks: [pool.result(f) for f in [pool.submit(*task) for task in tasks]]
+        finally:
+            stop_pool(pool)
+
+
+def costs_over(run, base, controller, keys, seeds, cost_reference, chunks) -> list[dict]:
+    """The seeds' cost rows of the gains ``keys``, the seeds split into ``chunks`` tasks."""
+    parts = [list(p) for p in np.array_split(np.asarray(seeds), min(chunks, len(seeds))) if len(p)]
+    tasks = [(seed_costs, base, controller, keys, [int(s) for s in part], cost_reference) for part in parts]
+    return [row for rows in run(tasks) for row in rows]
+
+
+def _settings(scenario, controller, seeds, validate_seeds, cost, sampler_seed, overrides, gains) -> dict:
+    return {"scenario": str(scenario), "controller": controller, "seeds": seeds, "validate_seeds": validate_seeds,
+            "cost": cost, "sampler_seed": sampler_seed, "set": overrides,
+            "space": {g.name: [g.low, g.high] for g in gains}}
+
+
+def _open_study(out: Path, settings: dict, resume: bool, sampler_seed: int):
+    """The study in ``out`` (a new one, or the one ``resume`` continues); trials a kill left
+    running are marked failed (their flights are lost, the finished trials kept)."""
+    import optuna
+    from optuna.storages import JournalStorage
+    from optuna.storages.journal import JournalFileBackend
+
+    saved = out / SETTINGS_FILE
+    if saved.exists():
+        earlier = json.loads(saved.read_text())
+        if not resume:
+            raise InputError(f"{out}: holds a tuning study already; --resume continues it, or choose another folder")
+        changed = [k for k in settings if earlier.get(k) != settings[k]]
+        if changed:
+            raise InputError(f"{out}: --resume of another study: {', '.join(changed)} differ from {saved}")
+    elif resume:
+        raise InputError(f"{out}: --resume, but no tuning study was started there ({SETTINGS_FILE} is missing)")
+    else:
+        with atomic_output(saved) as tmp:
+            tmp.write_text(json.dumps(settings, indent=1))
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    storage = JournalStorage(JournalFileBackend(str(out / JOURNAL_FILE)))
+    sampler = optuna.samplers.TPESampler(seed=sampler_seed)
+    study = optuna.create_study(study_name=STUDY_NAME, storage=storage, sampler=sampler, direction="minimize",
+                                load_if_exists=True)
+    for trial in study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.RUNNING,)):
+        study.tell(trial.number, state=optuna.trial.TrialState.FAIL)
+    return study
+
+
+def distributions(gains):
+    from optuna.distributions import FloatDistribution
+
+    return {g.name: FloatDistribution(g.low, g.high, log=g.log) for g in gains}
+
+
+def check_tune_inputs(controller: str, trials: int, seeds, validate_seeds, gains, bound, say):
+    """Bad input, in one line, before any trial flies."""
+    if not 1 <= trials <= MAX_TRIALS:
+        raise InputError(f"--trials {trials}: expected 1 to {MAX_TRIALS} (a larger study is several)")
+    search_space.check_ranges(controller, gains, bound)
+    overlap = sorted(set(seeds) & set(validate_seeds))
+    if overlap:
+        say(f"airshipsim: warning: seeds {overlap} are both training and validation seeds; the validation is "
+            "then not on unseen turbulence")
+
+
+def probe_cost(base, controller, seed, cost_reference):
+    """The user's cost on one flight of the scenario's own gains, before the study: a cost that
+    fails or is not finite is refused now, not at the first trial."""
+    row = seed_costs(base, controller, {}, [seed], cost_reference)[0]
+    if row["status"] == "error":
+        raise InputError(f"--cost {cost_reference}: {row['message']}")
+
+
+def tune(scenario, controller: str, trials: int, seeds, out, validate_seeds=None, workers: int | None = None,
+         scheduler: str | None = None, resume: bool = False, cost: str | None = None, sampler_seed: int = 0,
+         overrides: dict | None = None, ranges: dict | None = None, progress: bool = True, say=print) -> dict:
+    """Tune ``controller``'s gains on ``scenario`` (a bundled name or file, with ``overrides``)
+    over ``trials`` trials of the training ``seeds``, into the folder ``out``: ``trials.parquet``,
+    ``tuned.toml``, ``validation.csv`` and ``report.html``; returns the best gains, the best cost
+    and the validation's summary.  ``seeds`` and ``validate_seeds`` are lists or ``"A-B"``."""
+    check_not_in_worker_start("airshipsim.tune")
+    seeds = parse_seeds(seeds) if isinstance(seeds, str) else [int(s) for s in seeds]
+    validate_seeds = (parse_seeds(validate_seeds, "--validate-seeds") if isinstance(validate_seeds, str)
+                      else list(validate_seeds or []))
+    overrides = dict(overrides or {})
+    base = load_scenario(scenario, overrides)
+    bound = search_space.disturbance_bound(base, load_airship(base.airship, base.airship_changes))
+    gains = search_space.space(controller, ranges, bound)
+    user = load_cost(cost)
+    check_tune_inputs(controller, trials, seeds, validate_seeds, gains, bound, say)
+    if user is not None:
+        probe_cost(base, controller, seeds[0], cost)
+    out = check_output_folder(out, "tuning folder")
+    study = _open_study(out, _settings(scenario, controller, seeds, validate_seeds, cost, sampler_seed, overrides,
+                                       gains), resume, sampler_seed)
+    workers = workers or os.cpu_count() or 1
+    space = distributions(gains)
+    from tqdm import tqdm
+
+    import optuna
+
+    done = len(study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,)))
+    bar = tqdm(total=trials, initial=min(done, trials), unit="trial", desc=f"tune {controller}", disable=not progress)
+    with executor(workers, scheduler) as run:
+        while done < trials:
+            trial = study.ask(space)
+            start = time.perf_counter()
+            rows = costs_over(run, base, controller, search_space.overrides(controller, trial.params), seeds, cost,
+                              workers)
+            trial.set_user_attr("costs", [r["cost"] for r in rows])
+            trial.set_user_attr("statuses", [r["status"] for r in rows])
+            trial.set_user_attr("flight_seconds", sum(r["seconds"] for r in rows))
+            trial.set_user_attr("seconds", time.perf_counter() - start)
+            study.tell(trial, float(np.mean([r["cost"] for r in rows])))
+            done += 1
+            bar.update(1)
+        bar.close()
+        best = study.best_trial
+        tuned_keys = search_space.overrides(controller, best.params)
+        validation = (validate(run, base, controller, tuned_keys, validate_seeds, cost, workers)
+                      if validate_seeds else [])
+    return write_outputs(out, study, base, controller, gains, tuned_keys, validation, seeds, validate_seeds)
+
+
+def validate(run, base, controller, tuned_keys, seeds, cost, workers) -> list[dict]:
+    """The scenario's own gains and the tuned ones flown on the validation seeds (paired)."""
+    paper = costs_over(run, base, controller, {}, seeds, cost, workers)
+    tuned = costs_over(run, base, controller, tuned_keys, seeds, cost, workers)
+    return [{"seed": p["seed"], "cost_scenario_gains": p["cost"], "cost_tuned": t["cost"],
+             "improvement": p["cost"] - t["cost"], "status_scenario_gains": p["status"], "status_tuned": t["status"]}
+            for p, t in zip(paper, tuned)]
+
+
+def validation_summary(rows: list[dict]) -> dict:
+    """Means and 95 % bootstrap intervals of the costs and of the paired improvement (scenario's
+    gains minus tuned), and the share of seeds the tuned gains improve (reproduce/statistics.py)."""
+    if not rows:
+        return {}
+    summary = {"seeds": len(rows)}
+    for column in ("cost_scenario_gains", "cost_tuned", "improvement"):
+        x = np.array([r[column] for r in rows], dtype=float)
+        low, high = mean_interval(x) if len(x) > 1 else (float(x[0]), float(x[0]))
+        summary[column] = {"mean": float(np.mean(x)), "low": low, "high": high}
+    share, low, high = share_interval(sum(r["improvement"] > 0 for r in rows), len(rows))
+    summary["share_improved"] = {"share": share, "low": low, "high": high}
+    return summary
+
+
+def trials_table(study, gains, seeds):
+    """One row per trial: its number, gains, cost per seed and mean, state, times."""
+    import pandas as pd
+
+    rows = []
+    for t in study.get_trials(deepcopy=False):
+        costs = t.user_attrs.get("costs", [math.nan] * len(seeds))
+        rows.append({"trial": t.number, **{g.name: t.params.get(g.name, math.nan) for g in gains},
+                     **{f"cost_seed_{s}": c for s, c in zip(seeds, costs)}, "cost": t.value if t.value is not None
+                     else math.nan, "status": t.state.name.lower(), "seconds": t.user_attrs.get("seconds", math.nan),
+                     "flight_seconds": t.user_attrs.get("flight_seconds", math.nan)})
+    return pd.DataFrame(rows)
+
+
+def write_outputs(out, study, base, controller, gains, tuned_keys, validation, seeds, validate_seeds) -> dict:
+    from airshipsim.studies.tune_report import write_tune_report
+
+    table = trials_table(study, gains, seeds)
+    with atomic_output(out / "trials.parquet") as tmp:
+        table.to_parquet(tmp, index=False)
+    tuned = resolve_scenario(base, overrides=tuned_keys)
+    with atomic_output(out / "tuned.toml") as tmp:
+        tmp.write_text(f"# {controller} gains tuned by airshipsim tune ({len(table)} trials, training seeds "
+                       f"{seeds[0]}..{seeds[-1]}); fly it with: airshipsim simulate tuned.toml --controller "
+                       f"{controller}\n" + scenario_toml(tuned))
+    if validation:
+        write_csv(out / "validation.csv", validation)
+    summary = validation_summary(validation)
+    best = study.best_trial
+    write_tune_report(out / "report.html", study, table, gains, controller, base, best.params,
+                      search_space.current(controller, base), validation, summary)
+    return {"controller": controller, "best": dict(best.params), "best_cost": float(best.value),
+            "trials": len(table), "validation": summary, "tuned": tuned}
