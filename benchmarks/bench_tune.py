@@ -3,9 +3,10 @@ on 2 workers, and what the engine (the sampler, the journal, the dispatch to the
 to the flights' own time.
 
 The flights' own time of a trial is the sum of its flights' times in the workers over the number
-of workers (they fly in parallel); the study's time runs from the second trial's start to the
-last one's end (the first starts the worker processes), the sampler's asks and the journal's
-writes included.  Prints both and their ratio.
+of workers (they fly in parallel).  The study's time is its steady state: from the completion of
+the trial that fills the pipeline (the first ones are proposed before the worker processes have
+started) to the last completion, the sampler's proposals and the journal's writes included, over
+the trials completed in between.  Prints both and their ratio.
 
     python benchmarks/bench_tune.py [--trials 60] [--workers 2]
 """
@@ -34,13 +35,17 @@ def main():
         from optuna.storages.journal import JournalFileBackend
 
         study = optuna.load_study(study_name="tune", storage=JournalStorage(JournalFileBackend(f"{out}/journal.log")))
-        trials = study.get_trials()[1:]
-        table = pd.read_parquet(f"{out}/trials.parquet").iloc[1:]
-    span = (trials[-1].datetime_complete - trials[0].datetime_start).total_seconds()
-    flights = table.flight_seconds.sum() / args.workers
-    print(f"{args.trials} trials of 8 seeds on {args.workers} workers in {total:.1f} s (the first trial starts the "
-          f"workers); trials 2 to {args.trials}: {span:.2f} s, {len(trials) / span * 60:.0f} trials per minute")
-    print(f"flights' own time {flights:.2f} s ({table.flight_seconds.sum() / (8 * len(trials)) * 1e3:.1f} ms a "
+        trials = study.get_trials()
+        table = pd.read_parquet(f"{out}/trials.parquet")
+    from airshipsim.studies.tune import PIPELINE
+
+    first = PIPELINE - 1  # the last trial proposed before the workers started
+    span = (trials[-1].datetime_complete - trials[first].datetime_complete).total_seconds()
+    steady = table.iloc[first + 1:]
+    flights = steady.flight_seconds.sum() / args.workers
+    print(f"{args.trials} trials of 8 seeds on {args.workers} workers in {total:.1f} s, outputs and the workers' start "
+          f"included; steady state: {len(steady)} trials in {span:.2f} s, {len(steady) / span * 60:.0f} trials per minute")
+    print(f"flights' own time {flights:.2f} s ({steady.flight_seconds.sum() / (8 * len(steady)) * 1e3:.1f} ms a "
           f"flight), the study's {span:.2f} s: the engine adds {span / flights - 1:.1%} (target: at most 10 %)")
 
 

@@ -10,8 +10,10 @@ a flight that does not complete costs :data:`PENALTY_COST`.  A trial's cost is t
 training seeds.  ``cost="module:function"`` takes ``function(result) -> float`` of the labelled
 result instead.
 
-Trials run one after another (the sampler sees every finished trial, and a fixed sampler seed
-gives the same study whatever the number of workers); a trial's seeds are split over the workers:
+Two trials are in flight at once (:data:`PIPELINE`): the sampler proposes the next while the
+workers fly one, and sees every finished trial but the one still flying; the order of its
+proposals and results is the same whatever the number of workers, so a fixed sampler seed gives
+the same study on one worker or many.  A trial's seeds are split over its share of the workers:
 local processes, or a Dask cluster.  The study lives in ``DIR/journal.log`` (Optuna's journal
 file storage): a killed study resumes with ``resume=True`` and loses no finished trial.
 """
@@ -20,6 +22,7 @@ import json
 import math
 import os
 import time
+from collections import deque
 from contextlib import contextmanager
 from importlib import import_module
 from pathlib import Path
@@ -126,29 +129,39 @@ def seed_costs(base, controller: str, keys: dict, seeds: list[int], cost_referen
     return rows
 
 
+PIPELINE = 3  # trials in flight at once: the sampler proposes the next while the workers fly the others
+
+
 @contextmanager
 def executor(workers: int, scheduler: str | None):
-    """``run(tasks) -> results``: each task ``(function, *args)`` on the workers, results in order.
-    One process pool (or Dask client) for the whole study, its workers' compiled code and kept
-    preparations reused from trial to trial."""
+    """``(submit, gather)`` on the workers: ``submit(function, *args)`` returns a handle,
+    ``gather(handles)`` their results in order.  One process pool (or Dask client) for the whole
+    study, its workers' compiled code and kept preparations reused from trial to trial; with one
+    worker, in this process (``submit`` computes at once)."""
     if scheduler is not None:
         with dask_client(scheduler, workers) as client:
-            yield lambda tasks: client.gather([client.submit(*task, pure=False) for task in tasks])
+            yield (lambda *task: client.submit(*task, pure=False)), client.gather
     elif workers == 1:
-        yield lambda tasks: [task[0](*task[1:]) for task in tasks]
+        yield (lambda function, *args: function(*args)), list
     else:
         pool = WorkerPool(workers)
         try:
-            yield lambda tasks: [pool.result(f) for f in [pool.submit(*task) for task in tasks]]
+            yield pool.submit, lambda futures: [pool.result(f) for f in futures]
         finally:
             stop_pool(pool)
 
 
-def costs_over(run, base, controller, keys, seeds, cost_reference, chunks) -> list[dict]:
-    """The seeds' cost rows of the gains ``keys``, the seeds split into ``chunks`` tasks."""
+def submit_costs(submit, base, controller, keys, seeds, cost_reference, chunks) -> list:
+    """Handles of the tasks that fly the gains ``keys`` over ``seeds``, split into ``chunks``."""
     parts = [list(p) for p in np.array_split(np.asarray(seeds), min(chunks, len(seeds))) if len(p)]
-    tasks = [(seed_costs, base, controller, keys, [int(s) for s in part], cost_reference) for part in parts]
-    return [row for rows in run(tasks) for row in rows]
+    return [submit(seed_costs, base, controller, keys, [int(s) for s in part], cost_reference) for part in parts]
+
+
+def costs_over(run, base, controller, keys, seeds, cost_reference, chunks) -> list[dict]:
+    """The seeds' cost rows of the gains ``keys`` (``run``: an :func:`executor`'s pair)."""
+    submit, gather = run
+    return [row for rows in gather(submit_costs(submit, base, controller, keys, seeds, cost_reference, chunks))
+            for row in rows]
 
 
 def _settings(scenario, controller, seeds, validate_seeds, cost, sampler_seed, overrides, gains) -> dict:
@@ -242,16 +255,22 @@ def tune(scenario, controller: str, trials: int, seeds, out, validate_seeds=None
 
     done = len(study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,)))
     bar = tqdm(total=trials, initial=min(done, trials), unit="trial", desc=f"tune {controller}", disable=not progress)
+    chunks = max(1, workers // PIPELINE)  # each trial in flight on its share of the workers
     with executor(workers, scheduler) as run:
+        asked, flying = done, deque()
         while done < trials:
-            trial = study.ask(space)
-            start = time.perf_counter()
-            rows = costs_over(run, base, controller, search_space.overrides(controller, trial.params), seeds, cost,
-                              workers)
-            trial.set_user_attr("costs", [r["cost"] for r in rows])
-            trial.set_user_attr("statuses", [r["status"] for r in rows])
-            trial.set_user_attr("flight_seconds", sum(r["seconds"] for r in rows))
-            trial.set_user_attr("seconds", time.perf_counter() - start)
+            while len(flying) < PIPELINE and asked < trials:  # the same order of asks and tells for any workers
+                trial = study.ask(space)
+                keys = search_space.overrides(controller, trial.params)
+                flying.append((trial, time.perf_counter(), submit_costs(run[0], base, controller, keys, seeds, cost,
+                                                                        chunks)))
+                asked += 1
+            trial, start, handles = flying.popleft()
+            rows = [row for rows in run[1](handles) for row in rows]
+            trial.set_user_attr("flights", {"costs": [r["cost"] for r in rows],
+                                            "statuses": [r["status"] for r in rows],
+                                            "seconds": time.perf_counter() - start,
+                                            "flight_seconds": sum(r["seconds"] for r in rows)})
             study.tell(trial, float(np.mean([r["cost"] for r in rows])))
             done += 1
             bar.update(1)
@@ -293,11 +312,11 @@ def trials_table(study, gains, seeds):
 
     rows = []
     for t in study.get_trials(deepcopy=False):
-        costs = t.user_attrs.get("costs", [math.nan] * len(seeds))
+        flights = t.user_attrs.get("flights", {"costs": [math.nan] * len(seeds)})
         rows.append({"trial": t.number, **{g.name: t.params.get(g.name, math.nan) for g in gains},
-                     **{f"cost_seed_{s}": c for s, c in zip(seeds, costs)}, "cost": t.value if t.value is not None
-                     else math.nan, "status": t.state.name.lower(), "seconds": t.user_attrs.get("seconds", math.nan),
-                     "flight_seconds": t.user_attrs.get("flight_seconds", math.nan)})
+                     **{f"cost_seed_{s}": c for s, c in zip(seeds, flights["costs"])},
+                     "cost": t.value if t.value is not None else math.nan, "status": t.state.name.lower(),
+                     "seconds": flights.get("seconds", math.nan), "flight_seconds": flights.get("flight_seconds", math.nan)})
     return pd.DataFrame(rows)
 
 
