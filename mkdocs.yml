@@ -31,6 +31,8 @@ nav:
   - Results: results.md
   - Scenario keys: scenarios.md
   - Sweeps and Monte Carlo studies: sweeps.md
+  - Tuning a controller: tuning.md
+  - Benchmarks: benchmarks.md
   - The paper's claims: claims.md
   - Tutorials:
       - Design your own controller: tutorials/own-controller.md

@@ -290,3 +290,21 @@ def test_metrics_rows_follow_the_draws_not_the_workers(quick):
     expected = [(c.name, draw.label) for draw, cases, _ in jobs for c in cases]
     assert rows[: len(expected)] == expected
     assert {draw for _, draw in rows[len(expected):]} <= {f"seed {s}" for s in range(1, QUICK_SEEDS + 1)}
+
+
+def test_the_tuned_gains_variant_gives_each_law_its_own_gains_and_leaves_the_ideal_cases():
+    """The bundled tuned gains (airshipsim tune --study fair-comparison) reach each controller of
+    the positioning, the wind shift and the 3-D mission; the ideal cases keep the paper's gains."""
+    import tomllib
+
+    tuned = tomllib.loads(main.TUNED_GAINS.read_text())
+    _, overrides = main.SENSITIVITIES["tuned-gains"]
+    cases = all_cases()
+    for group, scenario in (("actual", "positioning-actual"), ("windshift", "positioning-actual"),
+                            ("mission", "mission-3d")):
+        for case in main.draw_cases(cases, Draw(group, 1), overrides):
+            assert case.overrides["controller.K1"] == tuned[scenario][case.controller]["keys"]["controller.K1"]
+    assert all("controller.K1" not in c.overrides for c in main.draw_cases(cases, Draw(main.DETERMINISTIC), overrides)
+               if c.group == "ideal")
+    bs, bsmc = (tuned["mission-3d"][c]["keys"]["controller.K1"] for c in ("bs", "bsmc"))
+    assert bs != bsmc

@@ -243,7 +243,7 @@ def _tune(args):
         from airshipsim.studies.fair import fair_comparison
 
         fair_comparison(Path(args.out), trials=args.trials, workers=_workers(args.workers), scheduler=args.scheduler,
-                        resume=args.resume)
+                        resume=args.resume, sampler_seed=args.sampler_seed)
         return 0
     if args.scenario is None or args.controller is None or args.seeds is None or args.trials is None:
         raise InputError("tune: give SCENARIO, --controller, --trials and --seeds (or --study fair-comparison)")

@@ -101,7 +101,8 @@ def turbulent_groups(cases: list[Case]) -> list[str]:
 
 def draw_cases(cases: list[Case], draw: Draw, overrides: dict | None = None) -> list[Case]:
     """The cases of ``draw`` with its seed or calm wind (and ``overrides``, a sensitivity's: the keys
-    of ``overrides["*"]`` for every scenario and of ``overrides[name]`` for the scenario ``name``)."""
+    of ``overrides["*"]`` for every scenario, of ``overrides[name]`` for the scenario ``name`` and of
+    ``overrides["name/controller"]`` for one controller of it)."""
     chosen = [c for c in cases if draw_group(c) == draw.group and (draw.figure or c.controller not in FIGURE_ONLY
                                                                    or draw.group == DETERMINISTIC)]
     extra = {}
@@ -110,7 +111,8 @@ def draw_cases(cases: list[Case], draw: Draw, overrides: dict | None = None) -> 
     if draw.calm:
         extra["wind.turbulence.sigma"] = 0.0
     overrides = overrides or {}
-    return [c.with_overrides({**_not_its_own(c, {**overrides.get("*", {}), **overrides.get(c.scenario, {})}), **extra})
+    return [c.with_overrides({**_not_its_own(c, {**overrides.get("*", {}), **overrides.get(c.scenario, {}),
+                                                 **overrides.get(f"{c.scenario}/{c.controller}", {})}), **extra})
             for c in chosen]
 
 

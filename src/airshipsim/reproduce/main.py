@@ -7,6 +7,7 @@ draws the seed that is median on the margins of the claims it illustrates (:data
 """
 
 import time
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -27,7 +28,8 @@ QUICK_SEEDS = 3
 SENSITIVITY_SEEDS = 10  # per variant: a share to 10 %, enough to see which assumption flips a verdict
 
 # One departure from the paper or unpublished parameter at a time: (what changes, scenario overrides
-# for every scenario, "*", and for one scenario by its name).  Turns of 150 m lengthen the 3-D
+# for every scenario, "*", for one scenario by its name, and for one controller of one scenario,
+# "SCENARIO/CONTROLLER").  Turns of 150 m lengthen the 3-D
 # mission to 556.5 s: it flies whole, as with 100 m turns.
 SENSITIVITIES = {
     "pitot-only": ("the paper's sensing: a Pitot along the nose, no three-axis air-data probe",
@@ -47,6 +49,26 @@ SENSITIVITIES = {
                  {"*": {"actuation.saturation": "per-axis"}}),
 }
 
+
+TUNED_GAINS = Path(__file__).with_name("tuned-gains.toml")  # written by airshipsim tune --study fair-comparison
+
+
+def tuned_gains(path: Path = TUNED_GAINS) -> dict:
+    """The overrides of the ``tuned-gains`` sensitivity: ``{"SCENARIO/CONTROLLER": keys}`` of the
+    paper's laws with the gains the fair comparison tuned (``studies/fair.py``), those tuned on
+    ``positioning-actual`` for it and for the wind shift (the same positioning task), those tuned
+    on ``mission-3d`` for it; the ideal cases keep their stated gains (they illustrate the theory)."""
+    data = tomllib.loads(path.read_text())
+    keys = {}
+    for controller in CONTROLLERS:
+        for scenario in ("positioning-actual", "windshift"):
+            keys[f"{scenario}/{controller}"] = data["positioning-actual"][controller]["keys"]
+        keys[f"mission-3d/{controller}"] = data["mission-3d"][controller]["keys"]
+    return keys
+
+
+SENSITIVITIES["tuned-gains"] = ("the paper's laws with the gains the fair comparison tuned (docs/tuning.md)",
+                                tuned_gains())
 
 # The claims each turbulent figure illustrates (docs/claims.md): its seed is median on their margins.
 FIGURE_CLAIMS = {"actual-path": (11, 12), "actual-responses": (11, 12, 13, 14), "actual-forces": (15, 16, 17, 18),

@@ -26,8 +26,10 @@ SAMPLER_SEED = 0
 
 
 def fair_comparison(out: Path, trials: int | None = None, workers: int | None = None, scheduler: str | None = None,
-                    resume: bool = False, progress: bool = True, say=print) -> list[dict]:
-    """Tune every controller on every scenario alike; returns the rows of ``summary.csv``."""
+                    resume: bool = False, sampler_seed: int = SAMPLER_SEED, progress: bool = True,
+                    say=print) -> list[dict]:
+    """Tune every controller on every scenario alike (the same ``sampler_seed`` for each: another
+    seed is another run of the optimiser); returns the rows of ``summary.csv``."""
     out = check_output_folder(out, "fair-comparison folder")
     trials = trials or DEFAULT_TRIALS
     rows, tuned = [], {}
@@ -38,7 +40,7 @@ def fair_comparison(out: Path, trials: int | None = None, workers: int | None = 
                 f"validated on {VALIDATION_SEEDS[0]}-{VALIDATION_SEEDS[-1]}")
             result = tune(scenario, controller, trials, TRAINING_SEEDS, folder, validate_seeds=VALIDATION_SEEDS,
                           workers=workers, scheduler=scheduler, resume=resume and (folder / SETTINGS_FILE).exists(),
-                          sampler_seed=SAMPLER_SEED, progress=progress, say=say)
+                          sampler_seed=sampler_seed, progress=progress, say=say)
             v = result["validation"]
             rows.append({"scenario": scenario, "controller": controller, "trials": result["trials"],
                          "training_cost_best": result["best_cost"],
@@ -53,6 +55,6 @@ def fair_comparison(out: Path, trials: int | None = None, workers: int | None = 
     with atomic_output(out / "tuned-gains.toml") as tmp:
         tmp.write_text(f"# written by airshipsim tune --study fair-comparison --trials {trials}: per scenario and "
                        f"controller, the tuned gains as dotted scenario keys (training seeds {TRAINING_SEEDS[0]}-"
-                       f"{TRAINING_SEEDS[-1]}, sampler seed {SAMPLER_SEED})\n"
+                       f"{TRAINING_SEEDS[-1]}, sampler seed {sampler_seed})\n"
                        + dump_toml({s: {c: {"keys": keys} for c, keys in by.items()} for s, by in tuned.items()}))
     return rows
