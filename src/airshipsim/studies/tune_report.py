@@ -82,13 +82,13 @@ def write_tune_report(path: Path, study, table, gains, controller, base, best: d
              "a flight is its RMS distance to the reference plus 1 m times the RMS of the commanded wrench over its "
              "limits, summed over the axes; a flight that does not complete costs 1000 (docs/tuning.md).</p>",
              "<h2>Optimisation history</h2>",
-             f"<figure style='width:100%'><img src='{image_uri(history_figure(table, path.with_name('history.png')))}'"
+             f"<figure style='width:60%'><img src='{image_uri(history_figure(table, path.with_name('history.png')))}'"
              " alt='history'><figcaption>Mean cost of each trial over the training seeds, and the best so far."
              "</figcaption></figure>"]
     importances = importances_of(study)
     if importances:
         png = importance_figure(importances, path.with_name("importances.png"))
-        parts += ["<h2>Which gains matter</h2>", f"<figure style='width:100%'><img src='{image_uri(png)}' "
+        parts += ["<h2>Which gains matter</h2>", f"<figure style='width:60%'><img src='{image_uri(png)}' "
                   "alt='importances'><figcaption>Importance of each gain over the completed trials (Optuna's PED-ANOVA)."
                   "</figcaption></figure>"]
     parts += ["<h2>Gains</h2>", table_html(gains_rows, ["gain", "unit", "range", "scenario's", "tuned", "meaning"])]
@@ -101,7 +101,7 @@ def write_tune_report(path: Path, study, table, gains, controller, base, best: d
                   f"paired improvement {_interval(summary['improvement'])} m; the tuned gains do better in "
                   f"{share['share']:.0%} of the seeds (95 %: {share['low']:.0%} to {share['high']:.0%}). Intervals: "
                   "the reproduction's bootstrap and Clopper-Pearson (reproduce/statistics.py).</p>",
-                  f"<figure style='width:100%'><img src='{image_uri(png)}' alt='validation'><figcaption>Each "
+                  f"<figure style='width:60%'><img src='{image_uri(png)}' alt='validation'><figcaption>Each "
                   "validation seed flown with both gains (lines join a seed's pair).</figcaption></figure>",
                   table_html(validation, list(validation[0]))]
     parts.append("</body></html>")
