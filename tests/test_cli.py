@@ -16,8 +16,25 @@ def test_help_and_version(capsys):
 
 
 def test_the_installed_command_answers(tmp_path):
-    run = subprocess.run([sys.executable, "-m", "airshipsim.cli", "--version"], capture_output=True, text=True)
-    assert run.returncode == 0 and airshipsim.__version__ in run.stdout
+    for module in ("airshipsim.cli", "airshipsim"):  # python -m airshipsim is the command too
+        run = subprocess.run([sys.executable, "-m", module, "--version"], capture_output=True, text=True)
+        assert run.returncode == 0 and airshipsim.__version__ in run.stdout, module
+
+
+def test_simulate_ends_with_the_numbers_a_user_compares(tmp_path, capsys):
+    """Status, RMS and largest distance to the reference, when the target's circle is reached, and
+    each saturated axis's time and episodes: a line each, as run_metrics computes them."""
+    out = tmp_path / "run.nc"
+    assert main(["simulate", "positioning-actual", "--controller", "smc", "--set", "simulation.duration=60",
+                 "--out", str(out), "--precision", "float64"]) == 0
+    text = capsys.readouterr().out
+    from airshipsim.reproduce.metrics import run_metrics
+    from airshipsim.sim.files import open_result
+
+    metrics = run_metrics(open_result(out), open_result(out).attrs["wrench_limits"])
+    assert f"distance to the reference: RMS {metrics['rms_distance_m']:.2f} m, largest " in text
+    assert "reaches the 2.5 m circle at" in text or "never reaches the 2.5 m circle" in text
+    assert f"Fy {metrics['saturated_Fy_s']:.1f} s in {metrics['saturation_episodes_Fy']} episodes" in text
 
 
 def test_modes_writes_a_table_and_a_plot(tmp_path):

@@ -17,7 +17,7 @@ LAYERS = [
     {"plots"},
     {"reproduce"},
     {"studies", "envs"},
-    {"cli", "examples"},
+    {"cli", "examples", "__main__"},
 ]
 LAYER = {room: i for i, rooms in enumerate(LAYERS) for room in rooms}
 

@@ -176,8 +176,6 @@ def _parse_sets(pairs):
 
 
 def _simulate(args):
-    import numpy as np
-
     from airshipsim.io.outputs import check_output_file, safe_file_name
     from airshipsim.sim.files import save_result
     from airshipsim.jit import COMPILING, is_compiled
@@ -195,13 +193,28 @@ def _simulate(args):
         print(f"airshipsim: {COMPILING}", file=sys.stderr)
     result = simulate(scenario, controller=args.controller)
     save_result(result, out, dtype=args.precision)
-    distance = np.hypot(result.N - result.N_ref, result.E - result.E_ref)
     print(f"{scenario.name} / {args.controller} / {scenario.config}: {result.attrs['message']}")
-    print(f"  final position N {float(result.N[-1]):.2f} m, E {float(result.E[-1]):.2f} m, "
-          f"altitude {-float(result.D[-1]):.2f} m; horizontal distance to reference: "
-          f"RMS {float(np.sqrt((distance**2).mean())):.2f} m, final {float(distance[-1]):.2f} m")
+    for line in _flight_summary(result):
+        print(f"  {line}")
     print(f"wrote {out}")
     return 0 if result.attrs["status"] == "completed" else 1
+
+
+def _flight_summary(result) -> list[str]:
+    """The numbers a user compares between flights, a line each (reproduce/metrics.py)."""
+    from airshipsim.reproduce.metrics import AXES, run_metrics
+
+    m = run_metrics(result, result.attrs["wrench_limits"])
+    lines = [f"distance to the reference: RMS {m['rms_distance_m']:.2f} m, largest {m['max_distance_m']:.2f} m, "
+             f"at the end {m['final_distance_m']:.2f} m; velocity error RMS {m['rms_velocity_error_m_s']:.2f} m/s"]
+    if result.attrs["mission_kind"] == "positioning":
+        radius = float(result.attrs["radius"])
+        lines.append(f"reaches the {radius:g} m circle at {m['settling_time_s']:.1f} s for good"
+                     if m["settling_time_s"] == m["settling_time_s"] else f"never reaches the {radius:g} m circle for good")
+    saturated = [f"{a} {m[f'saturated_{a}_s']:.1f} s in {m[f'saturation_episodes_{a}']} episodes" for a in AXES
+                 if m[f"saturation_episodes_{a}"]]
+    lines.append("command beyond its limit: " + (", ".join(saturated) if saturated else "never"))
+    return lines
 
 
 def _reproduce(args):

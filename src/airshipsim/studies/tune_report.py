@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from airshipsim.io.outputs import atomic_output, save_figure
-from airshipsim.plots.style import COLORS, figure
+from airshipsim.plots.style import COLORS, figure, plt
 from airshipsim.reproduce.report import STYLE, image_uri, table_html
 
 
@@ -23,6 +23,7 @@ def history_figure(table, path: Path) -> Path:
     ax.set_ylabel("cost J (m), mean over the training seeds")
     ax.legend(loc="upper right", frameon=False)
     save_figure(fig, path)
+    plt.close(fig)
     return path
 
 
@@ -33,6 +34,7 @@ def importance_figure(importances: dict, path: Path) -> Path:
     ax.barh(names, [importances[n] for n in names], color=COLORS["bs"])
     ax.set_xlabel("importance (PED-ANOVA, shares summing to 1)")
     save_figure(fig, path)
+    plt.close(fig)
     return path
 
 
@@ -49,6 +51,7 @@ def validation_figure(rows: list[dict], path: Path) -> Path:
     ax.set_xlim(-0.4, 1.4)
     ax.set_ylabel("cost J (m) per validation seed")
     save_figure(fig, path)
+    plt.close(fig)
     return path
 
 
