@@ -74,3 +74,16 @@ def test_the_package_and_the_command_line_import_lazily():
             "assert not heavy, heavy; airshipsim.simulate; assert 'numba' in sys.modules; "
             "assert airshipsim.sim.scenario.bundled_scenarios()")
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_plot_all_writes_every_kind_beside_the_result(tmp_path, capsys):
+    from airshipsim.plots.run import FIGURES
+    from airshipsim.sim.files import save_result
+
+    result = tmp_path / "run.nc"
+    save_result(airshipsim.simulate("positioning-actual", simulation__duration=5.0), result)
+    assert main(["plot", str(result), "--kind", "all"]) == 0
+    for kind in FIGURES:
+        assert (tmp_path / f"run-{kind}.png").stat().st_size > 5_000, kind
+    assert main(["plot", str(result), "--kind", "all", "--out", str(tmp_path / "fig.pdf")]) == 0
+    assert all((tmp_path / f"fig-{kind}.pdf").exists() for kind in FIGURES)

@@ -103,3 +103,18 @@ def test_a_vector_environment_runs():
 
 def test_measurement_fields_are_the_contracts():
     assert Measurement._fields == ("t", "x_hat", "eta_hat", "wind_hat", "eta_d", "eta_d_dot", "eta_d_ddot")
+
+
+def test_a_mission_that_starts_on_the_ground_is_not_ended_by_it():
+    """PathTracking-v0's mission takes off from the ground (altitude 0): under the zero action the
+    episode lasts until the mission's end or until the airship sinks under the ground, the reason
+    named (it ended after one step, "left the region", when the limit was 1 m of altitude)."""
+    env = gym.make("airshipsim/PathTracking-v0", randomization=None)
+    env.reset(seed=1)
+    steps, terminated, truncated = 0, False, False
+    while not (terminated or truncated) and steps < 2000:
+        _, _, terminated, truncated, info = env.step(np.zeros(6, dtype=np.float32))
+        steps += 1
+    assert steps > 10
+    if terminated:
+        assert info["status"] == "hit the ground" and -env.unwrapped.m.eta_hat[2] < -1.0

@@ -293,14 +293,21 @@ def _plot(args):
     from airshipsim.sim.files import open_result
 
     ds = open_result(args.result)
-    out = check_output_file(args.out or Path(args.result).with_name(f"{Path(args.result).stem}-{args.kind}.png"),
-                            "figure")
-    try:
-        fig = FIGURES[args.kind](ds)
-    except (KeyError, ValueError) as exc:
-        raise InputError(f"{args.result}: cannot draw '{args.kind}': {exc}") from None
-    save_figure(fig, out)
-    print(f"wrote {out}")
+    kinds = list(FIGURES) if args.kind == "all" else [args.kind]
+    stem = Path(args.out) if args.out else Path(args.result).with_suffix(".png")
+    targets = {kind: check_output_file(args.out if args.out and len(kinds) == 1 else
+                                       stem.with_name(f"{stem.stem}-{kind}{stem.suffix or '.png'}"), "figure")
+               for kind in kinds}
+    for kind, out in targets.items():
+        try:
+            fig = FIGURES[kind](ds)
+        except (KeyError, ValueError) as exc:
+            if len(kinds) == 1:
+                raise InputError(f"{args.result}: cannot draw '{kind}': {exc}") from None
+            print(f"skipped {kind}: {exc}")
+            continue
+        save_figure(fig, out)
+        print(f"wrote {out}")
 
 
 def _trim_point_arguments(parser, mode_help: str):
@@ -415,8 +422,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     plot = sub.add_parser("plot", help="the standard figures of any run (a result file: .nc, .parquet, .mat, .csv)")
     plot.add_argument("result", help="a result file written by 'airshipsim simulate' (or exported)")
-    plot.add_argument("--kind", choices=("path", "path3d", "responses", "forces", "phase", "lyapunov"),
-                      default="path", help="path: North-East with the reference (and the virtual circle); path3d; "
+    plot.add_argument("--kind", choices=("path", "path3d", "responses", "forces", "phase", "lyapunov", "all"),
+                      default="path", help="all: every kind, RESULT-KIND.png (or OUT-KIND.SUFFIX); "
+                      "path: North-East with the reference (and the virtual circle); path3d; "
                       "responses: N, E, altitude and attitude against time; forces: the six wrench axes, commanded "
                       "and acting, with the run's limits; phase: the North error plane with the sliding line "
                       "z2 = 0; lyapunov: V and dV/dt (default: path)")
