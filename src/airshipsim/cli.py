@@ -290,6 +290,7 @@ def _export(args):
 def _plot(args):
     from airshipsim.io.outputs import check_output_file, save_figure
     from airshipsim.plots.run import FIGURES
+    from airshipsim.plots.style import plt
     from airshipsim.sim.files import open_result
 
     ds = open_result(args.result)
@@ -307,6 +308,7 @@ def _plot(args):
             print(f"skipped {kind}: {exc}")
             continue
         save_figure(fig, out)
+        plt.close(fig)  # every kind's figure in turn: none is kept open
         print(f"wrote {out}")
 
 
