@@ -6,7 +6,7 @@ import xarray as xr
 
 from airshipsim.reproduce.claims import activity, saturated_time, swings, turns
 from airshipsim.reproduce.metric_elements import metric_elements
-from airshipsim.reproduce.metrics import moving_mean, overshoot, saturation_episodes
+from airshipsim.reproduce.metrics import SATURATION_MERGE_S, moving_mean, overshoot
 
 T = np.arange(0.0, 100.0, 0.01)
 
@@ -27,6 +27,17 @@ def test_the_overshoot_is_the_first_excursion_past_the_target_from_crossing_to_r
     assert overshoot(T, np.minimum(-10 + 0.5 * T, -0.1)) == (0.0, 0.0)  # never crosses
     size, duration = overshoot(T, np.where(T < 50, -5 + 0.1 * T, 0.5))  # crosses and never returns
     assert size == 0.5 and np.isclose(duration, T[-1] - 50.0)
+
+
+def saturation_episodes(t, demand, limit, merge_s=SATURATION_MERGE_S):
+    """The oracle of the compiled count: ``[(start, end), ...]`` (s) of the episodes in which
+    ``|demand| > limit``, those apart by less than ``merge_s`` joined."""
+    beyond = np.nonzero(np.abs(demand) > limit)[0]
+    if len(beyond) == 0:
+        return []
+    breaks = np.nonzero(np.diff(beyond) - 1 >= int(round(merge_s / (t[1] - t[0]))))[0]
+    starts, ends = np.concatenate(([beyond[0]], beyond[breaks + 1])), np.concatenate((beyond[breaks], [beyond[-1]]))
+    return [(float(t[a]), float(t[b])) for a, b in zip(starts, ends)]
 
 
 def test_saturation_is_the_command_beyond_its_limit_in_episodes():

@@ -554,9 +554,10 @@ def _c24(runs, m):
     Somehow on Fz: some saturation (beyond the relevance), less than the main two."""
     sat = {a: sum(m[f"mission-{c}"][f"saturated_{a}_s"] for c in CONTROLLERS) for a in AXES}
     flown_s = sum(_duration(runs[f"mission-{c}"]) for c in CONTROLLERS)
-    in_turns = {c: saturated_time(runs[f"mission-{c}"], "Fy", turns(runs[f"mission-{c}"])) for c in CONTROLLERS}
-    turns_s = float(np.sum(turns(runs["mission-bsmc"])) * (runs["mission-bsmc"].time.values[1]
-                                                           - runs["mission-bsmc"].time.values[0]))
+    turning = {c: turns(runs[f"mission-{c}"]) for c in CONTROLLERS}  # one reference, one mask per run's times
+    in_turns = {c: saturated_time(runs[f"mission-{c}"], "Fy", turning[c]) for c in CONTROLLERS}
+    t = runs["mission-bsmc"].time.values
+    turns_s = float(np.sum(turning["bsmc"]) * (t[1] - t[0]))
     rest = max(sat[a] for a in ("Fx", "Mx", "My"))
     values = {**{f"all_{a}": v for a, v in sat.items()}, **{f"Fy_turns_{c}": v for c, v in in_turns.items()},
               "turns_s": turns_s}

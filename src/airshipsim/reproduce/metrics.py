@@ -131,18 +131,6 @@ def moving_mean(t, values, window):
     return (total[high] - total[low]) / (high - low)
 
 
-def saturation_episodes(t, demand, limit, merge_s=SATURATION_MERGE_S):
-    """``[(start, end), ...]`` (s) of the episodes in which ``|demand| > limit``, episodes apart by
-    less than ``merge_s`` joined: the intervals :func:`run_metrics` counts."""
-    beyond = np.nonzero(np.abs(demand) > limit)[0]
-    if len(beyond) == 0:
-        return []
-    merge = int(round(merge_s / (t[1] - t[0])))
-    breaks = np.nonzero(np.diff(beyond) - 1 >= merge)[0]
-    starts, ends = np.concatenate(([beyond[0]], beyond[breaks + 1])), np.concatenate((beyond[breaks], [beyond[-1]]))
-    return [(float(t[a]), float(t[b])) for a, b in zip(starts, ends)]
-
-
 def run_metrics(ds, limits) -> dict:
     """Every metric of ``metrics.csv`` for one run: its labelled result ``ds`` or :class:`Flown`.
 
@@ -151,7 +139,7 @@ def run_metrics(ds, limits) -> dict:
     Saturation is the wrench entering the saturation beyond its limit (``force_demand``: what the
     actuation clips, not the lagged wrench that reaches the limit later and leaves it sooner):
     ``saturated_<axis>_s`` its total time, ``saturation_episodes_<axis>`` the number of episodes
-    (:func:`saturation_episodes`); in the ideal configuration nothing is clipped, and they count
+    (those apart by less than :data:`SATURATION_MERGE_S` joined); in the ideal configuration nothing is clipped, and they count
     the command beyond the limits a real actuator would have.  The airspeed's extremes are those of
     its :data:`AIRSPEED_WINDOW_S` moving mean.  ``rms_command_over_limits`` is the RMS of the law's
     command over its limit, summed over the six axes (dimensionless).  The chattering index is the roughness of the

@@ -82,11 +82,12 @@ def mean_interval(x: np.ndarray, method: str = "bootstrap") -> tuple[float, floa
         j = int(stats.binom.ppf(tail, len(x), 0.5))
         j = max(j - 1 if stats.binom.cdf(j, len(x), 0.5) > tail else j, 0)
         return float(ordered[j]), float(ordered[len(x) - 1 - j])
-    result = stats.bootstrap((x,), np.mean, confidence_level=CONFIDENCE, n_resamples=BOOTSTRAP_RESAMPLES,
-                             method="BCa", rng=np.random.default_rng(BOOTSTRAP_SEED))
-    low, high = result.confidence_interval
-    if not (np.isfinite(low) and np.isfinite(high)):  # BCa undefined (too few distinct values)
-        low, high = np.percentile(x, [50 * (1 - CONFIDENCE), 50 * (1 + CONFIDENCE)])
+    for kind in ("BCa", "percentile"):  # BCa is undefined with too few distinct values: the plain bootstrap
+        result = stats.bootstrap((x,), np.mean, confidence_level=CONFIDENCE, n_resamples=BOOTSTRAP_RESAMPLES,
+                                 method=kind, rng=np.random.default_rng(BOOTSTRAP_SEED))
+        low, high = result.confidence_interval
+        if np.isfinite(low) and np.isfinite(high):
+            break
     return float(low), float(high)
 
 
@@ -132,6 +133,8 @@ def summarise_part(name: str, margins: list[Margin], method: str = "bootstrap") 
         low, high = mean_interval(finite, method)
     share, share_low, share_high = share_interval(int(np.sum(finite > r)), len(finite))
     below_low = share_interval(int(np.sum(finite < -r)), len(finite))[1]
+    if one_draw:  # its share is 0 or 1, and no interval is needed
+        share_low = share_high = share
     verdict = part_verdict(low, high, r, share_low, below_low, one_draw)
     return PartSummary(name, first.unit, r, first.kind, mean, low, high, len(finite), len(x) - len(finite), share,
                        share_low, share_high, verdict)
