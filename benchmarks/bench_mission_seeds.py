@@ -1,13 +1,16 @@
 """The 3-D mission over many turbulence seeds: median and worst RMS distance to the path.
 
-    python benchmarks/bench_mission_seeds.py [--seeds 40] [--heading path|crab|least-crab]
-        [--saturation attitude-priority|per-axis] [--workers N]
+    python benchmarks/bench_mission_seeds.py [--seeds 40] [--heading path|crab|least-crab|auto]
+        [--saturation attitude-priority|per-axis] [--mode wrench|actuator|both]
+        [--limits paper|actuators] [--workers N]
 
-For each controller (BS, SMC, BSMC) it flies ``mission-3d`` in the actual configuration once per
-seed (the same realisation for every controller within a seed) and prints the median, the 90th
-percentile and the worst RMS distance (m) to the reference path (the nearest point of the whole
-sampled path, in 3-D), the number of seeds above 20 m, and the seconds Fy and Mx spend saturated.
-The bundled seed is one draw among them: docs/results.md quotes this table, not one seed.
+For each controller (BS, SMC, BSMC) and actuation mode it flies ``mission-3d`` in the actual
+configuration once per seed (the same realisation for every controller and mode within a seed)
+and prints the median, the 90th percentile and the worst RMS distance (m) to the reference path
+(the nearest point of the whole sampled path, in 3-D), the number of seeds above 20 m, the median
+seconds the law's Fy and Mx are beyond the paper's limits, and the flights that did not complete.
+``--mode both`` prints wrench and actuator mode side by side.  The bundled seed is one draw among
+them: docs/results.md quotes this table, not one seed.
 """
 
 import argparse
@@ -24,39 +27,46 @@ def fly(job):
     import airshipsim
     from airshipsim.reproduce.metrics import distance_to_path
 
-    controller, seed, heading, saturation = job
+    controller, seed, heading, saturation, mode, limits = job
     overrides = {"mission__heading": heading} if heading else {}
-    overrides["actuation__saturation"] = saturation
+    overrides.update(actuation__saturation=saturation, actuation__mode=mode, actuation__limits=limits)
     ds = airshipsim.simulate("mission-3d", controller=controller, config="actual", seed=seed, **overrides)
     distance = distance_to_path(ds)
-    limits = np.asarray(ds.attrs["wrench_limits"])
+    paper_limits = np.asarray(ds.attrs["wrench_limits"])
     dt = float(ds.time.values[1] - ds.time.values[0])
-    saturated = (np.abs(ds.force.values) >= 0.999 * limits).sum(axis=0) * dt
+    saturated = (np.abs(ds.force_demand.values) > paper_limits).sum(axis=0) * dt
     return float(np.sqrt(np.mean(distance**2))), float(saturated[1]), float(saturated[3]), ds.attrs["status"]
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=40)
-    parser.add_argument("--heading", choices=("path", "crab", "least-crab"), default=None,
-                        help="default: the scenario's own (least-crab)")
+    parser.add_argument("--heading", choices=("path", "crab", "least-crab", "auto"), default=None,
+                        help="default: the scenario's own (auto: least-crab in wrench mode, crab on the actuators)")
     parser.add_argument("--saturation", choices=("attitude-priority", "per-axis"), default="attitude-priority")
+    parser.add_argument("--mode", choices=("wrench", "actuator", "both"), default="wrench")
+    parser.add_argument("--limits", choices=("paper", "actuators"), default="paper", help="wrench mode's limits")
     parser.add_argument("--workers", type=int, default=os.cpu_count())
     args = parser.parse_args()
-    jobs = [(c, seed, args.heading, args.saturation) for c in CONTROLLERS for seed in range(1, args.seeds + 1)]
+    modes = ("wrench", "actuator") if args.mode == "both" else (args.mode,)
+    seeds = range(1, args.seeds + 1)
+    jobs = [(c, seed, args.heading, args.saturation, mode, args.limits) for mode in modes for c in CONTROLLERS
+            for seed in seeds]
     with ProcessPoolExecutor(args.workers) as pool:
         results = list(pool.map(fly, jobs))
-    print(f"mission-3d, actual configuration, heading '{args.heading or 'least-crab (scenario)'}', "
-          f"saturation '{args.saturation}', seeds 1..{args.seeds}")
-    print(f"{'controller':10s} {'median':>8s} {'p90':>8s} {'worst':>8s} {'>20 m':>6s} {'Fy sat s':>9s} {'Mx sat s':>9s}"
-          " diverged")
-    for i, controller in enumerate(CONTROLLERS):
-        rows = results[i * args.seeds:(i + 1) * args.seeds]
-        rms = np.array([r[0] for r in rows])
-        fy, mx = np.median([r[1] for r in rows]), np.median([r[2] for r in rows])
-        diverged = sum(r[3] != "completed" for r in rows)
-        print(f"{controller:10s} {np.median(rms):8.2f} {np.percentile(rms, 90):8.2f} {rms.max():8.2f} "
-              f"{int((rms > 20).sum()):6d} {fy:9.1f} {mx:9.1f} {diverged:8d}")
+    print(f"mission-3d, actual configuration, heading '{args.heading or 'auto (scenario)'}', "
+          f"saturation '{args.saturation}', wrench limits '{args.limits}', seeds 1..{args.seeds}")
+    print(f"{'mode':9s} {'controller':10s} {'median':>8s} {'p90':>8s} {'worst':>8s} {'>20 m':>6s} {'Fy > 30 s':>9s} "
+          f"{'Mx > 10 s':>9s} not completed")
+    for m, mode in enumerate(modes):
+        for i, controller in enumerate(CONTROLLERS):
+            start = (m * len(CONTROLLERS) + i) * args.seeds
+            rows = results[start:start + args.seeds]
+            rms = np.array([r[0] for r in rows])
+            fy, mx = np.median([r[1] for r in rows]), np.median([r[2] for r in rows])
+            failed = sum(r[3] != "completed" for r in rows)
+            print(f"{mode:9s} {controller:10s} {np.median(rms):8.2f} {np.percentile(rms, 90):8.2f} {rms.max():8.2f} "
+                  f"{int((rms > 20).sum()):6d} {fy:9.1f} {mx:9.1f} {failed:8d}")
 
 
 if __name__ == "__main__":

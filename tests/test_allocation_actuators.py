@@ -153,7 +153,7 @@ def test_tilt_lag_turns_along_the_short_arc_across_180_deg():
     decay = np.full(2, math.exp(-0.01 / 0.5))
     path = []
     for _ in range(500):
-        lag_step(y, command, low, high, decay, np.array([1, 0]))
+        lag_step(y, command, low, high, decay, np.array([1, 0]), np.full(2, np.inf))
         path.append(y.copy())
     tilt = np.degrees(np.array(path)[:, 0])
     assert np.all(np.abs(tilt) >= 169.999)  # never through 0 deg
@@ -184,3 +184,122 @@ def test_actuator_mode_tracks_within_20_percent_of_wrench_mode(seed):
         assert ds.attrs["status"] == "completed"
         distance[mode] = float(np.mean(np.hypot(ds.N.values, ds.E.values)))
     assert distance["actuator"] < 1.2 * distance["wrench"]
+
+
+@pytest.mark.parametrize("grouping", GROUPINGS)
+def test_axis_reach_is_the_linear_programmes_optimum(P, rng, grouping):
+    """The closed form ``sum |(B G)_ij| upper_j`` against scipy's linear programme over the same
+    box, at random flight states."""
+    from scipy.optimize import linprog
+
+    from airshipsim.model.allocation import wrench_reach
+
+    G = grouping_matrix(grouping)
+    lower, upper = grouped_bounds(P, G)
+    for _ in range(5):
+        x = np.concatenate([rng.uniform(-2, 12, 1), rng.uniform(-1, 1, 2), rng.uniform(-0.2, 0.2, 3)])
+        B = np.zeros((6, 10))
+        effectiveness_matrix(P, x, 1.2, B)
+        reach = wrench_reach(P, x, 1.2, grouping)
+        for axis in range(6):
+            best = linprog(-(B @ G)[axis], bounds=list(zip(lower, upper)), method="highs")
+            assert reach[axis] == pytest.approx(-best.fun, rel=1e-9, abs=1e-9)
+
+
+def test_the_allocation_never_delivers_beyond_the_reach(P, rng):
+    """Whatever wrench is asked, each axis of the allocated wrench is within the reach."""
+    from airshipsim.model.allocation import wrench_reach
+
+    x = CRUISE
+    reach = wrench_reach(P, x, 1.2)
+    for _ in range(40):
+        asked = rng.standard_normal(6) * np.array([300, 60, 300, 400, 600, 500])
+        u, error = allocate_wrench(P, x, 1.2, asked)
+        delivered = asked - error
+        assert np.all(np.abs(delivered) <= reach * (1 + 1e-9) + 1e-9)
+
+
+def test_actuator_mode_bounds_the_law_by_the_reach_with_the_attitude_priority(airship):
+    """At hover no actuator gives Fy: the law's 100 N of Fy is bounded to 0, and the moment the
+    mass matrix couples to it is taken off Mx, so the thrusters are not set against each other
+    for a roll moment that goes with an acceleration the airship cannot get."""
+    from airshipsim.sim.blocks.actuation import allocated_command, make_actuation_work, priority_matrix
+    from airshipsim.sim.blocks.signals import make_signals
+    from airshipsim.sim.scenario import load_scenario
+    from airshipsim.sim.blocks.actuation import make_actuation
+
+    P = airship.plant()
+    scenario = load_scenario("positioning-actual", {"actuation.mode": "actuator"})
+    act = make_actuation(P, scenario, scenario.resolved_configuration(), 0.01)
+    bus, work = make_signals(), make_actuation_work(act.mode)
+    X = np.zeros(13)
+    X[8], X[9] = -50.0, 1.0
+    bus.f_cmd[:] = [0.0, 100.0, 0.0, 42.0, 0.0, 0.0]
+    allocated_command(act, P, X, 1, bus, work)
+    priority = priority_matrix(P.M, True)
+    assert work.bounded[1] == 0.0
+    assert work.demand[3] == pytest.approx(42.0 - 100.0 * priority[0, 1], rel=1e-12)
+    assert abs(priority[0, 1]) > 0.1  # the coupling through the CG offset is real
+    np.testing.assert_allclose(work.bounded, np.clip(work.demand, work.reach_low, work.reach_high))
+
+
+def test_envelope_alone_contains_the_allocations_reach_and_fy_grows_with_airspeed_squared(airship):
+    """The thrust disc holds the allocation's inscribed square: its reach lies between the
+    square's and sqrt(2) times it on the thrusters' axes; Fy is the rudders' alone, 0 at hover and
+    growing as V^2; an axis's range with the others held at trim lies within its reach alone."""
+    from airshipsim.analysis.envelope import AXES, wrench_envelope
+
+    rows = wrench_envelope([0.0, 3.0, 6.0], airship)
+    by = {(r["airspeed_m_s"], r["axis"]): r for r in rows}
+    for r in rows:
+        assert r["allocation"] <= r["alone"] * (1 + 1e-12)
+        assert r["alone"] <= math.sqrt(2) * r["allocation"] * (1 + 1e-12)
+        if r["low_at_trim"] == r["low_at_trim"]:
+            assert -r["alone"] * (1 + 1e-9) <= r["low_at_trim"] <= r["high_at_trim"] <= r["alone"] * (1 + 1e-9)
+    assert by[(0.0, "Fy")]["alone"] == 0.0
+    assert by[(6.0, "Fy")]["alone"] == pytest.approx(4.0 * by[(3.0, "Fy")]["alone"], rel=1e-12)
+    assert by[(0.0, "Mx")]["alone"] > 10 * by[(0.0, "Mx")]["paper_limit"]
+    assert {r["axis"] for r in rows} == set(AXES)
+
+
+def test_wrench_mode_on_the_actuators_limits_clips_to_the_reach():
+    """With ``actuation.limits = "actuators"`` the acting wrench (a lag of the clipped commands)
+    stays within the largest reach met so far at the measured state, on every axis; Fy meets the
+    rudders' reach where it is below the paper's 30 N."""
+    import airshipsim
+    from airshipsim.model.allocation import wrench_reach
+    from airshipsim.model.dynamics import air_density
+
+    ds = airshipsim.simulate("positioning-actual", controller="bsmc", seed=1, actuation__limits="actuators",
+                             simulation__duration=40.0)
+    assert ds.attrs["status"] == "completed" and ds.attrs["limits_flown"] == "actuators"
+    P = load_airship().plant()
+    X = np.column_stack([ds.u, ds.v, ds.w, ds.p, ds.q, ds.r, ds.N, ds.E, ds.D, np.zeros((ds.time.size, 4))])
+    reach = np.array([wrench_reach(P, x_hat, air_density(P, state)) for x_hat, state in zip(ds.x_hat.values, X)])
+    bound = np.maximum.accumulate(reach, axis=0)
+    assert np.all(np.abs(ds.force.values) <= bound * (1 + 1e-9) + 1e-9)
+    below_paper = bound[:, 1] < 30.0  # the rudders give less than the paper's Fy there, and the limit binds
+    assert below_paper.any() and np.any(np.abs(ds.force.values[below_paper, 1]) > 0.95 * bound[below_paper, 1])
+
+
+def test_the_tilt_servo_turns_no_faster_than_its_rate_limit(airship):
+    """A tilt commanded through 180 deg turns at the servo's 120 deg/s (the lag alone would start
+    at 360 deg/s), along the short arc, and reaches the command; thrust is not rate limited."""
+    from airshipsim.model.inputs import ACTUATOR_MODE
+    from airshipsim.sim.integrate import lag_step, max_steps, periodic_channels
+
+    P, dt = airship.plant(), 0.01
+    steps, periodic = max_steps(P, ACTUATOR_MODE, dt), periodic_channels(P, ACTUATOR_MODE)
+    assert steps[6:] == pytest.approx(math.radians(120.0) * dt) and np.all(np.isinf(steps[:6]))
+    y, command = np.zeros(10), np.zeros(10)
+    y[6], command[6], command[2] = math.radians(-90.0), math.radians(90.0) - 1e-9, 40.0
+    decay = np.full(10, math.exp(-dt / 0.5))
+    tilts, thrusts = [], []
+    for _ in range(500):
+        lag_step(y, command, P.u_min, P.u_max, decay, periodic, steps)
+        tilts.append(y[6])
+        thrusts.append(y[2])
+    rates = np.abs(np.diff(np.unwrap(tilts))) / dt
+    assert rates.max() == pytest.approx(math.radians(120.0), rel=1e-9)
+    assert math.degrees(tilts[-1]) == pytest.approx(90.0, abs=0.5)
+    assert thrusts[0] == pytest.approx(40.0 * (1 - decay[2]))  # the lag alone

@@ -87,3 +87,18 @@ def test_plot_all_writes_every_kind_beside_the_result(tmp_path, capsys):
         assert (tmp_path / f"run-{kind}.png").stat().st_size > 5_000, kind
     assert main(["plot", str(result), "--kind", "all", "--out", str(tmp_path / "fig.pdf")]) == 0
     assert all((tmp_path / f"fig-{kind}.pdf").exists() for kind in FIGURES)
+
+
+def test_airship_envelope_prints_and_writes_the_reach_beside_the_papers_limits(tmp_path, capsys):
+    """``airship --envelope``: one row per airspeed and axis, Fy zero at hover, the CSV equal to
+    the library's envelope."""
+    from airshipsim.analysis.envelope import wrench_envelope
+
+    out = tmp_path / "envelope.csv"
+    assert main(["airship", "--envelope", "--airspeed", "0", "5", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "lateral thrust source" in text and "Fy" in text
+    rows = list(csv.DictReader(out.open()))
+    assert len(rows) == 12 and rows[1]["axis"] == "Fy" and float(rows[1]["alone"]) == 0.0
+    expected = wrench_envelope([0.0, 5.0])
+    assert [float(r["allocation"]) for r in rows] == pytest.approx([r["allocation"] for r in expected], rel=1e-12)

@@ -73,3 +73,17 @@ def test_the_claims_page_lists_every_claim_as_the_code_states_it():
         c = by_id[int(r[0].strip("| "))]
         assert (r[1], r[2].replace("\\|", "|"), r[3].replace("\\|", "|")) == (c.section, c.claim, c.metric)
 
+
+
+def test_the_envelope_table_of_the_model_page_is_what_the_envelope_computes():
+    """docs/model.md's reachable-wrench table: each cell is ``wrench_envelope``'s, as rounded."""
+    from airshipsim.analysis.envelope import wrench_envelope
+
+    text = (ROOT / "docs" / "model.md").read_text()
+    rows = re.findall(r"^\| (\d+) \| ([\d.]+) \| (\d+) \| (\d+) \| (\d+) \|$", text, re.M)
+    assert len(rows) >= 4
+    envelope = {(r["airspeed_m_s"], r["axis"]): r["alone"] for r in wrench_envelope([float(row[0]) for row in rows])}
+    for V, fy, fz, mx, mz in rows:
+        V = float(V)
+        assert float(fy) == round(envelope[(V, "Fy")], 1)
+        assert [int(fz), int(mx), int(mz)] == [round(envelope[(V, a)]) for a in ("Fz", "Mx", "Mz")]

@@ -180,6 +180,12 @@ NUMBER_CASES = [
     ("trim-wind-inf", ["trim", "--wind", "inf"], "--wind"),
     ("trim-direction-nan", ["trim", "--wind-from", "nan"], "--wind-from"),
     ("coefficients-airspeed-zero", ["airship", "--coefficients", "--airspeed", "0"], "--airspeed"),
+    ("envelope-airspeed-beyond-model", ["airship", "--envelope", "--airspeed", "1e7"], "--airspeed"),
+    ("envelope-airspeed-negative", ["airship", "--envelope", "--airspeed", "5", "-2"], "--airspeed"),
+    ("envelope-airspeed-nan", ["airship", "--envelope", "--airspeed", "nan"], "--airspeed"),
+    ("envelope-out-suffix", ["airship", "--envelope", "--out", "envelope.txt"], "--out"),
+    ("actuation-limits-unknown", ["simulate", "positioning-ideal", "--set", "actuation.limits=motors"],
+     "actuation.limits"),
 ]
 
 

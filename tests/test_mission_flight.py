@@ -58,11 +58,11 @@ def test_calm_mission_keeps_roll_authority_only_with_attitude_priority(P):
     assert rms["attitude-priority"][0] < 0.5 * rms["per-axis"][0]
 
 
-def _crab_case(wind_east, gain):
+def _crab_case(wind_east, gain, floor=0.0):
     """A northbound reference at 5 m/s, nose north, in a wind blowing toward the east."""
     empty = np.zeros((1, 7))
     reference = ref.ReferenceParams(ref.SAMPLED_PATH, np.zeros(3), 0.0, empty, empty, empty, ref.HEADING_LEAST_CRAB,
-                                    0.0, 0.0, gain)
+                                    0.0, 0.0, gain, floor)
     bus, RW = make_signals(), ref.ReferenceWork(np.zeros(3))
     bus.eta_d[3] = 1.0
     bus.eta_d_dot[0] = 5.0
@@ -81,13 +81,31 @@ def test_least_crab_keeps_the_path_heading_until_the_sideslip_limit():
     assert psi == pytest.approx(psi_a - 0.1, abs=1e-12) and rate == 0.0
 
 
-def test_sideslip_limit_takes_the_stated_share_of_fy(airship):
-    """At the limit the linear side force ``2 (potential_area + fin_lift) qbar beta`` is the share."""
-    share, speed = 0.5, 6.0
-    beta_max = ref.sideslip_gain(airship, share) / speed**2
-    P = airship.params
-    side_force = 2.0 * (P.potential_area + P.fin_lift) * 0.5 * airship.rho_ref * speed**2 * beta_max
-    assert side_force == pytest.approx(share * P.wrench_max[1], rel=1e-12)
+def test_least_crab_on_the_actuators_keeps_a_constant_sideslip_band():
+    """On the actuators the band is the floor alone: the same at 5 m/s as a gain would give at 26."""
+    psi, _ = _crab_case(-1.0, 0.0, floor=0.1)
+    assert psi == pytest.approx(math.atan2(1.0, 5.0) - 0.1, abs=1e-12)
+
+
+@pytest.mark.parametrize("actuators", [False, True])
+def test_sideslip_limit_takes_the_stated_share_of_fy(airship, actuators):
+    """At the limit the linear side force ``2 (potential_area + fin_lift) qbar beta`` is the share
+    of the Fy limit: the paper's 30 N, or the rudders' reach at that airspeed."""
+    from airshipsim.model.allocation import wrench_reach
+
+    share, P = 0.5, airship.params
+    for speed in (3.0, 6.0):
+        gain, floor = ref.sideslip_limits(airship, share, actuators)
+        beta_max = gain / speed**2 + floor
+        side_force = 2.0 * (P.potential_area + P.fin_lift) * 0.5 * airship.rho_ref * speed**2 * beta_max
+        limit = wrench_reach(P, [speed, 0, 0, 0, 0, 0], airship.rho_ref)[1] if actuators else P.wrench_max[1]
+        assert side_force == pytest.approx(share * limit, rel=1e-12)
+
+
+def test_auto_heading_is_least_crab_on_the_papers_limits_and_crab_on_the_actuators():
+    assert ref.resolved_heading("auto", False) == "least-crab"
+    assert ref.resolved_heading("auto", True) == "crab"
+    assert ref.resolved_heading("path", True) == "path"
 
 
 @pytest.mark.slow

@@ -126,7 +126,7 @@ def test_each_blocks_registry_names_exactly_the_scenarios_choices():
         return set(typing.get_args(annotation))
 
     assert set(sensors.KINDS) == choices(ResolvedConfiguration, "sensing")
-    assert set(reference.HEADINGS) == choices(Mission, "heading")
+    assert {*reference.HEADINGS, "auto"} == choices(Mission, "heading")  # auto resolves to one of them
     assert set(MODES) == choices(Actuation, "mode")
     assert {"positioning", *reference.SAMPLED_MISSIONS} == choices(Mission, "kind")
 

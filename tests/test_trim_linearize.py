@@ -89,5 +89,21 @@ def test_modes_are_the_non_rigid_airship_picture_and_gain_damping_with_airspeed(
         table = modes(V)
         assert max(m.eigenvalue.real for m in table) < 0
         assert {m.name for m in table if m.eigenvalue.imag != 0} <= {"pitch pendulum", "roll pendulum"}
-    assert {"surge", "heave", "yaw-sideslip"} <= set(fast)
+    assert {"surge", "heave subsidence", "altitude", "yaw-sideslip"} <= set(fast)
+
+
+def test_the_altitude_mode_and_the_heave_subsidence_keep_their_names_at_every_airspeed(airship):
+    """One slow altitude mode (minutes) and one heave subsidence (w_a, pitch joining it with
+    airspeed) at each airspeed from 2 to 15 m/s, the subsidence faster with airspeed; they were
+    named surge and pitch subsidence at 15 m/s, heave below."""
+    previous = 0.0
+    for V in (2.0, 5.0, 8.0, 10.0, 12.0, 15.0):
+        table = classify(linearize(airspeed=V, airship=airship), V)
+        names = [m.name for m in table]
+        assert names.count("altitude") == 1 and names.count("heave subsidence") == 1, (V, names)
+        altitude = next(m for m in table if m.name == "altitude")
+        heave = next(m for m in table if m.name == "heave subsidence")
+        assert -1e-2 < altitude.eigenvalue.real < 0 and altitude.eigenvalue.imag == 0
+        assert heave.eigenvalue.real < previous
+        previous = heave.eigenvalue.real
 

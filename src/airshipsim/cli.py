@@ -21,8 +21,9 @@ def _terminate(signum, frame):
     raise Terminated()
 
 
-def number(kind=float, low=None, strict=False):
-    """An argparse type: a finite ``kind`` (float or int), at least ``low`` (above it if ``strict``)."""
+def number(kind=float, low=None, strict=False, high=None):
+    """An argparse type: a finite ``kind`` (float or int), at least ``low`` (above it if ``strict``)
+    and at most ``high``."""
     def parse(text):
         try:
             value = kind(text)
@@ -32,6 +33,8 @@ def number(kind=float, low=None, strict=False):
             raise argparse.ArgumentTypeError(f"{text!r}: expected a finite number")
         if low is not None and (value <= low if strict else value < low):
             raise argparse.ArgumentTypeError(f"{text!r}: expected a value {'>' if strict else '>='} {low}")
+        if high is not None and value > high:
+            raise argparse.ArgumentTypeError(f"{text!r}: expected a value <= {high:g}")
         return value
 
     return parse
@@ -132,20 +135,59 @@ def _airship(args):
     from airshipsim.model.airship import derived_table, load_airship
 
     airship = load_airship(args.airship)
-    if not args.coefficients:
-        print(derived_table(airship))
-        return
+    if args.envelope:
+        return _envelope(args, airship)
+    if args.coefficients:
+        return _coefficients(args, airship)
+    if args.out or args.airspeed:
+        raise InputError("airship: --out and --airspeed go with --coefficients or --envelope")
+    print(derived_table(airship))
+
+
+def _coefficients(args, airship):
     from airshipsim.io.outputs import check_output_file, write_csv
     from airshipsim.model.coefficients import COLUMNS, format_cuts, static_coefficients
 
+    if args.airspeed and len(args.airspeed) > 1:
+        raise InputError("airship --coefficients: --airspeed takes one airspeed (m/s)")
+    airspeed = args.airspeed[0] if args.airspeed else 5.0
+    if airspeed <= 0:
+        raise InputError(f"airship --coefficients --airspeed {airspeed:g}: expected an airspeed above 0 m/s")
     out = check_output_file(args.out, "coefficient table") if args.out else None
-    rows = static_coefficients(airship, airspeed=args.airspeed)
-    print(f"{airship.name} static coefficients at {args.airspeed:g} m/s, rho = {airship.rho_ref:.4f} kg/m^3; "
+    rows = static_coefficients(airship, airspeed=airspeed)
+    print(f"{airship.name} static coefficients at {airspeed:g} m/s, rho = {airship.rho_ref:.4f} kg/m^3; "
           "body axes FRD, forces on qbar V^(2/3), moments on qbar V about the CV")
     print(format_cuts(rows))
     if out:
         write_csv(out, rows, COLUMNS)
         print(f"wrote {out} ({len(rows)} rows: every alpha and beta from -20 to 20 deg)")
+
+
+MAX_ENVELOPE_AIRSPEED = 30.0  # m/s: twice the fastest trim the model is checked at (docs/model.md)
+ENVELOPE_AIRSPEEDS = (0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 15.0)  # m/s, airship --envelope
+
+
+def _envelope(args, airship):
+    from airshipsim.analysis.envelope import COLUMNS, format_envelope, plot_envelope, wrench_envelope
+    from airshipsim.io.outputs import check_output_file, write_csv
+
+    out = check_output_file(args.out, "envelope table or figure") if args.out else None
+    if out and out.suffix.lower() not in (".csv", ".png", ".svg", ".pdf"):
+        raise InputError(f"airship --envelope --out {out}: expected a .csv table or a .png, .svg or .pdf figure")
+    rows = wrench_envelope(args.airspeed or ENVELOPE_AIRSPEEDS, airship)
+    print(f"{airship.name}: the wrench its actuators reach in level flight, rho = {airship.rho_ref:.4f} kg/m^3 "
+          "(alone: the others free; at trim: the others at the level-flight trim; allocation: within the "
+          "allocation's bounds, what actuator mode flies; paper: results.tex)")
+    print(format_envelope(rows))
+    print("Fy comes from the rudders alone: no thruster pushes sideways, so the paper's 30 N at every speed "
+          "implies a lateral thrust source this model does not have.")
+    if out is None:
+        return
+    if out.suffix.lower() == ".csv":
+        write_csv(out, rows, list(COLUMNS))
+    else:
+        plot_envelope(rows, out)
+    print(f"wrote {out}")
 
 
 def _scenarios(args):
@@ -213,7 +255,8 @@ def _flight_summary(result) -> list[str]:
                      if m["settling_time_s"] == m["settling_time_s"] else f"never reaches the {radius:g} m circle for good")
     saturated = [f"{a} {m[f'saturated_{a}_s']:.1f} s in {m[f'saturation_episodes_{a}']} episodes" for a in AXES
                  if m[f"saturation_episodes_{a}"]]
-    lines.append("command beyond its limit: " + (", ".join(saturated) if saturated else "never"))
+    limits = "its limit" if result.attrs.get("limits_flown") != "actuators" else "the paper's limit"
+    lines.append(f"command beyond {limits}: " + (", ".join(saturated) if saturated else "never"))
     return lines
 
 
@@ -433,14 +476,20 @@ def build_parser() -> argparse.ArgumentParser:
     plot.add_argument("--out", help="image file, its format from the suffix (default RESULT-KIND.png)")
     plot.set_defaults(run=_plot)
 
-    ship = sub.add_parser("airship", help="print the airship's derived quantities (mass, CG, inertia, M, ...) "
-                          "or its static aerodynamic coefficients")
+    ship = sub.add_parser("airship", help="print the airship's derived quantities (mass, CG, inertia, M, ...), "
+                          "its static aerodynamic coefficients or the wrench its actuators can reach")
     ship.add_argument("--airship", help="airship parameter file (default: bundled NOAMAY)")
     ship.add_argument("--coefficients", action="store_true",
                       help="print the coefficients of hull, fins and total over alpha (beta = 0) and beta "
                            "(alpha = 0), -20 to 20 deg every 2 deg; --out writes every (alpha, beta) pair")
-    ship.add_argument("--airspeed", type=number(float, 0.0, strict=True), default=5.0, help="m/s, for --coefficients (default 5)")
-    ship.add_argument("--out", help="CSV file for --coefficients: part, alpha_deg, beta_deg, CX, CY, CZ, Cl, Cm, Cn")
+    ship.add_argument("--envelope", action="store_true",
+                      help="print the wrench the actuators reach per axis over airspeed, beside the paper's limits "
+                           "(docs/model.md)")
+    ship.add_argument("--airspeed", type=number(float, 0.0, high=MAX_ENVELOPE_AIRSPEED), nargs="+",
+                      help="m/s: one for --coefficients (default 5, above 0), any for --envelope (default 0 to 15), "
+                           f"at most {MAX_ENVELOPE_AIRSPEED:g}")
+    ship.add_argument("--out", help="--coefficients: a CSV file (part, alpha_deg, beta_deg, CX, ..., Cn); --envelope: "
+                                    "a CSV table or a .png, .svg or .pdf figure")
     ship.set_defaults(run=_airship)
 
     lin = sub.add_parser("linearize", help="the linear model at a trim point: its modes, and A, B, C, D to a file")

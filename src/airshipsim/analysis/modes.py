@@ -8,7 +8,16 @@ and Goineau ("Analysis of the stability modes of the non-rigid airship", The Aer
 Journal, 2000): an oscillation is then the ``pitch pendulum`` or the ``roll pendulum``, except
 the slow ``heave`` oscillation of the buoyancy in the density gradient; a real mode is named
 after the group that dominates it: ``surge`` (u_a), ``heave`` (w_a, D), ``pitch subsidence``
-(theta, q), ``roll subsidence`` (phi, p) or ``yaw-sideslip`` (v_a, r, psi).
+(theta, q), ``roll subsidence`` (phi, p) or ``yaw-sideslip`` (v_a, r, psi), except two that keep
+one name at every airspeed whatever state dominates their weighed eigenvector there:
+
+* ``altitude``: the slow real mode (|lambda| below 1e-2 /s, a time constant of minutes) of the
+  altitude alone (its eigenvector, the altitude weighed by 1 m rather than by the climb rate, is
+  D above every other state): the buoyancy's return in the density gradient in forward flight;
+* ``heave subsidence``: the real longitudinal mode in which w_a holds at least a quarter of the
+  weight and w_a with (theta, q) most of it: the angle of attack's subsidence, pure heave at low
+  airspeed, with pitch joining it as the fins gain authority (at 15 m/s pitch weighs a little
+  more than heave, and the mode was named a pitch subsidence there and heave below).
 """
 
 from dataclasses import dataclass
@@ -21,6 +30,8 @@ _SCALE = dict(u_a=1.0, v_a=1.0, w_a=1.0, p=0.1, q=0.1, r=0.1, N=np.inf, E=np.inf
               phi=0.1, theta=0.1, psi=0.1)  # D is weighed by |lambda|: the climb rate it implies
 _LONGITUDINAL = {"surge": ("u_a",), "heave": ("w_a", "D"), "pitch subsidence": ("theta", "q")}
 _LATERAL = {"roll subsidence": ("phi", "p"), "yaw-sideslip": ("v_a", "r", "psi")}
+SLOW_MODE = 1e-2  # 1/s: a real mode slower than this, of the altitude alone, is the altitude mode
+HEAVE_SHARE = 0.25  # of the longitudinal weight: w_a above it, with pitch most of it, is the heave subsidence
 
 
 @dataclass(frozen=True)
@@ -59,10 +70,12 @@ def classify(sys, airspeed: float, tolerance: float = 1e-6) -> list[Mode]:
     for value, vector in zip(values, vectors.T):
         if abs(value) < tolerance or value.imag < 0:
             continue
-        weight = np.abs(vector) / scale
+        raw = np.abs(vector) / scale
+        weight = raw.copy()
         weight[EULER_STATE_NAMES.index("D")] *= abs(value)
         dominant = tuple(EULER_STATE_NAMES[i] for i in np.argsort(-weight)[:3] if weight[i] > 0.1 * weight.max())
-        modes.append(Mode(airspeed, mode_name(weight, value), complex(value), dominant))
+        altitude = value.imag == 0 and abs(value) < SLOW_MODE and EULER_STATE_NAMES[int(np.argmax(raw))] == "D"
+        modes.append(Mode(airspeed, "altitude" if altitude else mode_name(weight, value), complex(value), dominant))
     return sorted(modes, key=lambda m: (m.name, abs(m.eigenvalue)))
 
 
@@ -76,7 +89,10 @@ def mode_name(weight: np.ndarray, value: complex) -> str:
     score = {name: energy(states) for name, states in groups.items()}
     dominant = max(score, key=score.get)
     if value.imag == 0:
-        return dominant
+        total = sum(score.values())
+        heave = groups is _LONGITUDINAL and score["heave"] >= HEAVE_SHARE * total and (
+            score["heave"] + score["pitch subsidence"] >= 0.5 * total)
+        return "heave subsidence" if heave else dominant
     if groups is _LATERAL:
         return "roll pendulum"
     return "heave" if dominant == "heave" and score["heave"] > 10 * score["pitch subsidence"] else "pitch pendulum"

@@ -54,6 +54,7 @@ class PlantParams(NamedTuple):
     fin_control_direction: np.ndarray  # (4, 3) force direction for a positive deflection
     thruster_position: np.ndarray  # (4, 3), m
     tilt_hold_thrust: float  # N: below this commanded thrust a tilt holds its angle (hysteresis)
+    tilt_rate: float  # rad/s: the tilt servos' rate limit (inf: none)
     u_min: np.ndarray  # (10,) actuator lower limits (rad, N, rad)
     u_max: np.ndarray  # (10,)
     actuator_tau: np.ndarray  # (10,) first-order lag time constants, s
@@ -270,7 +271,9 @@ def _derive(spec: AirshipFile, source: str) -> Airship:
         fin_control=S_f * tail.flap_effectiveness.value * cl_alpha * eta_f,
         fin_surface=np.array([ELEVATOR, ELEVATOR, RUDDER, RUDDER]),
         fin_control_direction=fin_control_direction,
-        thruster_position=thrusters, tilt_hold_thrust=spec.thrusters.tilt_hold_thrust.value, u_min=u_min, u_max=u_max,
+        thruster_position=thrusters, tilt_hold_thrust=spec.thrusters.tilt_hold_thrust.value,
+        tilt_rate=math.radians(spec.thrusters.tilt_rate.value) if spec.thrusters.tilt_rate else math.inf,
+        u_min=u_min, u_max=u_max,
         actuator_tau=np.full(N_ACTUATORS, tau), wrench_tau=np.full(6, tau),
         wrench_max=np.array(spec.wrench_limits.value, dtype=float),
     )

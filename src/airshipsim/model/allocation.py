@@ -204,16 +204,45 @@ def allocate(P, x, rho, f_desired, G, weights, gamma, lower, upper, B, u_out, er
     relative to their range (a radian of tail surface against a newton of thrust);
     ``B`` (6, 10) is scratch for the effectiveness matrix at the state ``x``.
     """
+    grouped_effectiveness(P, x, rho, G, B, AW)
+    allocate_grouped(f_desired, G, weights, gamma, lower, upper, B, u_out, error_out, AW)
+
+
+@kernel
+def grouped_effectiveness(P, x, rho, G, B, AW):
+    """``B`` (6, 10) at the state ``x`` and ``AW.Bg = B G`` (6, n_g): the wrench per grouped input."""
     effectiveness_matrix(P, x, rho, B)
     ng = G.shape[1]
-    Bg, A, rhs, nu_g, nu = AW.Bg[:, :ng], AW.A[:, :ng], AW.rhs, AW.nu_g[:ng], AW.nu
     for i in range(6):
         for j in range(ng):
             acc = 0.0
             for k in range(10):
                 acc += B[i, k] * G[k, j]
-            Bg[i, j] = acc
-            A[i, j] = weights[i] * acc
+            AW.Bg[i, j] = acc
+
+
+@kernel
+def axis_reach(G, upper, AW, out):
+    """The largest ``|f_i|`` (6,) each wrench axis can be given alone, the others free, within the
+    allocation's symmetric box ``|nu_g| <= upper``: ``sum_j |(B G)_ij| upper_j`` (``AW.Bg`` from
+    :func:`grouped_effectiveness`).  The extreme of a linear function over a box is at a corner,
+    each input at the bound whose sign matches its column."""
+    ng = G.shape[1]
+    for i in range(6):
+        acc = 0.0
+        for j in range(ng):
+            acc += abs(AW.Bg[i, j]) * upper[j]
+        out[i] = acc
+
+
+@kernel
+def allocate_grouped(f_desired, G, weights, gamma, lower, upper, B, u_out, error_out, AW):
+    """:func:`allocate` from ``B`` and ``AW.Bg`` already formed by :func:`grouped_effectiveness`."""
+    ng = G.shape[1]
+    Bg, A, rhs, nu_g, nu = AW.Bg[:, :ng], AW.A[:, :ng], AW.rhs, AW.nu_g[:ng], AW.nu
+    for i in range(6):
+        for j in range(ng):
+            A[i, j] = weights[i] * Bg[i, j]
         rhs[i] = weights[i] * f_desired[i]
     warm_start(nu_g, lower, upper, AW.state[:ng])
     H, c = allocation_normal_equations(A, rhs, gamma, upper, AW)
@@ -270,6 +299,15 @@ def allocation_normal_equations(A, rhs, gamma, upper, AW):
             H[i, j] = acc
             H[j, i] = acc
     return H, c
+
+
+def wrench_reach(P, x, rho, grouping="independent") -> np.ndarray:
+    """Python convenience: :func:`axis_reach` (6,) at the body velocities ``x`` (6,), N and N m."""
+    G = grouping_matrix(grouping)
+    work, reach = make_allocation_work(), np.zeros(6)
+    grouped_effectiveness(P, np.asarray(x, float), rho, G, np.zeros((6, 10)), work)
+    axis_reach(G, grouped_bounds(P, G)[1], work, reach)
+    return reach
 
 
 def allocate_wrench(P, x, rho, f_desired, grouping="independent", gamma=ALLOCATION_GAMMA, weights=None):

@@ -143,9 +143,10 @@ def wrap_angle(angle):
 
 
 @kernel
-def lag_step(y, command, low, high, decay, periodic):
+def lag_step(y, command, low, high, decay, periodic, max_step):
     """Saturate ``command`` to ``[low, high]`` and advance the first-order lag ``y`` in place,
-    exactly: ``y <- c + exp(-dt/tau) (y - c)`` (physics.md 1.3), ``decay = exp(-dt/tau)``.
+    exactly: ``y <- c + exp(-dt/tau) (y - c)`` (physics.md 1.3), ``decay = exp(-dt/tau)``; no
+    channel moves by more than ``max_step`` in a step (its rate limit times ``dt``; ``inf``: none).
 
     A ``periodic`` channel (a tilt that turns through the full circle) is an angle: it is not
     clipped, and it lags along the shortest arc, ``y - c`` taken in ``[-pi, pi)``, instead of
@@ -156,11 +157,25 @@ def lag_step(y, command, low, high, decay, periodic):
         if periodic[i]:
             c = command[i]
             gap = decay[i] * wrap_angle(y[i] - c)
-            y[i] = wrap_angle(c + (gap if abs(gap) > 1e-200 else 0.0))
+            moved = wrap_angle(c + (gap if abs(gap) > 1e-200 else 0.0))
+            change = wrap_angle(moved - y[i])
+            y[i] = moved if abs(change) <= max_step[i] else wrap_angle(y[i] + math.copysign(max_step[i], change))
         else:
             c = min(max(command[i], low[i]), high[i])
             gap = decay[i] * (y[i] - c)
-            y[i] = c + (gap if abs(gap) > 1e-200 else 0.0)
+            moved = c + (gap if abs(gap) > 1e-200 else 0.0)
+            change = moved - y[i]
+            y[i] = moved if abs(change) <= max_step[i] else y[i] + math.copysign(max_step[i], change)
+
+
+def max_steps(P, mode, dt) -> np.ndarray:
+    """Each input's largest change in a step of ``dt`` seconds: the tilt servos' rate limit
+    (``P.tilt_rate``, rad/s) in actuator mode, no limit (``inf``) for every other input."""
+    if mode != ACTUATOR_MODE:
+        return np.full(6, np.inf)
+    steps = np.full(10, np.inf)
+    steps[6:10] = P.tilt_rate * dt
+    return steps
 
 
 def periodic_channels(P, mode) -> np.ndarray:
@@ -174,28 +189,29 @@ def periodic_channels(P, mode) -> np.ndarray:
 
 
 @entry
-def fly_open_loop(P, X, commands, mode, lagged, low, high, decay, periodic, wind, dt, X_out, applied_out,
+def fly_open_loop(P, X, commands, mode, lagged, low, high, decay, periodic, max_step, wind, dt, X_out, applied_out,
                   max_airspeed, max_rate, W):
     """Fly ``len(commands)`` steps with the given input history (wrench or actuator).
 
     Each command passes saturation ``[low, high]`` and the lag (``decay = exp(-dt/tau)``, state
-    ``lagged``; ``periodic`` channels are angles, see :func:`lag_step`) and is held over its step.
+    ``lagged``; ``periodic`` channels are angles, ``max_step`` the rate limits, see :func:`lag_step`)
+    and is held over its step.
     ``wind`` is a wind table (:func:`wind_table`), one row per step boundary.  ``X_out[k]`` is
     the state at step ``k``, ``applied_out[k]`` the input applied from step ``k``.  Returns the number of
     steps completed: fewer than requested if the state diverged.
     """
-    return _open_loop_steps(P, X, commands, mode, lagged, low, high, decay, periodic, wind, dt, X_out, applied_out,
-                            max_airspeed, max_rate, W)
+    return _open_loop_steps(P, X, commands, mode, lagged, low, high, decay, periodic, max_step, wind, dt, X_out,
+                            applied_out, max_airspeed, max_rate, W)
 
 
 @kernel
-def _open_loop_steps(P, X, commands, mode, lagged, low, high, decay, periodic, wind, dt, X_out, applied_out,
-                     max_airspeed, max_rate, W):
+def _open_loop_steps(P, X, commands, mode, lagged, low, high, decay, periodic, max_step, wind, dt, X_out,
+                     applied_out, max_airspeed, max_rate, W):
     """The steps of :func:`fly_open_loop` in a kernel: the inlined RK4 step counts no references."""
     n = commands.shape[0]
     copy_into(X, X_out[0])
     for k in range(n):
-        lag_step(lagged, commands[k], low, high, decay, periodic)
+        lag_step(lagged, commands[k], low, high, decay, periodic, max_step)
         copy_into(lagged, applied_out[k])
         rk4_step(P, X, lagged, mode, wind[k], wind[k + 1], dt, W)
         copy_into(X, X_out[k + 1])

@@ -9,7 +9,7 @@ from airshipsim.model.airship import Airship, load_airship
 from airshipsim.model.dynamics import STATE_NAMES, make_workspace
 from airshipsim.model.frames import earth_to_body, quaternion_from_euler
 from airshipsim.model.inputs import MODES
-from airshipsim.sim.integrate import GUST_FORMS, fly_open_loop, lag_decay, periodic_channels, wind_table
+from airshipsim.sim.integrate import GUST_FORMS, fly_open_loop, lag_decay, max_steps, periodic_channels, wind_table
 
 MAX_AIRSPEED = 100.0  # m/s: beyond this the state is declared diverged
 MAX_RATE = 20.0  # rad/s
@@ -100,8 +100,9 @@ def fly(X0, commands, dt: float = 0.01, mode: str = "wrench", wind_ned=None, air
     X_out = np.zeros((n + 1, 13))
     applied = np.zeros((n, commands.shape[1]))
     periodic = periodic_channels(P, MODES[mode])
-    done = fly_open_loop(P, X, commands, MODES[mode], lagged, low, high, lag_decay(tau, dt), periodic, wind, dt, X_out,
-                         applied, MAX_AIRSPEED, MAX_RATE, make_workspace())
+    done = fly_open_loop(P, X, commands, MODES[mode], lagged, low, high, lag_decay(tau, dt), periodic,
+                         max_steps(P, MODES[mode], dt), wind, dt, X_out, applied, MAX_AIRSPEED, MAX_RATE,
+                         make_workspace())
     t = dt * np.arange(done + 1)
     completed = done == n
     message = "completed" if completed else divergence_message(t[-1], X_out[done])

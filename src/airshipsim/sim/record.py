@@ -130,7 +130,7 @@ RESULT_VARIABLES = (
     Variable("D", T, "m", "Down position (altitude is -D)", "D"),
     Variable("phi", T, "rad", "roll angle (ZYX Euler)", "phi"),
     Variable("theta", T, "rad", "pitch angle (ZYX Euler)", "theta"),
-    Variable("psi", T, "rad", "yaw angle (ZYX Euler)", "psi"),
+    Variable("psi", T, "rad", "yaw angle (ZYX Euler), wrapped to [-pi, pi] (numpy.unwrap gives it continuous)", "psi"),
     Variable("u", T, "m/s", "ground velocity, body x (v_a + S v_w)", "u_ground"),
     Variable("v", T, "m/s", "ground velocity, body y", "v_ground_body"),
     Variable("w", T, "m/s", "ground velocity, body z", "w_ground"),
@@ -143,7 +143,8 @@ RESULT_VARIABLES = (
     Variable("N_ref", T, "m", "reference North position", "N_ref"),
     Variable("E_ref", T, "m", "reference East position", "E_ref"),
     Variable("D_ref", T, "m", "reference Down position", "D_ref"),
-    Variable("psi_ref", T, "rad", "reference yaw angle", "psi_ref"),
+    Variable("psi_ref", T, "rad", "reference yaw angle, wrapped to [-pi, pi] as psi is (the law takes the short "
+             "arc between them)", "psi_ref"),
     Variable("v_ref", NED, "m/s", "reference ground velocity (NED; zero for positioning)", "v_ref"),
     Variable("v_ground", NED, "m/s", "ground velocity (NED)", "v_ground"),
     Variable("force_cmd", AX, "N or N m", "control wrench commanded by the law", "f_cmd"),

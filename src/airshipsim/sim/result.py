@@ -91,7 +91,15 @@ def run_attributes(scenario, controller, airship) -> dict:
     """The result's attributes that no seed changes (:func:`reader_attributes` among them)."""
     return {"controller": controller, "config": scenario.config, "airshipsim_version": __version__,
             "scenario_name": scenario.name, "airship": airship.name,
-            "wrench_limits": [float(v) for v in airship.params.wrench_max], **reader_attributes(scenario)}
+            "wrench_limits": [float(v) for v in airship.params.wrench_max],
+            "limits_flown": limits_flown(scenario), **reader_attributes(scenario)}
+
+
+def limits_flown(scenario) -> str:
+    """What bounded the flight's wrench: ``"paper"`` (the fixed ``wrench_limits``) or
+    ``"actuators"`` (their reach at each step; ``wrench_limits`` is then only the reference the
+    saturation metrics compare with)."""
+    return "actuators" if scenario.actuation.on_actuators else "paper"
 
 
 DERIVED = ("phi", "theta", "psi", "u_ground", "v_ground_body", "w_ground", "airspeed", "alpha", "beta", "psi_ref")

@@ -183,11 +183,13 @@ class Mission(Strict):
                                 min_length=3, max_length=3)
     heading_deg: float = key(0.0, "deg", "hold: the reference heading")
     turn_radius: float = key(100.0, "m", "the 3-D mission's turns (the paper's figure: about 100 m)", gt=0)
-    heading: Literal["path", "crab", "least-crab"] = key(
+    heading: Literal["path", "crab", "least-crab", "auto"] = key(
         "path", "", "3-D mission heading in cruise: 'path', the nose on the path (the paper's); "
         "'crab', the nose along the reference air velocity in the mean wind (zero sideslip in a steady wind); "
         "'least-crab', the nose on the path unless the sideslip's side force would pass sideslip_force_share "
-        "of the Fy limit, then turned into the wind just enough")
+        "of the Fy limit, then turned into the wind just enough; 'auto', least-crab under the paper's fixed "
+        "limits and crab on the actuators' own reach (actuator mode, or actuation.limits = 'actuators'), whose "
+        "Fy comes from the rudders alone and vanishes at low airspeed")
     partial: bool = key(False, "", "3-D mission: allow a duration shorter than the mission (the run is its "
                         "beginning; by default a shorter duration is refused)")
     sideslip_force_share: float = key(
@@ -260,6 +262,16 @@ class Actuation(Strict):
         "attitude-priority", "", "wrench mode: 'per-axis' clips each axis (the paper); 'attitude-priority' also "
         "takes off the moments the part the mass matrix couples to the force lost, so that a saturated force "
         "does not tip the airship (sim/blocks/actuation.py::attitude_priority)")
+    limits: Literal["paper", "actuators"] = key(
+        "paper", "", "wrench mode: the wrench limits are the paper's fixed ones ('paper'), or what the "
+        "actuators can give each axis at the measured airspeed and rates ('actuators': `airshipsim airship "
+        "--envelope`); in actuator mode the law's wrench is always bounded by the actuators' reach")
+
+    @property
+    def on_actuators(self) -> bool:
+        """The wrench is bounded by the actuators' reach (actuator mode, or wrench mode with
+        ``limits = "actuators"``) rather than by the paper's fixed limits."""
+        return self.mode == "actuator" or self.limits == "actuators"
 
     @model_validator(mode="before")
     @classmethod

@@ -3,11 +3,15 @@
 Kinds (``actuation.mode``, :data:`airshipsim.model.inputs.MODES`):
 
 * ``wrench`` (:data:`WRENCH_MODE`): the wrench itself, with the attitude priority (or per-axis
-  clipping), saturation at the wrench limits and a first-order lag per axis;
-* ``actuator`` (:data:`ACTUATOR_MODE`): the wrench allocated to the ten actuators
-  (:func:`airshipsim.model.allocation.allocate`; or ten actuator commands from outside the loop),
-  with the tilt hold of idle thrusters, saturation and the actuators' lags; the wrench acting is
-  the actuators' on the true state.
+  clipping), saturation at the wrench limits and a first-order lag per axis.  The limits are the
+  paper's fixed ones (``actuation.limits = "paper"``) or what the actuators can give each axis at
+  the measured state (``"actuators"``: :func:`~airshipsim.model.allocation.axis_reach`, which
+  grows with the airspeed for the tail surfaces);
+* ``actuator`` (:data:`ACTUATOR_MODE`): the wrench, bounded by the actuators' reach with the same
+  attitude priority, allocated to the ten actuators
+  (:func:`airshipsim.model.allocation.allocate_grouped`; or ten actuator commands from outside the
+  loop), with the tilt hold of idle thrusters, saturation and the actuators' lags; the wrench
+  acting is the actuators' on the true state.
 
 Contract: :func:`actuate` reads ``f_cmd`` (and ``x_hat`` for the allocation) of the
 :class:`~airshipsim.sim.blocks.signals.Signals` and writes the lagged input ``AWk.lagged`` and
@@ -22,12 +26,12 @@ import numpy as np
 
 from airshipsim.io.errors import InputError
 from airshipsim.jit import block, kernel
-from airshipsim.model.allocation import (ALLOCATION_GAMMA, AllocationWork, allocate, grouped_bounds, grouping_matrix,
-                                         make_allocation_work)
+from airshipsim.model.allocation import (ALLOCATION_GAMMA, AllocationWork, allocate_grouped, axis_reach,
+                                         grouped_bounds, grouped_effectiveness, grouping_matrix, make_allocation_work)
 from airshipsim.model.dynamics import air_density
 from airshipsim.model.inputs import ACTUATOR_MODE, MODES, WRENCH_MODE
 from airshipsim.model.propulsion import actuator_wrench
-from airshipsim.sim.integrate import copy_into, lag_decay, lag_step, periodic_channels, saturate
+from airshipsim.sim.integrate import copy_into, lag_decay, lag_step, max_steps, periodic_channels, saturate
 
 
 class ActuationParams(NamedTuple):
@@ -37,12 +41,14 @@ class ActuationParams(NamedTuple):
     high: np.ndarray
     decay: np.ndarray  # exp(-dt / tau) of the lag (0: none)
     periodic: np.ndarray  # int, 1: an angle lagged along the shortest arc (full-circle tilts)
+    max_step: np.ndarray  # the largest change of each input in a step (the tilt servos' rate limit; inf: none)
     grouping: np.ndarray  # (10, n_g) allocation grouping matrix
     nu_low: np.ndarray  # (n_g,)
     nu_high: np.ndarray
     weights: np.ndarray  # (6,) wrench-axis weights
     gamma: float
     priority: np.ndarray  # (3, 3) M_rt M_tt^-1 of the attitude priority (zeros: per-axis clipping)
+    actuator_limits: int  # wrench mode, 1: the wrench limits are the actuators' reach at the measured state
 
 
 class ActuationWork(NamedTuple):
@@ -54,14 +60,18 @@ class ActuationWork(NamedTuple):
     B_true: np.ndarray  # (6, 10) and of the wrench acting (at the true state)
     nu: np.ndarray  # (10,)
     direct: np.ndarray  # (1,) 1: u_cmd comes from outside (step API), not from the allocation
+    demand: np.ndarray  # (6,) actuator mode: the law's wrench after the attitude priority, before the reach
+    bounded: np.ndarray  # (6,) and within the reach: what is allocated
+    reach_low: np.ndarray  # (6,) the wrench limits of the step (the reach, or the fixed limits)
+    reach_high: np.ndarray
     AW: AllocationWork
 
 
 def make_actuation_work(mode: int) -> ActuationWork:
     n_input = 10 if mode == ACTUATOR_MODE else 6
     z = np.zeros
-    return ActuationWork(z(n_input), z(n_input), z(10), z(6), z((6, 10)), z((6, 10)), z(10), z(1),
-                         make_allocation_work())
+    return ActuationWork(z(n_input), z(n_input), z(10), z(6), z((6, 10)), z((6, 10)), z(10), z(1), z(6), z(6),
+                         z(6), z(6), make_allocation_work())
 
 
 def make_actuation(P, scenario, cfg, dt) -> ActuationParams:
@@ -80,9 +90,11 @@ def make_actuation(P, scenario, cfg, dt) -> ActuationParams:
     continuous = int(cfg.control == "continuous")
     if continuous and mode != WRENCH_MODE:
         raise InputError(f"scenario {scenario.name}: continuous control is only available in wrench mode")
+    max_step = max_steps(P, mode, dt) if cfg.lag else np.full_like(tau, np.inf)  # no lag: no rate limit either
     return ActuationParams(mode, continuous, np.ascontiguousarray(low), high, lag_decay(tau, dt),
-                           periodic_channels(P, mode), G, nu_low, nu_high, np.ones(6), ALLOCATION_GAMMA,
-                           priority_matrix(P.M, scenario.actuation.saturation == "attitude-priority"))
+                           periodic_channels(P, mode), max_step, G, nu_low, nu_high, np.ones(6), ALLOCATION_GAMMA,
+                           priority_matrix(P.M, scenario.actuation.saturation == "attitude-priority"),
+                           int(mode == WRENCH_MODE and scenario.actuation.limits == "actuators" and cfg.saturation))
 
 
 def priority_matrix(M, on):
@@ -120,17 +132,49 @@ def attitude_priority(priority, low, high, f):
 
 
 @kernel
+def reach_limits(Ap, P, X, bus, AWk):
+    """``AWk.reach_low/high``: what the actuators can give each wrench axis at the measured state
+    ``bus.x_hat`` (:func:`~airshipsim.model.allocation.axis_reach`, ``AWk.AW.Bg`` formed)."""
+    grouped_effectiveness(P, bus.x_hat, air_density(P, X), Ap.grouping, AWk.B, AWk.AW)
+    axis_reach(Ap.grouping, Ap.nu_high, AWk.AW, AWk.reach_high)
+    for i in range(6):
+        AWk.reach_low[i] = -AWk.reach_high[i]
+
+
+@kernel
 def allocated_command(Ap, P, X, k, bus, AWk):
-    """:data:`ACTUATOR_MODE`: the ten actuator commands into ``AWk.command``."""
+    """:data:`ACTUATOR_MODE`: the ten actuator commands into ``AWk.command``.  The law's wrench is
+    first bounded by the reach with the attitude priority (:func:`attitude_priority`): a force the
+    actuators cannot give (Fy at low airspeed, where only the rudders give it) does not take with
+    it the moment the mass matrix couples to it, and the allocation is not asked for more than
+    the actuators have."""
     if AWk.direct[0] == 0.0:
-        allocate(P, bus.x_hat, air_density(P, X), bus.f_cmd, Ap.grouping, Ap.weights, Ap.gamma, Ap.nu_low,
-                 Ap.nu_high, AWk.B, AWk.u_cmd, AWk.alloc_error, AWk.AW)
+        reach_limits(Ap, P, X, bus, AWk)
+        copy_into(bus.f_cmd, AWk.demand)
+        attitude_priority(Ap.priority, AWk.reach_low, AWk.reach_high, AWk.demand)
+        saturate(AWk.demand, AWk.reach_low, AWk.reach_high, AWk.bounded)
+        allocate_grouped(AWk.bounded, Ap.grouping, Ap.weights, Ap.gamma, Ap.nu_low, Ap.nu_high, AWk.B, AWk.u_cmd,
+                         AWk.alloc_error, AWk.AW)
         if k > 0:
             hold_idle_tilts(P, AWk.u_cmd, AWk.lagged)
     else:  # the ten actuators commanded from outside: nothing to allocate
+        copy_into(bus.f_cmd, AWk.demand)
         for i in range(6):
             AWk.alloc_error[i] = 0.0
     copy_into(AWk.u_cmd, AWk.command)
+
+
+@kernel
+def wrench_command(Ap, P, X, bus, AWk):
+    """:data:`WRENCH_MODE`: the law's wrench with the attitude priority into ``AWk.command``, and
+    the step's limits into ``AWk.reach_low/high`` (fixed, or the actuators' reach)."""
+    if Ap.actuator_limits:
+        reach_limits(Ap, P, X, bus, AWk)
+    else:
+        copy_into(Ap.low, AWk.reach_low)
+        copy_into(Ap.high, AWk.reach_high)
+    copy_into(bus.f_cmd, AWk.command)
+    attitude_priority(Ap.priority, AWk.reach_low, AWk.reach_high, AWk.command)
 
 
 @block
@@ -140,12 +184,13 @@ def actuate(Ap, P, X, k, bus, AWk):
     starts at the first saturated command (a steady start)."""
     if Ap.mode == ACTUATOR_MODE:
         allocated_command(Ap, P, X, k, bus, AWk)
-    elif Ap.mode == WRENCH_MODE:
-        copy_into(bus.f_cmd, AWk.command)
-        attitude_priority(Ap.priority, Ap.low, Ap.high, AWk.command)
+        low, high = Ap.low, Ap.high
+    else:
+        wrench_command(Ap, P, X, bus, AWk)
+        low, high = AWk.reach_low, AWk.reach_high
     if k == 0:
-        saturate(AWk.command, Ap.low, Ap.high, AWk.lagged)
-    lag_step(AWk.lagged, AWk.command, Ap.low, Ap.high, Ap.decay, Ap.periodic)
+        saturate(AWk.command, low, high, AWk.lagged)
+    lag_step(AWk.lagged, AWk.command, low, high, Ap.decay, Ap.periodic, Ap.max_step)
     acting_wrench(Ap, P, X, bus, AWk)
 
 
@@ -169,7 +214,7 @@ def record_actuation(Ap, k, bus, AWk, rec):
     """The actuation's record fields at step ``k`` (the actuators' if kept): the wrench acting,
     and the wrench entering the saturation (what saturates is this beyond its limits)."""
     copy_into(bus.f_acting, rec.f[k])
-    copy_into(AWk.command if Ap.mode == WRENCH_MODE else bus.f_cmd, rec.f_demand[k])
+    copy_into(AWk.command if Ap.mode == WRENCH_MODE else AWk.demand, rec.f_demand[k])
     if Ap.mode == ACTUATOR_MODE and rec.u.shape[0] > 0:
         copy_into(AWk.u_cmd, rec.u_cmd[k])
         copy_into(AWk.lagged, rec.u[k])

@@ -24,6 +24,7 @@ from airshipsim.guidance.paths import hold_point, straight_line
 from airshipsim.guidance.positioning import circle_reference
 from airshipsim.io.errors import InputError
 from airshipsim.jit import block
+from airshipsim.model.allocation import wrench_reach
 from airshipsim.sim.integrate import copy_into, wrap_angle
 
 CIRCLE, SAMPLED_PATH = 0, 1
@@ -44,6 +45,7 @@ class ReferenceParams(NamedTuple):
     crab_decay: float  # exp(-dt / tau) of the low-pass filter on the wind the crab heading uses
     turn_gain: float  # M_yy / (1/2 rho dY/dbeta), m: turn sideslip = turn_gain a_lat / |v_a|^2 (rad)
     sideslip_gain: float  # share Fy_max / (1/2 rho dY/dbeta), m^2/s^2: least-crab sideslip limit |v_a|^-2 (rad)
+    sideslip_floor: float  # rad, share (Fy reach / V^2) / (1/2 rho dY/dbeta): the rudders' part of that limit
 
 
 class ReferenceWork(NamedTuple):
@@ -63,10 +65,21 @@ def turn_gain(airship) -> float:
     return float(airship.params.M[1, 1] / side_force_slope(airship))
 
 
-def sideslip_gain(airship, share) -> float:
-    """``share Fy_max / (1/2 rho dY/dbeta)`` (m^2/s^2): the least-crab heading's largest sideslip
-    times ``|v_a|^2``, where the linear side force is ``share`` of the Fy limit."""
-    return float(share * airship.params.wrench_max[1] / side_force_slope(airship))
+def sideslip_limits(airship, share, actuators: bool) -> tuple[float, float]:
+    """``(sideslip_gain, sideslip_floor)`` of the least-crab heading, whose largest sideslip is
+    ``sideslip_gain / |v_a|^2 + sideslip_floor`` (rad): where the linear side force
+    ``1/2 rho dY/dbeta beta |v_a|^2`` is ``share`` of the Fy limit.
+
+    The paper's fixed limit (``actuators`` false) gives ``share Fy_max / (1/2 rho dY/dbeta)`` (m^2/s^2)
+    and no floor.  On the airship's own actuators Fy comes from the rudders alone, whose reach
+    grows as ``|v_a|^2`` (:func:`~airshipsim.model.allocation.wrench_reach` at 1 m/s): the limit is
+    then the constant ``share (Fy reach at 1 m/s) / (1/2 rho dY/dbeta)``, 2.7 deg for NOAMAY at one
+    half, so that the nose is kept close to the air velocity at every speed."""
+    if not actuators:
+        return float(share * airship.params.wrench_max[1] / side_force_slope(airship)), 0.0
+    P = airship.params
+    reach_per_speed2 = wrench_reach(P, np.array([1.0, 0, 0, 0, 0, 0]), airship.rho_ref)[1]
+    return 0.0, float(share * reach_per_speed2 / side_force_slope(airship))
 
 
 def _mission_3d(scenario, target, dt, duration):
@@ -91,12 +104,24 @@ def _hold(scenario, target, dt, duration):
 SAMPLED_MISSIONS = {"mission-3d": _mission_3d, "velocity": _velocity, "hold": _hold}
 
 
+def resolved_heading(heading: str, on_actuators: bool) -> str:
+    """``mission.heading``, with ``"auto"`` resolved: the least crab under the paper's fixed
+    limits (its 30 N of Fy at every speed holds the nose on the path), the crab on the
+    actuators' reach, whose Fy (the rudders') vanishes at low airspeed and gives a quarter of the
+    turns' lateral acceleration at 5 m/s: the airship then turns on its hull's side force
+    (docs/results.md, "The 3-D mission on its own actuators")."""
+    if heading != "auto":
+        return heading
+    return "crab" if on_actuators else "least-crab"
+
+
 def make_reference(scenario, dt: float, n: int, airship) -> ReferenceParams:
     """The reference of ``scenario``'s mission over ``n`` steps of ``dt`` seconds (sampled once)."""
     m = scenario.mission
     target = np.array([m.target[0], m.target[1], -m.target[2]])
-    crab = (HEADINGS[m.heading], math.exp(-dt / CRAB_WIND_TIME_CONSTANT), turn_gain(airship),
-            sideslip_gain(airship, m.sideslip_force_share))
+    on_actuators = scenario.actuation.on_actuators
+    crab = (HEADINGS[resolved_heading(m.heading, on_actuators)], math.exp(-dt / CRAB_WIND_TIME_CONSTANT), turn_gain(airship),
+            *sideslip_limits(airship, m.sideslip_force_share, on_actuators))
     if m.kind == "positioning":
         empty = np.zeros((1, 7))
         return ReferenceParams(CIRCLE, target, m.radius, empty, empty, empty, 0, *crab[1:])
@@ -149,8 +174,9 @@ def crab_heading(Rp, bus, RW):
     lateral acceleration ``a_lat`` (a coordinated turn; clipped at :data:`MAX_TURN_SIDESLIP`).
 
     Least crab: the nose stays on the path (the paper's reference, the turns flown on Fy) unless
-    its sideslip from ``v_a``, ``psi_path - psi_a``, exceeds ``beta_max = sideslip_gain / |v_a|^2``,
-    the sideslip whose linear hull and fin side force is the stated share of the Fy limit; beyond,
+    its sideslip from ``v_a``, ``psi_path - psi_a``, exceeds ``beta_max = sideslip_gain / |v_a|^2 +
+    sideslip_floor`` (:func:`sideslip_limits`), the sideslip whose linear hull and fin side force
+    is the stated share of the Fy limit (the paper's, or the actuators' reach); beyond,
     the nose turns into the wind just enough to keep ``beta_max``.
 
     Off the path heading the reference attitude is a slowly moving set point (its rates are left
@@ -163,7 +189,7 @@ def crab_heading(Rp, bus, RW):
     psi_a = math.atan2(va_e, va_n)
     if Rp.crab == HEADING_LEAST_CRAB:
         beta = wrap_angle(2.0 * math.atan2(bus.eta_d[6], bus.eta_d[3]) - psi_a)
-        beta_max = Rp.sideslip_gain / speed2
+        beta_max = Rp.sideslip_gain / speed2 + Rp.sideslip_floor
         if abs(beta) <= beta_max:
             return
         psi = psi_a + math.copysign(beta_max, beta)
