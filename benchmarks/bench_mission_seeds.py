@@ -8,7 +8,8 @@ For each controller (BS, SMC, BSMC) and actuation mode it flies ``mission-3d`` i
 configuration once per seed (the same realisation for every controller and mode within a seed)
 and prints the median, the 90th percentile and the worst RMS distance (m) to the reference path
 (the nearest point of the whole sampled path, in 3-D), the number of seeds above 20 m, the median
-seconds the law's Fy and Mx are beyond the paper's limits, and the flights that did not complete.
+seconds the law's Fy and Mx are beyond the paper's limits, and the flights that neither completed
+nor touched down (the mission ends on the ground).
 ``--mode both`` prints wrench and actuator mode side by side.  The bundled seed is one draw among
 them: docs/results.md quotes this table, not one seed.
 """
@@ -18,6 +19,8 @@ import os
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
+
+from airshipsim.sim.result import ExitStatus
 
 CONTROLLERS = ("bs", "smc", "bsmc")
 
@@ -57,14 +60,14 @@ def main():
     print(f"mission-3d, actual configuration, heading '{args.heading or 'auto (scenario)'}', "
           f"saturation '{args.saturation}', wrench limits '{args.limits}', seeds 1..{args.seeds}")
     print(f"{'mode':9s} {'controller':10s} {'median':>8s} {'p90':>8s} {'worst':>8s} {'>20 m':>6s} {'Fy > 30 s':>9s} "
-          f"{'Mx > 10 s':>9s} not completed")
+          f"{'Mx > 10 s':>9s} not flown")
     for m, mode in enumerate(modes):
         for i, controller in enumerate(CONTROLLERS):
             start = (m * len(CONTROLLERS) + i) * args.seeds
             rows = results[start:start + args.seeds]
             rms = np.array([r[0] for r in rows])
             fy, mx = np.median([r[1] for r in rows]), np.median([r[2] for r in rows])
-            failed = sum(r[3] != "completed" for r in rows)
+            failed = sum(not ExitStatus(r[3]).flown for r in rows)
             print(f"{mode:9s} {controller:10s} {np.median(rms):8.2f} {np.percentile(rms, 90):8.2f} {rms.max():8.2f} "
                   f"{int((rms > 20).sum()):6d} {fy:9.1f} {mx:9.1f} {failed:8d}")
 

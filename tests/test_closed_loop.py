@@ -263,7 +263,8 @@ def test_every_bundled_scenario_commands_less_than_ten_times_the_limits():
     limits = load_airship().params.wrench_max
     for name in sorted(set(airshipsim.sim.scenario.bundled_scenarios()) - {"windshift"}):
         ds = airshipsim.simulate(name, controller="bsmc", config="ideal")
-        assert ds.attrs["status"] == "completed", (name, ds.attrs["message"])
+        expected = "touched down" if name == "mission-3d" else "completed"  # its landing ends on the ground
+        assert ds.attrs["status"] == expected, (name, ds.attrs["message"])
         ratio = np.nanmax(np.abs(ds.force_cmd.values) / limits)
         assert ratio < 10.0, (name, ratio)
 

@@ -107,8 +107,9 @@ def test_measurement_fields_are_the_contracts():
 
 def test_a_mission_that_starts_on_the_ground_is_not_ended_by_it():
     """PathTracking-v0's mission takes off from the ground (altitude 0): under the zero action the
-    episode lasts until the mission's end or until the airship sinks under the ground, the reason
-    named (it ended after one step, "left the region", when the limit was 1 m of altitude)."""
+    episode lasts until the mission's end or until the airship, which never lifts off, sinks a
+    metre into the ground, the loop's own status named (it ended after one step, "left the region",
+    when the limit was 1 m of altitude)."""
     env = gym.make("airshipsim/PathTracking-v0", randomization=None)
     env.reset(seed=1)
     steps, terminated, truncated = 0, False, False
@@ -117,4 +118,5 @@ def test_a_mission_that_starts_on_the_ground_is_not_ended_by_it():
         steps += 1
     assert steps > 10
     if terminated:
-        assert info["status"] == "hit the ground" and -env.unwrapped.m.eta_hat[2] < -1.0
+        assert info["status"] in ("touched down", "crashed")
+        assert -env.unwrapped.sim.X[8] < -1.0  # the ground's MAX_PENETRATION, the airship never airborne

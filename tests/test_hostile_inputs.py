@@ -24,6 +24,10 @@ kind = "positioning"
 
 # (id, --set overrides, text appended to the scenario file, what the message must name)
 SCENARIO_CASES = [
+    ("landing-speed-zero", ["ground.landing_speed=0"], "", "ground.landing_speed"),
+    ("landing-speed-beyond", ["ground.landing_speed=100"], "", "ground.landing_speed"),
+    ("ground-above-the-start", ["ground.altitude=60"], "", "ground.altitude"),
+    ("ground-negative", ["ground.altitude=-5"], "", "ground.altitude"),
     ("wind-nan", ["wind.speed=nan"], "", "wind.speed"),
     ("wind-inf", ["wind.speed=inf"], "", "wind.speed"),
     ("wind-negative", ["wind.speed=-1"], "", "wind.speed"),

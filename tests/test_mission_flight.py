@@ -116,6 +116,6 @@ def test_mission_3d_tracks_within_20_m_in_every_seed(P):
     for seed in range(1, 11):
         for controller in ("bs", "smc", "bsmc"):
             ds = airshipsim.simulate("mission-3d", controller=controller, seed=seed)
-            assert ds.attrs["status"] == "completed"
+            assert ds.attrs["status"] == "touched down"
             rms, _ = _rms_distance_and_saturation(ds, P.wrench_max)
             assert rms < 20.0, (seed, controller, rms)

@@ -303,7 +303,8 @@ def test_each_baseline_flies_every_bundled_scenario_with_its_default_gains(basel
     limits = load_airship().params.wrench_max
     for name in sorted(bundled_scenarios()):
         ds = airshipsim.simulate(name, controller=baseline)
-        assert ds.attrs["status"] == COMPLETED and ds.attrs["controller"] == baseline, name
+        ended = "touched down" if name == "mission-3d" else COMPLETED  # the 3-D mission lands on the ground
+        assert ds.attrs["status"] == ended and ds.attrs["controller"] == baseline, name
         if ds.attrs["config"] == "actual":
             assert np.all(np.abs(ds.force.values) <= limits + 1e-9), name
         if name.startswith("positioning") or name == "windshift":

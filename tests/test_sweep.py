@@ -255,7 +255,7 @@ def test_a_compiled_law_with_a_state_starts_each_run_afresh(tmp_path):
         controllers = ["sweep_laws:integrating"]
         chunk_size = 3
         [set]
-        "simulation.duration" = 20.0
+        "simulation.duration" = 8.0
         [[cases]]
         "simulation.seed" = 1
         [[cases]]
@@ -269,7 +269,7 @@ def test_a_compiled_law_with_a_state_starts_each_run_afresh(tmp_path):
     pd.testing.assert_series_equal(table.loc[0, metrics], table.loc[2, metrics], check_names=False)
     assert not sweep_laws.integrating.params.integral.any()
     law = sweep_laws.integrating._replace(params=sweep_laws.IntegralParams(np.zeros(3), np.zeros(6)))
-    ds = airshipsim.simulate("positioning-actual", controller=law, seed=1, simulation__duration=20.0)
+    ds = airshipsim.simulate("positioning-actual", controller=law, seed=1, simulation__duration=8.0)
     assert law.params.integral.any()  # simulate flies the law's own parameters
     from airshipsim.reproduce.metrics import run_metrics
 
@@ -304,7 +304,7 @@ airshipsim.sweep(SWEEP, out=OUT, workers=2, scheduler=SCHEDULER, progress=False,
 def test_a_script_without_the_main_guard_stops_at_once_with_the_fix(tmp_path, scheduler, stopped):
     """Each spawned worker imports the script, which starts the sweep again there: the workers
     refuse before touching the folder, and the script stops at once, naming the guard (not, on the
-    process pool, four pool restarts and every run recorded as crashed)."""
+    process pool, four pool restarts and every run recorded as its worker died)."""
     script = tmp_path / "unguarded.py"
     script.write_text(UNGUARDED.replace("SWEEP", repr(str(write(tmp_path, SMALL))))
                       .replace("OUT", repr(str(tmp_path / "out"))).replace("SCHEDULER", repr(scheduler)))
@@ -313,7 +313,7 @@ def test_a_script_without_the_main_guard_stops_at_once_with_the_fix(tmp_path, sc
     assert stopped in done.stderr
     assert "airshipsim.sweep was called while a worker process imported the main script" in done.stderr
     assert "if __name__ == \"__main__\":" in done.stderr
-    assert not (tmp_path / "out" / "runs.parquet").exists()  # no table of runs recorded as crashed
+    assert not (tmp_path / "out" / "runs.parquet").exists()  # no table of runs whose worker died
 
 
 def test_the_report_shows_distributions_success_and_rerun_commands(small_table):

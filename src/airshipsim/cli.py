@@ -239,7 +239,9 @@ def _simulate(args):
     for line in _flight_summary(result):
         print(f"  {line}")
     print(f"wrote {out}")
-    return 0 if result.attrs["status"] == "completed" else 1
+    from airshipsim.sim.result import ExitStatus
+
+    return 0 if ExitStatus(result.attrs["status"]).flown else 1
 
 
 def _flight_summary(result) -> list[str]:

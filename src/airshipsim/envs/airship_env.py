@@ -24,8 +24,9 @@ index       unit   meaning
 Reward per step (dimensionless, at most 0): ``-(|e| / 10 m)^2 - 0.1 (theta_e / 1 rad)^2 -
 0.01 |a|^2 / 6``, with ``e`` the position error and ``theta_e`` the angle between the measured and
 the reference attitudes, summed over the frames of a step.  An episode terminates when the
-simulation diverges, leaves the region (position error beyond ``max_distance``) or goes under the
-ground (measured altitude below :data:`GROUND_ALTITUDE`), and is truncated at the mission's end.  ``reset(seed=...)`` seeds everything: the
+simulation diverges, leaves the region (position error beyond ``max_distance``) or ends on the
+ground (``touched down`` or ``crashed``: :mod:`airshipsim.sim.blocks.ground`), and is truncated at
+the mission's end.  ``reset(seed=...)`` seeds everything: the
 randomised conditions (mean wind speed and direction, turbulence intensity, the plant's payload,
 hence its buoyancy; :class:`Randomization`) and the seed of the turbulence and the sensor noise.
 """
@@ -38,14 +39,11 @@ import numpy as np
 
 from airshipsim.sim.open_loop import MAX_AIRSPEED, MAX_RATE
 from airshipsim.sim.simulate import resolve_scenario
-from airshipsim.sim.stepper import DIVERGED, RUNNING, Simulator
+from airshipsim.sim.stepper import CRASHED, DIVERGED, RUNNING, TOUCHED_DOWN, Simulator
 
 POSITION_SCALE = 10.0  # m: the reward's position error scale
 ATTITUDE_WEIGHT, EFFORT_WEIGHT = 0.1, 0.01
-# m: below this measured altitude the airship is under the take-off ground (altitude 0; the model
-# has no ground contact): three times the GPS noise of the measured altitude below it, so that a
-# mission starting on the ground (PathTracking-v0) is not ended by the first noisy fix
-GROUND_ALTITUDE = -1.0
+ENDS = (DIVERGED, TOUCHED_DOWN, CRASHED)  # the simulator's statuses that terminate an episode
 
 
 @dataclass(frozen=True)
@@ -139,12 +137,10 @@ class AirshipEnv(gym.Env):
             if status != RUNNING:
                 break
         error = self.m.eta_hat[0:3] - self.m.eta_d[0:3]
-        grounded = -self.m.eta_hat[2] < GROUND_ALTITUDE
         left = np.linalg.norm(error) > self.max_distance
-        terminated = status == DIVERGED or bool(left) or bool(grounded)
-        truncated = status not in (RUNNING, DIVERGED) and not terminated
-        reason = "hit the ground" if grounded else "left the region" if left else None
-        info = {"t": self.m.t, "status": reason if reason and status == RUNNING else status}
+        terminated = status in ENDS or bool(left)
+        truncated = status not in (RUNNING, *ENDS) and not terminated
+        info = {"t": self.m.t, "status": "left the region" if left and status == RUNNING else status}
         return self._observation(), float(reward), terminated, truncated, info
 
     def _error_cost(self) -> float:

@@ -7,7 +7,10 @@ semicircles: 0.25 m/s^2 of centripetal acceleration, which the 30 N side-force l
 on the first leg, between about t = 90 and 180 s, a smooth climb by 10 m over 200 m of path
 (at most 5 deg: with a level attitude reference a steeper climb puts the fins at a negative angle
 of attack that the 35 N Fz limit cannot overcome), a hold and a return to 50 m; the rest of the
-oval; decelerate back at the start point; hover 5 s; land vertically at 1 m/s.
+oval; decelerate back at the start point; hover 5 s; land vertically at 1 m/s, slowing to a
+touchdown speed of 0.5 m/s rather than to rest, so that the reference meets the ground still
+descending (a landing ends on the ground, :mod:`airshipsim.sim.blocks.ground`, not in an
+approach that never arrives) and goes on below it for the mission's last second or so.
 Speeds change along quintic smooth steps, so the reference has continuous first and second
 derivatives.  The yaw reference is tangent to the path in cruise and into the wind in the
 vertical phases, blended during the accelerations.
@@ -42,6 +45,7 @@ class MissionGeometry:
     ramp_vertical: float = 4.0  # s
     ramp_cruise: float = 10.0  # s
     hover: float = 5.0  # s
+    touchdown_speed: float = 0.5  # m/s: the landing's descent at the ground (half the 1 m/s landing limit)
 
     @property
     def oval_length(self) -> float:
@@ -69,6 +73,19 @@ def _speed_at(t, start, end, v_max, ramp):
     up, down = smooth_step(x_up), smooth_step(x_down)
     a = smooth_step_slope(x_up, ramp) if up < down else -smooth_step_slope(x_down, ramp)
     return v_max * min(up, down), v_max * a
+
+
+@block
+def _landing_speed_at(t, start, end, v_max, v_touch, ramp):
+    """As :func:`_speed_at`, but the ramp at the end slows from ``v_max`` to ``v_touch`` (not to
+    rest): the landing's descent speed and acceleration."""
+    if not (t >= start and t <= end):
+        return 0.0, 0.0
+    x_up, x_down = (t - start) / ramp, (end - t) / ramp
+    up, down = smooth_step(x_up), smooth_step(x_down)
+    if v_max * up < v_touch + (v_max - v_touch) * down:
+        return v_max * up, v_max * smooth_step_slope(x_up, ramp)
+    return v_touch + (v_max - v_touch) * down, -(v_max - v_touch) * smooth_step_slope(x_down, ramp)
 
 
 @block
@@ -126,14 +143,14 @@ def _path_samples(half_dt, phases, speeds, oval, bump, t, p, p_dot, p_ddot, psi_
     ``phases`` (s): the climb's, the landing's and the cruise's start and end (each end the start
     plus the move's duration) and the cruise phase's end (the next hover's start, the same time
     to the last bit or so); ``speeds``: the climb and cruise speeds (m/s), the vertical and
-    cruise ramps (s) and the mission's altitude (m); ``oval``: leg, radius, length (m);
+    cruise ramps (s), the mission's altitude (m) and the touchdown speed (m/s); ``oval``: leg, radius, length (m);
     ``bump``: start, width, width squared, hold, change (m)."""
     up = down = s = v_up = v_down = v = heading = correction = 0.0
     for k in range(t.shape[0]):
         t[k] = half_dt * k
         last_up, last_down, last_v, last_heading = v_up, v_down, v, heading
         v_up, a_up = _speed_at(t[k], phases[0], phases[1], speeds[0], speeds[2])
-        v_down, a_down = _speed_at(t[k], phases[2], phases[3], speeds[0], speeds[2])
+        v_down, a_down = _landing_speed_at(t[k], phases[2], phases[3], speeds[0], speeds[5], speeds[2])
         v, a = _speed_at(t[k], phases[4], phases[5], speeds[1], speeds[3])
         if k > 0:
             step = t[k] - t[k - 1]
@@ -142,7 +159,7 @@ def _path_samples(half_dt, phases, speeds, oval, bump, t, p, p_dot, p_ddot, psi_
             s += 0.5 * (v + last_v) * step
         N, E, tN, tE, cN, cE = _oval_point(s, oval[0], oval[1], oval[2])
         h, h1, h2 = _bump_at(s, bump[0], bump[1], bump[2], bump[3], bump[4])
-        climbed = min(max(up, 0.0), speeds[4]) - min(max(down, 0.0), speeds[4])
+        climbed = min(max(up, 0.0), speeds[4]) - max(down, 0.0)  # the landing goes on through the ground
         p[k, 0], p[k, 1], p[k, 2] = N, E, -(climbed + h)
         p_dot[k, 0], p_dot[k, 1], p_dot[k, 2] = tN * v, tE * v, -(v_up - v_down + h1 * v)
         p_ddot[k, 0], p_ddot[k, 1] = cN * (v * v) + tN * a, cE * (v * v) + tE * a
@@ -190,7 +207,7 @@ def _mission_path(dt: float, g: MissionGeometry, span: float):
     climb_dur = t_hover1 - t_climb
     phases = np.array([t_climb, t_climb + climb_dur, t_land, t_land + climb_dur, t_cruise,
                        t_cruise + (t_hover2 - t_cruise), t_hover2])
-    speeds = np.array([g.climb_speed, g.cruise_speed, g.ramp_vertical, g.ramp_cruise, g.altitude])
+    speeds = np.array([g.climb_speed, g.cruise_speed, g.ramp_vertical, g.ramp_cruise, g.altitude, g.touchdown_speed])
     oval = np.array([g.leg, g.radius, g.oval_length])
     width = g.altitude_change_length
     bump = np.array([g.altitude_change_start, width, width**2, g.altitude_change_hold, g.altitude_change])

@@ -33,6 +33,7 @@ from airshipsim.model.inputs import held_input_derivative
 from airshipsim.model.propulsion import actuator_wrench
 from airshipsim.sim.blocks.actuation import actuate, held_input, record_actuation
 from airshipsim.sim.blocks.estimator import estimate, record_estimator
+from airshipsim.sim.blocks.ground import on_the_ground
 from airshipsim.sim.blocks.own_law import PAPER_LAW, errors_for_record, own_law
 from airshipsim.sim.blocks.reference import follow_wind, record_reference, reference_at
 from airshipsim.sim.blocks.sensors import record_sensors, sense
@@ -40,7 +41,7 @@ from airshipsim.sim.integrate import (copy_into, is_diverged, rk4_combine, rk4_s
                                       wind_at, wind_rates)
 
 
-RUNNING, DIVERGED, NOT_FINITE = 0, 1, 2  # codes of a step (and of a flight's end)
+RUNNING, DIVERGED, NOT_FINITE, GROUNDED = 0, 1, 2, 3  # codes of a step (and of a flight's end)
 OUTSIDE = -1  # the law of fly_steps that is outside the loop (its command given before each step)
 
 
@@ -67,6 +68,8 @@ class LoopSpec(NamedTuple):
     LW: object  # LawWork
     max_airspeed: float
     max_rate: float
+    ground: object  # GroundParams (sim/blocks/ground.py)
+    GWk: object  # GroundWork
 
 
 @block
@@ -173,9 +176,11 @@ def record_law(k, bus, rec):
 
 
 @block
-def advance(s, X, k, heading):
+def advance(s, X, k, heading, final):
     """End of step ``k``: record what the blocks saw and asked, actuate, and integrate the plant
-    over the step.  Returns whether the state diverged."""
+    over the step (none from the ``final`` sample: the last step, or the contact with the
+    ground).  Returns :data:`RUNNING`, or :data:`DIVERGED` or :data:`GROUNDED` (the state after
+    the step recorded)."""
     W, bus, rec, n = s.W, s.bus, s.rec, s.n
     record_sensors(k, bus, rec)
     record_estimator(k, bus, s.EW, rec)
@@ -195,9 +200,9 @@ def advance(s, X, k, heading):
         copy_into(bus.f_acting, rec.f[k])
         copy_into(bus.f_acting, rec.f_demand[k])
         reference_at(s.reference, 2 * k, rec.X[k, 6:13], heading, bus, s.RW)  # the stages moved it
-        if k == n:
+        if final:
             copy_into(rec.X[k], X)
-    elif k == n:  # no step left: the derivative for V_dot is computed on its own
+    elif final:  # no step left: the derivative for V_dot is computed on its own
         last_derivative(s.P, X, held_input(s.act, bus, s.AWk), s.act.mode, s.wind[k], s.dt, W)
     else:
         rk4_step(s.P, X, held_input(s.act, bus, s.AWk), s.act.mode, s.wind[k], s.wind[k + 1], s.dt, W)
@@ -206,10 +211,13 @@ def advance(s, X, k, heading):
         V, V_dot = true_lyapunov(s.G, rec.X[k], W.k1, W.wind, W.wind_rate, s.SW.S_true, bus)
         rec.V[k] = V
         rec.V_dot[k] = V_dot
-    diverged = k < n and is_diverged(X, s.max_airspeed, s.max_rate)
-    if diverged:
+    if final:
+        return RUNNING
+    code = (DIVERGED if is_diverged(X, s.max_airspeed, s.max_rate) else
+            GROUNDED if on_the_ground(s.ground, X, s.GWk) else RUNNING)
+    if code != RUNNING:
         copy_into(X, rec.X[k + 1])
-    return diverged
+    return code
 
 
 @block
@@ -252,8 +260,10 @@ def fly_steps(s, X, law, params, first, last, heading):
     observation of step ``k + 1``; step -1 is the observation of step 0 alone.  The paper's flight
     is steps -1 to ``s.n`` in one call, and so is a compiled law's; the step API calls it for step
     -1, then once per step, with ``law = OUTSIDE``.  Returns the last step flown, :data:`RUNNING` (all of them),
-    :data:`DIVERGED` (the state after it is recorded) or :data:`NOT_FINITE` (the law's command at
-    that step: nothing done), and the reference heading.
+    :data:`DIVERGED` or :data:`GROUNDED` (the state after it is recorded) or :data:`NOT_FINITE` (the
+    law's command at that step: nothing done), and the reference heading.  A flight that comes down
+    to the ground ends at the step of the contact (``GROUNDED``, :mod:`~airshipsim.sim.blocks.ground`),
+    which is recorded whole as the last sample (a law outside the loop holds its last command).
 
     A step called as a function of its own copied the loop's tuples every step and cost 20 % more;
     called from Python, this kernel needs no wrapper counting references (it returns no array).
@@ -262,8 +272,14 @@ def fly_steps(s, X, law, params, first, last, heading):
         if k >= 0:
             if not law_at(s, X, k, law, params):
                 return k, NOT_FINITE, heading
-            if advance(s, X, k, heading):
-                return k, DIVERGED, heading
+            code = advance(s, X, k, heading, k == s.n)
+            if code == DIVERGED:
+                return k, code, heading
+            if code == GROUNDED:  # the contact is the flight's last sample, recorded as a completed flight's
+                heading = observe(s, X, k + 1, heading)
+                law_at(s, X, k + 1, law, params)
+                advance(s, X, k + 1, heading, True)
+                return k + 1, code, heading
         if k < s.n:
             heading = observe(s, X, k + 1, heading)
     return last, RUNNING, heading

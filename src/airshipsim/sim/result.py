@@ -27,13 +27,25 @@ class ExitStatus(str, Enum):
     """How a run ended (the result's ``status`` attribute; ``message`` says more)."""
 
     COMPLETED = "completed"  # the scenario's duration was flown
+    TOUCHED_DOWN = "touched down"  # came down to the ground no faster than the landing limit (sim/blocks/ground.py)
+    CRASHED = "crashed"  # came down to the ground faster than that (message: time and speeds)
     DIVERGED = "diverged"  # the state left the plant's validity (message: time, variable, value)
     STOPPED = "stopped"  # a step-API caller stopped before the end
+
+    @property
+    def flown(self) -> bool:
+        """The flight ended as planned: its duration flown, or a landing on the ground."""
+        return self in (ExitStatus.COMPLETED, ExitStatus.TOUCHED_DOWN)
 
 
 def exit_status(message: str) -> ExitStatus:
     """The status of a flight of the closed loop that ended with ``message``."""
-    return ExitStatus.COMPLETED if message == "completed" else ExitStatus.DIVERGED
+    if message == "completed":
+        return ExitStatus.COMPLETED
+    for status in (ExitStatus.TOUCHED_DOWN, ExitStatus.CRASHED):
+        if message.startswith(status.value):
+            return status
+    return ExitStatus.DIVERGED
 
 
 def labelled_result(scenario, controller, airship, t, wind, rec, done, mode, message,

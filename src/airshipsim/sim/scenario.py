@@ -173,6 +173,14 @@ class Initial(Strict):
                                        max_length=3)
 
 
+class Ground(Strict):
+    altitude: float = key(0.0, "m", "the ground's altitude: a flight that comes down to it ends there (the "
+                          "missions take off from altitude 0)", ge=0, le=11000)
+    landing_speed: float = key(
+        1.0, "m/s", "the fastest descent a touchdown may have; faster is a crash (assumption: the 3-D mission's "
+        "own 1 m/s landing speed, results.tex IV.C)", gt=0, le=5)
+
+
 class Mission(Strict):
     kind: Literal["positioning", "mission-3d", "velocity", "hold"] = key(
         ..., "", "positioning on a virtual circle, the paper's 3-D mission, velocity tracking, or hold a point")
@@ -308,6 +316,7 @@ class Scenario(Strict):
                                              "keys win over it)")
     simulation: Simulation
     initial: Initial = Initial()
+    ground: Ground = Ground()
     mission: Mission
     wind: Wind = Wind()
     controller: Controller = Controller()
@@ -319,6 +328,13 @@ class Scenario(Strict):
     airship_changes: dict[str, float | list[float]] = Field(
         default_factory=dict, description="dotted keys of the airship file and their new values, e.g. "
         "{'aerodynamics.munk_efficiency' = 0.3} (model/airship.py::load_airship)", json_schema_extra={"unit": ""})
+
+    @model_validator(mode="after")
+    def _starts_above_the_ground(self):
+        if self.initial.altitude < self.ground.altitude:
+            raise ValueError(f"initial.altitude = {self.initial.altitude:g} m is below ground.altitude = "
+                             f"{self.ground.altitude:g} m: the flight would start underground")
+        return self
 
     def resolved_configuration(self) -> "ResolvedConfiguration":
         """The preset of ``config`` with the scenario's own ``[configuration]`` keys on top, typed

@@ -23,13 +23,15 @@ from airshipsim.model.dynamics import make_workspace
 from airshipsim.model.inputs import MODES
 from airshipsim.sim import closed_loop as cl
 from airshipsim.sim.blocks.actuation import make_actuation, make_actuation_work
+from airshipsim.sim.blocks.ground import make_ground, make_ground_work
 from airshipsim.sim.blocks.estimator import make_estimator
 from airshipsim.sim.blocks.own_law import PAPER_LAW
 from airshipsim.sim.blocks.reference import ReferenceWork, make_reference, reference_velocity
 from airshipsim.sim.blocks.sensors import make_sensor_work, make_sensors
 from airshipsim.sim.blocks.signals import make_signals
+from airshipsim.sim.ending import flight_message
 from airshipsim.sim.integrate import wind_table
-from airshipsim.sim.open_loop import MAX_AIRSPEED, MAX_RATE, divergence_message, initial_state
+from airshipsim.sim.open_loop import MAX_AIRSPEED, MAX_RATE, initial_state
 from airshipsim.sim.record import Record, make_record, make_record_stack, member_record, record_bytes_per_step
 from airshipsim.sim.result import labelled_result, stacked_result
 from airshipsim.sim.scenario import ResolvedConfiguration, Scenario, apply_overrides, load_scenario
@@ -205,13 +207,14 @@ class Loop:
 
     def fly(self) -> int:
         """Run the compiled loop from ``X0`` with the paper's law (fills ``record``); returns the
-        steps completed (all of them, or up to the divergence, whose state is the last row).  The
+        steps completed (all of them, or up to the divergence or the ground, whose state is the
+        last row).  The
         rows the loop did not reach are NaN (a record may be reused, :func:`draw`)."""
         k, code, _ = cl.fly_steps(self.spec, self.X0.copy(), PAPER_LAW, 0, -1, self.spec.n, 0.0)
         done = k + 1 if code == cl.DIVERGED else k
-        if done < len(self.t) - 1:
+        if done < len(self.t) - 1:  # a diverged flight's last row holds its state alone
             for name, values in zip(self.record._fields, self.record):
-                values[done + (name == "X"):] = np.nan
+                values[done + (name == "X" or code != cl.DIVERGED):] = np.nan
         return done
 
 
@@ -234,6 +237,7 @@ class Prepared:
     G: object
     act: object  # ActuationParams
     wind: "WindPlan"
+    ground: object  # GroundParams
 
     def record_kind(self) -> tuple[bool, bool]:
         """What the record's arrays depend on besides the steps: ``(diagnostics, actuator mode)``."""
@@ -252,7 +256,7 @@ def prepare(scenario: Scenario, controller: str) -> Prepared:
     t = dt * np.arange(n + 1)
     reference = make_reference(scenario, dt, n, airship)
     return Prepared(scenario, controller, airship, P, law_model(airship, scenario), cfg, dt, n, t, reference, G,
-                    make_actuation(P, scenario, cfg, dt), wind_plan(scenario, reference, t, dt))
+                    make_actuation(P, scenario, cfg, dt), wind_plan(scenario, reference, t, dt), make_ground(scenario))
 
 
 def build_loop(scenario: Scenario, controller: str) -> Loop:
@@ -280,7 +284,7 @@ def draw(prep: Prepared, seed: int, record: Record | None = None) -> Loop:
     RW = ReferenceWork(EW.w_est.copy() if cfg.estimator else wind[0, 0:3].copy())
     spec = cl.LoopSpec(P, prep.Pc, prep.G, reference, sensors, estimator, act, wind, dt, n, rec, make_signals(),
                        make_workspace(), make_sensor_work(), EW, RW, make_actuation_work(act.mode), make_law_work(),
-                       MAX_AIRSPEED, MAX_RATE)
+                       MAX_AIRSPEED, MAX_RATE, prep.ground, make_ground_work(prep.ground, X0))
     return Loop(scenario, prep.controller, cfg, airship, t, wind, spec, X0, rec, act.mode)
 
 
@@ -293,11 +297,6 @@ def fly_loop(loop: Loop) -> xr.Dataset:
     """Fly a drawn loop and label the result."""
     done = loop.fly()
     return label(loop, done, flight_message(loop, done))
-
-
-def flight_message(loop: Loop, done: int) -> str:
-    """``completed``, or where and how the flight of ``loop`` that completed ``done`` steps diverged."""
-    return "completed" if done == len(loop.t) - 1 else divergence_message(loop.t[done], loop.record.X[done])
 
 
 def label(loop: Loop, done: int, message: str) -> xr.Dataset:

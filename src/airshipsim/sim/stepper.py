@@ -27,12 +27,13 @@ from airshipsim.jit import block
 from airshipsim.sim import closed_loop as cl
 from airshipsim.sim.blocks.own_law import SIGNATURE, pack_params, signal, unpack_params
 from airshipsim.model.inputs import MODES
-from airshipsim.sim.open_loop import divergence_message
-from airshipsim.sim.result import ExitStatus, labelled_result
+from airshipsim.sim.ending import flight_message
+from airshipsim.sim.result import ExitStatus, exit_status, labelled_result
 from airshipsim.sim.scenario import Scenario
 
 RUNNING = "running"
 COMPLETED, DIVERGED, STOPPED = ExitStatus.COMPLETED.value, ExitStatus.DIVERGED.value, ExitStatus.STOPPED.value
+TOUCHED_DOWN, CRASHED = ExitStatus.TOUCHED_DOWN.value, ExitStatus.CRASHED.value
 
 
 class Measurement(NamedTuple):
@@ -100,8 +101,8 @@ class Simulator:
         """Hold ``command`` over one step: the wrench (6 values, N and N m, through the scenario's
         actuation), or in actuator mode the ten actuator commands (``delta_e, delta_r`` rad,
         ``delta_1..4`` N, ``delta_v1..4`` rad: saturation and lag, no allocation).  Returns the next
-        measurement and the status: ``running``, ``completed`` (the scenario's duration is flown)
-        or ``diverged``."""
+        measurement and the status: ``running``, ``completed`` (the scenario's duration is flown),
+        ``touched down`` or ``crashed`` (on the ground, sim/blocks/ground.py) or ``diverged``."""
         if self.loop is None or self.status != RUNNING:
             raise RuntimeError("call reset() first (and again after the run ended)")
         spec = self.loop.spec
@@ -120,9 +121,9 @@ class Simulator:
         _, code, self.heading = self._step(spec, self.X, cl.OUTSIDE, 0, self.k, self.k, self.heading)
         if code == cl.NOT_FINITE:
             raise ValueError(f"a law must return finite values; got {command!r}")
-        if code == cl.DIVERGED:
-            self.status = DIVERGED
+        if code in (cl.DIVERGED, cl.GROUNDED):
             self.k += 1
+            self.status = exit_status(flight_message(self.loop, self.k)).value
         elif self.k == spec.n:
             self.status = COMPLETED
         else:
@@ -141,9 +142,10 @@ class Simulator:
     def outcome(self) -> tuple[str, ExitStatus]:
         """The message and exit status of what was flown so far (the last step is ``self.k``)."""
         loop, done = self.loop, self.k
-        message = divergence_message(loop.t[done], loop.record.X[done]) if self.status == DIVERGED else (
-            "completed" if self.status == COMPLETED else f"stopped at t = {loop.t[done]:.2f} s by the caller")
-        return message, ExitStatus.STOPPED if self.status == RUNNING else ExitStatus(self.status)
+        if self.status == RUNNING:
+            return f"stopped at t = {loop.t[done]:.2f} s by the caller", ExitStatus.STOPPED
+        message = flight_message(loop, done)
+        return message, exit_status(message)
 
     def result(self) -> xr.Dataset:
         """The labelled result of what was flown so far (as :func:`airshipsim.simulate`)."""
@@ -299,4 +301,5 @@ def fly_to_the_end(sim: Simulator, law: CompiledLaw):
         sim.k = done
         law.function(t, sim._measurement(), law.params)
         raise ValueError(f"the law {law_name(law)} returned a wrench that is not finite at t = {t:.2f} s")
-    sim.k, sim.status = (done + 1, DIVERGED) if code == cl.DIVERGED else (done, COMPLETED)
+    sim.k = done + 1 if code == cl.DIVERGED else done
+    sim.status = exit_status(flight_message(sim.loop, sim.k)).value

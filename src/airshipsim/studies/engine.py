@@ -19,7 +19,7 @@ from airshipsim.io.errors import InputError
 from airshipsim.io.outputs import check_output_folder
 from airshipsim.reproduce.runner import MAIN_GUARD, WorkerPool, check_not_in_worker_start, stop_pool
 from airshipsim.sim.scenario import dump_toml
-from airshipsim.studies.flights import CRASHED, fly_chunk, run_row
+from airshipsim.studies.flights import WORKER_DIED, fly_chunk, run_row
 from airshipsim.studies.spec import SEED_KEY, SweepSpec, base_scenario, check_runs, expand, load_sweep
 from airshipsim.studies.store import SweepFolder
 
@@ -91,7 +91,7 @@ def execute(base, chunks, todo, folder: SweepFolder, bar, workers, scheduler, ke
 def _on_pool(tasks, done, workers):
     """A local process pool; a worker that dies breaks the pool: it is replaced and the chunks not
     yet written are flown again, at most :data:`POOL_RESTARTS` times, then one by one, a chunk
-    that still kills its worker being recorded as ``crashed``."""
+    that still kills its worker being recorded as ``worker died``."""
     pending = list(tasks)
     for _ in range(POOL_RESTARTS + 1):
         if not pending:
@@ -99,7 +99,7 @@ def _on_pool(tasks, done, workers):
         pending = _pool_round(tasks, pending, done, workers)
     for index in pending:
         if _pool_round(tasks, [index], done, 1):
-            done(index, [run_row(run, CRASHED, "its worker process died each time it flew this chunk")
+            done(index, [run_row(run, WORKER_DIED, "its worker process died each time it flew this chunk")
                          for run in tasks[index][1]])
 
 
@@ -166,5 +166,5 @@ def _on_dask(tasks, done, scheduler, workers):
             try:
                 rows = future.result()
             except Exception as exc:  # noqa: BLE001 - a chunk whose workers kept dying (KilledWorker)
-                rows = [run_row(run, CRASHED, f"{type(exc).__name__}: {exc}") for run in tasks[index][1]]
+                rows = [run_row(run, WORKER_DIED, f"{type(exc).__name__}: {exc}") for run in tasks[index][1]]
             done(index, rows)

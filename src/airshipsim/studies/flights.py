@@ -22,7 +22,7 @@ from airshipsim.studies.spec import Run, run_scenario
 from airshipsim.studies.store import write_durably
 
 ERROR = "error"  # status of a run that raised (its message says what)
-CRASHED = "crashed"  # status of a run whose worker process died every time it was flown
+WORKER_DIED = "worker died"  # status of a run whose worker process died every time it was flown
 _PREPARED = {}  # per worker: (controller, scenario without its seed) -> Prepared
 _PREPARED_KEPT = 16
 _RECORDS = {}  # per worker: (steps, diagnostics, actuator mode) -> record of the metrics' fields, flown into again

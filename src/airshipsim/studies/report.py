@@ -13,11 +13,12 @@ from airshipsim.io.outputs import atomic_output, save_figure
 from airshipsim.plots.interactive import trajectory_3d
 from airshipsim.plots.style import COLORS, LABELS, plt
 from airshipsim.reproduce.report import STYLE, image_uri, table_html
+from airshipsim.sim.result import ExitStatus
 from airshipsim.studies.spec import SEED_KEY, SweepSpec
 
 RANKED_BY = "rms_distance_m"  # the worst runs are those farthest from the reference (RMS)
 WORST_SHOWN = 3  # per controller
-COMPLETED = "completed"
+FLOWN = tuple(s.value for s in ExitStatus if s.flown)  # a run flown as planned: its duration, or to a touchdown
 
 
 def metric_columns(table: pd.DataFrame, spec: SweepSpec) -> list[str]:
@@ -33,18 +34,18 @@ def success_rows(table: pd.DataFrame, spec: SweepSpec) -> list[dict]:
         runs = table[table.controller == controller]
         counts = runs.status.value_counts()
         rows.append({"controller": controller, "runs": len(runs),
-                     "completed": f"{counts.get(COMPLETED, 0) / max(len(runs), 1):.0%}",
-                     **{s: int(counts.get(s, 0)) for s in ("diverged", "error", "crashed")}})
+                     "flown": f"{sum(counts.get(s, 0) for s in FLOWN) / max(len(runs), 1):.0%}",
+                     **{s: int(counts.get(s, 0)) for s in ("crashed", "diverged", "error", "worker died")}})
     return rows
 
 
 def summary_rows(table: pd.DataFrame, spec: SweepSpec, metrics: list[str]) -> list[dict]:
-    """Median, 90th percentile and worst (largest) of each metric per controller, over completed runs."""
+    """Median, 90th percentile and worst (largest) of each metric per controller, over the runs flown."""
     rows = []
     for metric in metrics:
         row = {"metric": metric}
         for controller in spec.controllers:
-            values = table[(table.controller == controller) & (table.status == COMPLETED)][metric].dropna()
+            values = table[(table.controller == controller) & (table.status.isin(FLOWN))][metric].dropna()
             row[controller] = ("-" if values.empty else
                                f"{values.median():.3g} / {values.quantile(0.9):.3g} / {values.max():.3g}")
         rows.append(row)
@@ -76,7 +77,7 @@ def worst_rows(table: pd.DataFrame, spec: SweepSpec) -> list[dict]:
         runs = table[table.controller == controller].copy()
         if runs.empty:
             continue
-        failed = runs.status != COMPLETED
+        failed = ~runs.status.isin(FLOWN)
         score = runs[RANKED_BY] if RANKED_BY in runs else pd.Series(np.nan, index=runs.index)
         runs = runs.assign(_failed=failed, _score=score.fillna(math.inf))
         for _, row in runs.sort_values(["_failed", "_score"], ascending=False).head(WORST_SHOWN).iterrows():
@@ -106,14 +107,14 @@ def worst_flights(table: pd.DataFrame, spec: SweepSpec, base, worst: list[dict])
 
 
 def distributions_figure(table: pd.DataFrame, spec: SweepSpec, metrics: list[str], path: Path) -> Path:
-    """Box plots of each metric per controller (completed runs), small multiples."""
+    """Box plots of each metric per controller (the runs flown), small multiples."""
     cols = 4
     rows = math.ceil(len(metrics) / cols) or 1
     fig, axes = plt.subplots(rows, cols, figsize=(7.2, 1.5 * rows), constrained_layout=True, squeeze=False)
     for ax, metric in zip(axes.flat, metrics):
         data, names = [], []
         for controller in spec.controllers:
-            values = table[(table.controller == controller) & (table.status == COMPLETED)][metric].dropna()
+            values = table[(table.controller == controller) & (table.status.isin(FLOWN))][metric].dropna()
             data.append(values.to_numpy(dtype=float))
             names.append(LABELS.get(controller, controller.rpartition(":")[2]))
         boxes = ax.boxplot(data, patch_artist=True, widths=0.6, showfliers=True, flierprops={"markersize": 2})
@@ -141,15 +142,16 @@ def write_report(path: Path, spec: SweepSpec, table: pd.DataFrame, base) -> Path
              f"<p>{len(table)} runs of <b>{html.escape(base.name)}</b> ({html.escape(base.config)}): "
              f"{', '.join(map(html.escape, spec.controllers))}; varied: "
              f"{html.escape(', '.join(spec.varied) or 'the seeds only')}; sweep seed {spec.seed}.</p>",
-             "<h2>Success</h2>", table_html(success_rows(table, spec), ["controller", "runs", "completed", "diverged",
-                                                                      "error", "crashed"])]
+             "<h2>Success</h2>", table_html(success_rows(table, spec), ["controller", "runs", "flown", "crashed",
+                                                                      "diverged", "error", "worker died"])]
     if figure is not None:
         parts += ["<h2>Distributions</h2>",
                   f"<figure style='width:100%'><img src='{image_uri(figure)}' alt='distributions'><figcaption>Each "
-                  "metric that varies, over the completed runs of each controller (box: quartiles; whiskers: 1.5 "
+                  "metric that varies, over the runs of each controller flown to their end or a touchdown (box: "
+                  "quartiles; whiskers: 1.5 "
                   "IQR; points: beyond); the summary below lists every metric.</figcaption></figure>"]
     if metrics:
-        parts += ["<h2>Summary</h2><p>median / 90th percentile / largest, completed runs.</p>",
+        parts += ["<h2>Summary</h2><p>median / 90th percentile / largest, runs flown (completed or touched down).</p>",
                   table_html(summary_rows(table, spec, metrics), ["metric", *spec.controllers])]
     worst = worst_rows(table, spec)
     parts += ["<h2>Worst runs</h2><p>Per controller, the runs that did not complete, then the largest "

@@ -34,6 +34,7 @@ from airshipsim.io.outputs import atomic_output, check_output_folder, write_csv
 from airshipsim.model.airship import load_airship
 from airshipsim.reproduce.runner import WorkerPool, check_not_in_worker_start, stop_pool
 from airshipsim.reproduce.statistics import mean_interval, share_interval
+from airshipsim.sim.result import ExitStatus
 from airshipsim.sim.scenario import load_scenario, scenario_toml
 from airshipsim.sim.simulate import resolve_scenario
 from airshipsim.sim import search_space
@@ -94,7 +95,7 @@ def load_cost(reference: str | None):
 
 def default_cost(row: dict) -> float:
     """``J`` of one flight's metrics row (module docstring)."""
-    if row["status"] != "completed":
+    if not ExitStatus(row["status"]).flown:
         return PENALTY_COST
     cost = row["rms_distance_m"] + COMMAND_WEIGHT_M * row["rms_command_over_limits"]
     return cost if math.isfinite(cost) else PENALTY_COST
@@ -111,7 +112,7 @@ def flight_cost(scenario, controller: str, cost_reference: str | None) -> dict:
         if user is None:
             row = {"status": status, **run_metrics(flight, flight.wrench_limits)}
             return {"cost": default_cost(row), "status": status, "message": message}
-        value = float(user(result)) if status == "completed" else PENALTY_COST
+        value = float(user(result)) if ExitStatus(status).flown else PENALTY_COST
         if not math.isfinite(value):
             raise ValueError(f"the cost {cost_reference} returned {value}")
         return {"cost": value, "status": status, "message": message}

@@ -1,0 +1,61 @@
+"""The ground: a flight that comes down to it ends there, touched down or crashed.
+
+The ground is the level ``ground.altitude`` (m) of the scenario; a flight ends at the first step
+whose state is at or below it after the airship has once risen :data:`LIFT_OFF_HEIGHT` above it
+(the missions start on the ground, where the unmodelled ground reaction holds the airship while
+the thrust builds up: a few centimetres of sink then are not a landing), or that is more than
+:data:`MAX_PENETRATION` below it at any time (an airship that never lifts off).  The state of
+that step is kept; :func:`ground_message` says how it ended: ``touched down`` when it descended no
+faster than ``ground.landing_speed``, ``crashed`` otherwise, with the time and the speeds.
+
+Contract: :func:`on_the_ground` reads the state after a step and ``GroundWork.airborne``.
+"""
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from airshipsim.jit import block
+
+LIFT_OFF_HEIGHT = 0.5  # m above the ground: clear of it (assumption: ten times the sink at the missions' start)
+MAX_PENETRATION = 1.0  # m below the ground: beyond any sink before lift-off, a crash whatever the history
+TOUCHED_DOWN, CRASHED = "touched down", "crashed"
+
+
+class GroundParams(NamedTuple):
+    down: float  # m, NED Down of the ground (minus its altitude)
+    landing_speed: float  # m/s, the fastest descent of a touchdown
+
+
+class GroundWork(NamedTuple):
+    airborne: np.ndarray  # (1,) 1 once the airship has been LIFT_OFF_HEIGHT above the ground
+
+
+def make_ground(scenario) -> GroundParams:
+    return GroundParams(-scenario.ground.altitude, scenario.ground.landing_speed)
+
+
+def make_ground_work(ground: GroundParams, X0: np.ndarray) -> GroundWork:
+    return GroundWork(np.array([1.0 if ground.down - X0[8] > LIFT_OFF_HEIGHT else 0.0]))
+
+
+@block
+def on_the_ground(Gp, X, GWk):
+    """Whether the state ``X`` after a step ends the flight on the ground (module docstring)."""
+    height = Gp.down - X[8]
+    if height > LIFT_OFF_HEIGHT:
+        GWk.airborne[0] = 1.0
+    return (GWk.airborne[0] != 0.0 and height <= 0.0) or height < -MAX_PENETRATION
+
+
+def ground_message(t: float, X: np.ndarray, X_before: np.ndarray, dt: float, ground: GroundParams) -> str:
+    """``touched down ...`` or ``crashed ...`` at time ``t`` (s), the speeds over the last step from
+    ``X_before`` to ``X`` (the state rows of the record)."""
+    descent = (X[8] - X_before[8]) / dt
+    horizontal = math.hypot(X[6] - X_before[6], X[7] - X_before[7]) / dt
+    how = TOUCHED_DOWN if descent <= ground.landing_speed else CRASHED
+    into = "on" if how == TOUCHED_DOWN else "into"
+    return (f"{how} {into} the ground at t = {t:.2f} s, descending at {descent:.2f} m/s (landing limit "
+            f"{ground.landing_speed:g} m/s) and moving at {horizontal:.2f} m/s over the ground; position "
+            f"N={X[6]:.2f} m, E={X[7]:.2f} m")
