@@ -29,8 +29,8 @@ def test_contact_counts_after_lift_off_or_beyond_the_penetration_depth():
 
 @pytest.mark.parametrize("mode", ["wrench", "actuator"])
 def test_the_3d_missions_landing_ends_touched_down_on_the_ground(mode, tmp_path):
-    """The landing's reference meets the ground at 0.7 m/s near t = 491.9 s; the airship follows
-    it down and the flight ends at the contact, within the 1 m/s landing limit, every channel
+    """The landing's reference meets the ground at 0.5 m/s at t = 492.7 s; the airship follows it
+    down and the flight ends at the contact, within the 1 m/s landing limit, every channel
     recorded at that last sample, the status counted as a flight flown (exit 0)."""
     out = tmp_path / "m.nc"
     assert main(["simulate", "mission-3d", "--set", f"actuation.mode={mode}", "--out", str(out)]) == 0

@@ -45,9 +45,10 @@ def test_mission_phases_take_off_oval_altitude_change_landing(mission):
     assert D.min() == pytest.approx(-60.0)
     assert N[-1] == pytest.approx(0.0, abs=1e-6)
     landing = t > t[-1] - 2 * g.ramp_vertical
-    ground = landing & (D >= 0.0)  # the landing meets the ground still descending, at the touchdown speed or more
-    assert ground.any() and mission.eta_dot[np.argmax(ground), 2] > g.touchdown_speed  # m/s down
-    assert D[-1] == pytest.approx(1.0, abs=0.01)  # and goes on below it, ending a metre under
+    ground = landing & (D >= 0.0)  # the landing meets the ground still descending, at the touchdown speed
+    assert t[np.argmax(ground)] == pytest.approx(g.touchdown_time, abs=0.01)
+    assert mission.eta_dot[np.argmax(ground), 2] == pytest.approx(g.touchdown_speed, abs=1e-6)  # m/s down
+    assert D[-1] == pytest.approx(g.touchdown_speed * (g.duration - g.touchdown_time), abs=0.01)  # on below it
     psi = 2 * np.arctan2(mission.eta[:, 6], mission.eta[:, 3])
     assert math.degrees(psi[0]) == pytest.approx(30.0)  # into the wind at take-off
     assert math.degrees(psi[np.searchsorted(t, 100.0)]) == pytest.approx(0.0, abs=1e-6)  # along the northbound leg

@@ -39,8 +39,8 @@ class _Plant:
 def _fly_unforced(P, X0, n, dt=0.01):
     X_out = np.zeros((n + 1, 13))
     fly_open_loop(P, X0.copy(), np.zeros((n, 6)), WRENCH_MODE, np.zeros(6), np.full(6, -1e9), np.full(6, 1e9),
-                  np.zeros(6), np.zeros(6, dtype=np.int64), np.full(6, np.inf), np.zeros((n + 1, 6)), dt, X_out, np.zeros((n, 6)), 100.0,
-                  20.0, make_workspace())
+                  np.zeros(6), np.zeros(6, dtype=np.int64), np.full(6, np.inf), np.zeros((n + 1, 6)), dt, X_out,
+                  np.zeros((n, 6)), 100.0, 20.0, make_workspace())
     return X_out
 
 

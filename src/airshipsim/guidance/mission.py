@@ -10,7 +10,8 @@ of attack that the 35 N Fz limit cannot overcome), a hold and a return to 50 m; 
 oval; decelerate back at the start point; hover 5 s; land vertically at 1 m/s, slowing to a
 touchdown speed of 0.5 m/s rather than to rest, so that the reference meets the ground still
 descending (a landing ends on the ground, :mod:`airshipsim.sim.blocks.ground`, not in an
-approach that never arrives) and goes on below it for the mission's last second or so.
+approach that never arrives), a second before the mission's end (the slower last ramp covers a
+metre more), and goes on below it at that speed.
 Speeds change along quintic smooth steps, so the reference has continuous first and second
 derivatives.  The yaw reference is tangent to the path in cruise and into the wind in the
 vertical phases, blended during the accelerations.
@@ -48,6 +49,14 @@ class MissionGeometry:
     touchdown_speed: float = 0.5  # m/s: the landing's descent at the ground (half the 1 m/s landing limit)
 
     @property
+    def touchdown_time(self) -> float:
+        """When the landing's reference meets the ground (s): its ramps (``v ramp / 2`` and
+        ``(v + v_touch) ramp / 2`` of descent) and the 1 m/s between them cover the altitude."""
+        v, ramp = self.climb_speed, self.ramp_vertical
+        descent = self.altitude - v * ramp / 2 - (v + self.touchdown_speed) * ramp / 2
+        return float(self.phase_times()[4]) + 2 * ramp + descent / v
+
+    @property
     def oval_length(self) -> float:
         return 2 * self.leg + 2 * math.pi * self.radius
 
@@ -76,12 +85,15 @@ def _speed_at(t, start, end, v_max, ramp):
 
 
 @block
-def _landing_speed_at(t, start, end, v_max, v_touch, ramp):
-    """As :func:`_speed_at`, but the ramp at the end slows from ``v_max`` to ``v_touch`` (not to
-    rest): the landing's descent speed and acceleration."""
+def _landing_speed_at(t, start, ground, end, v_max, v_touch, ramp):
+    """Speed and acceleration at time ``t`` of the landing: at rest before ``start``, ramping to
+    ``v_max`` in ``ramp`` seconds, then slowing to ``v_touch`` in ``ramp`` seconds as it meets the
+    ground at ``ground`` (s), and on at ``v_touch`` until ``end``."""
     if not (t >= start and t <= end):
         return 0.0, 0.0
-    x_up, x_down = (t - start) / ramp, (end - t) / ramp
+    if t > ground:
+        return v_touch, 0.0
+    x_up, x_down = (t - start) / ramp, (ground - t) / ramp
     up, down = smooth_step(x_up), smooth_step(x_down)
     if v_max * up < v_touch + (v_max - v_touch) * down:
         return v_max * up, v_max * smooth_step_slope(x_up, ramp)
@@ -142,7 +154,7 @@ def _path_samples(half_dt, phases, speeds, oval, bump, t, p, p_dot, p_ddot, psi_
 
     ``phases`` (s): the climb's, the landing's and the cruise's start and end (each end the start
     plus the move's duration) and the cruise phase's end (the next hover's start, the same time
-    to the last bit or so); ``speeds``: the climb and cruise speeds (m/s), the vertical and
+    to the last bit or so), and the landing's touchdown; ``speeds``: the climb and cruise speeds (m/s), the vertical and
     cruise ramps (s), the mission's altitude (m) and the touchdown speed (m/s); ``oval``: leg, radius, length (m);
     ``bump``: start, width, width squared, hold, change (m)."""
     up = down = s = v_up = v_down = v = heading = correction = 0.0
@@ -150,7 +162,7 @@ def _path_samples(half_dt, phases, speeds, oval, bump, t, p, p_dot, p_ddot, psi_
         t[k] = half_dt * k
         last_up, last_down, last_v, last_heading = v_up, v_down, v, heading
         v_up, a_up = _speed_at(t[k], phases[0], phases[1], speeds[0], speeds[2])
-        v_down, a_down = _landing_speed_at(t[k], phases[2], phases[3], speeds[0], speeds[5], speeds[2])
+        v_down, a_down = _landing_speed_at(t[k], phases[2], phases[7], phases[3], speeds[0], speeds[5], speeds[2])
         v, a = _speed_at(t[k], phases[4], phases[5], speeds[1], speeds[3])
         if k > 0:
             step = t[k] - t[k - 1]
@@ -206,7 +218,7 @@ def _mission_path(dt: float, g: MissionGeometry, span: float):
     t_climb, t_hover1, t_cruise, t_hover2, t_land, _ = g.phase_times()
     climb_dur = t_hover1 - t_climb
     phases = np.array([t_climb, t_climb + climb_dur, t_land, t_land + climb_dur, t_cruise,
-                       t_cruise + (t_hover2 - t_cruise), t_hover2])
+                       t_cruise + (t_hover2 - t_cruise), t_hover2, g.touchdown_time])
     speeds = np.array([g.climb_speed, g.cruise_speed, g.ramp_vertical, g.ramp_cruise, g.altitude, g.touchdown_speed])
     oval = np.array([g.leg, g.radius, g.oval_length])
     width = g.altitude_change_length

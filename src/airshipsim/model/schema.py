@@ -24,7 +24,8 @@ EXPECTED_UNITS = {
     "tail.fin_area": "m^2", "tail.fin_aspect_ratio": "1", "tail.fin_arm": "m", "tail.fin_efficiency": "1",
     "tail.flap_effectiveness": "1", "tail.fin_crossflow_drag_coefficient": "1", "tail.max_deflection": "deg",
     "thrusters.positions": "m", "thrusters.max_thrust": "N", "thrusters.tilt_min": "deg", "thrusters.tilt_max": "deg",
-    "thrusters.tilt_hold_thrust": "N", "thrusters.tilt_rate": "deg/s", "actuators.time_constant": "s", "wrench_limits": "N, N, N, N m, N m, N m",
+    "thrusters.tilt_hold_thrust": "N", "thrusters.tilt_rate": "deg/s", "actuators.time_constant": "s",
+    "wrench_limits": "N, N, N, N m, N m, N m",
 }
 
 

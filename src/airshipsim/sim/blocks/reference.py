@@ -120,8 +120,8 @@ def make_reference(scenario, dt: float, n: int, airship) -> ReferenceParams:
     m = scenario.mission
     target = np.array([m.target[0], m.target[1], -m.target[2]])
     on_actuators = scenario.actuation.on_actuators
-    crab = (HEADINGS[resolved_heading(m.heading, on_actuators)], math.exp(-dt / CRAB_WIND_TIME_CONSTANT), turn_gain(airship),
-            *sideslip_limits(airship, m.sideslip_force_share, on_actuators))
+    crab = (HEADINGS[resolved_heading(m.heading, on_actuators)], math.exp(-dt / CRAB_WIND_TIME_CONSTANT),
+            turn_gain(airship), *sideslip_limits(airship, m.sideslip_force_share, on_actuators))
     if m.kind == "positioning":
         empty = np.zeros((1, 7))
         return ReferenceParams(CIRCLE, target, m.radius, empty, empty, empty, 0, *crab[1:])
