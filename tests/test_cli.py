@@ -102,3 +102,16 @@ def test_airship_envelope_prints_and_writes_the_reach_beside_the_papers_limits(t
     assert len(rows) == 12 and rows[1]["axis"] == "Fy" and float(rows[1]["alone"]) == 0.0
     expected = wrench_envelope([0.0, 5.0])
     assert [float(r["allocation"]) for r in rows] == pytest.approx([r["allocation"] for r in expected], rel=1e-12)
+
+
+def test_the_scenario_list_cuts_descriptions_at_a_word(capsys):
+    from airshipsim.sim.scenario import bundled_scenarios, load_scenario
+
+    assert main(["scenarios"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    for name, path in bundled_scenarios().items():
+        line = next(text for text in lines if text.startswith(name))
+        summary = line[28:]
+        words = " ".join(load_scenario(path).description.split()).split()
+        shown = summary.removesuffix(" ...").split()
+        assert len(summary) <= 100 and shown == words[:len(shown)], (name, summary)

@@ -294,3 +294,12 @@ def test_the_trim_api_refuses_what_the_command_line_refuses(kw):
 
     with pytest.raises(InputError, match="trim: airspeed"):
         trim(**kw)
+
+
+@pytest.mark.parametrize("override, suggestion", [("wind.sped=3", "'speed'"), ("simulaton.duration=3", "'simulation'"),
+                                                  ("wind.turbulence.sigm=1", "'sigma'")])
+def test_a_key_typo_is_answered_with_the_key_meant(tmp_path, capsys, override, suggestion):
+    assert main(["simulate", "positioning-ideal", "--set", override, "--out", str(tmp_path / "x.nc")]) == 2
+    err = capsys.readouterr().err
+    assert f"did you mean {suggestion}?" in err and "Traceback" not in err
+    assert not (tmp_path / "x.nc").exists()

@@ -107,3 +107,11 @@ def test_the_altitude_mode_and_the_heave_subsidence_keep_their_names_at_every_ai
         assert heave.eigenvalue.real < previous
         previous = heave.eigenvalue.real
 
+
+
+def test_a_trim_point_prints_in_one_line_naming_the_airship():
+    from airshipsim.analysis.trim import trim
+
+    text = repr(trim(airspeed=5.0, mode="actuator"))
+    assert "\n" not in text and len(text) < 400
+    assert text.startswith("TrimPoint(NOAMAY, actuator, airspeed=5 m/s") and "actuators=" in text

@@ -5,6 +5,7 @@ import math
 import os
 import signal
 import sys
+import textwrap
 import threading
 from pathlib import Path
 
@@ -163,6 +164,7 @@ def _coefficients(args, airship):
         print(f"wrote {out} ({len(rows)} rows: every alpha and beta from -20 to 20 deg)")
 
 
+SCENARIO_SUMMARY_WIDTH = 100  # characters of a description in the scenario list, cut at a word
 MAX_ENVELOPE_AIRSPEED = 30.0  # m/s: twice the fastest trim the model is checked at (docs/model.md)
 ENVELOPE_AIRSPEEDS = (0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 15.0)  # m/s, airship --envelope
 
@@ -201,8 +203,8 @@ def _scenarios(args):
         return
     for name, path in sorted(bundled_scenarios().items()):
         scenario = load_scenario(path)
-        summary = " ".join(scenario.description.split())
-        print(f"{name:20s} {scenario.config:6s} {summary[:100]}")
+        summary = textwrap.shorten(scenario.description, SCENARIO_SUMMARY_WIDTH, placeholder=" ...")
+        print(f"{name:20s} {scenario.config:6s} {summary}")
 
 
 def _parse_sets(pairs):
@@ -384,7 +386,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub.add_parser = _described(sub.add_parser)
 
     modes = sub.add_parser("modes", help="eigenvalues of the linearised airship over airspeed, with a plot")
-    modes.add_argument("--out", default="results", help="output folder (default: results)")
+    modes.add_argument("--out", default="modes", help="output folder (default: modes; results is the reproduction's)")
     modes.add_argument("--max-airspeed", type=number(float, 0.0), default=15.0, help="m/s (default 15)")
     modes.add_argument("--step", type=number(float, 0.0, strict=True), default=0.5, help="airspeed step, m/s (default 0.5)")
     modes.add_argument("--mode", choices=("wrench", "actuator"), default="wrench",

@@ -42,6 +42,13 @@ class TrimPoint:
     def airspeed(self) -> float:
         return float(np.linalg.norm(self.X[0:3]))
 
+    def __repr__(self) -> str:
+        """The condition in one line (the airship by its name: its repr is every parameter)."""
+        actuators = "" if self.actuators is None else f", actuators={np.round(self.actuators, 4).tolist()}"
+        return (f"TrimPoint({self.airship.name}, {self.mode}, airspeed={self.airspeed:.4g} m/s, altitude="
+                f"{-self.X[8]:.4g} m, wrench={np.round(self.wrench, 3).tolist()} N and N m{actuators}, "
+                f"residual={self.residual:.2g})")
+
 
 def _state(airspeed, theta, psi, altitude):
     X = np.zeros(13)

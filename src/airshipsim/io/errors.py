@@ -1,6 +1,8 @@
 """Errors a user can act on: they name the file, the key and what was expected."""
 
+import difflib
 import tomllib
+import typing
 from pathlib import Path
 
 import pydantic
@@ -40,7 +42,8 @@ def validate(model: type[pydantic.BaseModel], data: dict, path: Path | str, over
             loc = err["loc"]
             entry = loc[-1] if loc and isinstance(loc[-1], int) else None
             key = ".".join(str(part) for part in (loc[:-1] if entry is not None else loc)) or "(top level)"
-            grouped.setdefault((key, err["msg"]), []).append((entry, err.get("input")))
+            msg = err["msg"] + (_did_you_mean(model, loc) if err["type"] == "extra_forbidden" else "")
+            grouped.setdefault((key, msg), []).append((entry, err.get("input")))
         lines = []
         for (key, msg), entries in grouped.items():
             given = next((k for k in (overrides or {}) if key == k or key.startswith(k + ".")), None)
@@ -48,3 +51,19 @@ def validate(model: type[pydantic.BaseModel], data: dict, path: Path | str, over
             where = f" (entries {', '.join(str(e) for e, _ in entries)})" if entries[0][0] is not None else ""
             lines.append(f"{source}: key '{key}'{where}: {msg} (got {entries[0][1]!r})")
         raise InputError("\n".join(lines)) from None
+
+
+def _did_you_mean(model: type[pydantic.BaseModel], loc: tuple) -> str:
+    """``" (did you mean 'KEY'?)"`` for the unknown key at ``loc``, if a key of its table is close."""
+    table = model
+    for part in loc[:-1]:
+        field = table.model_fields.get(part) if isinstance(part, str) else None
+        if field is None:
+            return ""
+        nested = [t for t in (field.annotation, *typing.get_args(field.annotation))
+                  if isinstance(t, type) and issubclass(t, pydantic.BaseModel)]
+        if not nested:
+            return ""
+        table = nested[0]
+    close = difflib.get_close_matches(str(loc[-1]), list(table.model_fields), n=1)
+    return f" (did you mean '{close[0]}'?)" if close else ""
