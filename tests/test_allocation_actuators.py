@@ -303,3 +303,14 @@ def test_the_tilt_servo_turns_no_faster_than_its_rate_limit(airship):
     assert rates.max() == pytest.approx(math.radians(120.0), rel=1e-9)
     assert math.degrees(tilts[-1]) == pytest.approx(90.0, abs=0.5)
     assert thrusts[0] == pytest.approx(40.0 * (1 - decay[2]))  # the lag alone
+
+
+def test_a_tilt_rate_on_tilts_that_stop_short_of_the_full_circle_is_refused():
+    """The rate limit acts on the full-circle tilts' shortest arc; on a bounded tilt range it would
+    be silently ignored, so it is refused, naming the key, before anything flies."""
+    import airshipsim
+    from airshipsim.io.errors import InputError
+
+    with pytest.raises(InputError, match="thrusters.tilt_rate"):
+        airshipsim.simulate("positioning-actual", actuation__mode="actuator", simulation__duration=0.1,
+                            airship_changes={"thrusters.tilt_min": -90.0, "thrusters.tilt_max": 90.0})

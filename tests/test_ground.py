@@ -68,3 +68,13 @@ def test_a_fall_ends_by_the_descent_speed_and_keeps_what_was_computed(push_down,
 def test_a_batch_counts_each_members_landing():
     ds = airshipsim.batch("mission-3d", seeds=[1, 2], workers=1)
     assert list(ds.status.values) == ["touched down", "touched down"]
+
+
+def test_a_loop_flown_again_starts_on_the_ground_afresh():
+    """The airborne flag is the flight's, not the loop's: flown twice, the same loop flies the
+    same mission to the same touchdown (it ended at the first step when the flag stayed set)."""
+    from airshipsim.sim.simulate import build_loop, resolve_scenario
+
+    loop = build_loop(resolve_scenario("mission-3d"), "bsmc")
+    first = loop.fly()
+    assert first > 49000 and loop.fly() == first

@@ -33,7 +33,7 @@ from airshipsim.model.inputs import held_input_derivative
 from airshipsim.model.propulsion import actuator_wrench
 from airshipsim.sim.blocks.actuation import actuate, held_input, record_actuation
 from airshipsim.sim.blocks.estimator import estimate, record_estimator
-from airshipsim.sim.blocks.ground import on_the_ground
+from airshipsim.sim.blocks.ground import on_the_ground, start_flight
 from airshipsim.sim.blocks.own_law import PAPER_LAW, errors_for_record, own_law
 from airshipsim.sim.blocks.reference import follow_wind, record_reference, reference_at
 from airshipsim.sim.blocks.sensors import record_sensors, sense
@@ -268,18 +268,22 @@ def fly_steps(s, X, law, params, first, last, heading):
     A step called as a function of its own copied the loop's tuples every step and cost 20 % more;
     called from Python, this kernel needs no wrapper counting references (it returns no array).
     ``s.P`` is the plant, ``s.Pc`` the model the law believes (the same, or with model errors)."""
-    for k in range(first, last + 1):
+    if first < 0:  # a flight starts
+        start_flight(s.ground, X, s.GWk)
+    final, end, ended = s.n, last, RUNNING  # the flight's last sample; the contact's, once grounded
+    k = first
+    while k <= end:  # one call site per block: a second copy of the inlined step cost half the speed
         if k >= 0:
             if not law_at(s, X, k, law, params):
                 return k, NOT_FINITE, heading
-            code = advance(s, X, k, heading, k == s.n)
+            code = advance(s, X, k, heading, k == final)
             if code == DIVERGED:
                 return k, code, heading
-            if code == GROUNDED:  # the contact is the flight's last sample, recorded as a completed flight's
-                heading = observe(s, X, k + 1, heading)
-                law_at(s, X, k + 1, law, params)
-                advance(s, X, k + 1, heading, True)
-                return k + 1, code, heading
+            if k == final and ended == GROUNDED:
+                return k, GROUNDED, heading
+            if code == GROUNDED:  # the contact is the flight's last sample, flown as a completed flight's
+                final, end, ended = k + 1, k + 1, GROUNDED
         if k < s.n:
             heading = observe(s, X, k + 1, heading)
+        k += 1
     return last, RUNNING, heading

@@ -146,7 +146,9 @@ def wrap_angle(angle):
 def lag_step(y, command, low, high, decay, periodic, max_step):
     """Saturate ``command`` to ``[low, high]`` and advance the first-order lag ``y`` in place,
     exactly: ``y <- c + exp(-dt/tau) (y - c)`` (physics.md 1.3), ``decay = exp(-dt/tau)``; no
-    channel moves by more than ``max_step`` in a step (its rate limit times ``dt``; ``inf``: none).
+    periodic channel (a tilt, the only inputs with a rate limit, :func:`max_steps`) moves by more
+    than ``max_step`` in a step (its rate limit times ``dt``; ``inf``: none).  The other channels
+    skip that test: the loop over them stays as fast as the plain lag.
 
     A ``periodic`` channel (a tilt that turns through the full circle) is an angle: it is not
     clipped, and it lags along the shortest arc, ``y - c`` taken in ``[-pi, pi)``, instead of
@@ -163,14 +165,13 @@ def lag_step(y, command, low, high, decay, periodic, max_step):
         else:
             c = min(max(command[i], low[i]), high[i])
             gap = decay[i] * (y[i] - c)
-            moved = c + (gap if abs(gap) > 1e-200 else 0.0)
-            change = moved - y[i]
-            y[i] = moved if abs(change) <= max_step[i] else y[i] + math.copysign(max_step[i], change)
+            y[i] = c + (gap if abs(gap) > 1e-200 else 0.0)
 
 
 def max_steps(P, mode, dt) -> np.ndarray:
     """Each input's largest change in a step of ``dt`` seconds: the tilt servos' rate limit
-    (``P.tilt_rate``, rad/s) in actuator mode, no limit (``inf``) for every other input."""
+    (``P.tilt_rate``, rad/s) in actuator mode, no limit (``inf``) for every other input (which
+    :func:`lag_step` applies to the periodic channels alone: the tilts)."""
     if mode != ACTUATOR_MODE:
         return np.full(6, np.inf)
     steps = np.full(10, np.inf)

@@ -91,8 +91,13 @@ def make_actuation(P, scenario, cfg, dt) -> ActuationParams:
     if continuous and mode != WRENCH_MODE:
         raise InputError(f"scenario {scenario.name}: continuous control is only available in wrench mode")
     max_step = max_steps(P, mode, dt) if cfg.lag else np.full_like(tau, np.inf)  # no lag: no rate limit either
+    periodic = periodic_channels(P, mode)
+    if np.any(np.isfinite(max_step) & (periodic == 0)):
+        raise InputError(f"scenario {scenario.name}: the airship's key 'thrusters.tilt_rate' limits tilts that turn "
+                         "through the full circle (tilt_min = -180, tilt_max = 180 deg); expected those, or no "
+                         "tilt_rate")
     return ActuationParams(mode, continuous, np.ascontiguousarray(low), high, lag_decay(tau, dt),
-                           periodic_channels(P, mode), max_step, G, nu_low, nu_high, np.ones(6), ALLOCATION_GAMMA,
+                           periodic, max_step, G, nu_low, nu_high, np.ones(6), ALLOCATION_GAMMA,
                            priority_matrix(P.M, scenario.actuation.saturation == "attitude-priority"),
                            int(mode == WRENCH_MODE and scenario.actuation.limits == "actuators" and cfg.saturation))
 
@@ -134,7 +139,8 @@ def attitude_priority(priority, low, high, f):
 @kernel
 def reach_limits(Ap, P, X, bus, AWk):
     """``AWk.reach_low/high``: what the actuators can give each wrench axis at the measured state
-    ``bus.x_hat`` (:func:`~airshipsim.model.allocation.axis_reach`, ``AWk.AW.Bg`` formed)."""
+    ``bus.x_hat`` (:func:`~airshipsim.model.allocation.axis_reach`, ``AWk.AW.Bg`` formed).  A
+    kernel, called only on the actuators' limits; the paper's limits (the hot path) do without it."""
     grouped_effectiveness(P, bus.x_hat, air_density(P, X), Ap.grouping, AWk.B, AWk.AW)
     axis_reach(Ap.grouping, Ap.nu_high, AWk.AW, AWk.reach_high)
     for i in range(6):
@@ -164,7 +170,7 @@ def allocated_command(Ap, P, X, k, bus, AWk):
     copy_into(AWk.u_cmd, AWk.command)
 
 
-@kernel
+@block
 def wrench_command(Ap, P, X, bus, AWk):
     """:data:`WRENCH_MODE`: the law's wrench with the attitude priority into ``AWk.command``, and
     the step's limits into ``AWk.reach_low/high`` (fixed, or the actuators' reach)."""

@@ -8,7 +8,8 @@ the thrust builds up: a few centimetres of sink then are not a landing), or that
 that step is kept; :func:`ground_message` says how it ended: ``touched down`` when it descended no
 faster than ``ground.landing_speed``, ``crashed`` otherwise, with the time and the speeds.
 
-Contract: :func:`on_the_ground` reads the state after a step and ``GroundWork.airborne``.
+Contract: :func:`start_flight` sets ``GroundWork.airborne`` from the initial state;
+:func:`on_the_ground` reads the state after a step and updates it.
 """
 
 import math
@@ -37,7 +38,16 @@ def make_ground(scenario) -> GroundParams:
 
 
 def make_ground_work(ground: GroundParams, X0: np.ndarray) -> GroundWork:
-    return GroundWork(np.array([1.0 if ground.down - X0[8] > LIFT_OFF_HEIGHT else 0.0]))
+    work = GroundWork(np.zeros(1))
+    start_flight(ground, X0, work)
+    return work
+
+
+@block
+def start_flight(Gp, X0, GWk):
+    """At a flight's start from ``X0``: airborne if it starts :data:`LIFT_OFF_HEIGHT` above the
+    ground (a loop flown again starts afresh, not airborne from its last flight)."""
+    GWk.airborne[0] = 1.0 if Gp.down - X0[8] > LIFT_OFF_HEIGHT else 0.0
 
 
 @block
