@@ -284,7 +284,7 @@ def draw(prep: Prepared, seed: int, record: Record | None = None) -> Loop:
     RW = ReferenceWork(EW.w_est.copy() if cfg.estimator else wind[0, 0:3].copy())
     spec = cl.LoopSpec(P, prep.Pc, prep.G, reference, sensors, estimator, act, wind, dt, n, rec, make_signals(),
                        make_workspace(), make_sensor_work(), EW, RW, make_actuation_work(act.mode), make_law_work(),
-                       MAX_AIRSPEED, MAX_RATE, prep.ground, make_ground_work(prep.ground, X0))
+                       MAX_AIRSPEED, MAX_RATE, prep.ground, make_ground_work())
     return Loop(scenario, prep.controller, cfg, airship, t, wind, spec, X0, rec, act.mode)
 
 

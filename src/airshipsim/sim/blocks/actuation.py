@@ -62,7 +62,7 @@ class ActuationWork(NamedTuple):
     direct: np.ndarray  # (1,) 1: u_cmd comes from outside (step API), not from the allocation
     demand: np.ndarray  # (6,) actuator mode: the law's wrench after the attitude priority, before the reach
     bounded: np.ndarray  # (6,) and within the reach: what is allocated
-    reach_low: np.ndarray  # (6,) the wrench limits of the step (the reach, or the fixed limits)
+    reach_low: np.ndarray  # (6,) the actuators' reach at the step's measured state (their limits)
     reach_high: np.ndarray
     AW: AllocationWork
 
@@ -172,15 +172,15 @@ def allocated_command(Ap, P, X, k, bus, AWk):
 
 @block
 def wrench_command(Ap, P, X, bus, AWk):
-    """:data:`WRENCH_MODE`: the law's wrench with the attitude priority into ``AWk.command``, and
-    the step's limits into ``AWk.reach_low/high`` (fixed, or the actuators' reach)."""
+    """:data:`WRENCH_MODE`: the law's wrench with the attitude priority into ``AWk.command``;
+    returns the step's limits (the fixed ones, or the actuators' reach in ``AWk.reach_low/high``)."""
+    low, high = Ap.low, Ap.high
     if Ap.actuator_limits:
         reach_limits(Ap, P, X, bus, AWk)
-    else:
-        copy_into(Ap.low, AWk.reach_low)
-        copy_into(Ap.high, AWk.reach_high)
+        low, high = AWk.reach_low, AWk.reach_high
     copy_into(bus.f_cmd, AWk.command)
-    attitude_priority(Ap.priority, AWk.reach_low, AWk.reach_high, AWk.command)
+    attitude_priority(Ap.priority, low, high, AWk.command)
+    return low, high
 
 
 @block
@@ -192,8 +192,7 @@ def actuate(Ap, P, X, k, bus, AWk):
         allocated_command(Ap, P, X, k, bus, AWk)
         low, high = Ap.low, Ap.high
     else:
-        wrench_command(Ap, P, X, bus, AWk)
-        low, high = AWk.reach_low, AWk.reach_high
+        low, high = wrench_command(Ap, P, X, bus, AWk)
     if k == 0:
         saturate(AWk.command, low, high, AWk.lagged)
     lag_step(AWk.lagged, AWk.command, low, high, Ap.decay, Ap.periodic, Ap.max_step)

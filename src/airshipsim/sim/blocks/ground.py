@@ -18,10 +18,10 @@ from typing import NamedTuple
 import numpy as np
 
 from airshipsim.jit import block
+from airshipsim.sim.result import ExitStatus
 
 LIFT_OFF_HEIGHT = 0.5  # m above the ground: clear of it (assumption: ten times the sink at the missions' start)
 MAX_PENETRATION = 1.0  # m below the ground: beyond any sink before lift-off, a crash whatever the history
-TOUCHED_DOWN, CRASHED = "touched down", "crashed"
 
 
 class GroundParams(NamedTuple):
@@ -37,10 +37,9 @@ def make_ground(scenario) -> GroundParams:
     return GroundParams(-scenario.ground.altitude, scenario.ground.landing_speed)
 
 
-def make_ground_work(ground: GroundParams, X0: np.ndarray) -> GroundWork:
-    work = GroundWork(np.zeros(1))
-    start_flight(ground, X0, work)
-    return work
+def make_ground_work() -> GroundWork:
+    """The flag, set by :func:`start_flight` when a flight starts (``closed_loop.fly_steps``)."""
+    return GroundWork(np.zeros(1))
 
 
 @block
@@ -64,8 +63,8 @@ def ground_message(t: float, X: np.ndarray, X_before: np.ndarray, dt: float, gro
     ``X_before`` to ``X`` (the state rows of the record)."""
     descent = (X[8] - X_before[8]) / dt
     horizontal = math.hypot(X[6] - X_before[6], X[7] - X_before[7]) / dt
-    how = TOUCHED_DOWN if descent <= ground.landing_speed else CRASHED
-    into = "on" if how == TOUCHED_DOWN else "into"
-    return (f"{how} {into} the ground at t = {t:.2f} s, descending at {descent:.2f} m/s (landing limit "
+    touched = descent <= ground.landing_speed
+    how, into = (ExitStatus.TOUCHED_DOWN, "on") if touched else (ExitStatus.CRASHED, "into")
+    return (f"{how.value} {into} the ground at t = {t:.2f} s, descending at {descent:.2f} m/s (landing limit "
             f"{ground.landing_speed:g} m/s) and moving at {horizontal:.2f} m/s over the ground; position "
             f"N={X[6]:.2f} m, E={X[7]:.2f} m")
