@@ -9,21 +9,24 @@ from airshipsim.model.aerodynamics import aerodynamic_wrench
 from airshipsim.model.atmosphere import isa_density
 from airshipsim.model.dynamics import make_workspace, plant_derivative
 from airshipsim.model.frames import earth_to_body
-from airshipsim.model.kinodynamics import gravity_wrench, kinetic_energy
+from airshipsim.model.kinodynamics import coupling_correction, gravity_wrench, kinetic_energy
 from airshipsim.model.inputs import WRENCH_MODE
 from airshipsim.sim.integrate import fly_open_loop
 from airshipsim.sim.open_loop import initial_state
 
 
-def inviscid_weightless(airship, **changes):
-    """No gravity or buoyancy, no viscous aerodynamics, no fins (their added mass belongs with
-    their lift); the potential-flow (Munk) moment of the whole hull, ``(m_z' - m_x') u w`` at the
-    reference density, is kept: it is the kinetic part of the ideal fluid."""
+def inviscid_weightless(airship, fins=True, **changes):
+    """No gravity or buoyancy and no aerodynamics (``F_a1`` off): the airship, its virtual masses
+    and (``fins``) the fins' added mass in an ideal fluid.  The potential-flow (Munk) moment of the
+    whole hull, ``(m_z' - m_x') u w`` at the reference density, is kept: it is the hull's share of
+    the ideal fluid's kinetics, which ``F_a1`` holds."""
     v = airship.virtual
-    M = airship.M - airship.M_fins
+    M = airship.M if fins else airship.M - airship.M_fins
+    fin_added_mass = airship.params.fin_added_mass if fins else 0.0
     return airship.plant(gravity=0.0, drag_area=0.0, crossflow_area=0.0, crossflow_moment=0.0,
-                         fin_lift=0.0, fin_crossflow=0.0, potential_area=0.0,
-                         potential_volume=(v.m_z - v.m_x) / airship.rho_ref, M=M, M_inv=np.linalg.inv(M), **changes)
+                         fin_lift=0.0, fin_crossflow=0.0, fin_added_volume=0.0, fin_added_mass=fin_added_mass,
+                         potential_area=0.0, potential_volume=(v.m_z - v.m_x) / airship.rho_ref, M=M,
+                         M_inv=np.linalg.inv(M), **changes)
 
 
 class _Plant:
@@ -44,18 +47,56 @@ def _fly_unforced(P, X0, n, dt=0.01):
     return X_out
 
 
-def test_kinetic_energy_is_conserved_in_an_ideal_fluid_without_weight(airship):
-    P = inviscid_weightless(airship)
+def _munk_density_work(airship, P, X_out, dt):
+    """Work (J) of the one term of the ideal fluid that is not conservative here: the hull's Munk
+    moment follows the flight density while ``M`` stays at the reference one (the paper's
+    constant ``M``), ``(rho(h) - rho_ref) V_m u (w q - v r)``, by the trapezoidal rule."""
+    rho = np.array([isa_density(-D, 0.0) for D in X_out[:, 8]])
+    u, v, w, q, r = X_out[:, 0], X_out[:, 1], X_out[:, 2], X_out[:, 4], X_out[:, 5]
+    power = (rho - airship.rho_ref) * P.potential_volume * u * (w * q - v * r)
+    return np.concatenate([[0.0], np.cumsum(0.5 * dt * (power[1:] + power[:-1]))])
+
+
+def _tumble(airship, P, seconds=60.0, dt=0.01):
     X0 = initial_state(phi=0.3, theta=-0.2, psi=1.0, ground_velocity_ned=(3.0, -1.0, 0.5),
                        omega=(0.4, -0.3, 0.25))
-    X_out = _fly_unforced(P, X0, 6000)
+    X_out = _fly_unforced(P, X0, int(round(seconds / dt)), dt)
     energy = np.array([kinetic_energy(P.M, X[0:6]) for X in X_out])
-    # the Munk moment follows the flight density, M stays at the reference one (the paper's
-    # constant M): energy is conserved up to the relative density change times the Munk share
-    density_change = max(abs(isa_density(-D, 0.0) / airship.rho_ref - 1.0) for D in X_out[:, 8])
-    assert 1e-4 < density_change < 1e-2  # the tumbling body climbed
-    assert np.ptp(energy) / energy[0] < 0.1 * density_change
+    return X_out, energy - energy[0] - _munk_density_work(airship, P, X_out, dt), energy[0]
+
+
+def test_the_whole_airship_conserves_energy_in_an_ideal_fluid_fins_included(airship):
+    """Kirchhoff: with gravity and F_a1 off, ``1/2 x^T M x`` of the airship, its virtual masses
+    and the fins' added mass changes only by the work of the Munk moment's density excess, to
+    1e-6 of itself over 60 s of tumbling."""
+    P = inviscid_weightless(airship)
+    X_out, drift, energy = _tumble(airship, P)
+    assert np.abs(drift).max() / energy < 1e-6
     assert np.ptp(X_out[:, 3:6]) > 0.1  # the body really tumbled
+    assert np.abs(X_out[:, 1] * X_out[:, 4]).max() > 0.1  # the fins' heave-pitch and sway-yaw terms took part
+
+
+def test_the_fins_added_mass_without_its_kirchhoff_couple_drifts(airship):
+    """The oracle can fail: ``M_fins`` in M without the couple ``-v_a x P_f`` gains or loses percents."""
+    P = inviscid_weightless(airship)._replace(fin_added_mass=0.0)
+    _, drift, energy = _tumble(airship, P, seconds=30.0)
+    assert np.abs(drift).max() / energy > 0.01
+
+
+def test_the_fins_steady_moment_is_their_lift_at_its_centre_of_pressure_counted_once(airship):
+    """The lift at the centre of pressure holds the couple of the fin's added mass (the inertial
+    terms add it, F_a1 leaves it out): the fins' static Cm / CZ at beta = 0 is the arm of that
+    centre, ``-x_cp / V^(1/3)``, at every alpha; twice the couple would move it by a metre."""
+    from airshipsim.model.coefficients import static_coefficients
+
+    table = static_coefficients(airship, airspeed=10.0, alphas_deg=[-10.0, 4.0, 12.0], betas_deg=[0.0])
+    arm = -airship.params.fin_position[0, 0] / airship.volume ** (1 / 3)
+    for row in (row for row in table if row["part"] == "fins"):
+        assert row["Cm"] / row["CZ"] == pytest.approx(arm, rel=1e-9)
+    P = airship.params
+    x = np.array([5.0, 0.0, 0.4, 0.0, 0.0, 0.0])
+    inertial = coupling_correction(P._replace(mass=0.0), x)  # the fins' couple alone: 2 m_f u w, nose-up
+    assert inertial[4] == pytest.approx(2 * P.fin_added_mass * 5.0 * 0.4, rel=1e-12) and inertial[4] > 0
 
 
 def test_paper_omega6_alone_does_not_conserve_energy_with_a_cg_offset(airship):
@@ -101,7 +142,7 @@ def _pitch_moment(P, alpha, V=5.0, q=0.0):
 
 
 def test_munk_moment_destabilises_and_fins_stabilise(P):
-    hull_only = P._replace(fin_lift=0.0, fin_crossflow=0.0, crossflow_area=0.0)  # potential flow alone
+    hull_only = P._replace(fin_lift=0.0, fin_crossflow=0.0, fin_added_volume=0.0, crossflow_area=0.0)  # potential flow
     fins_only = P._replace(potential_area=0.0, potential_volume=0.0, crossflow_area=0.0, crossflow_moment=0.0,
                            drag_area=0.0)
     alpha = math.radians(10)
@@ -115,7 +156,8 @@ def test_munk_moment_destabilises_and_fins_stabilise(P):
         out = aerodynamic_wrench(params, x, 1.2)
         yaw[name] = out[5]
     assert yaw["hull"] < 0 < yaw["fins"]  # Munk turns the nose away from the wind, fins into it
-    crossflow_only = P._replace(fin_lift=0.0, fin_crossflow=0.0, potential_area=0.0, potential_volume=0.0)
+    crossflow_only = P._replace(fin_lift=0.0, fin_crossflow=0.0, fin_added_volume=0.0, potential_area=0.0,
+                                potential_volume=0.0)
     assert P.crossflow_arm < 0  # separated cross flow on the aft hull
     assert _pitch_moment(crossflow_only, math.radians(20))[4] < 0
 
@@ -141,7 +183,7 @@ def test_hull_potential_flow_is_munk_for_the_whole_hull_and_lifts_ahead_of_separ
     P = airship.params
     for sign in (1.0, -1.0):  # reversed flow: the force keeps its sense, the moment stays destabilising
         x = np.array([sign * 5.0 * math.cos(0.03), 0.0, 5.0 * math.sin(0.03), 0.0, 0.0, 0.0])
-        out = aerodynamic_wrench(P._replace(fin_lift=0.0, fin_crossflow=0.0), x, 1.2)
+        out = aerodynamic_wrench(P._replace(fin_lift=0.0, fin_crossflow=0.0, fin_added_volume=0.0), x, 1.2)
         assert out[2] < 0 and sign * out[4] > 0
         lift_slope = -out[2] / (0.5 * 1.2 * 25.0 * airship.volume ** (2 / 3)) / 0.03
         assert 0.2 < lift_slope < 0.5  # per rad, on V^(2/3); ZLT-NT's hull: about 0.31 at 2 deg
@@ -170,7 +212,7 @@ def test_fin_and_hull_damping_oppose_the_rates(P):
 
 def _no_aerodynamics_no_cg(airship):
     """c = 0, no gravity, no aerodynamics: only inertia, added mass and the wind terms remain."""
-    P = inviscid_weightless(airship, cg=np.zeros(3))._replace(potential_volume=0.0)
+    P = inviscid_weightless(airship, fins=False, cg=np.zeros(3))._replace(potential_volume=0.0)
     M = P.M.copy()
     M[0:3, 3:6] = M[3:6, 0:3] = 0.0
     return P._replace(M=M, M_inv=np.linalg.inv(M))

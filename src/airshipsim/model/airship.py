@@ -38,7 +38,7 @@ class PlantParams(NamedTuple):
     cg: np.ndarray  # (3,) c = r_CG - r_CV, m
     gravity: float  # g, m/s^2
     temperature_offset: float  # dT of the ISA day, K
-    coupling: float  # 1: rigid-body coupling correction F_c on, 0: paper's Omega6 only
+    coupling: float  # 1: Kirchhoff correction F_c on (rigid body and fins), 0: paper's Omega6 only
     potential_area: float  # eta_k (k2 - k1) A(xi_0), m^2: hull potential force Z = -rho potential_area |u| w
     potential_volume: float  # eta_k (k2 - k1) [xi_0 A(xi_0) + V_f(xi_0)], m^3: Munk moment M = rho potential_volume u w
     drag_area: float  # C_DV V^(2/3), m^2: axial drag = -1/2 rho drag_area u|u|
@@ -49,6 +49,8 @@ class PlantParams(NamedTuple):
     fin_normal: np.ndarray  # (4, 3) fin normals (direction of the fin's lift)
     fin_lift: float  # S_f CL_alpha eta_f, m^2 (per fin, per rad)
     fin_crossflow: float  # S_f C_Df, m^2
+    fin_added_mass: float  # m_f, kg, each fin at the reference density (its share of M and its Kirchhoff couple)
+    fin_added_volume: float  # m_f / rho_ref, m^3: the couple the fin lift's centre of pressure holds, per density
     fin_control: float  # S_f CL_delta eta_f, m^2 (per rad)
     fin_surface: np.ndarray  # (4,) int: ELEVATOR or RUDDER
     fin_control_direction: np.ndarray  # (4, 3) force direction for a positive deflection
@@ -108,10 +110,11 @@ def model_params(airship: Airship, mass_scale=1.0, inertia_scale=1.0, added_mass
     * rigid-body mass ``m' = mass_scale m`` and inertia about the CV ``J' = inertia_scale J_CV``
       in ``M_RB`` and in the weight; the centre of gravity ``c' = c + cg_offset`` (m) in ``M_RB``
       and in the restoring moment;
-    * added masses ``M_A' = added_mass_scale (M_A + M_fins)``;
+    * added masses ``M_A' = added_mass_scale (M_A + M_fins)``, the fins' Kirchhoff couple with them;
     * the static balance: the model's displaced air ``rho V'`` is set so that its weighting mass
       is ``m_w + weighting_mass`` (kg), whatever ``mass_scale``: a mass error is an inertia error;
-    * every coefficient of ``F_a1`` times ``aerodynamics_scale``.
+    * every coefficient of ``F_a1`` times ``aerodynamics_scale`` (the fin lift's share of the
+      couple with them).
     """
     P, v, rho, k = airship.params, airship.virtual, airship.rho_ref, aerodynamics_scale
     mass = mass_scale * P.mass
@@ -126,7 +129,8 @@ def model_params(airship: Airship, mass_scale=1.0, inertia_scale=1.0, added_mass
                       drag_area=k * P.drag_area, crossflow_area=k * P.crossflow_area,
                       crossflow_moment=k * P.crossflow_moment, potential_area=k * P.potential_area,
                       potential_volume=k * P.potential_volume, fin_lift=k * P.fin_lift,
-                      fin_crossflow=k * P.fin_crossflow)
+                      fin_crossflow=k * P.fin_crossflow, fin_added_mass=added_mass_scale * P.fin_added_mass,
+                      fin_added_volume=k * P.fin_added_volume)
 
 
 def derived_table(airship: Airship) -> str:
@@ -268,6 +272,7 @@ def _derive(spec: AirshipFile, source: str) -> Airship:
         crossflow_moment=aero.crossflow_drag_coefficient.value * hull_moment(a, b, 3, -a, a),
         fin_position=fin_position, fin_normal=fin_normal,
         fin_lift=S_f * cl_alpha * eta_f, fin_crossflow=S_f * tail.fin_crossflow_drag_coefficient.value,
+        fin_added_mass=fin_added, fin_added_volume=fin_added / rho,
         fin_control=S_f * tail.flap_effectiveness.value * cl_alpha * eta_f,
         fin_surface=np.array([ELEVATOR, ELEVATOR, RUDDER, RUDDER]),
         fin_control_direction=fin_control_direction,

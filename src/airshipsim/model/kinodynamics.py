@@ -11,8 +11,8 @@ Conventions and choices (docs/model.md):
   hull's potential-flow (Munk) moment is therefore not produced here; it lives in ``F_a1``.
 * With the origin at the centre of volume and the CG offset by ``c``, the paper's block-diagonal
   ``Omega6`` misses the rigid-body term ``m v_a x (c x omega)`` of the exact Newton-Euler
-  equations; :func:`coupling_correction` adds it (``PlantParams.coupling = 1``) or leaves it out
-  (``coupling = 0``, the paper literally).
+  equations, and the Kirchhoff couple of the fins' added mass; :func:`coupling_correction` adds
+  them (``PlantParams.coupling = 1``) or leaves them out (``coupling = 0``, the paper literally).
 * An air mass accelerating as a whole at ``a_w`` adds ``-E_g S a_w``: the plant uses ``E_g S (g - a_w)``;
   a frozen gust field adds ``-M [S w_dot; 0]`` instead (:mod:`airshipsim.model.dynamics`).
 """
@@ -183,19 +183,49 @@ def gravity_wrench(mass, volume, cg, rho, S, g_ned):
             mass * (cg[0] * gb1 - cg[1] * gb0))
 
 
-@kernel
-def coupling_correction(mass, cg, coupling, x):
-    """Rigid-body term ``F_c = [0; m v_a x (c x omega)]`` (a 6-tuple) missing from the block-diagonal Omega6.
+@block
+def coupling_correction(P, x):
+    """Kirchhoff terms ``F_c = [0; m v_a x (c x omega) + C_f]`` (a 6-tuple) that the block-diagonal
+    ``Omega6`` misses, times ``P.coupling`` (1 exact, 0 the paper's form).
 
-    Newton-Euler about the CV gives ``-omega x J omega - m c x (omega x v_a)`` in the moment
-    equation; ``-Omega3 (m c x v_a + J omega)`` differs from it by exactly ``m v_a x (c x omega)``
-    (Jacobi identity).  ``coupling`` scales it (1 exact, 0 the paper's form).
+    Kirchhoff's equations of a body in an ideal fluid, ``P_t`` the translational rows of ``M x``,
+    have ``-v_a x P_t`` in the moment equation beside ``-omega x`` of the momenta.  Of ``M``:
+
+    * the rigid body with the CG offset by ``c``: ``-v_a x (m v_a - m c x omega) = m v_a x (c x omega)``
+      (Newton-Euler about the CV; ``-Omega3 (m c x v_a + J omega)`` differs from it by exactly
+      this, Jacobi identity);
+    * the fins' added mass ``M_fins``: their couple ``C_f`` (:func:`fin_couple` with ``m_f``);
+    * the hull's virtual masses: Munk's moment, which the potential flow of ``F_a1`` holds with
+      its separation and efficiency (:mod:`airshipsim.model.aerodynamics`).
+
+    With all three the ideal fluid conserves ``1/2 x^T M x`` exactly (``tests/test_plant_physics.py``).
     """
-    cw0 = cg[1] * x[5] - cg[2] * x[4]
-    cw1 = cg[2] * x[3] - cg[0] * x[5]
-    cw2 = cg[0] * x[4] - cg[1] * x[3]
-    k = coupling * mass
-    return 0.0, 0.0, 0.0, k * (x[1] * cw2 - x[2] * cw1), k * (x[2] * cw0 - x[0] * cw2), k * (x[0] * cw1 - x[1] * cw0)
+    cw0 = P.cg[1] * x[5] - P.cg[2] * x[4]
+    cw1 = P.cg[2] * x[3] - P.cg[0] * x[5]
+    cw2 = P.cg[0] * x[4] - P.cg[1] * x[3]
+    k = P.coupling * P.mass
+    c0, c1, c2 = fin_couple(P.fin_position, P.fin_normal, P.fin_added_mass, x)
+    return (0.0, 0.0, 0.0, k * (x[1] * cw2 - x[2] * cw1) + P.coupling * c0,
+            k * (x[2] * cw0 - x[0] * cw2) + P.coupling * c1, k * (x[0] * cw1 - x[1] * cw0) + P.coupling * c2)
+
+
+@kernel
+def fin_couple(fin_position, fin_normal, m_f, x):
+    """``C_f = sum m_f (n . v_f) (n x v_a)`` (a 3-tuple, N m): the Kirchhoff couple ``-v_a x P_f`` of
+    the fins' added mass ``m_f`` (kg) acting along each fin's normal ``n`` at its centre ``r``,
+    whose momentum is ``P_f = sum m_f n (n . v_f)``, ``v_f = v_a + omega x r`` (:func:`~airshipsim.model.airship.fin_added_mass_matrix`).
+    At ``alpha > 0`` the horizontal fins' couple is nose-up, like the hull's Munk moment."""
+    u, v, w, p, q, r = x[0], x[1], x[2], x[3], x[4], x[5]
+    c0 = c1 = c2 = 0.0
+    for i in range(fin_position.shape[0]):
+        rf, n = fin_position[i], fin_normal[i]
+        speed = (n[0] * (u + q * rf[2] - r * rf[1]) + n[1] * (v + r * rf[0] - p * rf[2])
+                 + n[2] * (w + p * rf[1] - q * rf[0]))
+        k = m_f * speed
+        c0 += k * (n[1] * w - n[2] * v)
+        c1 += k * (n[2] * u - n[0] * w)
+        c2 += k * (n[0] * v - n[1] * u)
+    return c0, c1, c2
 
 
 @kernel
