@@ -76,14 +76,15 @@ def test_estimator_converges_to_a_constant_wind_when_the_heading_changes(rng):
     from airshipsim.wind.estimator import WindFilter, make_filter_work, wind_predict, wind_update
 
     wind = np.array([1.2, -1.6, 0.0])
-    filt = WindFilter(q_horizontal=0.01, q_vertical=0.01, r_pitot=0.1**2 + 0.1**2, r_vertical=0.25, air_data=0)
+    filt = WindFilter(gust_rates=np.zeros((3, 3)), convection_speed=np.zeros(1), q_horizontal=0.01,
+                      q_vertical=0.01, r_pitot=0.1**2 + 0.1**2, r_vertical=0.25, air_data=0)
     w, P_cov, S, innovation, work = np.zeros(3), 4.0 * np.eye(3), np.empty((3, 3)), np.empty(2), make_filter_work()
     errors = []
     for k in range(1200):  # 60 s at 20 Hz, turning at 6 deg/s
         earth_to_body(quaternion_from_euler(0.0, 0.0, np.radians(6.0 * k / 20)), S)
         v_ground = S.T @ np.array([5.0, 0.0, 0.0]) + wind
-        wind_predict(P_cov, filt, 0.05)
         air = np.array([5.0 + rng.normal(0, 0.1), 0.0, 0.0])  # a Pitot: only the body-x airspeed
+        wind_predict(P_cov, filt, k, 0.05)
         wind_update(w, P_cov, filt, S, v_ground + rng.normal(0, 0.1, 3), air, innovation, work)
         errors.append(np.linalg.norm(w - wind))
     assert errors[0] > 0.5 and np.median(errors[-400:]) < 0.08 and max(errors[-400:]) < 0.25
@@ -324,6 +325,9 @@ def test_sensor_noise_tables_are_the_generators_normals_scaled():
     assert compiled.standard_normal() == numpy_rng.standard_normal()
 
 
+AT_UPDATES_ONLY = ("innovation", "innovation_var")  # the wind filter's, NaN between its updates
+
+
 @pytest.mark.parametrize("scenario, controller, overrides", [
     ("positioning-ideal", "smc", {}), ("positioning-ideal", "bsmc", {}), ("positioning-ideal", "bs", {}),
     ("positioning-ideal", "smc", {"configuration__switching": "sat", "controller__epsilon": 0.5}),
@@ -336,11 +340,14 @@ def test_the_records_last_sample_is_the_same_kind_of_value_as_the_others(scenari
     ds = airshipsim.simulate(scenario, controller=controller, simulation__duration=20.0, **overrides)
     checked = 0
     for name, variable in ds.data_vars.items():
-        if variable.dims[:1] != ("time",) or variable.dtype.kind != "f":
+        if variable.dims[:1] != ("time",) or variable.dtype.kind != "f" or name in AT_UPDATES_ONLY:
             continue
         x = variable.values.reshape(ds.sizes["time"], -1)
         assert np.isfinite(x[-1]).all() == np.isfinite(x[-2]).all(), name
-        steps = np.abs(np.diff(x, axis=0))
+        steps = np.diff(x, axis=0)
+        if name in ("actuator", "actuator_cmd"):  # the tilts turn through 360 deg: -pi and pi are one angle
+            steps[:, 6:10] = np.angle(np.exp(1j * steps[:, 6:10]))
+        steps = np.abs(steps)
         before = np.nanmax(steps[:-1], axis=0)
         assert np.all(~(steps[-1] > 1.5 * before + 1e-9)), (name, steps[-1], before)
         checked += 1

@@ -241,7 +241,6 @@ class Sensors(Strict):
     gps_rate: float = key(4.0, "Hz", "GPS fixes (physics.md 4)", gt=0)
     gps_position_noise: float = key(0.3, "m", "GPS position noise, standard deviation per axis", ge=0)
     gps_velocity_noise: float = key(0.1, "m/s", "GPS velocity noise, standard deviation per axis", ge=0)
-    pitot_rate: float = key(18.0, "Hz", "Pitot (and air-data) samples and estimator updates", gt=0)
     pitot_noise: float = key(0.1, "m/s", "Pitot noise (also the air-data probe's, per axis)", ge=0)
     air_data: bool = key(True, "", "a three-axis air-data probe gives the law v_a (the paper's x) and the "
                          "estimator every wind component; false: Pitot only, v_a = S (v_g - w_hat)")
@@ -250,12 +249,13 @@ class Sensors(Strict):
 
 
 class Estimator(Strict):
-    q_horizontal: float = key(0.01, "(m/s)^2/s", "random walk of the horizontal wind (Pitot only)", gt=0)
-    q_vertical: float = key(0.01, "(m/s)^2/s", "random walk of the vertical wind (Pitot only)", gt=0)
-    q_air_data: float = key(0.5, "(m/s)^2/s", "random walk on every axis with an air-data probe: the filter then "
-                            "follows the turbulence", gt=0)
+    q_horizontal: float = key(1e-3, "(m/s)^2/s", "random walk of the horizontal mean wind, beyond the turbulence's "
+                              "own rates, which the filter takes from [wind.turbulence] (an assumption: 0.3 m/s of "
+                              "drift in 100 s)", gt=0)
+    q_vertical: float = key(1e-3, "(m/s)^2/s", "random walk of the vertical mean wind, beyond the turbulence's", gt=0)
     r_vertical: float = key(0.25, "(m/s)^2", "variance of the vertical pseudo-measurement (Pitot only)", gt=0)
-    initial_sigma: float = key(0.5, "m/s", "initial standard deviation of the estimate", gt=0)
+    initial_sigma: float = key(0.5, "m/s", "initial standard deviation of the estimate beyond the gusts' (a start "
+                               "from the mean wind adds their variances)", gt=0)
     initial: Literal["mean-wind", "zero"] = key(
         "mean-wind", "", "start from the mean wind (converged during a pre-flight hover) or from 0")
 

@@ -280,7 +280,7 @@ def draw(prep: Prepared, seed: int, record: Record | None = None) -> Loop:
                        math.radians(ini.yaw_deg), ini.ground_velocity, wind_ned=wind[0, 0:3])
     rec = record if record is not None else make_record(n, *prep.record_kind())
     sensors = make_sensors(scenario, cfg.sensing, dt, n, streams[1])
-    estimator, EW = make_estimator(scenario, cfg.estimator, sensors.kind, dt)
+    estimator, EW = make_estimator(scenario, cfg.estimator, sensors.kind, dt, prep.wind.dryden, prep.wind.convection)
     RW = ReferenceWork(EW.w_est.copy() if cfg.estimator else wind[0, 0:3].copy())
     spec = cl.LoopSpec(P, prep.Pc, prep.G, reference, sensors, estimator, act, wind, dt, n, rec, make_signals(),
                        make_workspace(), make_sensor_work(), EW, RW, make_actuation_work(act.mode), make_law_work(),
@@ -312,7 +312,7 @@ MAX_BATCH_BYTES = 8 * 1024**3  # the stacked records of a batch's members
 def _check_size(scenario, n, runs: int = 1):
     """Refuse, before allocating, ``runs`` runs (a batch's members) whose arrays would pass
     :data:`MAX_MEMORY_BYTES` each or together."""
-    per_step = record_bytes_per_step() + 8 * (6 + 15 + 2 * 21)
+    per_step = record_bytes_per_step() + 8 * (6 + 15 + 2 * 21 + 1)
     if (n + 1) * per_step > MAX_MEMORY_BYTES:
         s = scenario.simulation
         raise InputError(f"scenario {scenario.name}: keys 'simulation.duration' = {s.duration:g} s and "
@@ -345,6 +345,7 @@ class WindPlan:
     air_mass: np.ndarray | None  # (n + 1, 3) the part that is an air mass accelerating as a whole
     dryden: DrydenTurbulence | None
     filters: tuple  # DrydenTurbulence.forming_filters
+    convection: np.ndarray  # (n + 1,) the gusts' convection speed per step, m/s (zeros(1): no gusts)
     from_deg: float
     dt: float
 
@@ -364,11 +365,12 @@ def wind_plan(scenario, reference, t, dt) -> WindPlan:
     mean = MeanWind(w.speed, w.from_deg, shift).sample(t)
     air_mass = None if w.shift is not None and w.shift.form == "frozen" else mean
     if w.turbulence is None or not w.turbulence.sigma > 0:
-        return WindPlan(mean, air_mass, None, (), w.from_deg, dt)
+        return WindPlan(mean, air_mass, None, (), np.zeros(1), w.from_deg, dt)
     tb = w.turbulence
     dryden = DrydenTurbulence.at_altitude(tb.altitude, sigma=tb.sigma, convection_speed=tb.convection_speed)
     airspeed = np.linalg.norm(reference_velocity(reference, len(t)) - mean, axis=1)
-    return WindPlan(mean, air_mass, dryden, _forming_filters(dryden, len(t), dt, airspeed.tobytes()), w.from_deg, dt)
+    return WindPlan(mean, air_mass, dryden, _forming_filters(dryden, len(t), dt, airspeed.tobytes()),
+                    dryden.speeds(len(t), airspeed), w.from_deg, dt)
 
 
 @lru_cache(maxsize=2)

@@ -141,6 +141,23 @@ class DrydenTurbulence:
                 filters.append((Ad, Lq, sigma * np.array([1.0, math.sqrt(3.0)])))
         return tuple(filters)
 
+    def random_walk_rates(self, mean_from_deg: float = 0.0) -> np.ndarray:
+        """The gusts' increments as a random walk, per unit convection speed: ``Q / V`` (3, 3),
+        (m/s)^2 per second per m/s, NED, ``u_g`` along the mean wind blowing from ``mean_from_deg``.
+
+        Over times short against ``L / V`` the gusts met at the speed ``V`` change as a random
+        walk of rate ``k sigma^2 V / L``, the high-frequency asymptote of the spectra:
+        ``Phi_u -> 2 sigma^2 / (pi L Omega^2)`` (``k = 2``) and ``Phi_v,w -> 3 sigma^2 / (pi L Omega^2)``
+        (``k = 3``, the numerator ``1 + 3 (L Omega)^2`` of the second-order forms).  What the
+        Kalman wind filter assumes of the turbulence (:mod:`airshipsim.wind.estimator`)."""
+        k = (2.0, 3.0, 3.0)
+        return along_mean_wind([factor * sigma**2 / L for factor, sigma, L in zip(k, self.sigma, self.L)],
+                               mean_from_deg)
+
+    def covariance(self, mean_from_deg: float = 0.0) -> np.ndarray:
+        """The gusts' stationary covariance (3, 3), (m/s)^2, NED."""
+        return along_mean_wind([sigma**2 for sigma in self.sigma], mean_from_deg)
+
     def sample(self, n: int, dt: float, rng: np.random.Generator, mean_from_deg: float = 0.0,
                airspeed=None, filters=None) -> np.ndarray:
         """``n`` gust samples (m/s, NED, shape ``(n, 3)``) at step ``dt``, met along an air path
@@ -159,6 +176,14 @@ class DrydenTurbulence:
         ned[:, 1] = sin_psi * gusts[:, 0] + cos_psi * gusts[:, 1]
         ned[:, 2] = gusts[:, 2]
         return ned
+
+
+def along_mean_wind(diagonal, mean_from_deg: float) -> np.ndarray:
+    """The NED matrix (3, 3) of ``diagonal`` given in the gust axes ``(u_g, v_g, w_g)``: ``u_g``
+    along the mean wind blowing from ``mean_from_deg``, ``v_g`` to its right, ``w_g`` down."""
+    psi = math.radians(mean_from_deg + 180.0)  # direction the mean wind blows towards
+    rotation = np.array([[math.cos(psi), -math.sin(psi), 0.0], [math.sin(psi), math.cos(psi), 0.0], [0.0, 0.0, 1.0]])
+    return rotation @ np.diag(diagonal) @ rotation.T
 
 
 @entry

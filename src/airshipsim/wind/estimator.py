@@ -1,6 +1,12 @@
 """Kalman wind estimator from GPS ground velocity and a Pitot tube (physics.md section 4).
 
-State: the NED wind ``w`` (3), a random walk (``Q`` per second).  With the attitude and the GPS
+State: the NED wind ``w`` (3), a random walk whose rate is the turbulence's own at the speed ``V``
+the gust field is convected at, ``Q = Q_g V + Q_d``: ``V`` the planned airspeed ``|v_d - v_w|``
+floored for hover (:func:`airshipsim.sim.simulate.wind_plan`), ``Q_g`` the Dryden gusts' rates per unit speed
+(:meth:`~airshipsim.wind.dryden.DrydenTurbulence.random_walk_rates`), ``Q_d`` a drift of the mean
+wind beyond them.  The filter updates at each GPS fix, where the ground velocity is measured
+(between fixes it is held and its error would repeat in every update), so each measurement's
+error is the fix's and the air data's alone: ``R = sigma_gps^2 + sigma_pitot^2``.  With the attitude and the GPS
 ground velocity ``v_g`` taken as known inputs, the Pitot's body-x airspeed is linear in ``w``:
 
     u_pitot = e1' S(q) (v_g - w) + n      ->      H = -e1' S(q)
@@ -20,7 +26,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from airshipsim.jit import kernel
+from airshipsim.jit import block, kernel
 
 PITOT_MIN_AIRSPEED = 1.0  # m/s
 
@@ -28,16 +34,22 @@ PITOT_MIN_AIRSPEED = 1.0  # m/s
 class WindFilter(NamedTuple):
     """Filter settings (variances in (m/s)^2, rates in (m/s)^2 per second)."""
 
-    q_horizontal: float  # random-walk rate of the horizontal wind
+    gust_rates: np.ndarray  # (3, 3) Q_g, the turbulence's random-walk rates per unit airspeed, NED, (m/s)^2/s per m/s
+    convection_speed: np.ndarray  # (n + 1,) or (1,): V, the gusts' convection speed at each step, m/s
+    q_horizontal: float  # random-walk rate of the horizontal mean wind beyond the gusts
     q_vertical: float
     r_pitot: float  # Pitot (or air-data) plus GPS-velocity noise, per axis
     r_vertical: float  # zero vertical wind pseudo-measurement (Pitot only)
     air_data: int  # 1: a three-axis air-data probe: every wind component is measured
 
 
-@kernel
-def wind_predict(P_cov, filt, dt):
-    """Random-walk prediction: ``P <- P + Q dt``."""
+@block
+def wind_predict(P_cov, filt, k, dt):
+    """Random-walk prediction over step ``k`` of ``dt`` s: ``P <- P + (Q_g V_k + Q_d) dt``."""
+    V = filt.convection_speed[min(k, filt.convection_speed.shape[0] - 1)]
+    for i in range(3):
+        for j in range(3):
+            P_cov[i, j] += filt.gust_rates[i, j] * V * dt
     P_cov[0, 0] += filt.q_horizontal * dt
     P_cov[1, 1] += filt.q_horizontal * dt
     P_cov[2, 2] += filt.q_vertical * dt
@@ -87,7 +99,7 @@ def joseph_update(w, P_cov, residual, R, FW):
     return s
 
 
-@kernel
+@block
 def wind_update(w, P_cov, filt, S, v_ground, air, innovation, FW):
     """The measurement updates at a Pitot (or air-data) sample, ``air`` the measured body air
     velocity (only its x component, the Pitot's, without an air-data probe); ``innovation``

@@ -4,8 +4,8 @@ Kinds (``configuration.estimator``):
 
 * ``false`` (:data:`TRUE_WIND`): the law is given the true wind;
 * ``true`` (:data:`KALMAN`): the Kalman wind filter of :mod:`airshipsim.wind.estimator`, a
-  random-walk prediction every step and the Pitot (or air-data) update every ``update_every``
-  steps, from the sensors' fix, measured rotation and air velocity.
+  random-walk prediction every step and the Pitot (or air-data) update at every GPS fix
+  (``update_every`` steps), from the fix, the measured rotation and air velocity.
 
 Contract: :func:`estimate` reads the :class:`~airshipsim.sim.blocks.sensors.SensorWork` and
 writes ``wind_hat`` and the law's air velocity ``x_hat[0:3]`` of the
@@ -22,6 +22,7 @@ from airshipsim.jit import block
 from airshipsim.sim.blocks.sensors import TRUE_STATE, every
 from airshipsim.sim.integrate import copy_into
 from airshipsim.wind.estimator import FilterWork, WindFilter, make_filter_work, wind_predict, wind_update
+from airshipsim.wind.dryden import DrydenTurbulence
 from airshipsim.wind.mean import MeanWind
 
 TRUE_WIND, KALMAN = 0, 1
@@ -30,28 +31,40 @@ KINDS = {False: TRUE_WIND, True: KALMAN}  # configuration.estimator -> kind (the
 
 class EstimatorParams(NamedTuple):
     kind: int  # TRUE_WIND or KALMAN
-    update_every: int  # steps between Pitot (air-data) updates
+    update_every: int  # steps between updates: the GPS fixes'
     wind_filter: WindFilter
 
 
 class EstimatorWork(NamedTuple):
     w_est: np.ndarray  # (3,) Kalman estimate, NED (m/s)
     P_cov: np.ndarray  # (3, 3) its covariance, (m/s)^2
-    innovation: np.ndarray  # (2,) Pitot innovation (m/s) and its variance of the last update
+    innovation: np.ndarray  # (2,) first innovation (m/s) and its variance at this step's update (NaN: none)
     FW: FilterWork
 
 
-def make_estimator(scenario, on: bool, sensing_kind: int, dt: float) -> tuple[EstimatorParams, EstimatorWork]:
+def make_estimator(scenario, on: bool, sensing_kind: int, dt: float, gusts: DrydenTurbulence | None,
+                   convection: np.ndarray) -> tuple[EstimatorParams, EstimatorWork]:
     """The estimator of ``scenario`` (``on``: its resolved ``configuration.estimator``; a law that
-    sees the true state, ``sensing_kind`` 0, is given the true wind) and its initial state."""
-    s, e = scenario.sensors, scenario.estimator
-    q_h, q_v = (e.q_air_data, e.q_air_data) if s.air_data else (e.q_horizontal, e.q_vertical)
-    filt = WindFilter(q_h, q_v, s.pitot_noise**2 + s.gps_velocity_noise**2, e.r_vertical, int(s.air_data))
+    sees the true state, ``sensing_kind`` 0, is given the true wind) in the turbulence ``gusts``
+    (None: none) convected at ``convection`` (m/s per step), and its initial state.
+
+    Its noise levels are the sensors' and the turbulence's own (docs/control.md, "The wind
+    filter's noise levels"): ``R`` the GPS velocity's and the air data's variances, ``Q`` the gusts'
+    random-walk rates plus the mean wind's drift, the start's covariance the gusts' variances
+    (a start from the mean wind) plus ``initial_sigma^2``."""
+    s, e, w = scenario.sensors, scenario.estimator, scenario.wind
+    gust_rates, covariance = np.zeros((3, 3)), np.eye(3) * e.initial_sigma**2
+    if gusts is not None:
+        gust_rates = gusts.random_walk_rates(w.from_deg)
+        if e.initial == "mean-wind":
+            covariance += gusts.covariance(w.from_deg)
+    filt = WindFilter(gust_rates, convection, e.q_horizontal, e.q_vertical,
+                      s.pitot_noise**2 + s.gps_velocity_noise**2, e.r_vertical, int(s.air_data))
     kind = TRUE_WIND if sensing_kind == TRUE_STATE else KINDS[bool(on)]
-    work = EstimatorWork(np.zeros(3), np.eye(3) * e.initial_sigma**2, np.zeros(2), make_filter_work())
+    work = EstimatorWork(np.zeros(3), covariance, np.zeros(2), make_filter_work())
     if e.initial == "mean-wind":
-        work.w_est[:] = MeanWind(scenario.wind.speed, scenario.wind.from_deg).sample(np.zeros(1))[0]
-    return EstimatorParams(kind, every(s.pitot_rate, dt), filt), work
+        work.w_est[:] = MeanWind(w.speed, w.from_deg).sample(np.zeros(1))[0]
+    return EstimatorParams(kind, every(s.gps_rate, dt), filt), work
 
 
 @block
@@ -59,9 +72,11 @@ def estimate(Ep, Sp, k, dt, wind_true, bus, SW, EW):
     """The wind estimate ``bus.wind_hat`` and the law's air velocity ``bus.x_hat[0:3]`` at step
     ``k`` from the sensors' measurements (``Sp.air_data``: theirs is the law's air velocity)."""
     if Ep.kind == KALMAN:
-        wind_predict(EW.P_cov, Ep.wind_filter, dt)
+        wind_predict(EW.P_cov, Ep.wind_filter, k, dt)
         if k % Ep.update_every == 0:
             wind_update(EW.w_est, EW.P_cov, Ep.wind_filter, SW.S, SW.gps[3:6], SW.air, EW.innovation, EW.FW)
+        else:
+            EW.innovation[0] = EW.innovation[1] = np.nan
         for i in range(3):
             bus.wind_hat[i] = EW.w_est[i]
     elif Ep.kind == TRUE_WIND:
