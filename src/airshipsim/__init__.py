@@ -8,6 +8,7 @@ The public names import lazily (PEP 562): ``import airshipsim`` or the command l
 costs no Numba, SciPy or python-control import until a name that needs them is used.
 """
 
+import sys
 from importlib import import_module
 from airshipsim.version import __version__
 
@@ -47,3 +48,7 @@ def __getattr__(name):
 
 def __dir__():
     return sorted(__all__)
+
+
+if "gymnasium" in sys.modules:  # a Gymnasium user: the environments' ids, at no import cost to others
+    import_module("airshipsim.envs")

@@ -1,22 +1,49 @@
-"""Gymnasium environments (``import airshipsim.envs`` registers them):
+"""Gymnasium environments, registered by ``import airshipsim.envs`` (and by ``import airshipsim``
+when Gymnasium is already imported, so that Gymnasium's ``module:id`` form
+``gymnasium.make("airshipsim:airshipsim/Positioning-v0")`` works too):
 
 * ``airshipsim/Positioning-v0``: positioning-actual (reach and hold the virtual circle);
 * ``airshipsim/PathTracking-v0``: mission-3d (the paper's 3-D mission, 495 s);
 * ``airshipsim/VelocityTracking-v0``: velocity-tracking.
 
 ``gymnasium.make("airshipsim/Positioning-v0", action="actuators", frame_skip=1,
-randomization=None, ...)``: see :class:`airshipsim.envs.airship_env.AirshipEnv`.
+randomization=None, render_mode="rgb_array", ...)``: see :class:`airshipsim.envs.airship_env.AirshipEnv`.
+Each is registered with ``max_episode_steps`` the mission's duration in steps of the default
+``frame_skip`` (:data:`DEFAULT_FRAME_SKIP`); with another ``frame_skip`` give
+``max_episode_steps=episode_steps(name, frame_skip)`` to ``gymnasium.make`` (the environment
+truncates at the mission's end itself in any case).  Registering imports nothing but Gymnasium's
+registry: the environment's module loads at ``gymnasium.make``.
 """
 
-from gymnasium.envs.registration import register
+import math
 
-from airshipsim.envs.airship_env import AirshipEnv, Randomization
+from gymnasium.envs.registration import register, registry
 
-TASKS = {"Positioning-v0": "positioning-actual", "PathTracking-v0": "mission-3d",
-         "VelocityTracking-v0": "velocity-tracking"}
+# name -> (bundled scenario, its duration s, its dt s)
+TASKS = {"Positioning-v0": ("positioning-actual", 120.0, 0.01), "PathTracking-v0": ("mission-3d", 495.0, 0.01),
+         "VelocityTracking-v0": ("velocity-tracking", 60.0, 0.01)}
+DEFAULT_FRAME_SKIP = 10  # control periods per environment step (AirshipEnv's default)
 
-for _name, _scenario in TASKS.items():
-    register(id=f"airshipsim/{_name}", entry_point="airshipsim.envs.airship_env:AirshipEnv",
-             kwargs={"scenario": _scenario}, disable_env_checker=False)
 
-__all__ = ["AirshipEnv", "Randomization", "TASKS"]
+def episode_steps(name: str, frame_skip: int = DEFAULT_FRAME_SKIP) -> int:
+    """Environment steps of task ``name`` from 0 s to its mission's end at ``frame_skip``: the
+    periods ``0 .. duration / dt``, ``frame_skip`` at a time."""
+    _, duration, dt = TASKS[name]
+    return math.ceil((round(duration / dt) + 1) / frame_skip)
+
+
+for _name, (_scenario, _, _) in TASKS.items():
+    if f"airshipsim/{_name}" not in registry:
+        register(id=f"airshipsim/{_name}", entry_point="airshipsim.envs.airship_env:AirshipEnv",
+                 kwargs={"scenario": _scenario}, max_episode_steps=episode_steps(_name))
+
+
+def __getattr__(name):
+    if name in ("AirshipEnv", "Randomization"):
+        from airshipsim.envs import airship_env
+
+        return getattr(airship_env, name)
+    raise AttributeError(f"module 'airshipsim.envs' has no attribute {name!r}")
+
+
+__all__ = ["AirshipEnv", "Randomization", "TASKS", "DEFAULT_FRAME_SKIP", "episode_steps"]
