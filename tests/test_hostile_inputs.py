@@ -303,3 +303,12 @@ def test_a_key_typo_is_answered_with_the_key_meant(tmp_path, capsys, override, s
     err = capsys.readouterr().err
     assert f"did you mean {suggestion}?" in err and "Traceback" not in err
     assert not (tmp_path / "x.nc").exists()
+
+
+@pytest.mark.parametrize("override, reason", [("sensors.pitot_rate=18", "updates at each GPS fix"),
+                                              ("estimator.q_air_data=0.5", "from [wind.turbulence]")])
+def test_a_removed_key_is_answered_with_what_replaced_it(tmp_path, capsys, override, reason):
+    assert main(["simulate", "positioning-actual", "--set", override, "--out", str(tmp_path / "x.nc")]) == 2
+    err = capsys.readouterr().err
+    assert "removed: " in err and reason in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "x.nc").exists()

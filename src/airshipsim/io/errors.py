@@ -54,7 +54,8 @@ def validate(model: type[pydantic.BaseModel], data: dict, path: Path | str, over
 
 
 def _did_you_mean(model: type[pydantic.BaseModel], loc: tuple) -> str:
-    """``" (did you mean 'KEY'?)"`` for the unknown key at ``loc``, if a key of its table is close."""
+    """``" (did you mean 'KEY'?)"`` for the unknown key at ``loc``, if a key of its table is close,
+    or why it is gone if the table names it among its ``removed_keys``."""
     table = model
     for part in loc[:-1]:
         field = table.model_fields.get(part) if isinstance(part, str) else None
@@ -65,5 +66,8 @@ def _did_you_mean(model: type[pydantic.BaseModel], loc: tuple) -> str:
         if not nested:
             return ""
         table = nested[0]
+    removed = getattr(table, "removed_keys", {}).get(str(loc[-1]))
+    if removed:
+        return f" (removed: {removed})"
     close = difflib.get_close_matches(str(loc[-1]), list(table.model_fields), n=1)
     return f" (did you mean '{close[0]}'?)" if close else ""

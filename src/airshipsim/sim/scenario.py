@@ -18,7 +18,7 @@ import types
 import typing
 from importlib import resources
 from pathlib import Path
-from typing import Literal
+from typing import ClassVar, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
@@ -238,6 +238,9 @@ class Wind(Strict):
 
 
 class Sensors(Strict):
+    removed_keys: ClassVar[dict[str, str]] = {
+        "pitot_rate": "the air data is sampled every step and the wind filter updates at each GPS fix "
+                      "(sensors.gps_rate)"}
     gps_rate: float = key(4.0, "Hz", "GPS fixes (physics.md 4)", gt=0)
     gps_position_noise: float = key(0.3, "m", "GPS position noise, standard deviation per axis", ge=0)
     gps_velocity_noise: float = key(0.1, "m/s", "GPS velocity noise, standard deviation per axis", ge=0)
@@ -249,6 +252,9 @@ class Sensors(Strict):
 
 
 class Estimator(Strict):
+    removed_keys: ClassVar[dict[str, str]] = {
+        "q_air_data": "the wind filter takes the gusts' rates from [wind.turbulence]; estimator.q_horizontal "
+                      "and q_vertical add the mean wind's drift"}
     q_horizontal: float = key(1e-3, "(m/s)^2/s", "random walk of the horizontal mean wind, beyond the turbulence's "
                               "own rates, which the filter takes from [wind.turbulence] (an assumption: 0.3 m/s of "
                               "drift in 100 s)", gt=0)
