@@ -83,20 +83,22 @@ def test_the_fins_added_mass_without_its_kirchhoff_couple_drifts(airship):
     assert np.abs(drift).max() / energy > 0.01
 
 
-def test_the_fins_steady_moment_is_their_lift_at_its_centre_of_pressure_counted_once(airship):
-    """The lift at the centre of pressure holds the couple of the fin's added mass (the inertial
-    terms add it, F_a1 leaves it out): the fins' static Cm / CZ at beta = 0 is the arm of that
-    centre, ``-x_cp / V^(1/3)``, at every alpha; twice the couple would move it by a metre."""
-    from airshipsim.model.coefficients import static_coefficients
-
-    table = static_coefficients(airship, airspeed=10.0, alphas_deg=[-10.0, 4.0, 12.0], betas_deg=[0.0])
-    arm = -airship.params.fin_position[0, 0] / airship.volume ** (1 / 3)
-    for row in (row for row in table if row["part"] == "fins"):
-        assert row["Cm"] / row["CZ"] == pytest.approx(arm, rel=1e-9)
-    P = airship.params
+def test_the_fins_couple_is_counted_once_the_lift_holding_it_at_the_reference_density(airship):
+    """The lift at the centre of pressure holds the couple of the fin's added mass: at the reference
+    density ``F_c`` adds nothing of the fins in any motion (its moment is the rigid-body term
+    alone); with ``F_a1`` off it is the whole couple, ``2 m_f u w`` nose-up at ``alpha > 0``; at
+    another density the difference in proportion."""
+    P, rho = airship.params, airship.rho_ref
+    rigid = P._replace(fin_added_mass=0.0, fin_added_volume=0.0)
+    rng = np.random.default_rng(3)
+    for x in rng.normal(0.0, [4.0, 1.0, 1.0, 0.3, 0.3, 0.3], (20, 6)):
+        np.testing.assert_allclose(coupling_correction(P, x, rho), coupling_correction(rigid, x, rho),
+                                   rtol=0, atol=1e-12)
     x = np.array([5.0, 0.0, 0.4, 0.0, 0.0, 0.0])
-    inertial = coupling_correction(P._replace(mass=0.0), x)  # the fins' couple alone: 2 m_f u w, nose-up
-    assert inertial[4] == pytest.approx(2 * P.fin_added_mass * 5.0 * 0.4, rel=1e-12) and inertial[4] > 0
+    alone = coupling_correction(P._replace(mass=0.0, fin_added_volume=0.0), x, rho)
+    assert alone[4] == pytest.approx(2 * P.fin_added_mass * 5.0 * 0.4, rel=1e-12) and alone[4] > 0
+    thinner = coupling_correction(P._replace(mass=0.0), x, 0.9 * rho)
+    assert thinner[4] == pytest.approx(0.1 * alone[4], rel=1e-9)
 
 
 def test_paper_omega6_alone_does_not_conserve_energy_with_a_cg_offset(airship):
@@ -142,7 +144,7 @@ def _pitch_moment(P, alpha, V=5.0, q=0.0):
 
 
 def test_munk_moment_destabilises_and_fins_stabilise(P):
-    hull_only = P._replace(fin_lift=0.0, fin_crossflow=0.0, fin_added_volume=0.0, crossflow_area=0.0)  # potential flow
+    hull_only = P._replace(fin_lift=0.0, fin_crossflow=0.0, crossflow_area=0.0)  # potential flow alone
     fins_only = P._replace(potential_area=0.0, potential_volume=0.0, crossflow_area=0.0, crossflow_moment=0.0,
                            drag_area=0.0)
     alpha = math.radians(10)
@@ -156,8 +158,7 @@ def test_munk_moment_destabilises_and_fins_stabilise(P):
         out = aerodynamic_wrench(params, x, 1.2)
         yaw[name] = out[5]
     assert yaw["hull"] < 0 < yaw["fins"]  # Munk turns the nose away from the wind, fins into it
-    crossflow_only = P._replace(fin_lift=0.0, fin_crossflow=0.0, fin_added_volume=0.0, potential_area=0.0,
-                                potential_volume=0.0)
+    crossflow_only = P._replace(fin_lift=0.0, fin_crossflow=0.0, potential_area=0.0, potential_volume=0.0)
     assert P.crossflow_arm < 0  # separated cross flow on the aft hull
     assert _pitch_moment(crossflow_only, math.radians(20))[4] < 0
 
@@ -183,7 +184,7 @@ def test_hull_potential_flow_is_munk_for_the_whole_hull_and_lifts_ahead_of_separ
     P = airship.params
     for sign in (1.0, -1.0):  # reversed flow: the force keeps its sense, the moment stays destabilising
         x = np.array([sign * 5.0 * math.cos(0.03), 0.0, 5.0 * math.sin(0.03), 0.0, 0.0, 0.0])
-        out = aerodynamic_wrench(P._replace(fin_lift=0.0, fin_crossflow=0.0, fin_added_volume=0.0), x, 1.2)
+        out = aerodynamic_wrench(P._replace(fin_lift=0.0, fin_crossflow=0.0), x, 1.2)
         assert out[2] < 0 and sign * out[4] > 0
         lift_slope = -out[2] / (0.5 * 1.2 * 25.0 * airship.volume ** (2 / 3)) / 0.03
         assert 0.2 < lift_slope < 0.5  # per rad, on V^(2/3); ZLT-NT's hull: about 0.31 at 2 deg

@@ -74,6 +74,6 @@ def airship_law(P, G, x, eta, wind, eta_d, eta_d_dot, eta_d_ddot, rho, f, z1, z1
     c = omega6_M_x(P.M, x)  # f = M x_dot_cmd + Omega6 M x - E_g S g - F_a1 - F_c
     g = gravity_wrench(P.mass, P.volume, P.cg, rho, S, (0.0, 0.0, P.gravity))
     w = aerodynamic_wrench(P, x, rho)
-    k = coupling_correction(P, x)
+    k = coupling_correction(P, x, rho)
     for i in range(6):
         f[i] = (((mat6_vec(P.M, x0, x1, x2, x3, x4, x5, i) + c[i]) - g[i]) - w[i]) - k[i]

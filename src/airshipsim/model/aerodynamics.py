@@ -23,13 +23,11 @@ The coefficient form of physics.md section 1.4(a) (Jones & DeLaurier lineage), w
   with the local air velocity ``v_f = v_a + omega x r_f``: lift ``-1/2 rho S CL_a eta_f |u_f| (n.v_f)``
   plus cross-flow drag ``-1/2 rho S C_Df (n.v_f)|n.v_f|``, along ``n_f``.  This is the fin lift
   (CZ2/CM2) and the fin rate damping in one expression; ``|u_f|`` keeps the fin force opposed to
-  the normal flow when the flow is reversed.  Of the moment of that lift at the centre of
-  pressure, the part that is the Kirchhoff couple of the fin's added mass
-  (:func:`~airshipsim.model.kinodynamics.fin_couple`, ``m_f = rho fin_added_volume``) is left to
-  the inertial terms, which hold it with ``M_fins`` (:func:`~airshipsim.model.kinodynamics.coupling_correction`):
-  as in thin-aerofoil theory, where the lift at the quarter chord is a force at the plate's centre
-  plus the plate's Munk couple, the centre of pressure already holds it.  The steady moment is the
-  lift's at its centre of pressure, counted once; the ideal fluid (``F_a1`` off) conserves energy.
+  the normal flow when the flow is reversed.  A centre of pressure holds the Kirchhoff couple
+  of the fin's added mass, as in thin-aerofoil theory, where the lift at the quarter chord is a
+  force at the plate's centre plus the plate's Munk couple: the inertial terms add that couple
+  less this share (:func:`~airshipsim.model.kinodynamics.coupling_correction`), so that it is
+  counted once and the ideal fluid (``F_a1`` off) conserves energy.
 
 All coefficients multiply the density ``rho`` of the flight altitude.
 The tail-surface deflections give ``1/2 rho u_f |u_f| S CL_delta eta_f delta`` along the fin's
@@ -41,7 +39,6 @@ import math
 from airshipsim.jit import block, kernel
 
 from airshipsim.model.airship import ELEVATOR
-from airshipsim.model.kinodynamics import fin_couple
 
 
 @kernel
@@ -102,8 +99,7 @@ def aerodynamic_wrench(P, x, rho):
         L_a += rf[1] * F2 - rf[2] * F1
         M_a += rf[2] * F0 - rf[0] * F2
         N_a += rf[0] * F1 - rf[1] * F0
-    c0, c1, c2 = fin_couple(P.fin_position, P.fin_normal, rho * P.fin_added_volume, x)  # held by the inertial terms
-    return X_a, Y_a, Z_a, L_a - c0, M_a - c1, N_a - c2
+    return X_a, Y_a, Z_a, L_a, M_a, N_a
 
 
 @block

@@ -50,7 +50,7 @@ class PlantParams(NamedTuple):
     fin_lift: float  # S_f CL_alpha eta_f, m^2 (per fin, per rad)
     fin_crossflow: float  # S_f C_Df, m^2
     fin_added_mass: float  # m_f, kg, each fin at the reference density (its share of M and its Kirchhoff couple)
-    fin_added_volume: float  # m_f / rho_ref, m^3: the couple the fin lift's centre of pressure holds, per density
+    fin_added_volume: float  # m_f / rho_ref, m^3: the share of that couple the fin lift's centre of pressure holds, per density
     fin_control: float  # S_f CL_delta eta_f, m^2 (per rad)
     fin_surface: np.ndarray  # (4,) int: ELEVATOR or RUDDER
     fin_control_direction: np.ndarray  # (4, 3) force direction for a positive deflection

@@ -1,8 +1,7 @@
 """Static aerodynamic coefficients of hull, fins and the whole airship over alpha and beta.
 
 The wrench ``F_a1`` of :func:`airshipsim.model.aerodynamics.aerodynamic_wrench` at zero body
-rates, with the fins' Kirchhoff couple that their lift at its centre of pressure holds
-(:func:`~airshipsim.model.kinodynamics.fin_couple`: the steady load a wind tunnel measures), in body axes FRD, at airspeed ``V_t`` and the reference density: forces on
+rates, in body axes FRD, at airspeed ``V_t`` and the reference density: forces on
 ``qbar V^(2/3)``, moments on ``qbar V`` about the centre of volume, ``qbar = 1/2 rho V_t^2``, with
 ``v_a = V_t [cos a cos b, sin b, sin a cos b]``.  The parts split the same terms: ``hull`` (axial
 drag, potential flow, cross flow, rotational damping), ``fins`` (lift and cross flow of the four
@@ -15,7 +14,6 @@ import math
 import numpy as np
 
 from airshipsim.model.aerodynamics import aerodynamic_wrench
-from airshipsim.model.kinodynamics import fin_couple
 
 COLUMNS = ("part", "alpha_deg", "beta_deg", "CX", "CY", "CZ", "Cl", "Cm", "Cn")
 DEFAULT_ANGLES_DEG = tuple(float(a) for a in range(-20, 21, 2))
@@ -23,7 +21,7 @@ DEFAULT_ANGLES_DEG = tuple(float(a) for a in range(-20, 21, 2))
 
 def part_parameters(P) -> dict:
     """Plant parameters keeping only the hull's or only the fins' terms, and all of them."""
-    hull = P._replace(fin_lift=0.0, fin_crossflow=0.0, fin_added_volume=0.0)
+    hull = P._replace(fin_lift=0.0, fin_crossflow=0.0)
     fins = P._replace(drag_area=0.0, crossflow_area=0.0, crossflow_moment=0.0, potential_area=0.0,
                       potential_volume=0.0)
     return {"hull": hull, "fins": fins, "total": P}
@@ -44,7 +42,6 @@ def static_coefficients(airship, airspeed: float = 5.0, alphas_deg=DEFAULT_ANGLE
                 a, b = math.radians(alpha_deg), math.radians(beta_deg)
                 x = airspeed * np.array([math.cos(a) * math.cos(b), math.sin(b), math.sin(a) * math.cos(b), 0, 0, 0])
                 out = np.array(aerodynamic_wrench(P, x, rho))
-                out[3:6] += fin_couple(P.fin_position, P.fin_normal, rho * P.fin_added_volume, x)
                 coefficients = np.concatenate([out[0:3] / force_ref, out[3:6] / moment_ref])
                 rows.append(dict(zip(COLUMNS, (part, float(alpha_deg), float(beta_deg), *map(float, coefficients)))))
     return rows

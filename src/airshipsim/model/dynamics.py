@@ -88,7 +88,7 @@ def derivative_at_density(P, X, rho, f, wind_ned, wind_rate_ned, air_mass_rate_n
     g_eff = (-air_mass_rate_ned[0], -air_mass_rate_ned[1], P.gravity - air_mass_rate_ned[2])
     terms = (omega6_M_x(P.M, x), gravity_wrench(P.mass, P.volume, P.cg, rho, S, g_eff),
              frozen_field_wrench(P.M, S, wind_rate_ned, air_mass_rate_ned), aerodynamic_wrench(P, x, rho),
-             coupling_correction(P, x))
+             coupling_correction(P, x, rho))
     t0, t1, t2, t3, t4, t5 = _right_hand_side(f, *terms)
     for i in range(6):
         Xdot[i] = mat6_vec(P.M_inv, t0, t1, t2, t3, t4, t5, i)

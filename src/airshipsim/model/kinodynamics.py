@@ -184,9 +184,10 @@ def gravity_wrench(mass, volume, cg, rho, S, g_ned):
 
 
 @block
-def coupling_correction(P, x):
+def coupling_correction(P, x, rho):
     """Kirchhoff terms ``F_c = [0; m v_a x (c x omega) + C_f]`` (a 6-tuple) that the block-diagonal
-    ``Omega6`` misses, times ``P.coupling`` (1 exact, 0 the paper's form).
+    ``Omega6`` misses, times ``P.coupling`` (1 exact, 0 the paper's form), at the air density
+    ``rho`` (kg/m^3).
 
     Kirchhoff's equations of a body in an ideal fluid, ``P_t`` the translational rows of ``M x``,
     have ``-v_a x P_t`` in the moment equation beside ``-omega x`` of the momenta.  Of ``M``:
@@ -194,7 +195,10 @@ def coupling_correction(P, x):
     * the rigid body with the CG offset by ``c``: ``-v_a x (m v_a - m c x omega) = m v_a x (c x omega)``
       (Newton-Euler about the CV; ``-Omega3 (m c x v_a + J omega)`` differs from it by exactly
       this, Jacobi identity);
-    * the fins' added mass ``M_fins``: their couple ``C_f`` (:func:`fin_couple` with ``m_f``);
+    * the fins' added mass ``M_fins``: their couple (:func:`fin_couple` with ``m_f``), less the share
+      that the fin lift of ``F_a1``, acting at its centre of pressure, already holds (``rho
+      fin_added_volume``, :mod:`airshipsim.model.aerodynamics`): ``C_f`` with ``m_f - rho V_f``,
+      which vanishes at the reference density and is the whole couple with ``F_a1`` off;
     * the hull's virtual masses: Munk's moment, which the potential flow of ``F_a1`` holds with
       its separation and efficiency (:mod:`airshipsim.model.aerodynamics`).
 
@@ -204,28 +208,29 @@ def coupling_correction(P, x):
     cw1 = P.cg[2] * x[3] - P.cg[0] * x[5]
     cw2 = P.cg[0] * x[4] - P.cg[1] * x[3]
     k = P.coupling * P.mass
-    c0, c1, c2 = fin_couple(P.fin_position, P.fin_normal, P.fin_added_mass, x)
+    c0, c1, c2 = fin_couple(P.fin_position, P.fin_normal, P.fin_added_mass - rho * P.fin_added_volume, x)
     return (0.0, 0.0, 0.0, k * (x[1] * cw2 - x[2] * cw1) + P.coupling * c0,
             k * (x[2] * cw0 - x[0] * cw2) + P.coupling * c1, k * (x[0] * cw1 - x[1] * cw0) + P.coupling * c2)
 
 
-@kernel
+@block
 def fin_couple(fin_position, fin_normal, m_f, x):
     """``C_f = sum m_f (n . v_f) (n x v_a)`` (a 3-tuple, N m): the Kirchhoff couple ``-v_a x P_f`` of
     the fins' added mass ``m_f`` (kg) acting along each fin's normal ``n`` at its centre ``r``,
     whose momentum is ``P_f = sum m_f n (n . v_f)``, ``v_f = v_a + omega x r`` (:func:`~airshipsim.model.airship.fin_added_mass_matrix`).
-    At ``alpha > 0`` the horizontal fins' couple is nose-up, like the hull's Munk moment."""
+    At ``alpha > 0`` the horizontal fins' couple is nose-up, like the hull's Munk moment.  A block:
+    as a kernel LLVM left its four call sites of a stage as calls, and the open-loop plant took
+    1.9 times as long (``jit.block``)."""
     u, v, w, p, q, r = x[0], x[1], x[2], x[3], x[4], x[5]
-    c0 = c1 = c2 = 0.0
-    for i in range(fin_position.shape[0]):
-        rf, n = fin_position[i], fin_normal[i]
-        speed = (n[0] * (u + q * rf[2] - r * rf[1]) + n[1] * (v + r * rf[0] - p * rf[2])
-                 + n[2] * (w + p * rf[1] - q * rf[0]))
-        k = m_f * speed
-        c0 += k * (n[1] * w - n[2] * v)
-        c1 += k * (n[2] * u - n[0] * w)
-        c2 += k * (n[0] * v - n[1] * u)
-    return c0, c1, c2
+    s0 = s1 = s2 = 0.0  # sum (n . v_f) n: the momentum P_f / m_f
+    for i in range(4):
+        r0, r1, r2 = fin_position[i, 0], fin_position[i, 1], fin_position[i, 2]
+        n0, n1, n2 = fin_normal[i, 0], fin_normal[i, 1], fin_normal[i, 2]
+        speed = n0 * (u + q * r2 - r * r1) + n1 * (v + r * r0 - p * r2) + n2 * (w + p * r1 - q * r0)
+        s0 += speed * n0
+        s1 += speed * n1
+        s2 += speed * n2
+    return m_f * (s1 * w - s2 * v), m_f * (s2 * u - s0 * w), m_f * (s0 * v - s1 * u)
 
 
 @kernel
