@@ -26,6 +26,7 @@ plugins:
 nav:
   - Home: index.md
   - The model and its conventions: model.md
+  - Physics reference: physics.md
   - The control framework: control.md
   - Architecture: architecture.md
   - Results: results.md

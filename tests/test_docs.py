@@ -87,3 +87,18 @@ def test_the_envelope_table_of_the_model_page_is_what_the_envelope_computes():
         V = float(V)
         assert float(fy) == round(envelope[(V, "Fy")], 1)
         assert [int(fz), int(mx), int(mz)] == [round(envelope[(V, a)]) for a in ("Fz", "Mx", "Mz")]
+
+
+def test_every_physics_md_section_cited_by_the_package_is_in_the_shipped_reference():
+    """The airship file, the code and `airshipsim airship` cite "physics.md N": docs/physics.md
+    ships it, and each section cited is one of its headings."""
+    import re
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    headings = set(re.findall(r"^#{2,3} (\d+(?:\.\d+)?)\.? ", (root / "docs" / "physics.md").read_text(), re.M))
+    cited = set()
+    for path in [*(root / "src").rglob("*.py"), *(root / "src").rglob("*.toml"), *(root / "docs").glob("*.md")]:
+        cited |= set(re.findall(r"physics\.md,? (?:section )?(\d+(?:\.\d+)?)", path.read_text()))
+    assert len(cited) >= 10 and {"1.4", "6"} <= cited
+    assert cited <= headings, sorted(cited - headings)

@@ -126,13 +126,14 @@ def test_a_mission_that_starts_on_the_ground_is_not_ended_by_it():
         assert -env.unwrapped.sim.X[8] < -1.0  # the ground's MAX_PENETRATION, the airship never airborne
 
 
-def test_the_environments_register_on_import_airshipsim_in_gymnasiums_module_form():
-    """``gymnasium.make("airshipsim:airshipsim/Positioning-v0")`` in a fresh process: Gymnasium
-    imports ``airshipsim``, which registers the ids (Gymnasium is already imported)."""
+@pytest.mark.parametrize("module", ["airshipsim.envs", "airshipsim"])
+def test_the_environments_register_in_gymnasiums_module_form(module):
+    """``gymnasium.make("MODULE:airshipsim/Positioning-v0")`` in a fresh process: Gymnasium imports
+    the module, which registers the ids (``airshipsim`` does once Gymnasium is imported)."""
     import subprocess
     import sys
 
-    code = ("import gymnasium as gym; env = gym.make('airshipsim:airshipsim/Positioning-v0'); "
+    code = (f"import gymnasium as gym; env = gym.make('{module}:airshipsim/Positioning-v0'); "
             "print(env.spec.max_episode_steps, type(env.unwrapped).__name__)")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr

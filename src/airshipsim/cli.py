@@ -143,6 +143,8 @@ def _airship(args):
     if args.out or args.airspeed:
         raise InputError("airship: --out and --airspeed go with --coefficients or --envelope")
     print(derived_table(airship))
+    print(f"\n(the airship file: {airship.source}; \"physics.md N\" is section N of docs/physics.md, "
+          "the project's physics reference, also on the documentation site)")
 
 
 def _coefficients(args, airship):

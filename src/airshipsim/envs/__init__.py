@@ -1,6 +1,6 @@
-"""Gymnasium environments, registered by ``import airshipsim.envs`` (and by ``import airshipsim``
-when Gymnasium is already imported, so that Gymnasium's ``module:id`` form
-``gymnasium.make("airshipsim:airshipsim/Positioning-v0")`` works too):
+"""Gymnasium environments, registered by ``import airshipsim.envs`` (so Gymnasium's ``module:id``
+form ``gymnasium.make("airshipsim.envs:airshipsim/Positioning-v0")`` needs no import of one's own),
+and by ``import airshipsim`` when Gymnasium is already imported:
 
 * ``airshipsim/Positioning-v0``: positioning-actual (reach and hold the virtual circle);
 * ``airshipsim/PathTracking-v0``: mission-3d (the paper's 3-D mission, 495 s);
