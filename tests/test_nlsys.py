@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import airshipsim
-from airshipsim.analysis.linearize import chart_to_state, linearize
+from airshipsim.analysis.linearize import chart_jacobian, chart_to_state, linearize
 from airshipsim.analysis.trim import trim
 from airshipsim.cli import main
 from airshipsim.sim.open_loop import fly
@@ -39,10 +39,11 @@ def test_python_controls_linearisation_is_airshipsims(airspeed, mode):
     point = lin.trim
     u = point.actuators if mode == "actuator" else point.wrench
     full = control.linearize(airshipsim.to_nlsys(mode=mode), point.X, u)
-    T = _chart_derivative(point)
-    G = np.linalg.pinv(T)
-    np.testing.assert_allclose(G @ full.A @ T, lin.A, atol=1e-5 * np.abs(lin.A).max())
-    np.testing.assert_allclose(G @ full.B, lin.B, atol=1e-6 * np.abs(lin.B).max())
+    T, T_plus = chart_jacobian(point.X[9:13])
+    np.testing.assert_allclose(T, _chart_derivative(point), atol=1e-9)  # the chart's Jacobian, closed form
+    np.testing.assert_allclose(T_plus @ T, np.eye(12), atol=1e-12)
+    np.testing.assert_allclose(T_plus @ full.A @ T, lin.A, atol=1e-5 * np.abs(lin.A).max())
+    np.testing.assert_allclose(T_plus @ full.B, lin.B, atol=1e-6 * np.abs(lin.B).max())
 
 
 @pytest.mark.parametrize("airspeed", [None, 5.0])
@@ -54,6 +55,27 @@ def test_find_operating_point_finds_the_trim_wrench(airspeed):
                                           idx=list(range(6)), return_result=True)
     assert op.result.success
     np.testing.assert_allclose(op.inputs, point.wrench, atol=1e-9)
+
+
+@pytest.mark.parametrize("airspeed, mode", [(None, "wrench"), (5.0, "wrench"), (4.0, "actuator")])
+def test_operating_point_is_python_controls_own_at_the_trim(airspeed, mode):
+    """``airshipsim.operating_point`` is what ``control.find_operating_point`` returns, solved on the
+    13-state system: a unit quaternion at the trim's altitude, the velocity and rates steady, and
+    python-control's linearisation there is airshipsim's 12-state one through the chart."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the false alarm on the constraints' count is the function's to silence
+        op = airshipsim.operating_point(airspeed=airspeed, wind_speed=2.0, wind_from_deg=40.0, mode=mode)
+    assert isinstance(op, control.OperatingPoint) and op.result.success
+    assert np.linalg.norm(op.states[9:13]) == pytest.approx(1.0, abs=1e-12)
+    assert -op.states[8] == pytest.approx(op.trim.airship.reference_altitude)
+    xdot = op.system.dynamics(0.0, op.states, op.inputs)
+    assert np.abs(xdot[0:6]).max() < 1e-9 and np.abs(xdot[9:13]).max() < 1e-12
+    expected = op.trim.actuators if mode == "actuator" else op.trim.wrench
+    np.testing.assert_allclose(op.inputs, expected, atol=1e-6 * max(1.0, np.abs(expected).max()))
+    lin = airshipsim.linearize(airspeed=airspeed, wind_speed=2.0, wind_from_deg=40.0, mode=mode)
+    full = control.linearize(op.system, op.states, op.inputs)
+    T, T_plus = chart_jacobian(op.states[9:13])
+    np.testing.assert_allclose(T_plus @ full.A @ T, lin.A, atol=1e-5 * np.abs(lin.A).max())
 
 
 def test_input_output_response_matches_the_projects_integrator():

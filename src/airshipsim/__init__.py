@@ -18,6 +18,7 @@ _PUBLIC = {
     "trim": "airshipsim.analysis.trim",
     "linearize": "airshipsim.analysis.linearize",
     "to_nlsys": "airshipsim.analysis.nlsys",
+    "operating_point": "airshipsim.analysis.nlsys",
     "open_result": "airshipsim.sim.files",
     "load_scenario": "airshipsim.sim.scenario",
     "simulate": "airshipsim.sim.simulate",

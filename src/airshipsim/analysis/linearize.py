@@ -15,6 +15,7 @@ from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES
 from airshipsim.model.dynamics import make_workspace
 from airshipsim.model.frames import cross
 from airshipsim.model.inputs import MODES, held_input_derivative
+from airshipsim.model.kinodynamics import tangent_block
 
 # the 12 states of the linear model (Euler angles for the quaternion)
 EULER_STATE_NAMES = ("u_a", "v_a", "w_a", "p", "q", "r", "N", "E", "D", "phi", "theta", "psi")
@@ -42,6 +43,20 @@ def chart_to_state(point: TrimPoint, z: np.ndarray) -> np.ndarray:
     dq /= np.linalg.norm(dq)
     X[9:13] = _quat_mul(point.X[9:13], dq)
     return X
+
+
+def chart_jacobian(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(T, T_plus)``: the Jacobian (13, 12) of :func:`chart_to_state` at ``z = 0`` about the unit
+    quaternion ``q``, ``diag(I_9, 1/2 Q(q)[:, 1:4])``, and its left inverse (12, 13)
+    ``diag(I_9, 2 Q(q)[:, 1:4]^T)``: a 13-state linear model ``(A13, B13)`` of
+    :func:`~airshipsim.analysis.nlsys.to_nlsys` is the 12-state one of :func:`linearize` as
+    ``A12 = T_plus A13 T``, ``B12 = T_plus B13``."""
+    q = np.ascontiguousarray(q, dtype=float)
+    T, T_plus = np.zeros((13, 12)), np.zeros((12, 13))
+    T[0:9, 0:9] = T_plus[0:9, 0:9] = np.eye(9)
+    tangent_block(q, 0.5, False, T[9:13, 9:12])
+    tangent_block(q, 2.0, True, T_plus[9:12, 9:13])
+    return T, T_plus
 
 
 def reduced_derivative(point: TrimPoint, z: np.ndarray, v: np.ndarray) -> np.ndarray:

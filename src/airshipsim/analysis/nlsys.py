@@ -8,7 +8,17 @@ eq. ``dinamica:airship:reformulada``), in a steady wind given as the parameters 
 wind_E, wind_D`` (m/s, NED); the plant's own parameters (:class:`PlantParams`) are the parameter
 ``plant``.  ``control.find_operating_point``, ``control.linearize`` and
 ``control.input_output_response`` work on it.
+
+Its equilibria are not isolated: with zero rates any quaternion's rate is zero, whatever its norm,
+and the position's rate does not depend on the position, so ``find_operating_point`` left free
+returns a point with a non-unit quaternion, or underground.  :func:`operating_point` fixes the
+13 states at :func:`airshipsim.trim`'s and lets python-control solve for the inputs that make the
+velocity and the rates steady (docs/model.md, "python-control").  The 12-state linear models of
+:func:`airshipsim.linearize` are this system's on the tangent space of the unit quaternions:
+``A12 = T^+ A13 T``, ``B12 = T^+ B13``, with ``T`` (13, 12) :func:`~airshipsim.analysis.linearize.chart_jacobian`.
 """
+
+import warnings
 
 import control
 import numpy as np
@@ -18,6 +28,34 @@ from airshipsim.model.dynamics import STATE_NAMES, make_workspace
 from airshipsim.model.inputs import MODES, held_input_derivative
 
 WIND_PARAMETERS = ("wind_N", "wind_E", "wind_D")
+
+
+STEADY_DERIVATIVES = list(range(6))  # u_a .. r: the rates held at zero; position and quaternion rates follow
+FIXED_TILTS = [6, 7, 8, 9]  # actuator mode: the tilts held at trim (ten inputs, six steady rates)
+
+
+def operating_point(airspeed: float | None = None, wind_speed: float = 0.0, wind_from_deg: float = 0.0,
+                    altitude: float | None = None, mode: str = "wrench", airship=None,
+                    grouping: str = "independent") -> control.OperatingPoint:
+    """python-control's ``OperatingPoint`` of the trimmed flight (the keywords of
+    :func:`airshipsim.trim`), as ``control.find_operating_point`` finds it on :func:`to_nlsys`
+    with the 13 states fixed at the trim's (a unit quaternion, the trim's altitude) and the
+    inputs solved for steady velocity and rates (in actuator mode the surfaces and thrusts, the
+    tilts held at the trim's).  Its ``result`` is SciPy's; ``.trim`` the
+    :class:`~airshipsim.analysis.trim.TrimPoint` it started from, ``.system`` the system."""
+    from airshipsim.analysis.trim import trim
+
+    point = trim(airspeed=airspeed, wind_speed=wind_speed, wind_from_deg=wind_from_deg, altitude=altitude,
+                 mode=mode, airship=airship, grouping=grouping)
+    system = to_nlsys(point.airship, mode, point.wind_ned)
+    inputs = point.actuators if mode == "actuator" else point.wrench
+    with warnings.catch_warnings():  # python-control counts the fixed states among the degrees of freedom
+        warnings.filterwarnings("ignore", "number of constraints", UserWarning)
+        op = control.find_operating_point(system, point.X, inputs, state_indices=list(range(13)),
+                                          input_indices=FIXED_TILTS if mode == "actuator" else [],
+                                          deriv_indices=STEADY_DERIVATIVES, return_result=True)
+    op.trim, op.system = point, system
+    return op
 
 
 def to_nlsys(airship=None, mode: str = "wrench", wind_ned=(0.0, 0.0, 0.0), name: str | None = None):

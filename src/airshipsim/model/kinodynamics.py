@@ -70,7 +70,7 @@ def T_matrix(q, S, out):
     """``T = diag(S^T, 1/2 Q(q)[:, 1:4])`` (7, 6): ``eta_dot = T x + B v_w``."""
     out[:, :] = 0.0
     _rotation_block(S, True, out[0:3, 0:3])
-    _tangent_block(q, 0.5, False, out[3:7, 3:6])
+    tangent_block(q, 0.5, False, out[3:7, 3:6])
 
 
 @kernel
@@ -82,11 +82,11 @@ def T_pinv(q, S, out):
     """
     out[:, :] = 0.0
     _rotation_block(S, False, out[0:3, 0:3])
-    _tangent_block(q, 2.0, True, out[3:6, 3:7])
+    tangent_block(q, 2.0, True, out[3:6, 3:7])
 
 
 @kernel
-def _tangent_block(q, scale, transpose, out):
+def tangent_block(q, scale, transpose, out):
     """``scale * Q(q)[:, 1:4]`` (4, 3), or its transpose (3, 4), written into ``out``."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
     rows = ((-q1, -q2, -q3), (q0, -q3, q2), (q3, q0, -q1), (-q2, q1, q0))
