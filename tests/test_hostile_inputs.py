@@ -312,3 +312,65 @@ def test_a_removed_key_is_answered_with_what_replaced_it(tmp_path, capsys, overr
     err = capsys.readouterr().err
     assert "removed: " in err and reason in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "x.nc").exists()
+
+
+def _short_result(tmp_path):
+    result = tmp_path / "run.nc"
+    assert main(["simulate", "positioning-ideal", "--set", "simulation.duration=0.2", "--out", str(result)]) == 0
+    return result
+
+
+def _snapshot(folder):
+    """Every entry under ``folder`` with its kind and bytes (a link by its target)."""
+    return {p: (os.readlink(p) if p.is_symlink() else p.read_bytes() if p.is_file() else p.is_dir())
+            for p in sorted(folder.rglob("*"))}
+
+
+@pytest.mark.parametrize("case", ["export over its input", "export onto a hard link of its input",
+                                  "simulate over its scenario", "plot over its result", "a symbolic link",
+                                  "a FIFO", "a device"])
+def test_an_output_that_is_an_input_or_not_a_regular_file_is_refused_and_nothing_changes(tmp_path, capsys, case):
+    """One rule (io/outputs.check_output_file, and atomic_output for the library's writers): the
+    output may not be the command's own input, by any name, nor an existing non-regular file,
+    which writing would replace (a symbolic link, a FIFO, a device node such as /dev/null)."""
+    result = _short_result(tmp_path)
+    capsys.readouterr()
+    scenario = tmp_path / "s.toml"
+    scenario.write_text(BASE)
+    if case == "export onto a hard link of its input":
+        os.link(result, tmp_path / "alias.parquet")
+    if case == "a symbolic link":
+        (tmp_path / "elsewhere.csv").write_text("mine\n")
+        os.symlink(tmp_path / "elsewhere.csv", tmp_path / "link.csv")
+    if case == "a FIFO":
+        os.mkfifo(tmp_path / "pipe.csv")
+    argv, names = {
+        "export over its input": (["export", str(result), "--format", "parquet", "--out", str(result)], "input"),
+        "export onto a hard link of its input": (["export", str(result), "--format", "parquet", "--out",
+                                                  str(tmp_path / "alias.parquet")], "input"),
+        "simulate over its scenario": (["simulate", str(scenario), "--out", str(scenario)], "input"),
+        "plot over its result": (["plot", str(result), "--out", str(result)], "input"),
+        "a symbolic link": (["export", str(result), "--format", "csv", "--out", str(tmp_path / "link.csv")],
+                            "symbolic link"),
+        "a FIFO": (["export", str(result), "--format", "csv", "--out", str(tmp_path / "pipe.csv")], "FIFO"),
+        "a device": (["export", str(result), "--format", "csv", "--out", "/dev/null"], "a device"),
+    }[case]
+    before = _snapshot(tmp_path)
+    code = main(argv)
+    err = capsys.readouterr().err
+    assert code == 2 and names in err and "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+    assert _snapshot(tmp_path) == before
+    assert os.path.exists("/dev/null") and not os.path.isfile("/dev/null")
+
+
+def test_the_library_writers_refuse_a_symbolic_link_too(tmp_path):
+    import airshipsim
+    from airshipsim.io.errors import InputError
+    from airshipsim.sim.files import save_result
+
+    ds = airshipsim.open_result(_short_result(tmp_path))
+    (tmp_path / "target.nc").write_bytes(b"keep")
+    os.symlink(tmp_path / "target.nc", tmp_path / "link.nc")
+    with pytest.raises(InputError, match="symbolic link"):
+        save_result(ds, tmp_path / "link.nc")
+    assert (tmp_path / "link.nc").is_symlink() and (tmp_path / "target.nc").read_bytes() == b"keep"

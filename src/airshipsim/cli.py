@@ -156,7 +156,7 @@ def _coefficients(args, airship):
     airspeed = args.airspeed[0] if args.airspeed else 5.0
     if airspeed <= 0:
         raise InputError(f"airship --coefficients --airspeed {airspeed:g}: expected an airspeed above 0 m/s")
-    out = check_output_file(args.out, "coefficient table") if args.out else None
+    out = check_output_file(args.out, "coefficient table", inputs=(airship.source,)) if args.out else None
     rows = static_coefficients(airship, airspeed=airspeed)
     print(f"{airship.name} static coefficients at {airspeed:g} m/s, rho = {airship.rho_ref:.4f} kg/m^3; "
           "body axes FRD, forces on qbar V^(2/3), moments on qbar V about the CV")
@@ -175,7 +175,7 @@ def _envelope(args, airship):
     from airshipsim.analysis.envelope import COLUMNS, format_envelope, plot_envelope, wrench_envelope
     from airshipsim.io.outputs import check_output_file, write_csv
 
-    out = check_output_file(args.out, "envelope table or figure") if args.out else None
+    out = check_output_file(args.out, "envelope table or figure", inputs=(airship.source,)) if args.out else None
     if out and out.suffix.lower() not in (".csv", ".png", ".svg", ".pdf"):
         raise InputError(f"airship --envelope --out {out}: expected a .csv table or a .png, .svg or .pdf figure")
     rows = wrench_envelope(args.airspeed or ENVELOPE_AIRSPEEDS, airship)
@@ -234,7 +234,8 @@ def _simulate(args):
     if args.seed is not None:
         overrides["simulation.seed"] = args.seed
     scenario = load_scenario(args.scenario, overrides)
-    out = check_output_file(args.out or f"{safe_file_name(scenario.name)}-{args.controller}.nc", "NetCDF result")
+    out = check_output_file(args.out or f"{safe_file_name(scenario.name)}-{args.controller}.nc", "NetCDF result",
+                            inputs=(args.scenario, scenario.airship))
     if not is_compiled():
         print(f"airshipsim: {COMPILING}", file=sys.stderr)
     result = simulate(scenario, controller=args.controller)
@@ -331,7 +332,8 @@ def _export(args):
     from airshipsim.sim.files import export_result, open_result
 
     ds = open_result(args.result)
-    out = check_output_file(args.out or Path(args.result).with_suffix(f".{args.format}"), f"{args.format} export")
+    out = check_output_file(args.out or Path(args.result).with_suffix(f".{args.format}"), f"{args.format} export",
+                            inputs=(args.result,))
     export_result(ds, out, args.format)
     print(f"wrote {out} ({ds.sizes['time']} samples)")
 
@@ -346,7 +348,8 @@ def _plot(args):
     kinds = list(FIGURES) if args.kind == "all" else [args.kind]
     stem = Path(args.out) if args.out else Path(args.result).with_suffix(".png")
     targets = {kind: check_output_file(args.out if args.out and len(kinds) == 1 else
-                                       stem.with_name(f"{stem.stem}-{kind}{stem.suffix or '.png'}"), "figure")
+                                       stem.with_name(f"{stem.stem}-{kind}{stem.suffix or '.png'}"), "figure",
+                                       inputs=(args.result,))
                for kind in kinds}
     for kind, out in targets.items():
         try:

@@ -2,6 +2,7 @@
 
 import os
 import re
+import stat
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -21,6 +22,7 @@ def atomic_output(target):
     atomic replace: a reader sees the old file or the new one, never a part), on any failure or
     interrupt it is removed.  A temporary left by a killed process is removed first."""
     target = Path(target)
+    refuse_non_regular(target, "output")
     tmp = partial_path(target)
     tmp.unlink(missing_ok=True)
     try:
@@ -31,14 +33,42 @@ def atomic_output(target):
         raise
 
 
-def check_output_file(path, what: str = "output file") -> Path:
-    """Refuse, before any flight, an output path that cannot be written: a directory, a folder
-    under a regular file, or a folder without write permission.  Creates the folder."""
+def refuse_non_regular(path: Path, what: str) -> None:
+    """Refuse a target that exists and is not a regular file: a directory, a symbolic link (even
+    to a regular file), a device, a FIFO or a socket.  An output replaces its file whole
+    (:func:`atomic_output`), so it would replace the link or the device node itself."""
+    if not os.path.lexists(path):
+        return
+    mode = os.lstat(path).st_mode
+    if stat.S_ISREG(mode):
+        return
+    kind = ("a directory" if stat.S_ISDIR(mode) else "a symbolic link" if stat.S_ISLNK(mode) else
+            "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "a FIFO" if stat.S_ISFIFO(mode) else
+            "a socket")
+    raise InputError(f"{path}: is {kind}, not a regular file; expected the name of the {what} (a new file or "
+                     "one to replace)")
+
+
+def check_output_file(path, what: str = "output file", inputs=()) -> Path:
+    """Refuse, before any flight, an output path that cannot be written or must not be: one that
+    exists and is not a regular file (:func:`refuse_non_regular`), one of the command's
+    ``inputs`` (paths; the same file by any name), a folder under a regular file, or a folder
+    without write permission.  Creates the folder."""
     path = Path(path)
-    if path.is_dir():
-        raise InputError(f"{path}: is a directory; expected the name of the {what}")
+    refuse_non_regular(path, what)
+    for source in inputs:
+        if source is not None and _same_file(path, Path(source)):
+            raise InputError(f"{path}: is this command's input {source}; writing the {what} there would destroy "
+                             "it (give another --out)")
     check_output_folder(path.parent, what, named=path)
     return path
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    """Whether ``a`` and ``b`` name one file (hard links and other spellings included)."""
+    if a.exists() and b.exists():
+        return os.path.samefile(a, b)
+    return a.resolve() == b.resolve()
 
 
 def check_output_folder(folder, what: str = "output folder", named=None) -> Path:
