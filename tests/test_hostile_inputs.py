@@ -1,6 +1,7 @@
 """Hostile inputs: every bad input is refused before the flight in one line naming the file or
 key, with exit status 2 and no traceback, and leaves no file behind, whole or partial."""
 
+import json
 import os
 import signal
 import subprocess
@@ -374,3 +375,26 @@ def test_the_library_writers_refuse_a_symbolic_link_too(tmp_path):
     with pytest.raises(InputError, match="symbolic link"):
         save_result(ds, tmp_path / "link.nc")
     assert (tmp_path / "link.nc").is_symlink() and (tmp_path / "target.nc").read_bytes() == b"keep"
+
+
+@pytest.mark.slow
+def test_a_reproduction_removes_only_what_an_earlier_one_wrote(tmp_path):
+    """``reproduce --out DIR`` into a folder holding the user's own files keeps them: the second run
+    removes only the files the first listed in its manifest, and says so."""
+    out = tmp_path / "results"
+    mine = {out / "figures" / "my-own-figure.png": b"mine", out / "runs" / "my-own-result.nc": b"not netcdf",
+            out / "notes.txt": b"keep me"}
+    for path, data in mine.items():
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_bytes(data)
+    argv = [sys.executable, "-m", "airshipsim", "reproduce", "--quick", "--out", str(out), "--workers", "2"]
+    first = subprocess.run(argv, capture_output=True, text=True, timeout=1200)
+    assert first.returncode == 0, first.stderr[-2000:]
+    manifest = json.loads((out / ".airshipsim-reproduction.json").read_text())["files"]
+    assert "claims.csv" in manifest and not any("my-own" in name or "notes" in name for name in manifest)
+    (out / "runs" / "stale-from-before.nc").write_bytes(b"x")  # not listed: the user's as well
+    second = subprocess.run(argv, capture_output=True, text=True, timeout=1200)
+    assert second.returncode == 0, second.stderr[-2000:]
+    assert "removing the" in second.stdout and "the folder's other files stay" in second.stdout
+    assert all(path.read_bytes() == data for path, data in mine.items())
+    assert (out / "runs" / "stale-from-before.nc").exists() and (out / "claims.csv").exists()

@@ -6,6 +6,7 @@ draws the seed that is median on the margins of the claims it illustrates (:data
 :func:`figure_seed`).
 """
 
+import json
 import time
 import tomllib
 from pathlib import Path
@@ -13,14 +14,15 @@ from pathlib import Path
 import numpy as np
 
 from airshipsim.guidance.mission import MissionGeometry
-from airshipsim.io.outputs import check_output_folder, write_csv
+from airshipsim.io.errors import InputError
+from airshipsim.io.outputs import atomic_output, check_output_folder, write_csv
 from airshipsim.jit import COMPILING, is_compiled
 from airshipsim.reproduce.figures import BANDED, FIGURES, WITH_BASELINES, save_all
 from airshipsim.plots.interactive import trajectory_3d
 from airshipsim.reproduce.report import write_report
 from airshipsim.reproduce.cases import CONTROLLERS, DETERMINISTIC, Draw, all_cases, draw_cases, turbulent_groups
 from airshipsim.reproduce.claims import CLAIMS
-from airshipsim.reproduce.runner import check_not_in_worker_start, compile_once, fly_draws, load_runs
+from airshipsim.reproduce.runner import check_not_in_worker_start, compile_once, fly_draws, load_runs, run_file_name
 from airshipsim.reproduce.statistics import VERDICTS, claim_row
 
 DEFAULT_SEEDS = 40
@@ -189,16 +191,44 @@ def _flips(claims: list[dict], sensitivity: list[dict]):
 
 
 OUTPUTS = ("metrics.csv", "claims.csv", "claim_parts.csv", "sensitivity.csv", "report.html")
+MANIFEST = ".airshipsim-reproduction.json"  # the files a reproduction wrote, relative to its folder
 
 
 def _clear_earlier(out: Path, say):
-    """Remove an earlier reproduction's files from ``out`` (saying so), so that none is left stale."""
-    earlier = [out / name for name in OUTPUTS if (out / name).exists()]
-    earlier += sorted((out / "runs").glob("*.nc")) + sorted((out / "figures").glob("*.p[dn][gf]"))
+    """Remove the files an earlier reproduction into ``out`` wrote, as its manifest lists them
+    (saying how many), so that none is left stale; every other file in the folder is the user's
+    and stays."""
+    manifest = out / MANIFEST
+    if not manifest.is_file():
+        return
+    try:
+        listed = json.loads(manifest.read_text())["files"]
+    except (OSError, ValueError, KeyError, TypeError):
+        raise InputError(f"{manifest}: not a reproduction's manifest (expected JSON with its 'files'); remove it "
+                         "or reproduce into another folder") from None
+    earlier = [out / name for name in listed if _inside(out, out / name) and (out / name).is_file()]
     if earlier:
-        say(f"replacing the earlier reproduction in {out} ({len(earlier)} files: runs, figures, tables, report)")
+        say(f"removing the {len(earlier)} files the earlier reproduction in {out} wrote (runs, figures, tables, "
+            f"report, as {MANIFEST} lists them); the folder's other files stay")
     for path in earlier:
         path.unlink()
+    manifest.unlink()
+
+
+def _inside(folder: Path, path: Path) -> bool:
+    """Whether ``path`` lies within ``folder`` (a manifest names no file outside it)."""
+    return path.resolve().is_relative_to(folder.resolve())
+
+
+def _written(out: Path, runs_dir: Path, jobs) -> list[str]:
+    """Write the manifest of what this reproduction writes into ``out``: its tables and report,
+    its figures and the run files of ``jobs`` (those kept: their names are returned)."""
+    run_names = [run_file_name(case, draw) for draw, kept, folder in jobs if folder is not None for case in kept]
+    files = ([out / name for name in OUTPUTS] + [runs_dir / name for name in run_names]
+             + [out / "figures" / f"{name}.{suffix}" for name in FIGURES for suffix in ("png", "pdf")])
+    with atomic_output(out / MANIFEST) as tmp:
+        tmp.write_text(json.dumps({"files": sorted(str(f.relative_to(out)) for f in files)}, indent=1))
+    return run_names
 
 
 def reproduce(out: Path, quick: bool = False, workers: int | None = None, progress: bool = True,
@@ -215,12 +245,14 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
     groups = turbulent_groups(cases)
     start = time.perf_counter()
     jobs = draw_jobs(cases, seed_list, str(runs_dir))
+    run_names = _written(out, runs_dir, jobs)  # listed before any is written: a killed run's files go next time
     results = fly_draws(jobs, workers, progress)
     seeds_by_figure = {name: seed for name, seed in figure_seeds(results, seed_list).items()
                        if name.split("-")[0] in groups}
     figure_draws = sorted({Draw(name.split("-")[0], seed, figure=True) for name, seed in seeds_by_figure.items()},
                           key=lambda d: (d.group, d.seed))
     figure_jobs = [(d, draw_cases(cases, d), str(runs_dir)) for d in figure_draws]
+    run_names = _written(out, runs_dir, jobs + figure_jobs)
     results.update(fly_draws(figure_jobs, workers, progress, "runs of the figures' seeds"))
     flights_s = time.perf_counter() - start
     start = time.perf_counter()
@@ -240,7 +272,7 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
         sensitivity_s = time.perf_counter() - start
     write_csv(out / "claims.csv", claims)
     start = time.perf_counter()
-    runs = load_runs(runs_dir)
+    runs = load_runs(runs_dir, run_names)
     runs_by_figure = {name: figure_runs(runs, seeds_by_figure.get(name)) for name in FIGURES}
     figures = save_all(runs_by_figure, out / "figures", seed_bands(results, groups, seed_list), progress)
     mission = {name: ds for name, ds in runs_by_figure["mission-3d"].items() if name.startswith("mission-")}

@@ -50,6 +50,11 @@ def _write_run(result: xr.Dataset, path: Path):
     save_result(thinned, path, dtype=FIGURE_PRECISION)
 
 
+def run_file_name(case: Case, draw: Draw) -> str:
+    """The name of a kept run's file in the runs folder: ``CASE.nc``, or ``CASE-seedN.nc``."""
+    return f"{case.name}.nc" if draw.seed is None else f"{case.name}-seed{draw.seed}.nc"
+
+
 def fly_draw(draw: Draw, cases: list[Case], runs_dir: str | None) -> dict:
     """Fly the cases of one draw; returns ``{"metrics": {case: row}, "claims": {id: (values, margins)},
     "series": {case: band_series}}`` (series of seeded draws only)."""
@@ -66,8 +71,7 @@ def fly_draw(draw: Draw, cases: list[Case], runs_dir: str | None) -> dict:
         if draw.seed is not None and not draw.figure:
             series[case.name] = band_series(result)
         if runs_dir is not None:
-            _write_run(result, Path(runs_dir) / (f"{case.name}.nc" if draw.seed is None else
-                                                 f"{case.name}-seed{draw.seed}.nc"))
+            _write_run(result, Path(runs_dir) / run_file_name(case, draw))
     return {"metrics": metrics, "claims": evaluate_group(draw.group, runs, metrics), "series": series}
 
 
@@ -178,6 +182,7 @@ def stop_pool(pool: ProcessPoolExecutor):
         process.join(timeout=10)
 
 
-def load_runs(runs_dir: Path) -> dict:
-    """``{case: Dataset}`` of the run files kept for the figures."""
-    return {path.stem: xr.load_dataset(path) for path in sorted(Path(runs_dir).glob("*.nc"))}
+def load_runs(runs_dir: Path, names) -> dict:
+    """``{case: Dataset}`` of the run files ``names`` kept for the figures (a folder's other files,
+    its user's own, are not read)."""
+    return {Path(name).stem: xr.load_dataset(Path(runs_dir) / name) for name in sorted(names)}
