@@ -394,3 +394,29 @@ def test_runs_flown_into_one_record_give_the_rows_of_runs_flown_alone(keys):
     alone = pd.DataFrame([fly_run(base, run, keep=True)[0] for run in runs])
     assert chunk.rms_distance_m.nunique() == 3  # three different flights (seeds)
     pd.testing.assert_frame_equal(chunk, alone)
+
+
+
+def test_every_metric_has_its_unit_and_each_box_plot_says_it(tmp_path, monkeypatch):
+    """The sweep report's box plots: each panel's axis in its metric's unit (from the metric's
+    name: every metric of a run has one)."""
+    from types import SimpleNamespace
+
+    import pandas as pd
+
+    from airshipsim.reproduce.metrics import metric_unit, run_metrics
+    from airshipsim.studies import report
+
+    ds = airshipsim.simulate("positioning-actual", simulation__duration=5.0)
+    units = {name: metric_unit(name) for name in run_metrics(ds, ds.attrs["wrench_limits"])}
+    assert units["rms_distance_m"] == "m" and units["rise_time_s"] == "s" and units["max_airspeed_m_s"] == "m/s"
+    assert units["effort_Fy"] == "N s" and units["effort_Mz"] == "N m s"
+    assert units["saturation_episodes_Fy"] == "1" and units["chattering_index"] == "1"
+    table = pd.DataFrame({"controller": ["bs", "smc"] * 3, "status": ["completed"] * 6,
+                          "rms_distance_m": [1.0, 2.0, 3.0, 4.0, 5.0, 6.0], "effort_Mz": [9.0, 8, 7, 6, 5, 4]})
+    saved = {}
+    monkeypatch.setattr(report, "save_figure", lambda fig, path: saved.setdefault("fig", fig))
+    report.distributions_figure(table, SimpleNamespace(controllers=["bs", "smc"]), ["rms_distance_m", "effort_Mz"],
+                                tmp_path / "d.png")
+    labels = [ax.get_ylabel() for ax in saved["fig"].axes if ax.get_visible()]
+    assert labels == ["m", "N m s"]

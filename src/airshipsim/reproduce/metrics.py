@@ -131,6 +131,22 @@ def moving_mean(t, values, window):
     return (total[high] - total[low]) / (high - low)
 
 
+FORCES, MOMENTS = ("Fx", "Fy", "Fz"), ("Mx", "My", "Mz")
+
+
+def metric_unit(name: str) -> str:
+    """The unit of a metric of :func:`run_metrics` (UDUNITS spelling; ``"1"`` for a count or a
+    ratio), from its name: ``_m_s`` m/s, ``_m`` m, ``_s`` s, ``effort_<force>`` N s,
+    ``effort_<moment>`` N m s, episodes a count, the chattering index and the command's RMS over
+    its limits dimensionless."""
+    if name.startswith("effort_") and name[7:] in FORCES + MOMENTS:
+        return "N s" if name[7:] in FORCES else "N m s"
+    for suffix, unit in (("_m_s", "m/s"), ("_m", "m"), ("_s", "s")):
+        if name.endswith(suffix):
+            return unit
+    return "1"
+
+
 def run_metrics(ds, limits) -> dict:
     """Every metric of ``metrics.csv`` for one run: its labelled result ``ds`` or :class:`Flown`.
 

@@ -12,6 +12,7 @@ import pandas as pd
 from airshipsim.io.outputs import atomic_output, save_figure
 from airshipsim.plots.interactive import trajectory_3d
 from airshipsim.plots.style import COLORS, LABELS, plt
+from airshipsim.reproduce.metrics import metric_unit
 from airshipsim.reproduce.report import STYLE, image_uri, table_html
 from airshipsim.sim.result import ExitStatus
 from airshipsim.studies.spec import SEED_KEY, SweepSpec
@@ -107,7 +108,9 @@ def worst_flights(table: pd.DataFrame, spec: SweepSpec, base, worst: list[dict])
 
 
 def distributions_figure(table: pd.DataFrame, spec: SweepSpec, metrics: list[str], path: Path) -> Path:
-    """Box plots of each metric per controller (the runs flown), small multiples."""
+    """Box plots of each metric per controller (the runs flown), small multiples, each axis in the
+    metric's unit (:func:`~airshipsim.reproduce.metrics.metric_unit`); :func:`write_report` gives it
+    only the metrics that vary, so that no panel is empty."""
     cols = 4
     rows = math.ceil(len(metrics) / cols) or 1
     fig, axes = plt.subplots(rows, cols, figsize=(7.2, 1.5 * rows), constrained_layout=True, squeeze=False)
@@ -122,7 +125,8 @@ def distributions_figure(table: pd.DataFrame, spec: SweepSpec, metrics: list[str
             patch.set_facecolor(COLORS.get(controller, "#bbbbbb"))
             patch.set_alpha(0.6)
         ax.set_xticks(range(1, len(names) + 1), names)
-        ax.set_title(metric)
+        ax.set_title(metric, fontsize=8)
+        ax.set_ylabel(metric_unit(metric), fontsize=7)
     for ax in list(axes.flat)[len(metrics):]:
         ax.set_visible(False)
     save_figure(fig, path)
