@@ -90,15 +90,15 @@ class AirshipEnv(gym.Env):
             raise ValueError(f"action must be 'wrench' or 'actuators', got {action!r}")
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
-        if render_mode == "human" and not has_display():
+        modes = ["rgb_array", "human"] if has_display() else ["rgb_array"]
+        if render_mode not in (None, *modes):
             raise ValueError("render_mode 'human' needs a display (none here: no DISPLAY or WAYLAND_DISPLAY); "
                              "use render_mode='rgb_array' for frames")
         self.render_mode, self.screen = render_mode, None
         extra = {"actuation__mode": "actuator"} if action == "actuators" else {}
         self.base = resolve_scenario(scenario, overrides={**extra, **(overrides or {})})
         self.action_kind, self.frame_skip = action, int(frame_skip)
-        self.metadata = {"render_modes": ["rgb_array", "human"] if has_display() else ["rgb_array"],
-                         "render_fps": 1.0 / (self.base.simulation.dt * self.frame_skip)}
+        self.metadata = {"render_modes": modes, "render_fps": 1.0 / (self.base.simulation.dt * self.frame_skip)}
         self.randomization, self.max_distance = randomization, float(max_distance)
         self.sim = None
         from airshipsim.model.airship import default_airship_path, load_airship

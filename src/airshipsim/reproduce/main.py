@@ -220,9 +220,9 @@ def _inside(folder: Path, path: Path) -> bool:
     return path.resolve().is_relative_to(folder.resolve())
 
 
-def _written(out: Path, runs_dir: Path, jobs) -> list[str]:
-    """Write the manifest of what this reproduction writes into ``out``: its tables and report,
-    its figures and the run files of ``jobs`` (those kept: their names are returned)."""
+def _write_manifest(out: Path, runs_dir: Path, jobs) -> list[str]:
+    """Write the manifest of what this reproduction writes into ``out`` (its tables and report, its
+    figures and the run files ``jobs`` keep) and return the names of those run files."""
     run_names = [run_file_name(case, draw) for draw, kept, folder in jobs if folder is not None for case in kept]
     files = ([out / name for name in OUTPUTS] + [runs_dir / name for name in run_names]
              + [out / "figures" / f"{name}.{suffix}" for name in FIGURES for suffix in ("png", "pdf")])
@@ -245,14 +245,14 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
     groups = turbulent_groups(cases)
     start = time.perf_counter()
     jobs = draw_jobs(cases, seed_list, str(runs_dir))
-    run_names = _written(out, runs_dir, jobs)  # listed before any is written: a killed run's files go next time
+    run_names = _write_manifest(out, runs_dir, jobs)  # listed before any is written: a killed run's files go next time
     results = fly_draws(jobs, workers, progress)
     seeds_by_figure = {name: seed for name, seed in figure_seeds(results, seed_list).items()
                        if name.split("-")[0] in groups}
     figure_draws = sorted({Draw(name.split("-")[0], seed, figure=True) for name, seed in seeds_by_figure.items()},
                           key=lambda d: (d.group, d.seed))
     figure_jobs = [(d, draw_cases(cases, d), str(runs_dir)) for d in figure_draws]
-    run_names = _written(out, runs_dir, jobs + figure_jobs)
+    run_names = _write_manifest(out, runs_dir, jobs + figure_jobs)
     results.update(fly_draws(figure_jobs, workers, progress, "runs of the figures' seeds"))
     flights_s = time.perf_counter() - start
     start = time.perf_counter()
