@@ -17,6 +17,7 @@ next with where each version's compiled code lands.
 
 import argparse
 import importlib
+import importlib.util
 import re
 import subprocess
 import sys
@@ -52,10 +53,11 @@ def extract(commit: str, folder: Path) -> None:
 def flights(package: str) -> tuple:
     """The closed loop's and the open loop's flights of ``package``, each compiled and flown once."""
     scenario = importlib.import_module(f"{package}.sim.scenario")
-    simulate = importlib.import_module(f"{package}.sim.simulate")
+    build = importlib.util.find_spec(f"{package}.sim.build") and importlib.import_module(f"{package}.sim.build")
+    build = build or importlib.import_module(f"{package}.sim.simulate")  # a commit before the build had its module
     open_loop = importlib.import_module(f"{package}.sim.open_loop")
     airship = importlib.import_module(f"{package}.model.airship").load_airship()
-    loop = simulate.build_loop(scenario.load_scenario("mission-3d", {"simulation.diagnostics": False}), "bsmc")
+    loop = build.build_loop(scenario.load_scenario("mission-3d", {"simulation.diagnostics": False}), "bsmc")
     n = 30000
     forces = np.zeros((n, 6))
     forces[:, 0] = 20.0

@@ -29,7 +29,9 @@ from airshipsim.normals import standard_normals
 from airshipsim.sim.blocks.sensors import every
 from airshipsim.sim.record import Record, make_record_stack, member_record, record_shapes
 from airshipsim.sim.result import stacked_result
-from airshipsim.sim.simulate import draw, flight_message, prepare, resolve_scenario
+from airshipsim.sim.build import draw, prepare
+from airshipsim.sim.ending import flight_message
+from airshipsim.sim.simulate import resolve_scenario
 
 SEEDS = range(1, 11)
 TARGET_MS = 10.0

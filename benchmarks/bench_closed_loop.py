@@ -22,7 +22,7 @@ from bench_plant import airshipsim_seconds, best_of, jsbsim_seconds
 
 from airshipsim.memory import keep_freed_memory
 from airshipsim.sim.scenario import load_scenario
-from airshipsim.sim.simulate import build_loop
+from airshipsim.sim.build import build_loop
 
 
 def main():
@@ -59,7 +59,8 @@ def main():
     print(f"JSBSim ZLT-NT open loop: {jsb / m * 1e6:.2f} us/step; JSBSim / airshipsim closed loop per simulated "
           f"second: {per_sim_s / (seconds / simulated):.1f}x")
     from airshipsim.guidance.mission import _mission_path, mission_3d
-    from airshipsim.sim.simulate import _forming_filters, prepare, resolve_scenario
+    from airshipsim.sim.build import _forming_filters, prepare
+    from airshipsim.sim.simulate import resolve_scenario
 
     def cleared():  # as in a first call: the 3-D reference and the gusts' forming filters built anew
         mission_3d.cache_clear()

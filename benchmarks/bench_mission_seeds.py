@@ -11,7 +11,7 @@ and prints the median, the 90th percentile and the worst RMS distance (m) to the
 seconds the law's Fy and Mx are beyond the paper's limits, and the flights that neither completed
 nor touched down (the mission ends on the ground).
 ``--mode both`` prints wrench and actuator mode side by side; ``--scenario positioning-actual``
-flies the positioning instead (its RMS distance to the reference, ``reproduce/metrics.py``).  The
+flies the positioning instead (its RMS distance to the reference, ``metrics/run.py``).  The
 bundled seed is one draw among them: docs/results.md quotes this table, not one seed.
 """
 
@@ -30,7 +30,7 @@ def fly(job):
     """RMS distance to the path (m), seconds the law's Fy and Mx are beyond the paper's limits,
     status and message of one run."""
     import airshipsim
-    from airshipsim.reproduce.metrics import distance_to_path, run_metrics
+    from airshipsim.metrics.run import distance_to_path, run_metrics
 
     controller, seed, heading, saturation, mode, limits, scenario = job
     overrides = {"mission__heading": heading} if heading else {}

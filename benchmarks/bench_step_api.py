@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
 import airshipsim  # noqa: E402
 from airshipsim.sim.scenario import load_scenario  # noqa: E402
-from airshipsim.sim.simulate import build_loop  # noqa: E402
+from airshipsim.sim.build import build_loop  # noqa: E402
 from airshipsim.sim.stepper import Simulator  # noqa: E402
 from test_step_api import _gained_pd, pd_law  # noqa: E402
 

@@ -49,9 +49,9 @@ def run_parts(runs: int = 10) -> tuple:
     series); the flight into a full record, as a labelled run's; and the page faults of a run."""
     import numpy as np
 
-    from airshipsim.reproduce.metrics import flown_from_record, run_metrics
+    from airshipsim.metrics.run import flown_from_record, run_metrics
     from airshipsim.sim.record import make_record
-    from airshipsim.sim.simulate import draw, prepare
+    from airshipsim.sim.build import draw, prepare
 
     scenario = load_scenario("mission-3d", {"config": "actual", "simulation.diagnostics": False})
     prep, parts, faults = prepare(scenario, "bsmc"), [], []
@@ -79,7 +79,7 @@ import json, time
 start = time.perf_counter()
 from airshipsim.studies.flights import fly
 from airshipsim.sim.scenario import load_scenario
-from airshipsim.sim.simulate import prepare
+from airshipsim.sim.build import prepare
 imported = time.perf_counter()
 prepare(load_scenario("mission-3d", {"config": "actual", "simulation.diagnostics": False}), "bsmc")
 print(json.dumps([imported - start, time.perf_counter() - imported]))

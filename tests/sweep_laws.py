@@ -7,7 +7,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from airshipsim.sim.stepper import CompiledLaw
+from airshipsim.control.law_contract import CompiledLaw
 
 KILL_MARKER = "AIRSHIPSIM_TEST_KILL_MARKER"
 
@@ -57,3 +57,8 @@ def _integrating(t, m, p):
 
 
 integrating = CompiledLaw(_integrating, IntegralParams(np.zeros(3), np.zeros(6)), "integrating")
+
+
+def pd_law(scenario):
+    """A registered controller's factory (tests/test_registry.py): :func:`hold` for any scenario."""
+    return hold

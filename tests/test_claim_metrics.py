@@ -5,8 +5,8 @@ import numpy as np
 import xarray as xr
 
 from airshipsim.reproduce.claims import activity, saturated_time, swings, turns
-from airshipsim.reproduce.metric_elements import metric_elements
-from airshipsim.reproduce.metrics import SATURATION_MERGE_S, moving_mean, overshoot
+from airshipsim.metrics.elements import metric_elements
+from airshipsim.metrics.run import SATURATION_MERGE_S, moving_mean, overshoot
 
 T = np.arange(0.0, 100.0, 0.01)
 

@@ -114,10 +114,10 @@ def test_every_claim_quotes_the_sentence_of_the_paper_it_tests():
 def test_where_bca_is_undefined_the_interval_is_the_plain_bootstraps_of_the_mean(rng, monkeypatch):
     """An interval of the mean, not of the data: 40 normal margins' 2.5-97.5 % range is about
     four standard deviations wide, the mean's about 0.6."""
-    from airshipsim.reproduce import statistics
+    from airshipsim.metrics import intervals
 
     x = rng.normal(0.0, 1.0, 40)
-    real = statistics.stats.bootstrap
+    real = intervals.stats.bootstrap
 
     def bca_undefined(*args, method, **kw):
         result = real(*args, method=method, **kw)
@@ -125,9 +125,9 @@ def test_where_bca_is_undefined_the_interval_is_the_plain_bootstraps_of_the_mean
             result.confidence_interval = type(result.confidence_interval)(np.nan, np.nan)
         return result
 
-    monkeypatch.setattr(statistics.stats, "bootstrap", bca_undefined)
+    monkeypatch.setattr(intervals.stats, "bootstrap", bca_undefined)
     low, high = mean_interval(x)
     percentile = real((x,), np.mean, method="percentile", n_resamples=9999,
-                      rng=np.random.default_rng(statistics.BOOTSTRAP_SEED)).confidence_interval
+                      rng=np.random.default_rng(intervals.BOOTSTRAP_SEED)).confidence_interval
     assert (low, high) == (percentile.low, percentile.high)
     assert 0.3 < high - low < 1.0 and low < x.mean() < high

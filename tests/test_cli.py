@@ -28,7 +28,7 @@ def test_simulate_ends_with_the_numbers_a_user_compares(tmp_path, capsys):
     assert main(["simulate", "positioning-actual", "--controller", "smc", "--set", "simulation.duration=60",
                  "--out", str(out), "--precision", "float64"]) == 0
     text = capsys.readouterr().out
-    from airshipsim.reproduce.metrics import run_metrics
+    from airshipsim.metrics.run import run_metrics
     from airshipsim.sim.files import open_result
 
     metrics = run_metrics(open_result(out), open_result(out).attrs["wrench_limits"])

@@ -238,7 +238,7 @@ def test_ideal_record_holds_the_wrench_that_acts_over_each_step():
     from airshipsim.model.dynamics import make_workspace
     from airshipsim.model.inputs import WRENCH_MODE, held_input_derivative
     from airshipsim.sim.integrate import stage_wind
-    from airshipsim.sim.simulate import build_loop
+    from airshipsim.sim.build import build_loop
 
     loop = build_loop(airshipsim.load_scenario("positioning-ideal"), "smc")
     n = loop.fly()
@@ -301,7 +301,8 @@ def test_a_gps_fix_reads_its_own_row_of_the_fixes_noise():
     """The GPS noise table has one row per fix (every ``gps_every`` steps), and the position the
     law sees at a fix is the true one plus that fix's row: nothing is drawn for the steps between."""
     from airshipsim.sim.scenario import load_scenario
-    from airshipsim.sim.simulate import draw, label, prepare
+    from airshipsim.sim.build import draw, prepare
+    from airshipsim.sim.simulate import label
 
     loop = draw(prepare(load_scenario("positioning-actual", {"simulation.duration": 20.0}), "bsmc"), 4)
     every, noise = loop.spec.sensors.gps_every, loop.spec.sensors.gps_noise

@@ -10,7 +10,7 @@ import airshipsim.envs  # noqa: F401 - registers the environments
 from airshipsim.envs import TASKS
 from airshipsim.sim.paper_law import PaperLaw
 from airshipsim.sim.simulate import resolve_scenario
-from airshipsim.sim.stepper import Measurement
+from airshipsim.control.law_contract import Measurement
 
 
 @pytest.mark.parametrize("name", sorted(TASKS))

@@ -73,7 +73,8 @@ def test_a_batch_counts_each_members_landing():
 def test_a_loop_flown_again_starts_on_the_ground_afresh():
     """The airborne flag is the flight's, not the loop's: flown twice, the same loop flies the
     same mission to the same touchdown (it ended at the first step when the flag stayed set)."""
-    from airshipsim.sim.simulate import build_loop, resolve_scenario
+    from airshipsim.sim.build import build_loop
+    from airshipsim.sim.simulate import resolve_scenario
 
     loop = build_loop(resolve_scenario("mission-3d"), "bsmc")
     first = loop.fly()

@@ -39,7 +39,7 @@ def test_by_default_each_run_faults_its_memory_in_again():
 
 @linux
 def test_a_started_worker_reuses_the_pages_its_last_run_freed():
-    assert faults_of_the_third_run("from airshipsim.reproduce.runner import start_worker; start_worker()") < 100
+    assert faults_of_the_third_run("from airshipsim.parallel import start_worker; start_worker()") < 100
 
 
 @linux

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import airshipsim
-from airshipsim.reproduce.metrics import distance_to_path
+from airshipsim.metrics.run import distance_to_path
 from airshipsim.sim.blocks import reference as ref
 from airshipsim.sim.blocks.actuation import attitude_priority, priority_matrix
 from airshipsim.sim.blocks.signals import make_signals

@@ -7,7 +7,7 @@ import airshipsim
 from airshipsim.io.errors import InputError
 from airshipsim.model.airship import load_airship, model_params
 from airshipsim.sim.scenario import load_scenario
-from airshipsim.sim.simulate import law_model, prepare
+from airshipsim.sim.build import law_model, prepare
 
 SHORT = {"simulation.duration": 5.0}
 

@@ -135,7 +135,7 @@ def test_a_record_without_series_holds_the_metrics_fields_as_the_full_one():
     """A sweep's metrics-only run flies into a record of only the fields the metrics read; the loop
     writes nothing else (the others have no rows), and those it keeps hold the full record's
     values bit for bit, in the actuator mode and with the diagnostics on."""
-    from airshipsim.sim.simulate import build_loop, draw, prepare
+    from airshipsim.sim.build import build_loop, draw, prepare
 
     scenario = airshipsim.load_scenario("positioning-actual", {"actuation.mode": "actuator",
                                                                "simulation.duration": 20.0})

@@ -16,7 +16,7 @@ from airshipsim.reproduce.cases import CONTROLLERS, FIGURE_ONLY, Draw, all_cases
 from airshipsim.reproduce.claims import evaluate_group
 from airshipsim.reproduce import main
 from airshipsim.reproduce.main import DEFAULT_SEEDS, FIGURE_CLAIMS, QUICK_SEEDS, figure_seed, seed_bands
-from airshipsim.reproduce.metrics import run_metrics
+from airshipsim.metrics.run import run_metrics
 from airshipsim.reproduce.statistics import VERDICTS
 
 
@@ -207,7 +207,7 @@ def test_every_sensitivity_prepares_every_scenario_it_changes():
     from airshipsim.guidance.mission import MissionGeometry
     from airshipsim.reproduce.cases import QUICK_DURATION, turbulent_groups
     from airshipsim.sim.scenario import load_scenario
-    from airshipsim.sim.simulate import prepare
+    from airshipsim.sim.build import prepare
 
     cases = all_cases()
     draws = [main.Draw(main.DETERMINISTIC)] + [main.Draw(g, 1) for g in turbulent_groups(cases)]
@@ -266,7 +266,7 @@ def test_metrics_sums_are_numpys_bit_for_bit(scenario, controller, changes):
     """The compiled pass sums in NumPy's order: each metric equals its NumPy expression exactly,
     on a calm positioning, a turbulent mission and a run that diverges (steps of every length)."""
     import airshipsim
-    from airshipsim.reproduce.metrics import flown
+    from airshipsim.metrics.run import flown
 
     ds = airshipsim.simulate(scenario, controller, **changes)
     run, limits = flown(ds), np.asarray(ds.attrs["wrench_limits"], dtype=float)

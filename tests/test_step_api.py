@@ -143,7 +143,7 @@ def test_a_batch_of_a_law_from_outside_is_its_single_runs_on_any_number_of_threa
 
 
 def test_on_threads_raises_a_calls_exception_and_cancels_the_calls_not_started():
-    from airshipsim.sim.simulate import on_threads
+    from airshipsim.sim.batch import on_threads
 
     started = []
 
@@ -182,7 +182,7 @@ def test_a_batch_too_big_to_stack_is_refused_before_it_flies():
     """300 members of the 495 s mission would stack more than 8 GiB of records: an input error that
     says how many fit (those of 8 GiB of records), raised before any member is drawn."""
     from airshipsim.sim.record import record_bytes_per_step
-    from airshipsim.sim.simulate import MAX_BATCH_BYTES
+    from airshipsim.sim.build import MAX_BATCH_BYTES
 
     fit = MAX_BATCH_BYTES // (49501 * record_bytes_per_step())
     with pytest.raises(InputError, match=rf"300 members of 49500 steps stack about 1\d\.\d GB.*at most {fit} members"):
@@ -192,7 +192,8 @@ def test_a_batch_too_big_to_stack_is_refused_before_it_flies():
 def test_a_reused_record_gives_a_diverged_run_as_a_fresh_one():
     """A record flown into again (a batch's next member) holds the earlier flight's values; after a
     divergence the rows the loop did not reach must read NaN as in a fresh record."""
-    from airshipsim.sim.simulate import draw, fly_loop, prepare
+    from airshipsim.sim.build import draw, prepare
+    from airshipsim.sim.simulate import fly_loop
 
     scenario = load_scenario("positioning-actual", {"configuration.saturation": False, "configuration.lag": False,
                                                     "controller.K1": [1000.0] * 7, "initial.north": -20.0,
@@ -213,7 +214,7 @@ def test_a_reused_record_gives_a_diverged_run_as_a_fresh_one():
 def test_stacked_members_read_nan_after_their_end_and_where_none_was_added():
     """A member shorter than the stack (it diverged) reads NaN after its last row, one never added
     reads NaN throughout: the stack's arrays are not filled before the members are written."""
-    from airshipsim.sim.simulate import MemberStack
+    from airshipsim.sim.batch import MemberStack
 
     short = airshipsim.simulate("positioning-actual", controller="bsmc", configuration__saturation=False,
                                 configuration__lag=False, controller__K1=[1000.0] * 7, initial__north=-20.0,
@@ -237,14 +238,14 @@ def test_a_baselines_cached_callback_flies_as_its_law_stepped_from_python(name):
     """A baseline brings its own C callback, cached on disk (compiled once for every process); it
     flies the run of the callback compiled around its function for any law, and the run of the
     step API with its function called from Python at each step, value for value."""
-    from airshipsim.sim.simulate import baseline
+    from airshipsim.control.registry import law_of
 
     scenario = load_scenario("positioning-actual", {"simulation.duration": 10.0})
-    cached = baseline(name, scenario)  # each law anew: the PID's integral is state
+    cached = law_of(name, scenario)  # each law anew: the PID's integral is state
     assert cached.callback is not None
     flown = airshipsim.simulate(scenario, controller=cached)
-    generic = airshipsim.simulate(scenario, controller=baseline(name, scenario)._replace(callback=None))
-    law, sim = baseline(name, scenario), Simulator(scenario, label=name)
+    generic = airshipsim.simulate(scenario, controller=law_of(name, scenario)._replace(callback=None))
+    law, sim = law_of(name, scenario), Simulator(scenario, label=name)
     m, status = sim.reset(), "running"
     while status == "running":
         m, status = sim.step(law.function(m.t, m, law.params))
@@ -262,7 +263,7 @@ def test_a_laws_parameters_reach_its_callback_as_they_are():
     name."""
     from collections import namedtuple
 
-    from airshipsim.sim.blocks.own_law import pack_params, unpack_params
+    from airshipsim.control.law_callback import pack_params, unpack_params
 
     Inner = namedtuple("Inner", "scale flag")
     Params = namedtuple("Params", "gain count on cube column inner pair")
@@ -283,7 +284,7 @@ def test_a_laws_parameters_reach_its_callback_as_they_are():
     assert cube[1, 1, 2] == -1.0  # the law's write is in the caller's array
     with pytest.raises(TypeError, match="params.inner.flag is a unicode"):
         pack_params(params._replace(inner=Inner(1.0, "no")))
-    from airshipsim.sim.stepper import CompiledLaw
+    from airshipsim.control.law_contract import CompiledLaw
 
     named = CompiledLaw(_gained_pd, namedtuple("Gains", "gain out name")(1.0, np.zeros(6), "soft"), "pd")
     with pytest.raises(TypeError, match="params.name is a unicode"):  # before any callback is compiled
@@ -297,7 +298,7 @@ def test_each_baseline_flies_every_bundled_scenario_with_its_default_gains(basel
     """``controller="pid"`` or ``"lqr"``: positioning ends on the circle, the wind shift is
     rejected, the velocity is tracked, the 3-D mission stays near its path (the ideal preset is
     flown sampled)."""
-    from airshipsim.reproduce.metrics import distance_to_path
+    from airshipsim.metrics.run import distance_to_path
     from airshipsim.sim.scenario import bundled_scenarios
 
     limits = load_airship().params.wrench_max
@@ -319,7 +320,7 @@ def test_each_baseline_flies_every_bundled_scenario_with_its_default_gains(basel
 def test_the_pid_velocity_loop_and_its_anti_windup():
     from airshipsim.baselines.pid import pid_params, pid_wrench, velocity_command
     from airshipsim.sim.scenario import PIDGains
-    from airshipsim.sim.stepper import Measurement
+    from airshipsim.control.law_contract import Measurement
 
     g = PIDGains()
     p = pid_params(g, 0.01)
@@ -426,7 +427,7 @@ def test_a_numba_law_and_the_same_law_with_parameters_fly_alike():
     parameters): the two flights agree bit for bit, every variable and the status."""
     from collections import namedtuple
 
-    from airshipsim.sim.stepper import CompiledLaw
+    from airshipsim.control.law_contract import CompiledLaw
 
     compiled = numba.njit(pd_law)
 
@@ -476,7 +477,7 @@ def test_a_compiled_law_with_parameters_is_a_controller_of_simulate():
     from collections import namedtuple
 
     from airshipsim.baselines import pid
-    from airshipsim.sim.stepper import CompiledLaw
+    from airshipsim.control.law_contract import CompiledLaw
 
     scenario = load_scenario("positioning-actual", {"simulation.duration": 30.0})
     Gains = namedtuple("Gains", "gain out")

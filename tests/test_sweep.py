@@ -159,7 +159,7 @@ def test_a_run_is_the_simulation_it_names(small_table):
     """A row's metrics are those of ``simulate`` with the row's values (the rerun command's run),
     every one value for value: a sweep computes them from the loop's record, without the labelled
     result the reproduction reads them from."""
-    from airshipsim.reproduce.metrics import run_metrics
+    from airshipsim.metrics.run import run_metrics
 
     _, table = small_table
     row = table.iloc[7]
@@ -177,7 +177,7 @@ def test_a_run_is_the_simulation_it_names(small_table):
 def test_baseline_runs_are_the_simulations_they_name():
     """The baselines fly in a worker from the kept preparation and record, as the paper's laws do:
     every metric of their rows is that of ``simulate`` and ``run_metrics``, value for value."""
-    from airshipsim.reproduce.metrics import run_metrics
+    from airshipsim.metrics.run import run_metrics
     from airshipsim.studies.flights import fly_chunk
     from airshipsim.studies.spec import Random, SweepSpec
 
@@ -271,7 +271,7 @@ def test_a_compiled_law_with_a_state_starts_each_run_afresh(tmp_path):
     law = sweep_laws.integrating._replace(params=sweep_laws.IntegralParams(np.zeros(3), np.zeros(6)))
     ds = airshipsim.simulate("positioning-actual", controller=law, seed=1, simulation__duration=8.0)
     assert law.params.integral.any()  # simulate flies the law's own parameters
-    from airshipsim.reproduce.metrics import run_metrics
+    from airshipsim.metrics.run import run_metrics
 
     assert run_metrics(ds, np.asarray(ds.attrs["wrench_limits"]))["rms_distance_m"] == table.rms_distance_m[0]
 
@@ -404,7 +404,7 @@ def test_every_metric_has_its_unit_and_each_box_plot_says_it(tmp_path, monkeypat
 
     import pandas as pd
 
-    from airshipsim.reproduce.metrics import metric_unit, run_metrics
+    from airshipsim.metrics.run import metric_unit, run_metrics
     from airshipsim.studies import report
 
     ds = airshipsim.simulate("positioning-actual", simulation__duration=5.0)

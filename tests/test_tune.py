@@ -36,7 +36,7 @@ def test_the_default_cost_is_the_rms_distance_plus_a_metre_per_unit_of_command_o
 
 
 def test_the_metric_the_cost_reads_is_the_rms_command_over_its_limits():
-    from airshipsim.reproduce.metrics import run_metrics
+    from airshipsim.metrics.run import run_metrics
 
     ds = airshipsim.simulate("positioning-actual", simulation__duration=5.0)
     limits = np.asarray(ds.attrs["wrench_limits"])

@@ -150,7 +150,7 @@ def test_preparations_in_one_wind_share_their_forming_filters():
     """A sweep's controllers of one sample share the gusts' forming filters (the same wind and
     reference airspeed); another wind gets its own."""
     from airshipsim.sim.scenario import load_scenario
-    from airshipsim.sim.simulate import prepare
+    from airshipsim.sim.build import prepare
 
     calm_ish = load_scenario("mission-3d", {"config": "actual", "wind.speed": 1.0})
     bs, bsmc = prepare(calm_ish, "bs"), prepare(calm_ish, "bsmc")

@@ -22,9 +22,11 @@ _PUBLIC = {
     "open_result": "airshipsim.sim.files",
     "load_scenario": "airshipsim.sim.scenario",
     "simulate": "airshipsim.sim.simulate",
-    "batch": "airshipsim.sim.simulate",
+    "batch": "airshipsim.sim.batch",
     "Simulator": "airshipsim.sim.stepper",
-    "CompiledLaw": "airshipsim.sim.stepper",
+    "CompiledLaw": "airshipsim.control.law_contract",
+    "Measurement": "airshipsim.control.law_contract",
+    "CONTROLLERS": "airshipsim.control.registry",
     "sweep": "airshipsim.studies.engine",
     "tune": "airshipsim.studies.tune",
 }

@@ -10,6 +10,7 @@ import threading
 from pathlib import Path
 
 from airshipsim.version import __version__
+from airshipsim.control.registry import CONTROLLERS
 from airshipsim.io.errors import InputError
 from airshipsim.memory import keep_freed_memory
 
@@ -250,8 +251,8 @@ def _simulate(args):
 
 
 def _flight_summary(result) -> list[str]:
-    """The numbers a user compares between flights, a line each (reproduce/metrics.py)."""
-    from airshipsim.reproduce.metrics import AXES, run_metrics
+    """The numbers a user compares between flights, a line each (metrics/run.py)."""
+    from airshipsim.metrics.run import AXES, run_metrics
 
     m = run_metrics(result, result.attrs["wrench_limits"])
     lines = [f"distance to the reference: RMS {m['rms_distance_m']:.2f} m, largest {m['max_distance_m']:.2f} m, "
@@ -417,9 +418,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     simulate = sub.add_parser("simulate", help="fly a scenario with a controller and write the result (NetCDF)")
     simulate.add_argument("scenario", help="a bundled scenario name (see 'airshipsim scenarios') or a TOML file")
-    simulate.add_argument("--controller", choices=("bs", "smc", "bsmc", "bsmc1", "pid", "lqr"),
-                          default="bsmc", help="the paper's laws, or the baselines: cascaded PID ([controller.pid]) "
-                          "and gain-scheduled LQR ([controller.lqr]) (default: bsmc)")
+    simulate.add_argument("--controller", choices=tuple(CONTROLLERS), default="bsmc",
+                          help="; ".join(f"{name}: {c.description}" for name, c in CONTROLLERS.items())
+                          + " (default: bsmc)")
     simulate.add_argument("--config", choices=("ideal", "actual"),
                           help="override the scenario's configuration preset (its [configuration] keys still win)")
     simulate.add_argument("--seed", type=number(int, 0), help="override the scenario's seed")
@@ -445,7 +446,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     tn = sub.add_parser("tune", help="tune a controller's gains (Optuna TPE) on training seeds, validated on others")
     tn.add_argument("scenario", nargs="?", help="a bundled scenario name or a TOML file")
-    tn.add_argument("--controller", choices=("bs", "smc", "bsmc", "bsmc1", "pid", "lqr"),
+    tn.add_argument("--controller", choices=tuple(CONTROLLERS),
                     help="the controller whose gains are searched (its search space: docs/tuning.md)")
     tn.add_argument("--trials", type=number(int), help="trials of the study (each flies every training seed)")
     tn.add_argument("--seeds", metavar="A-B", help="training seeds (A-B inclusive, or A,B,C), flown by every trial")

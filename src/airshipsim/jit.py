@@ -14,7 +14,7 @@ a caller together with the code of its callees), about 10 s of the first compile
 divergence check reports with the time and the state, instead of raising from inside the loop.
 
 Every compiled function releases the GIL (``nogil=True``): a batch flies its members on threads,
-one per core (:func:`airshipsim.sim.simulate.batch`), each with its own arrays.
+one per core (:func:`airshipsim.sim.batch.batch`), each with its own arrays.
 
 Set ``NUMBA_DISABLE_JIT=1`` to run everything as plain Python for debugging and coverage.
 

@@ -23,7 +23,7 @@ run's faults and parts both ways).
 
 The ``airshipsim`` command calls it in its own process, and the pools of ``airshipsim reproduce``
 and ``airshipsim sweep`` in each worker process they start
-(:func:`airshipsim.reproduce.runner.start_worker`).  Importing airshipsim does not: a Python
+(:func:`airshipsim.parallel.start_worker`).  Importing airshipsim does not: a Python
 program's memory is its own to manage, and a Dask worker's nanny sets its own.
 """
 

@@ -1,5 +1,5 @@
 """LQR baseline, gain-scheduled on the reference airspeed, through the compiled law contract
-``function(t, m, params)`` of :class:`airshipsim.sim.stepper.CompiledLaw` (called back from the
+``function(t, m, params)`` of :class:`airshipsim.control.law_contract.CompiledLaw` (called back from the
 compiled loop at :func:`lqr_callback`).
 
 At each airspeed of ``[controller.lqr] airspeeds`` the airship is trimmed in level flight and
@@ -24,8 +24,8 @@ from airshipsim.analysis.linearize import linearize
 from airshipsim.analysis.trim import trim
 from airshipsim.jit import block, callback, entry, kernel
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
-from airshipsim.sim.blocks.own_law import SIGNATURE, unpack_params
-from airshipsim.sim.stepper import CompiledLaw, LawCallback, give_wrench, measured
+from airshipsim.control.law_callback import SIGNATURE, baseline_step
+from airshipsim.control.law_contract import CompiledLaw, baseline_law
 
 
 def schedule(airship, gains):
@@ -101,19 +101,16 @@ LQR_PARAMS = numba.typeof(LQRParams(np.zeros(1), np.zeros((1, 6, 12)), np.zeros(
 def lqr_callback(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cmd, params):
     """:func:`lqr_wrench` as the loop's C callback, its parameters :data:`LQR_PARAMS` at
     ``params``: cached on disk like the rest of the core (not compiled again in every process)."""
-    p = unpack_params(params, LQR_PARAMS)
-    lqr_into(measured(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot), p)
-    give_wrench(p.out, f_cmd)
+    baseline_step(lqr_into, LQR_PARAMS, t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cmd, params)
 
 
 def law(scenario) -> CompiledLaw:
     """The registry's factory: an LQR scheduled for the scenario's airship as the law's model
     believes it (``controller.model_error``) and ``[controller.lqr]``."""
     from airshipsim.model.airship import load_airship
-    from airshipsim.sim.simulate import law_model
+    from airshipsim.sim.build import law_model
 
     airship = load_airship(scenario.airship, scenario.airship_changes)
     airspeeds, K, f_trim = schedule(airship.with_params(law_model(airship, scenario)), scenario.controller.lqr)
-    return CompiledLaw(lqr_wrench, LQRParams(airspeeds, np.ascontiguousarray(K), np.ascontiguousarray(f_trim),
-                                             np.empty((3, 3)), np.empty(12), np.empty(6)), "lqr",
-                       LawCallback(lqr_callback, LQR_PARAMS))
+    return baseline_law("lqr", lqr_wrench, LQRParams(airspeeds, np.ascontiguousarray(K), np.ascontiguousarray(f_trim),
+                                                     np.empty((3, 3)), np.empty(12), np.empty(6)), lqr_callback)

@@ -1,6 +1,6 @@
 """Cascaded PID baseline: position to velocity to force, attitude PD (the structure ArduPilot's
 Blimp firmware flies), through the compiled law contract ``function(t, m, params)`` of
-:class:`airshipsim.sim.stepper.CompiledLaw` (it flies inside the compiled loop, called back at
+:class:`airshipsim.control.law_contract.CompiledLaw` (it flies inside the compiled loop, called back at
 :func:`pid_callback`).
 
     v_cmd = v_d - K_p (p - p_d)                  (NED; clipped at max_speed, max_climb)
@@ -19,9 +19,9 @@ import numpy as np
 
 from airshipsim.jit import block, callback, entry
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
-from airshipsim.sim.blocks.own_law import SIGNATURE, unpack_params
+from airshipsim.control.law_callback import SIGNATURE, baseline_step
+from airshipsim.control.law_contract import CompiledLaw, baseline_law
 from airshipsim.sim.scenario import PIDGains
-from airshipsim.sim.stepper import CompiledLaw, LawCallback, give_wrench, measured
 
 
 class PIDParams(NamedTuple):
@@ -96,12 +96,9 @@ PID_PARAMS = numba.typeof(pid_params(PIDGains(), 0.01))  # the Numba type of eve
 def pid_callback(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cmd, params):
     """:func:`pid_wrench` as the loop's C callback, its parameters :data:`PID_PARAMS` at
     ``params``: cached on disk like the rest of the core (not compiled again in every process)."""
-    p = unpack_params(params, PID_PARAMS)
-    pid_into(measured(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot), p)
-    give_wrench(p.out, f_cmd)
+    baseline_step(pid_into, PID_PARAMS, t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cmd, params)
 
 
 def law(scenario) -> CompiledLaw:
     """The registry's factory: a PID with the scenario's ``[controller.pid]`` gains."""
-    return CompiledLaw(pid_wrench, pid_params(scenario.controller.pid, scenario.simulation.dt), "pid",
-                       LawCallback(pid_callback, PID_PARAMS))
+    return baseline_law("pid", pid_wrench, pid_params(scenario.controller.pid, scenario.simulation.dt), pid_callback)

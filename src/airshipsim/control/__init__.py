@@ -1,6 +1,6 @@
-"""The unified BS / SMC / BSMC framework (section III of the paper) and the airship law."""
+"""The control room: the unified BS / SMC / BSMC framework (section III of the paper) and the
+airship law (``framework``, ``airship_law``, ``siso``), the contract of a law from outside
+(``law_contract``, ``law_callback``) and the registry of every controller by name (``registry``).
 
-from airshipsim.control.framework import VARIANTS, Gains, LawGains, SwitchingLaw, TwoBlockLaw, law_gains
-from airshipsim.control.siso import SISOChain
-
-__all__ = ["VARIANTS", "Gains", "LawGains", "SwitchingLaw", "TwoBlockLaw", "law_gains", "SISOChain"]
+Nothing is imported here: the command line reads the registry without loading the compiled law.
+"""

@@ -15,22 +15,9 @@ truncates at the mission's end itself in any case).  Registering imports nothing
 registry: the environment's module loads at ``gymnasium.make``.
 """
 
-import math
-
 from gymnasium.envs.registration import register, registry
 
-# name -> (bundled scenario, its duration s, its dt s)
-TASKS = {"Positioning-v0": ("positioning-actual", 120.0, 0.01), "PathTracking-v0": ("mission-3d", 495.0, 0.01),
-         "VelocityTracking-v0": ("velocity-tracking", 60.0, 0.01)}
-DEFAULT_FRAME_SKIP = 10  # control periods per environment step (AirshipEnv's default)
-
-
-def episode_steps(name: str, frame_skip: int = DEFAULT_FRAME_SKIP) -> int:
-    """Environment steps of task ``name`` from 0 s to its mission's end at ``frame_skip``: the
-    periods ``0 .. duration / dt``, ``frame_skip`` at a time."""
-    _, duration, dt = TASKS[name]
-    return math.ceil((round(duration / dt) + 1) / frame_skip)
-
+from airshipsim.envs.tasks import DEFAULT_FRAME_SKIP, TASKS, episode_steps
 
 for _name, (_scenario, _, _) in TASKS.items():
     if f"airshipsim/{_name}" not in registry:

@@ -48,7 +48,7 @@ from dataclasses import dataclass
 import gymnasium as gym
 import numpy as np
 
-from airshipsim.envs import DEFAULT_FRAME_SKIP
+from airshipsim.envs.tasks import DEFAULT_FRAME_SKIP
 from airshipsim.sim.open_loop import MAX_AIRSPEED, MAX_RATE
 from airshipsim.sim.simulate import resolve_scenario
 from airshipsim.sim.stepper import CRASHED, DIVERGED, RUNNING, TOUCHED_DOWN, Simulator

@@ -4,7 +4,7 @@ embedded so that the page works with no network."""
 
 import numpy as np
 
-from airshipsim.plots.style import COLORS, LABELS
+from airshipsim.plots.style import controller_colour, controller_label
 
 LINE_POINTS = 2000  # a path is drawn with about this many points
 ATTITUDE_MARKS = 25  # nose cones along each path
@@ -36,17 +36,17 @@ def trajectory_3d(runs: dict, title: str, div_id: str = "trajectory-3d") -> str:
     extent = max(float(np.ptp(first[a].values)) for a in ("N_ref", "E_ref", "D_ref")) or 10.0
     for label, ds in runs.items():
         controller = ds.attrs.get("controller", label)
-        color = COLORS.get(controller, "#555555")
+        color = controller_colour(controller)
         n = ds.sizes["time"]
         line = slice(None, None, _every(n, LINE_POINTS))
         fig.add_trace(go.Scatter3d(x=ds.E.values[line], y=ds.N.values[line], z=-ds.D.values[line], mode="lines",
-                                   name=LABELS.get(controller, label), line={"color": color, "width": 4}))
+                                   name=controller_label(controller), line={"color": color, "width": 4}))
         marks = np.arange(0, n, _every(n, ATTITUDE_MARKS))
         x = CONE_SHARE * extent * nose(ds, marks)
         fig.add_trace(go.Cone(x=ds.E.values[marks], y=ds.N.values[marks], z=-ds.D.values[marks],
                               u=x[:, 1], v=x[:, 0], w=-x[:, 2], sizemode="scaled", sizeref=0.5,
                               anchor="tail", showscale=False, colorscale=[[0, color], [1, color]],
-                              name=f"{LABELS.get(controller, label)} attitude", showlegend=False))
+                              name=f"{controller_label(controller)} attitude", showlegend=False))
     fig.update_layout(title=title, height=560, margin={"l": 0, "r": 0, "t": 40, "b": 0},
                       scene={"xaxis_title": "East (m)", "yaxis_title": "North (m)", "zaxis_title": "altitude (m)",
                              "aspectmode": "manual", "aspectratio": {"x": 1, "y": 1, "z": 0.35},

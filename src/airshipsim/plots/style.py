@@ -5,9 +5,22 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-COLORS = {"bs": "#1f77b4", "smc": "#d62728", "bsmc": "#2ca02c", "bsmc1": "#9467bd", "pid": "#7f7f7f",
-          "lqr": "#ff7f0e"}
-LABELS = {"bs": "BS", "smc": "SMC", "bsmc": "BSMC", "bsmc1": "BSMC-1", "pid": "PID", "lqr": "LQR"}
+from airshipsim.control.registry import CONTROLLERS  # noqa: E402
+
+
+OTHER_COLOUR = "#555555"  # a law that is not registered (a sweep's module:function)
+
+
+def controller_colour(controller: str) -> str:
+    """The registry's colour of ``controller`` (:data:`~airshipsim.control.registry.CONTROLLERS`)."""
+    entry = CONTROLLERS.get(controller)
+    return entry.colour if entry else OTHER_COLOUR
+
+
+def controller_label(controller: str) -> str:
+    """The registry's label of ``controller``; a law that is not registered by its function's name."""
+    entry = CONTROLLERS.get(controller)
+    return entry.label if entry else controller.rpartition(":")[2]
 COLUMN_WIDTH_IN = 3.5  # IEEE single column
 LIMIT_STYLE = dict(color="0.4", lw=0.8, ls="--")
 
@@ -22,4 +35,4 @@ def figure(rows=1, cols=1, height_in=2.4, **kw):
 
 def trace(ax, x, y, controller, **kw):
     """A controller's line, in its colour and with its label."""
-    return ax.plot(x, y, color=COLORS[controller], label=LABELS[controller], **kw)[0]
+    return ax.plot(x, y, color=controller_colour(controller), label=controller_label(controller), **kw)[0]

@@ -15,9 +15,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from airshipsim.metrics.run import flown, held_from, horizontal_distance_to_target, moving_mean, overshoot
 from airshipsim.reproduce.cases import CONTROLLERS, EPSILONS
-from airshipsim.reproduce.metrics import (SLIDING_BAND, flown, held_from, horizontal_distance_to_target, moving_mean,
-                                          overshoot)
 from airshipsim.reproduce.statistics import Margin
 
 AXES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
@@ -313,7 +312,7 @@ def north_overshoot(ds):
     """``(overshoot, duration)`` (m, s): the first excursion of North past the resting point (the
     mean North over the last :data:`RESTING_WINDOW_S`; the target is a 2.5 m circle, and the
     airship rests where it meets it), from crossing to return
-    (:func:`~airshipsim.reproduce.metrics.overshoot`); an excursion within the GPS noise is none,
+    (:func:`~airshipsim.metrics.run.overshoot`); an excursion within the GPS noise is none,
     and a run without overshoot has ``(0, 0)``."""
     t, north = ds.time.values, ds.N.values
     rest = float(np.mean(north[t >= t[-1] - RESTING_WINDOW_S]))
@@ -514,7 +513,7 @@ def _c22(runs, m):
 def _c23(runs, m):
     """results.tex: "the V_t airspeed response ... varies from about 1m/s to nearly 8m/s during the
     overall path."  The figure's signal, not the gusts' extremes: the 2 s moving mean
-    (:data:`~airshipsim.reproduce.metrics.AIRSPEED_WINDOW_S`); about 1 and nearly 8: the values
+    (:data:`~airshipsim.metrics.run.AIRSPEED_WINDOW_S`); about 1 and nearly 8: the values
     that round to them."""
     lo, hi = _per(m, "mission", "min_airspeed_m_s"), _per(m, "mission", "max_airspeed_m_s")
     values = {**{f"min_{c}": x for c, x in lo.items()}, **{f"max_{c}": x for c, x in hi.items()}}

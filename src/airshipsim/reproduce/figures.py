@@ -10,7 +10,7 @@ import numpy as np
 from airshipsim.io.outputs import save_figure
 from airshipsim.model.airship import WRENCH_NAMES
 from airshipsim.plots.run import north_phase, sliding_line
-from airshipsim.plots.style import COLORS, COLUMN_WIDTH_IN, LABELS, LIMIT_STYLE, figure, trace
+from airshipsim.plots.style import COLUMN_WIDTH_IN, LIMIT_STYLE, controller_colour, controller_label, figure, trace
 from airshipsim.reproduce.cases import BASELINES, CONTROLLERS, EPSILONS
 
 ANGLES = ("phi", "theta", "psi", "alpha", "beta")  # drawn in degrees, unwrapped
@@ -46,7 +46,7 @@ def _band(ax, bands, case, variable, controller, sign=1.0):
         return
     t, low, high = bands[case][variable]
     lo, hi = sorted((sign * low, sign * high), key=lambda x: np.nanmean(x))
-    ax.fill_between(t, lo, hi, color=COLORS[controller], alpha=0.15, lw=0)
+    ax.fill_between(t, lo, hi, color=controller_colour(controller), alpha=0.15, lw=0)
 
 
 def _mean_wind(ds, after_shift=False):
@@ -136,7 +136,7 @@ def ideal_epsilon(runs):
         for eps in EPSILONS:
             ds = runs[f"epsilon-{c}-{eps:g}"]
             line = trace(ax, _time(ds), -ds.D.values, c, ls=styles[eps])
-            line.set_label(f"{LABELS[c]}, epsilon = {eps:g}")
+            line.set_label(f"{controller_label(c)}, epsilon = {eps:g}")
         ax.set_ylabel("-D (m)")
         _legend(ax, ncol=2)
     axes[-1].set_xlabel("time (s)")
@@ -199,7 +199,7 @@ def actual_path(runs):
     for c in _compared(runs, "actual"):
         ds = runs[f"actual-{c}"]
         trace(ax, ds.E.values, ds.N.values, c, **_style(c))
-        inset.plot(ds.E.values, ds.N.values, color=COLORS[c], lw=0.6, **({"ls": "--"} if c in BASELINES else {}))
+        inset.plot(ds.E.values, ds.N.values, color=controller_colour(c), lw=0.6, **({"ls": "--"} if c in BASELINES else {}))
     ax.add_patch(_circle(runs["actual-bsmc"]))
     inset.add_patch(_circle(runs["actual-bsmc"]))
     inset.set_xlim(east - ZOOM_HALF_WIDTH_M, east + ZOOM_HALF_WIDTH_M)
@@ -263,8 +263,8 @@ def actual_forces_start(runs):
         my = ds.force.sel(axis="My").sel(time=slice(*START_WINDOW_S)).values
         x = START_WINDOW_S[1] * (0.55 + 0.15 * i)
         for value in (my.min(), my.max()):
-            axes[1].hlines(value, x - 2.0, x + 2.0, colors=COLORS[c], linestyles="--", lw=0.8)
-        axes[1].vlines(x, my.min(), my.max(), colors=COLORS[c], linestyles="--", lw=0.6)
+            axes[1].hlines(value, x - 2.0, x + 2.0, colors=controller_colour(c), linestyles="--", lw=0.8)
+        axes[1].vlines(x, my.min(), my.max(), colors=controller_colour(c), linestyles="--", lw=0.6)
     for ax in axes:  # the y-range of the window, not of the whole run
         values = [line.get_ydata()[(line.get_xdata() >= 0) & (line.get_xdata() <= START_WINDOW_S[1])]
                   for line in ax.lines if len(line.get_xdata()) > 2]
@@ -280,7 +280,7 @@ def windshift(runs):
         ds = runs[f"windshift-{c}"]
         trace(path, ds.E.values, ds.N.values, c, **{"lw": 0.7, **_style(c)})
         shift = ds.sel(time=ds.attrs["shift_time"], method="nearest")
-        path.plot(float(shift.E), float(shift.N), "o", ms=3, mfc="none", color=COLORS[c],
+        path.plot(float(shift.E), float(shift.N), "o", ms=3, mfc="none", color=controller_colour(c),
                   label="at the shift" if c == CONTROLLERS[-1] else None)
     path.add_patch(_circle(runs["windshift-bsmc"]))
     path.set_xlabel("East (m)")
@@ -299,7 +299,7 @@ def mission_3d(runs, bands=None):
     fig = plt.figure(figsize=(COLUMN_WIDTH_IN, 5.6))
     ax3 = fig.add_axes([0.0, 0.52, 1.0, 0.47], projection="3d")
     ds = runs["mission-bsmc"]
-    ax3.plot(ds.E.values, ds.N.values, -ds.D.values, color=COLORS["bsmc"], label=LABELS["bsmc"])
+    ax3.plot(ds.E.values, ds.N.values, -ds.D.values, color=controller_colour("bsmc"), label=controller_label("bsmc"))
     ax3.plot(ds.E_ref.values, ds.N_ref.values, -ds.D_ref.values, "k:", lw=0.7, label="reference")
     ax3.set_xlabel("E (m)", labelpad=-4)
     ax3.set_ylabel("N (m)", labelpad=-4)
@@ -329,7 +329,7 @@ def _mission_grid(runs, names, labels, height, limits=False):
     wrench_max = _limits(runs[f"mission-{CONTROLLERS[0]}"])
     for col, c in enumerate(CONTROLLERS):
         ds = runs[f"mission-{c}"]
-        axes[0, col].set_title(LABELS[c], color=COLORS[c])
+        axes[0, col].set_title(controller_label(c), color=controller_colour(c))
         for row, name in enumerate(names):
             ax = axes[row, col]
             values = ds.force.sel(axis=name).values if name in WRENCH_NAMES else ds[name].values

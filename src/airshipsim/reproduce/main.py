@@ -22,7 +22,8 @@ from airshipsim.plots.interactive import trajectory_3d
 from airshipsim.reproduce.report import write_report
 from airshipsim.reproduce.cases import CONTROLLERS, DETERMINISTIC, Draw, all_cases, draw_cases, turbulent_groups
 from airshipsim.reproduce.claims import CLAIMS
-from airshipsim.reproduce.runner import check_not_in_worker_start, compile_once, fly_draws, load_runs, run_file_name
+from airshipsim.parallel import check_not_in_worker_start
+from airshipsim.reproduce.runner import compile_once, fly_draws, load_runs, run_file_name
 from airshipsim.reproduce.statistics import VERDICTS, claim_row
 
 DEFAULT_SEEDS = 40

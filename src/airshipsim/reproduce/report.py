@@ -1,42 +1,13 @@
 """``report.html``: one self-contained page (figures embedded) with the paper's captions, the
 claims and their parts, linking the metrics' CSV beside it."""
 
-import base64
 import html
 from pathlib import Path
 
 from airshipsim.io.outputs import atomic_output
+from airshipsim.plots.html import STYLE, image_uri, table_html
 from airshipsim.reproduce.figures import FIGURES
 from airshipsim.reproduce.statistics import VERDICTS
-
-STYLE = """
-body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; color: #222; line-height: 1.4 }
-h1 { font-size: 1.6em } h2 { margin-top: 2em; border-bottom: 1px solid #ccc }
-figure { display: inline-block; width: 48%; margin: 0.5% ; vertical-align: top }
-figure img { width: 100% } figcaption { font-size: 0.85em; color: #444 }
-table { border-collapse: collapse; font-size: 0.78em; margin: 1em 0 } td, th { border: 1px solid #ddd; padding: 3px 6px }
-th { background: #f3f3f3 } .holds { color: #176b2c; font-weight: bold } .fails { color: #a31515; font-weight: bold }
-.scroll { overflow-x: auto }
-"""
-
-
-def image_uri(path: Path) -> str:
-    return "data:image/png;base64," + base64.b64encode(path.read_bytes()).decode("ascii")
-
-
-def table_html(rows: list[dict], columns: list[str]) -> str:
-    head = "".join(f"<th>{html.escape(c)}</th>" for c in columns)
-    body = []
-    for row in rows:
-        cells = []
-        for c in columns:
-            value = row.get(c, "")
-            text = f"{value:.3g}" if isinstance(value, float) else str(value)
-            css = ' class="holds"' if text == "holds" else (' class="fails"' if text == "contradicted" else "")
-            cells.append(f"<td{css}>{html.escape(text)}</td>")
-        body.append("<tr>" + "".join(cells) + "</tr>")
-    return f'<div class="scroll"><table><tr>{head}</tr>{"".join(body)}</table></div>'
-
 
 CLAIM_COLUMNS = ["id", "section", "claim", "seeds", "verdict", "seed_dependent", "share_holds", "share_low",
                  "share_high", "deciding_part", "effect", "ci_low", "ci_high", "relevance", "unit", "verdict_calm",

@@ -8,7 +8,7 @@ a sensor's noise, the actuators' time constant, a share of a limit): the smalles
 matters.  Over the seeds, each part gets
 
 - a 95 % interval of its mean margin: a seeded bias-corrected and accelerated bootstrap
-  (:func:`mean_interval`), since margins are skewed or bimodal (an overshoot that is there or not);
+  (:func:`~airshipsim.metrics.intervals.mean_interval`), since margins are skewed or bimodal (an overshoot that is there or not);
 - its *share*: the fraction of the seeds whose margin exceeds ``r``, with its 95 % Clopper-Pearson
   interval.
 
@@ -31,12 +31,10 @@ instead (``depends_on_interval``), and whether the two halves of the seeds give 
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats
 
-CONFIDENCE = 0.95
+from airshipsim.metrics.intervals import mean_interval, share_interval
+
 VERDICTS = ("holds", "no effect", "indeterminate", "contradicted")
-BOOTSTRAP_RESAMPLES = 9999
-BOOTSTRAP_SEED = 20261221  # the bootstrap's own stream: the same margins give the same intervals
 NUMERICAL_TOLERANCE = 1e-3  # of the relevance: a deterministic margin's interval (rounding and RK4 error far below)
 INTERVALS = ("bootstrap", "t", "sign")  # the rule's interval, then the alternatives reported beside it
 
@@ -67,36 +65,6 @@ class PartSummary:
     share_low: float
     share_high: float
     verdict: str
-
-
-def mean_interval(x: np.ndarray, method: str = "bootstrap") -> tuple[float, float]:
-    """95 % interval of the mean of ``x`` (finite, two or more values): the seeded BCa bootstrap,
-    a Student-t interval, or (``sign``) the sign-test interval of the median (order statistics)."""
-    if np.ptp(x) == 0:
-        return float(x[0]), float(x[0])
-    if method == "t":
-        half = float(stats.t.ppf(0.5 + CONFIDENCE / 2, len(x) - 1) * np.std(x, ddof=1) / np.sqrt(len(x)))
-        return float(np.mean(x) - half), float(np.mean(x) + half)
-    if method == "sign":  # the order statistics j and n-1-j (from 0) cover the median with >= 95 %
-        ordered, tail = np.sort(x), (1 - CONFIDENCE) / 2
-        j = int(stats.binom.ppf(tail, len(x), 0.5))
-        j = max(j - 1 if stats.binom.cdf(j, len(x), 0.5) > tail else j, 0)
-        return float(ordered[j]), float(ordered[len(x) - 1 - j])
-    for kind in ("BCa", "percentile"):  # BCa is undefined with too few distinct values: the plain bootstrap
-        result = stats.bootstrap((x,), np.mean, confidence_level=CONFIDENCE, n_resamples=BOOTSTRAP_RESAMPLES,
-                                 method=kind, rng=np.random.default_rng(BOOTSTRAP_SEED))
-        low, high = result.confidence_interval
-        if np.isfinite(low) and np.isfinite(high):
-            break
-    return float(low), float(high)
-
-
-def share_interval(count: int, n: int) -> tuple[float, float, float]:
-    """``(share, low, high)``: ``count / n`` and its 95 % Clopper-Pearson interval."""
-    if n == 0:
-        return np.nan, np.nan, np.nan
-    ci = stats.binomtest(count, n).proportion_ci(confidence_level=CONFIDENCE, method="exact")
-    return count / n, float(ci.low), float(ci.high)
 
 
 def part_verdict(low, high, relevance, above_low, below_low, one_draw) -> str:

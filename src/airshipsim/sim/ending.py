@@ -8,7 +8,7 @@ from airshipsim.sim.open_loop import divergence_message
 
 def flight_message(loop, done: int) -> str:
     """``completed``, or where and how the flight of ``loop`` (a drawn
-    :class:`~airshipsim.sim.simulate.Loop`) that completed ``done`` steps ended: diverged
+    :class:`~airshipsim.sim.build.Loop`) that completed ``done`` steps ended: diverged
     (:func:`~airshipsim.sim.open_loop.divergence_message`) or on the ground
     (:func:`~airshipsim.sim.blocks.ground.ground_message`), its state the record's row ``done``."""
     if done == len(loop.t) - 1:

@@ -10,6 +10,7 @@ import numpy as np
 
 from airshipsim.control.airship_law import airship_law, make_law_work
 from airshipsim.model.atmosphere import isa_density_anchored
+from airshipsim.sim.build import prepare
 
 
 class PaperLaw:
@@ -17,8 +18,6 @@ class PaperLaw:
     gains and the law's model (``controller.model_error``): ``law(t, m)`` returns the wrench (6,)."""
 
     def __init__(self, scenario, controller: str = "bsmc"):
-        from airshipsim.sim.simulate import prepare
-
         prep = prepare(scenario, controller)
         self.__name__ = controller
         self.Pc, self.G = prep.Pc, prep.G

@@ -13,20 +13,16 @@ lag, or allocation to the actuators) like the paper's law's.  Sensors, wind esti
 reference are the scenario's.  A law from outside is sampled: each wrench is held over one step.
 """
 
-import copy
-import weakref
-from typing import NamedTuple
-
 import numba
-from numba.core.registry import CPUDispatcher
 import numpy as np
 import xarray as xr
 
+from airshipsim.control.law_callback import law_callback, pack_params
+from airshipsim.control.law_contract import CompiledLaw, Measurement, as_compiled, law_name, with_own_state
 from airshipsim.io.errors import InputError
-from airshipsim.jit import block
-from airshipsim.sim import closed_loop as cl
-from airshipsim.sim.blocks.own_law import SIGNATURE, pack_params, signal, unpack_params
 from airshipsim.model.inputs import MODES
+from airshipsim.sim import closed_loop as cl
+from airshipsim.sim.build import build_loop
 from airshipsim.sim.ending import flight_message
 from airshipsim.sim.result import ExitStatus, exit_status, labelled_result
 from airshipsim.sim.scenario import Scenario
@@ -34,30 +30,6 @@ from airshipsim.sim.scenario import Scenario
 RUNNING = "running"
 COMPLETED, DIVERGED, STOPPED = ExitStatus.COMPLETED.value, ExitStatus.DIVERGED.value, ExitStatus.STOPPED.value
 TOUCHED_DOWN, CRASHED = ExitStatus.TOUCHED_DOWN.value, ExitStatus.CRASHED.value
-
-
-class Measurement(NamedTuple):
-    """What a law sees at time ``t`` (s); the arrays are the loop's own, valid until the next step."""
-
-    t: float
-    x_hat: np.ndarray  # (6,) u_a, v_a, w_a (m/s), p, q, r (rad/s): body axes, air-relative velocity
-    eta_hat: np.ndarray  # (7,) N, E, D (m), q0, q1, q2, q3
-    wind_hat: np.ndarray  # (3,) estimated wind, NED (m/s)
-    eta_d: np.ndarray  # (7,) reference position and attitude
-    eta_d_dot: np.ndarray  # (7,)
-    eta_d_ddot: np.ndarray  # (7,)
-
-
-class CompiledLaw(NamedTuple):
-    """A Numba-compiled law with parameters, flown inside the compiled loop like a compiled
-    ``law(t, m)``: ``function(t, m, params)`` returns the wrench (6,) and may keep its state in
-    ``params``' arrays (an integrator, say).  One compiled ``function`` serves every ``params`` of
-    the same types: gains designed per run (the LQR baseline's) cost no compilation."""
-
-    function: object  # a numba.njit function
-    params: tuple  # a named tuple of numbers, arrays and tuples of them
-    name: str  # the result's controller attribute
-    callback: object = None  # a LawCallback of its own (a baseline's, cached on disk); else law_callback compiles one
 
 
 class Simulator:
@@ -74,8 +46,6 @@ class Simulator:
     def reset(self, seed: int | None = None) -> Measurement:
         """Draw the wind, turbulence and noise of ``seed`` (default the scenario's) and return the
         first measurement."""
-        from airshipsim.sim.simulate import build_loop
-
         scenario = self.scenario
         if seed is not None:
             data = scenario.model_dump(exclude_none=True)
@@ -85,7 +55,7 @@ class Simulator:
 
     def start(self, loop) -> Measurement:
         """Start flying ``loop``, drawn for this simulator's scenario with the gains of ``gains_of``
-        (:func:`airshipsim.sim.simulate.draw`); returns the first measurement."""
+        (:func:`airshipsim.sim.build.draw`); returns the first measurement."""
         spec = loop.spec
         if spec.act.continuous:
             raise InputError(f"scenario {loop.scenario.name}: key 'configuration.control' = 'continuous': a law "
@@ -189,16 +159,8 @@ def fly_rest(sim: Simulator, law):
         m, _ = sim.step(step(m.t, m))
 
 
-def as_compiled(law) -> "CompiledLaw | None":
-    """A :class:`CompiledLaw` as it is, a Numba ``law(t, m)`` as one without parameters, any other
-    law None."""
-    if isinstance(law, CompiledLaw):
-        return law
-    return CompiledLaw(_with_params(law), (), law.__name__) if isinstance(law, CPUDispatcher) else None
-
-
 def fly_drawn(loop, law, label: str) -> Simulator:
-    """Fly a drawn loop (:func:`airshipsim.sim.simulate.draw`, the gains of BSMC) with a law from
+    """Fly a drawn loop (:func:`airshipsim.sim.build.draw`, the gains of BSMC) with a law from
     outside the paper's, with its own copy of a :class:`CompiledLaw`'s parameters, through a
     :class:`Simulator` started on it (:func:`fly_rest`); returns that simulator, flown: a batch's
     member and a sweep's run."""
@@ -206,84 +168,6 @@ def fly_drawn(loop, law, label: str) -> Simulator:
     sim.start(loop)
     fly_rest(sim, with_own_state(law))
     return sim
-
-
-def with_own_state(law):
-    """``law`` with its own copy of a :class:`CompiledLaw`'s parameters (a batch's members each
-    start from them, and members flown on threads share no state); any other law as it is."""
-    return law._replace(params=copy.deepcopy(law.params)) if isinstance(law, CompiledLaw) else law
-
-
-_WITH_PARAMS = weakref.WeakKeyDictionary()  # Numba law(t, m) -> the function(t, m, params) that calls it
-
-
-def _with_params(law):
-    """The Numba ``function(t, m, params)`` of a ``law(t, m)`` (its parameters the empty tuple)."""
-    function = _WITH_PARAMS.get(law)
-    if function is None:
-        function = _WITH_PARAMS[law] = numba.njit(lambda t, m, params: law(t, m))
-    return function
-
-
-class LawCallback(NamedTuple):
-    """A compiled law's C callback (:data:`~airshipsim.sim.blocks.own_law.SIGNATURE`) and the Numba
-    type of the parameters it unpacks."""
-
-    cfunc: object  # a numba.cfunc
-    params_type: object
-
-
-_CALLBACKS = {}  # (function, parameters' Numba type) -> LawCallback, compiled once per process
-
-
-def law_callback(law: CompiledLaw) -> LawCallback:
-    """The C callback of ``law``: its own (a baseline's, cached on disk), or one that calls
-    ``law.function`` with the measurement and the parameters it unpacks and writes its 6 values;
-    a law that raises leaves NaN (the exception is not lost: :func:`fly_to_the_end` calls the law
-    again from Python at that step).  Compiled once per function, parameters' type and process
-    (not cached on disk: the cache's index would name the user's module)."""
-    if law.callback is not None:
-        return law.callback
-    kind = numba.typeof(law.params)
-    key = (law.function, kind)
-    if key not in _CALLBACKS:
-        _CALLBACKS[key] = LawCallback(_compile_callback(law.function, kind), kind)
-    return _CALLBACKS[key]
-
-
-def _compile_callback(function, kind):
-    @numba.cfunc(SIGNATURE)
-    def callback(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cmd, params):
-        signal(f_cmd, 6)[:] = np.nan
-        try:
-            wrench = function(t, measured(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot),
-                              unpack_params(params, kind))
-        except Exception:  # noqa: BLE001 - the NaN tells the loop; fly_to_the_end raises it again
-            return
-        give_wrench(wrench, f_cmd)
-
-    return callback
-
-
-@block
-def measured(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot):
-    """The :class:`Measurement` at time ``t`` (s) of a law's C callback, from the pointers to the
-    loop's signals it is given (:data:`~airshipsim.sim.blocks.own_law.SIGNATURE`)."""
-    return Measurement(t, signal(x_hat, 6), signal(eta_hat, 7), signal(wind_hat, 3), signal(eta_d, 7),
-                       signal(eta_d_dot, 7), signal(eta_d_ddot, 7))
-
-
-@block
-def give_wrench(wrench, f_cmd):
-    """The 6 values of ``wrench`` into the callback's ``f_cmd`` pointer."""
-    f = signal(f_cmd, 6)
-    for i in range(6):
-        f[i] = wrench[i]
-
-
-def law_name(law) -> str:
-    """The name a law gives its results."""
-    return law.name if isinstance(law, CompiledLaw) else getattr(law, "__name__", "user")
 
 
 def fly_to_the_end(sim: Simulator, law: CompiledLaw):

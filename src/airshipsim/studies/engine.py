@@ -17,7 +17,7 @@ from tqdm import tqdm
 
 from airshipsim.io.errors import InputError
 from airshipsim.io.outputs import check_output_folder
-from airshipsim.reproduce.runner import MAIN_GUARD, WorkerPool, check_not_in_worker_start, stop_pool
+from airshipsim.parallel import MAIN_GUARD, WorkerPool, check_not_in_worker_start, stop_pool
 from airshipsim.sim.scenario import dump_toml
 from airshipsim.studies.flights import WORKER_DIED, fly_chunk, run_row
 from airshipsim.studies.spec import SEED_KEY, SweepSpec, base_scenario, check_runs, expand, load_sweep

@@ -6,17 +6,18 @@ run that raises is recorded with status ``error`` and the exception's text; the 
 """
 
 import json
-from importlib import import_module
 from pathlib import Path
 
-from airshipsim.control.framework import VARIANTS
-from airshipsim.reproduce.metrics import flown, flown_from_record, run_metrics
+from airshipsim.control.registry import is_framework_law, law_of
+from airshipsim.metrics.run import flown, flown_from_record, run_metrics
 from airshipsim.sim.files import compressed
 from airshipsim.sim.record import make_record
 from airshipsim.sim.scenario import Scenario
 from airshipsim.sim.result import exit_status
-from airshipsim.sim.simulate import (BASELINES, baseline, draw, flight_message, label, prepare, sampled,
-                                     stack_members)
+from airshipsim.sim.batch import stack_members
+from airshipsim.sim.build import draw, prepare
+from airshipsim.sim.ending import flight_message
+from airshipsim.sim.simulate import label, sampled
 from airshipsim.sim.stepper import fly_drawn, law_name
 from airshipsim.studies.spec import Run, run_scenario
 from airshipsim.studies.store import write_durably
@@ -39,17 +40,8 @@ def run_row(run: Run, status: str, message: str) -> dict:
             **{key: cell(value) for key, value in run.values.items()}, "status": status, "message": message}
 
 
-def user_law(reference: str):
-    """The callable ``law(t, m)`` named ``module:function``."""
-    module, _, name = reference.partition(":")
-    try:
-        return getattr(import_module(module), name)
-    except (ImportError, AttributeError) as exc:
-        raise ValueError(f"controller {reference!r}: cannot import it ({exc})") from None
-
-
 def fly(scenario: Scenario, controller: str, keep: bool = True):
-    """One flight: what its metrics read (:class:`~airshipsim.reproduce.metrics.Flown`), its
+    """One flight: what its metrics read (:class:`~airshipsim.metrics.run.Flown`), its
     status and message, and with ``keep`` its labelled result (else None).  Every law flies from
     a prepared loop kept per worker (what no seed changes is built once; a baseline's or a user's
     law's is that of the gains it records, BSMC's); without ``keep`` into the record of the
@@ -58,7 +50,7 @@ def fly(scenario: Scenario, controller: str, keep: bool = True):
     through the step API's :class:`~airshipsim.sim.stepper.Simulator` started on that loop, with
     its own copy of a ``CompiledLaw``'s parameters: a law's state does not pass from one run to
     the next, whatever runs a worker flew before."""
-    if controller in VARIANTS:
+    if is_framework_law(controller):
         loop = _drawn(scenario, controller, keep)
         done = loop.fly()
         message = flight_message(loop, done)
@@ -66,7 +58,7 @@ def fly(scenario: Scenario, controller: str, keep: bool = True):
         result = label(loop, done, message) if keep else None
     else:
         scenario = sampled(scenario)
-        law = baseline(controller, scenario) if controller in BASELINES else user_law(controller)
+        law = law_of(controller, scenario)
         sim = fly_drawn(_drawn(scenario, "bsmc", keep), law, law_name(law))
         loop, done, (message, status) = sim.loop, sim.k, sim.outcome()
         result = sim.result() if keep else None
@@ -90,7 +82,7 @@ def _drawn(scenario: Scenario, controller: str, keep: bool):
 
 
 def _prepared(scenario: Scenario, controller: str):
-    """The :class:`~airshipsim.sim.simulate.Prepared` loop of ``scenario`` without its seed, kept per worker."""
+    """The :class:`~airshipsim.sim.build.Prepared` loop of ``scenario`` without its seed, kept per worker."""
     unseeded = scenario.model_copy(update={"simulation": scenario.simulation.model_copy(update={"seed": 0})})
     key = (controller, unseeded.model_dump_json())
     if key not in _PREPARED:
@@ -102,7 +94,7 @@ def _prepared(scenario: Scenario, controller: str):
 
 def fly_run(base: Scenario, run: Run, keep: bool = True):
     """One run's row (its values, exit status and message, and every metric of
-    :func:`airshipsim.reproduce.metrics.run_metrics`) and, with ``keep``, its labelled result
+    :func:`airshipsim.metrics.run.run_metrics`) and, with ``keep``, its labelled result
     (None without, or if it raised)."""
     try:
         flight, status, message, result = fly(run_scenario(base, run), run.controller, keep)

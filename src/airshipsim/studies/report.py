@@ -11,9 +11,9 @@ import pandas as pd
 
 from airshipsim.io.outputs import atomic_output, save_figure
 from airshipsim.plots.interactive import trajectory_3d
-from airshipsim.plots.style import COLORS, LABELS, plt
-from airshipsim.reproduce.metrics import metric_unit
-from airshipsim.reproduce.report import STYLE, image_uri, table_html
+from airshipsim.plots.style import controller_colour, controller_label, plt
+from airshipsim.metrics.run import metric_unit
+from airshipsim.plots.html import STYLE, image_uri, table_html
 from airshipsim.sim.result import ExitStatus
 from airshipsim.studies.spec import SEED_KEY, SweepSpec
 
@@ -109,7 +109,7 @@ def worst_flights(table: pd.DataFrame, spec: SweepSpec, base, worst: list[dict])
 
 def distributions_figure(table: pd.DataFrame, spec: SweepSpec, metrics: list[str], path: Path) -> Path:
     """Box plots of each metric per controller (the runs flown), small multiples, each axis in the
-    metric's unit (:func:`~airshipsim.reproduce.metrics.metric_unit`); :func:`write_report` gives it
+    metric's unit (:func:`~airshipsim.metrics.run.metric_unit`); :func:`write_report` gives it
     only the metrics that vary, so that no panel is empty."""
     cols = 4
     rows = math.ceil(len(metrics) / cols) or 1
@@ -119,10 +119,10 @@ def distributions_figure(table: pd.DataFrame, spec: SweepSpec, metrics: list[str
         for controller in spec.controllers:
             values = table[(table.controller == controller) & (table.status.isin(FLOWN))][metric].dropna()
             data.append(values.to_numpy(dtype=float))
-            names.append(LABELS.get(controller, controller.rpartition(":")[2]))
+            names.append(controller_label(controller))
         boxes = ax.boxplot(data, patch_artist=True, widths=0.6, showfliers=True, flierprops={"markersize": 2})
         for patch, controller in zip(boxes["boxes"], spec.controllers):
-            patch.set_facecolor(COLORS.get(controller, "#bbbbbb"))
+            patch.set_facecolor(controller_colour(controller))
             patch.set_alpha(0.6)
         ax.set_xticks(range(1, len(names) + 1), names)
         ax.set_title(metric, fontsize=8)

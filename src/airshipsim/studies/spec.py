@@ -25,10 +25,9 @@ from typing import Any, NamedTuple
 import numpy as np
 from pydantic import Field, field_validator, model_validator
 
-from airshipsim.control.framework import VARIANTS
+from airshipsim.control.registry import CONTROLLERS
 from airshipsim.io.errors import InputError, read_toml, validate
 from airshipsim.sim.scenario import Scenario, Strict, apply_overrides, bundled_scenarios, load_scenario
-from airshipsim.sim.simulate import BASELINES
 
 BUNDLED_FOLDER = Path(str(resources.files("airshipsim") / "sweeps"))
 SEED_KEY = "simulation.seed"
@@ -75,7 +74,7 @@ class SweepSpec(Strict):
     description: str = ""
     scenario: str = Field(description="bundled scenario name, or a scenario file (relative to the sweep file)")
     config: str | None = Field(default=None, description="'ideal' or 'actual' over the scenario's")
-    controllers: list[str] = Field(min_length=1, description="bs, smc, bsmc, bsmc1, pid, lqr or module:function")
+    controllers: list[str] = Field(min_length=1, description="registered controllers (airshipsim.CONTROLLERS) or module:function")
     seed: int = Field(default=0, ge=0, description="the sweep seed every sample derives from")
     chunk_size: int = Field(default=10, ge=1, le=10_000, description="runs per task (and per part file)")
     set: dict[str, Any] = Field(default_factory=dict, description="dotted keys fixed for every run")
@@ -87,9 +86,9 @@ class SweepSpec(Strict):
     @classmethod
     def _known(cls, value):
         for name in value:
-            if name not in VARIANTS and name not in BASELINES and ":" not in name:
-                raise ValueError(f"controller {name!r}: expected one of {', '.join((*VARIANTS, *BASELINES))} "
-                                 "or a law 'module:function'")
+            if name not in CONTROLLERS and ":" not in name:
+                raise ValueError(f"controller {name!r}: expected one of {', '.join(CONTROLLERS)} or a law "
+                                 "'module:function'")
         if len(set(value)) != len(value):
             raise ValueError("a controller is listed twice")
         return value

@@ -24,7 +24,6 @@ import os
 import time
 from collections import deque
 from contextlib import contextmanager
-from importlib import import_module
 from pathlib import Path
 
 import numpy as np
@@ -32,8 +31,9 @@ import numpy as np
 from airshipsim.io.errors import InputError
 from airshipsim.io.outputs import atomic_output, check_output_folder, write_csv
 from airshipsim.model.airship import load_airship
-from airshipsim.reproduce.runner import WorkerPool, check_not_in_worker_start, stop_pool
-from airshipsim.reproduce.statistics import mean_interval, share_interval
+from airshipsim.plugin import import_named
+from airshipsim.parallel import WorkerPool, check_not_in_worker_start, stop_pool
+from airshipsim.metrics.intervals import mean_interval, share_interval
 from airshipsim.sim.result import ExitStatus
 from airshipsim.sim.scenario import load_scenario, scenario_toml
 from airshipsim.sim.simulate import resolve_scenario
@@ -81,13 +81,10 @@ def load_cost(reference: str | None):
     """The user's cost ``module:function`` (None: the default cost)."""
     if reference is None:
         return None
-    module, colon, name = reference.partition(":")
-    if not colon:
-        raise InputError(f"--cost {reference!r}: expected module:function")
     try:
-        function = getattr(import_module(module), name)
-    except (ImportError, AttributeError) as exc:
-        raise InputError(f"--cost {reference!r}: cannot import it ({exc})") from None
+        function = import_named(reference)
+    except ValueError as exc:
+        raise InputError(f"--cost {exc}") from None
     if not callable(function):
         raise InputError(f"--cost {reference!r}: not callable")
     return function
@@ -103,7 +100,7 @@ def default_cost(row: dict) -> float:
 
 def flight_cost(scenario, controller: str, cost_reference: str | None) -> dict:
     """One flight's cost, status and message (in a worker)."""
-    from airshipsim.reproduce.metrics import run_metrics
+    from airshipsim.metrics.run import run_metrics
     from airshipsim.studies.flights import fly
 
     user = load_cost(cost_reference)
@@ -294,7 +291,7 @@ def validate(run, base, controller, tuned_keys, seeds, cost, workers) -> list[di
 
 def validation_summary(rows: list[dict]) -> dict:
     """Means and 95 % bootstrap intervals of the costs and of the paired improvement (scenario's
-    gains minus tuned), and the share of seeds the tuned gains improve (reproduce/statistics.py)."""
+    gains minus tuned), and the share of seeds the tuned gains improve (metrics/intervals.py)."""
     if not rows:
         return {}
     summary = {"seeds": len(rows)}

@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 
 from airshipsim.io.outputs import atomic_output, save_figure
-from airshipsim.plots.style import COLORS, figure, plt
-from airshipsim.reproduce.report import STYLE, image_uri, table_html
+from airshipsim.plots.style import controller_colour, figure, plt
+from airshipsim.plots.html import STYLE, image_uri, table_html
 
 
 def history_figure(table, path: Path) -> Path:
@@ -17,7 +17,7 @@ def history_figure(table, path: Path) -> Path:
     fig, ax = figure(1, 1, 2.4)
     done = table[table.status == "complete"]
     ax.plot(done.trial, done.cost, "o", ms=2.5, color="0.55", label="trial")
-    ax.plot(done.trial, np.minimum.accumulate(done.cost.to_numpy()), color=COLORS["bsmc"], label="best so far")
+    ax.plot(done.trial, np.minimum.accumulate(done.cost.to_numpy()), color=controller_colour("bsmc"), label="best so far")
     ax.set_yscale("log")
     ax.set_xlabel("trial")
     ax.set_ylabel("cost J (m), mean over the training seeds")
@@ -31,7 +31,7 @@ def importance_figure(importances: dict, path: Path) -> Path:
     """The gains' importances (Optuna's default evaluator, PED-ANOVA), largest on top."""
     names = list(importances)[::-1]
     fig, ax = figure(1, 1, 0.4 + 0.22 * len(names))
-    ax.barh(names, [importances[n] for n in names], color=COLORS["bs"])
+    ax.barh(names, [importances[n] for n in names], color=controller_colour("bs"))
     ax.set_xlabel("importance (PED-ANOVA, shares summing to 1)")
     save_figure(fig, path)
     plt.close(fig)
@@ -45,8 +45,8 @@ def validation_figure(rows: list[dict], path: Path) -> Path:
     tuned = np.array([r["cost_tuned"] for r in rows])
     for a, b in zip(paper, tuned):
         ax.plot([0, 1], [a, b], color="0.75", lw=0.6)
-    ax.plot(np.zeros_like(paper), paper, "o", ms=3, color=COLORS["smc"], label="scenario's gains")
-    ax.plot(np.ones_like(tuned), tuned, "o", ms=3, color=COLORS["bsmc"], label="tuned")
+    ax.plot(np.zeros_like(paper), paper, "o", ms=3, color=controller_colour("smc"), label="scenario's gains")
+    ax.plot(np.ones_like(tuned), tuned, "o", ms=3, color=controller_colour("bsmc"), label="tuned")
     ax.set_xticks([0, 1], ["scenario's gains", "tuned"])
     ax.set_xlim(-0.4, 1.4)
     ax.set_ylabel("cost J (m) per validation seed")
@@ -103,7 +103,7 @@ def write_tune_report(path: Path, study, table, gains, controller, base, best: d
                   f"{_interval(summary['cost_scenario_gains'])} m, tuned {_interval(summary['cost_tuned'])} m; "
                   f"paired improvement {_interval(summary['improvement'])} m; the tuned gains do better in "
                   f"{share['share']:.0%} of the seeds (95 %: {share['low']:.0%} to {share['high']:.0%}). Intervals: "
-                  "the reproduction's bootstrap and Clopper-Pearson (reproduce/statistics.py).</p>",
+                  "the reproduction's bootstrap and Clopper-Pearson (metrics/intervals.py).</p>",
                   f"<figure style='width:60%'><img src='{image_uri(png)}' alt='validation'><figcaption>Each "
                   "validation seed flown with both gains (lines join a seed's pair).</figcaption></figure>",
                   table_html(validation, list(validation[0]))]

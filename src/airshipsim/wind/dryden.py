@@ -10,7 +10,7 @@ hypothesis) convected past the aircraft at its *airspeed* ``V``: the spectra are
 ``Phi(Omega)`` with ``Omega`` in rad/m, and the corner frequency of the gusts met is ``V / L``.
 The field is therefore generated in space, along the distance flown through the air
 ``s_k = sum V_k dt``, with the convection speed ``V_k`` given per step (the airspeed of the
-reference motion, see :func:`airshipsim.sim.simulate.wind_plan`) and floored at
+reference motion, see :func:`airshipsim.sim.build.wind_plan`) and floored at
 :data:`CONVECTION_SPEED_FLOOR` for hover, where Taylor's hypothesis has no airspeed to work with
 (physics.md 3, "airship caveats").  Each step of ``ds_k = V_k dt`` is discretised exactly in closed
 form (transition ``exp(A ds / L)``, noise covariance ``P - Ad P Ad^T`` of the stationary state

@@ -8,7 +8,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from airshipsim.reproduce.metric_elements import metric_elements
+from airshipsim.metrics.elements import metric_elements
 from airshipsim.sim.result import airspeed, ground_velocities, reader_attributes
 
 AXES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
