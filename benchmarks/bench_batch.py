@@ -27,10 +27,10 @@ import numpy as np
 import airshipsim
 from airshipsim.normals import standard_normals
 from airshipsim.sim.blocks.sensors import every
-from airshipsim.sim.record import Record, make_record_stack, member_record, record_shapes
-from airshipsim.sim.result import stacked_result
 from airshipsim.sim.build import draw, prepare
 from airshipsim.sim.ending import flight_message
+from airshipsim.sim.record import Record, make_record_stack, member_record, record_shapes
+from airshipsim.sim.result import stacked_result
 from airshipsim.sim.simulate import resolve_scenario
 
 SEEDS = range(1, 11)
@@ -51,7 +51,7 @@ def member_pass(scenario) -> tuple:
     records = make_record_stack(len(SEEDS), prep.n, *prep.record_kind())
     winds, messages, parts = np.empty((len(SEEDS), prep.n + 1, 3)), [], []
     for i, seed in enumerate(SEEDS):
-        loop, draw_s = timed(lambda: draw(prep, seed, member_record(records, i)))
+        loop, draw_s = timed(lambda seed=seed, i=i: draw(prep, seed, member_record(records, i)))
         done, fly_s = timed(loop.fly)
         _, again_s = timed(loop.fly)  # the same rows, written before
         winds[i] = loop.wind[:, 0:3]

@@ -16,13 +16,12 @@ import argparse
 import resource
 import time
 
-import airshipsim
-
 from bench_plant import airshipsim_seconds, best_of, jsbsim_seconds
 
+import airshipsim
 from airshipsim.memory import keep_freed_memory
-from airshipsim.sim.scenario import load_scenario
 from airshipsim.sim.build import build_loop
+from airshipsim.sim.scenario import load_scenario
 
 
 def main():

@@ -5,8 +5,8 @@
 Prints microseconds per step of: the compiled closed loop (the paper's law inside), the step API
 with a constant wrench (the loop's own cost from Python), the tutorial's PD compiled with Numba
 (run inside the compiled loop), the PID baseline (a ``CompiledLaw``) and the same PD in Python,
-through ``airshipsim.simulate(..., controller=law)``; and the ratios to the compiled loop.  Targets: the step API at most 20 us per
-step; a compiled user law within 10 % of the built-in one.  Also the first flight of a user's
+through ``airshipsim.simulate(..., controller=law)``; and the ratios to the compiled loop.  Targets: the step
+API at most 20 us per step; a compiled user law within 10 % of the built-in one.  Also the first flight of a user's
 ``CompiledLaw`` (a PD whose gain is a parameter), which compiles its C callback in this process.
 """
 
@@ -19,12 +19,12 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-import airshipsim  # noqa: E402
-from airshipsim.sim.scenario import load_scenario  # noqa: E402
-from airshipsim.sim.build import build_loop  # noqa: E402
-from airshipsim.sim.stepper import Simulator  # noqa: E402
 from test_step_api import _gained_pd, pd_law  # noqa: E402
 
+import airshipsim  # noqa: E402
+from airshipsim.sim.build import build_loop  # noqa: E402
+from airshipsim.sim.scenario import load_scenario  # noqa: E402
+from airshipsim.sim.stepper import Simulator  # noqa: E402
 
 HOVER = np.zeros(6)  # N, N m: the empty law's wrench (a constant array, frozen into the compiled law)
 

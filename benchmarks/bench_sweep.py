@@ -25,9 +25,9 @@ from pathlib import Path
 
 import airshipsim
 from airshipsim.memory import keep_freed_memory
-from airshipsim.studies.spec import Random, SweepSpec
-from airshipsim.sim.simulate import run
 from airshipsim.sim.scenario import load_scenario
+from airshipsim.sim.simulate import run
+from airshipsim.studies.spec import Random, SweepSpec
 
 
 def spec(runs: int) -> SweepSpec:
@@ -50,8 +50,8 @@ def run_parts(runs: int = 10) -> tuple:
     import numpy as np
 
     from airshipsim.metrics.run import flown_from_record, run_metrics
-    from airshipsim.sim.record import make_record
     from airshipsim.sim.build import draw, prepare
+    from airshipsim.sim.record import make_record
 
     scenario = load_scenario("mission-3d", {"config": "actual", "simulation.diagnostics": False})
     prep, parts, faults = prepare(scenario, "bsmc"), [], []

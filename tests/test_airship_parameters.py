@@ -8,7 +8,6 @@ from airshipsim.model.added_mass import lamb_factors
 from airshipsim.model.airship import default_airship_path, load_airship
 from airshipsim.model.atmosphere import isa_density, isa_density_anchored, isa_pressure
 
-
 EQUAL_VOLUME_FINENESS = 5.5 / np.sqrt(3 * 40.0 / (4 * np.pi * 5.5))  # 4.17, the bundled hull
 
 

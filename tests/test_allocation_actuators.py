@@ -7,10 +7,18 @@ import pytest
 from scipy.optimize import lsq_linear
 
 from airshipsim.model.airship import load_airship
-from airshipsim.model.allocation import (ALLOCATION_GAMMA, GROUPINGS, allocate, allocate_wrench,
-                                         allocation_normal_equations, bounded_least_squares,
-                                         bounded_normal_least_squares, grouped_bounds, grouping_matrix,
-                                         make_allocation_work)
+from airshipsim.model.allocation import (
+    ALLOCATION_GAMMA,
+    GROUPINGS,
+    allocate,
+    allocate_wrench,
+    allocation_normal_equations,
+    bounded_least_squares,
+    bounded_normal_least_squares,
+    grouped_bounds,
+    grouping_matrix,
+    make_allocation_work,
+)
 from airshipsim.model.propulsion import actuator_wrench, effectiveness_matrix
 from airshipsim.sim.open_loop import fly, initial_state
 
@@ -223,10 +231,9 @@ def test_actuator_mode_bounds_the_law_by_the_reach_with_the_attitude_priority(ai
     """At hover no actuator gives Fy: the law's 100 N of Fy is bounded to 0, and the moment the
     mass matrix couples to it is taken off Mx, so the thrusters are not set against each other
     for a roll moment that goes with an acceleration the airship cannot get."""
-    from airshipsim.sim.blocks.actuation import allocated_command, make_actuation_work, priority_matrix
+    from airshipsim.sim.blocks.actuation import allocated_command, make_actuation, make_actuation_work, priority_matrix
     from airshipsim.sim.blocks.signals import make_signals
     from airshipsim.sim.scenario import load_scenario
-    from airshipsim.sim.blocks.actuation import make_actuation
 
     P = airship.plant()
     scenario = load_scenario("positioning-actual", {"actuation.mode": "actuator"})

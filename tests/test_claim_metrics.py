@@ -4,9 +4,9 @@ episode, the airspeed's moving mean, oscillation swings, the turns of a path, a 
 import numpy as np
 import xarray as xr
 
-from airshipsim.reproduce.claims import activity, saturated_time, swings, turns
 from airshipsim.metrics.elements import metric_elements
 from airshipsim.metrics.run import SATURATION_MERGE_S, moving_mean, overshoot
+from airshipsim.reproduce.claims import activity, saturated_time, swings, turns
 
 T = np.arange(0.0, 100.0, 0.01)
 

@@ -8,8 +8,16 @@ import pytest
 from scipy import stats
 
 from airshipsim.reproduce.claims import CLAIMS
-from airshipsim.reproduce.statistics import (VERDICTS, Margin, claim_row, claim_verdict, deciding_part, joint_share,
-                                             mean_interval, summarise_part)
+from airshipsim.reproduce.statistics import (
+    VERDICTS,
+    Margin,
+    claim_row,
+    claim_verdict,
+    deciding_part,
+    joint_share,
+    mean_interval,
+    summarise_part,
+)
 
 PAPER = Path(__file__).resolve().parents[2] / "shared" / "paper" / "000_abcc58b98b353b69.txt"
 

@@ -23,7 +23,7 @@ def test_ideal_bs_position_error_follows_the_linear_law(ideal_runs):
     K1, L1, L2 = 0.2, 0.05, 0.5
     A = np.array([[0.0, 1.0], [-(L2 * K1 + L1), -(K1 + L2)]])
     t = ds.time.values
-    for axis, rate in (("N", "N"), ("E", "E"), ("D", "D")):
+    for axis in ("N", "E", "D"):
         z = ds.z1.sel(eta=axis).values
         z0 = np.array([z[0], 0.0])  # starts hovering: zero ground velocity
         predicted = np.array([(expm(A * ti) @ z0)[0] for ti in t[::100]])
@@ -237,8 +237,8 @@ def test_ideal_record_holds_the_wrench_that_acts_over_each_step():
     stage's wrench alone misses it by the switching amplitude, about 200 N m)."""
     from airshipsim.model.dynamics import make_workspace
     from airshipsim.model.inputs import WRENCH_MODE, held_input_derivative
-    from airshipsim.sim.integrate import stage_wind
     from airshipsim.sim.build import build_loop
+    from airshipsim.sim.integrate import stage_wind
 
     loop = build_loop(airshipsim.load_scenario("positioning-ideal"), "smc")
     n = loop.fly()
@@ -300,8 +300,8 @@ def test_the_record_keeps_what_the_law_saw(ideal_runs):
 def test_a_gps_fix_reads_its_own_row_of_the_fixes_noise():
     """The GPS noise table has one row per fix (every ``gps_every`` steps), and the position the
     law sees at a fix is the true one plus that fix's row: nothing is drawn for the steps between."""
-    from airshipsim.sim.scenario import load_scenario
     from airshipsim.sim.build import draw, prepare
+    from airshipsim.sim.scenario import load_scenario
     from airshipsim.sim.simulate import label
 
     loop = draw(prepare(load_scenario("positioning-actual", {"simulation.duration": 20.0}), "bsmc"), 4)

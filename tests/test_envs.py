@@ -7,10 +7,10 @@ from gymnasium.utils.env_checker import check_env
 
 import airshipsim
 import airshipsim.envs  # noqa: F401 - registers the environments
+from airshipsim.control.law_contract import Measurement
 from airshipsim.envs import TASKS
 from airshipsim.sim.paper_law import PaperLaw
 from airshipsim.sim.simulate import resolve_scenario
-from airshipsim.control.law_contract import Measurement
 
 
 @pytest.mark.parametrize("name", sorted(TASKS))

@@ -5,10 +5,25 @@ import math
 import numpy as np
 import pytest
 
-from airshipsim.model.frames import (earth_to_body, euler_from_quaternion, quaternion_from_euler,
-                                     quaternion_matrix, quaternion_rate)
-from airshipsim.model.kinodynamics import (B_matrix, C_matrix, D_matrix, D_Omega7_C_x, K_matrix,
-                                           Omega7_matrix, T_matrix, T_pinv, T_pinv_times, omega6_M_x)
+from airshipsim.model.frames import (
+    earth_to_body,
+    euler_from_quaternion,
+    quaternion_from_euler,
+    quaternion_matrix,
+    quaternion_rate,
+)
+from airshipsim.model.kinodynamics import (
+    B_matrix,
+    C_matrix,
+    D_matrix,
+    D_Omega7_C_x,
+    K_matrix,
+    Omega7_matrix,
+    T_matrix,
+    T_pinv,
+    T_pinv_times,
+    omega6_M_x,
+)
 
 
 def _S(q):

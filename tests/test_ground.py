@@ -5,8 +5,7 @@ import pytest
 
 import airshipsim
 from airshipsim.cli import main
-from airshipsim.sim.blocks.ground import (LIFT_OFF_HEIGHT, MAX_PENETRATION, GroundParams, GroundWork,
-                                          on_the_ground)
+from airshipsim.sim.blocks.ground import LIFT_OFF_HEIGHT, MAX_PENETRATION, GroundParams, GroundWork, on_the_ground
 
 
 def _descent(ds):

@@ -80,8 +80,8 @@ def test_every_bundled_reference_turns_slower_than_1_rad_s_and_ends_facing_the_w
     """No heading jump anywhere: every bundled mission's reference rates stay under 1 rad/s, and
     the 3-D mission lands with the nose into the wind (its heading 2 pi from the start: the same
     attitude, a quaternion of opposite sign)."""
-    from airshipsim.sim.scenario import bundled_scenarios, load_scenario
     from airshipsim.sim.blocks.reference import make_reference
+    from airshipsim.sim.scenario import bundled_scenarios, load_scenario
 
     for name in bundled_scenarios():
         scenario = load_scenario(name)

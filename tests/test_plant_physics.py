@@ -9,8 +9,8 @@ from airshipsim.model.aerodynamics import aerodynamic_wrench
 from airshipsim.model.atmosphere import isa_density
 from airshipsim.model.dynamics import make_workspace, plant_derivative
 from airshipsim.model.frames import earth_to_body
-from airshipsim.model.kinodynamics import coupling_correction, gravity_wrench, kinetic_energy
 from airshipsim.model.inputs import WRENCH_MODE
+from airshipsim.model.kinodynamics import coupling_correction, gravity_wrench, kinetic_energy
 from airshipsim.sim.integrate import fly_open_loop
 from airshipsim.sim.open_loop import initial_state
 
@@ -29,11 +29,14 @@ def inviscid_weightless(airship, fins=True, **changes):
                          M_inv=np.linalg.inv(M), **changes)
 
 
+NO_WRENCH, STILL_AIR = np.zeros(6), np.zeros(3)  # read-only defaults
+
+
 class _Plant:
     def __init__(self, airship, P):
         self.airship, self.P = airship, P
 
-    def __call__(self, X, f=np.zeros(6), wind=np.zeros(3), wind_rate=np.zeros(3), air_mass_rate=np.zeros(3)):
+    def __call__(self, X, f=NO_WRENCH, wind=STILL_AIR, wind_rate=STILL_AIR, air_mass_rate=STILL_AIR):
         Xdot = np.empty(13)
         plant_derivative(self.P, X, f, wind, wind_rate, air_mass_rate, Xdot, make_workspace())
         return Xdot
@@ -167,9 +170,9 @@ def test_hull_potential_flow_is_munk_for_the_whole_hull_and_lifts_ahead_of_separ
     """Slender-body theory: with the separation station at the tail the potential flow gives no
     force and exactly Munk's moment (k2 - k1) rho V u w; ahead of separation it gives a normal force
     -(k2 - k1) eta_k rho A(xi_0) |u| w, a lift slope at alpha = 0 that cross flow (sin^2) lacks."""
+    from airshipsim.io.errors import read_toml
     from airshipsim.model.airship import _derive, ellipsoid_section, ellipsoid_volume_ahead
     from airshipsim.model.schema import AirshipFile
-    from airshipsim.io.errors import read_toml
 
     a, b = airship.semi_axes
     assert ellipsoid_volume_ahead(a, b, -a) == pytest.approx(airship.volume, rel=1e-12)
@@ -193,8 +196,8 @@ def test_hull_potential_flow_is_munk_for_the_whole_hull_and_lifts_ahead_of_separ
 def test_hull_normal_force_is_within_a_factor_two_of_zlt_nt():
     """physics.md 8: ZLT-NT's hull C_Z = -0.011 / -0.033 / -0.088 at alpha = 2 / 5 / 10 deg
     (on qbar V^(2/3)); the hull alone here, at 20 m/s, lies within a factor of 2 at each angle."""
-    from airshipsim.model.coefficients import static_coefficients
     from airshipsim.model.airship import load_airship
+    from airshipsim.model.coefficients import static_coefficients
 
     table = static_coefficients(load_airship(), airspeed=20.0, alphas_deg=[2.0, 5.0, 10.0], betas_deg=[0.0])
     hull = [row for row in table if row["part"] == "hull"]

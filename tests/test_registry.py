@@ -12,7 +12,8 @@ from airshipsim.control.framework import VARIANTS
 from airshipsim.control.law_contract import CompiledLaw
 from airshipsim.control.registry import CONTROLLERS, Controller, is_framework_law, law_of, register
 from airshipsim.plots.style import OTHER_COLOUR, controller_colour, controller_label
-from airshipsim.sim.scenario import Controller as ControllerTable, load_scenario
+from airshipsim.sim.scenario import Controller as ControllerTable
+from airshipsim.sim.scenario import load_scenario
 from airshipsim.studies.spec import SweepSpec
 
 PD = Controller("PD", "#17becf", "a PD on the position error (tests/sweep_laws.py)", "sweep_laws:pd_law")

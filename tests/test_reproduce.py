@@ -10,13 +10,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
+from airshipsim.metrics.run import run_metrics
 from airshipsim.model.airship import load_airship
 from airshipsim.reproduce import figures as F
+from airshipsim.reproduce import main
 from airshipsim.reproduce.cases import CONTROLLERS, FIGURE_ONLY, Draw, all_cases, draw_cases, turbulent_groups
 from airshipsim.reproduce.claims import evaluate_group
-from airshipsim.reproduce import main
 from airshipsim.reproduce.main import DEFAULT_SEEDS, FIGURE_CLAIMS, QUICK_SEEDS, figure_seed, seed_bands
-from airshipsim.metrics.run import run_metrics
 from airshipsim.reproduce.statistics import VERDICTS
 
 
@@ -206,12 +206,12 @@ def test_every_sensitivity_prepares_every_scenario_it_changes():
     495 s duration cut its 556.5 s mission."""
     from airshipsim.guidance.mission import MissionGeometry
     from airshipsim.reproduce.cases import QUICK_DURATION, turbulent_groups
-    from airshipsim.sim.scenario import load_scenario
     from airshipsim.sim.build import prepare
+    from airshipsim.sim.scenario import load_scenario
 
     cases = all_cases()
     draws = [main.Draw(main.DETERMINISTIC)] + [main.Draw(g, 1) for g in turbulent_groups(cases)]
-    for name, (_, overrides) in main.SENSITIVITIES.items():
+    for _, overrides in main.SENSITIVITIES.values():
         first = {}
         for d in draws:
             for case in main.draw_cases(cases, d, overrides):

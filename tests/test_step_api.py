@@ -181,8 +181,8 @@ def test_a_batch_member_that_diverged_is_its_single_run_then_nan():
 def test_a_batch_too_big_to_stack_is_refused_before_it_flies():
     """300 members of the 495 s mission would stack more than 8 GiB of records: an input error that
     says how many fit (those of 8 GiB of records), raised before any member is drawn."""
-    from airshipsim.sim.record import record_bytes_per_step
     from airshipsim.sim.build import MAX_BATCH_BYTES
+    from airshipsim.sim.record import record_bytes_per_step
 
     fit = MAX_BATCH_BYTES // (49501 * record_bytes_per_step())
     with pytest.raises(InputError, match=rf"300 members of 49500 steps stack about 1\d\.\d GB.*at most {fit} members"):
@@ -319,8 +319,8 @@ def test_each_baseline_flies_every_bundled_scenario_with_its_default_gains(basel
 
 def test_the_pid_velocity_loop_and_its_anti_windup():
     from airshipsim.baselines.pid import pid_params, pid_wrench, velocity_command
-    from airshipsim.sim.scenario import PIDGains
     from airshipsim.control.law_contract import Measurement
+    from airshipsim.sim.scenario import PIDGains
 
     g = PIDGains()
     p = pid_params(g, 0.01)

@@ -5,7 +5,14 @@ import math
 import numpy as np
 import pytest
 
-from airshipsim.wind import DrydenTurbulence, MeanWind, WindShift, mil_8785c_intensities, mil_8785c_scale_lengths, wind_vector
+from airshipsim.wind import (
+    DrydenTurbulence,
+    MeanWind,
+    WindShift,
+    mil_8785c_intensities,
+    mil_8785c_scale_lengths,
+    wind_vector,
+)
 
 
 def test_wind_from_the_north_blows_south():
@@ -149,8 +156,8 @@ def test_gusts_are_those_of_the_generators_white_noise_table():
 def test_preparations_in_one_wind_share_their_forming_filters():
     """A sweep's controllers of one sample share the gusts' forming filters (the same wind and
     reference airspeed); another wind gets its own."""
-    from airshipsim.sim.scenario import load_scenario
     from airshipsim.sim.build import prepare
+    from airshipsim.sim.scenario import load_scenario
 
     calm_ish = load_scenario("mission-3d", {"config": "actual", "wind.speed": 1.0})
     bs, bsmc = prepare(calm_ish, "bs"), prepare(calm_ish, "bsmc")

@@ -10,6 +10,7 @@ costs no Numba, SciPy or python-control import until a name that needs them is u
 
 import sys
 from importlib import import_module
+
 from airshipsim.version import __version__
 
 _PUBLIC = {

@@ -9,10 +9,10 @@ import textwrap
 import threading
 from pathlib import Path
 
-from airshipsim.version import __version__
 from airshipsim.control.registry import CONTROLLERS
 from airshipsim.io.errors import InputError
 from airshipsim.memory import keep_freed_memory
+from airshipsim.version import __version__
 
 
 class Terminated(BaseException):
@@ -224,8 +224,8 @@ def _parse_sets(pairs):
 
 def _simulate(args):
     from airshipsim.io.outputs import check_output_file, safe_file_name
-    from airshipsim.sim.files import save_result
     from airshipsim.jit import COMPILING, is_compiled
+    from airshipsim.sim.files import save_result
     from airshipsim.sim.scenario import load_scenario
     from airshipsim.sim.simulate import simulate
 

@@ -5,11 +5,11 @@ Numba runtime's reference counting (``_nrt=False``).  Such a function cannot all
 refuses to compile one that would), which is how the core guarantees that a simulation step
 allocates nothing, and it does not pay the atomic reference-count updates that Numba otherwise
 emits for every array held in a NamedTuple such as :class:`~airshipsim.model.airship.PlantParams`
-(measured: about 15 ns per array member and call).  ``entry`` compiles the functions called
+(per array member and call).  ``entry`` compiles the functions called
 from Python that allocate or return NumPy arrays, which needs the runtime.  A kernel that returns
 only numbers is called from Python as it is (the loop's ``fly_steps``),
 with C-contiguous arrays: a wrapper would compile everything it calls once more (Numba compiles
-a caller together with the code of its callees), about 10 s of the first compile each.  Division follows IEEE
+a caller together with the code of its callees), seconds of the first compile each.  Division follows IEEE
 (``error_model="numpy"``): a division by zero gives an infinity or a NaN, which the loop's
 divergence check reports with the time and the state, instead of raising from inside the loop.
 
@@ -78,14 +78,12 @@ def block(function):
     """A block of the loop's step (observe, law, advance), or a function of the hot path that takes
     the loop's named tuples (the plant's parameters, the gains, a block's work): compiled like
     :func:`kernel` and inlined into its caller at Numba's IR level.  A call passes named tuples by
-    value, copying every array's descriptor: the blocks called as functions cost +1 us a step, and
-    the plant's aerodynamics, density and RK4 step, the law and the sensors as kernels 0.3 us of
-    1.06.  LLVM inlines most small kernels by itself; it left the 6x6 products of the plant and
-    the law (``omega6_M_x`` and the products by ``M`` and ``M^-1``: five call sites each in a step) and the divergence check
-    as calls, which as blocks cost 6 to 7 % less a step (1.50 to 1.52 against 1.61 to 1.64 us, the
-    same results bit for bit).  Their row product ``mat6_vec`` stays a kernel: LLVM inlines it,
-    and as a block it only lengthened the first compile (72 against 67 s for the closed loop, the
-    step time the same within 2 %).  A big function taken only once per flight, or only in another mode
+    value, copying every array's descriptor, which as calls would cost a large share of a step.
+    LLVM inlines most small kernels by itself; it leaves the 6x6 products of the plant and the law
+    (``omega6_M_x`` and the products by ``M`` and ``M^-1``: five call sites each in a step) and the
+    divergence check as calls, so they are blocks.  Their row product ``mat6_vec`` stays a kernel:
+    LLVM inlines it, and as a block it only lengthens the first compile.  A big function taken
+    only once per flight, or only in another mode
     (the continuous RK4 step, the allocation), stays a kernel: inlined into every loop it would
     double the minute of compiling."""
     return njit(cache=True, _nrt=False, inline="always", error_model="numpy", nogil=True)(function)

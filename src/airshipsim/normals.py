@@ -7,8 +7,7 @@ number and branch on its random sign, which the processor mispredicts half the t
 :func:`standard_normals` draws the generator's 64-bit outputs a block at a time (through the same
 pointer) and then runs NumPy's ziggurat over the block, the sign taken from a table: the same
 numbers bit for bit, the generator left where NumPy's draw would leave it, in about half the
-time (``benchmarks/bench_batch.py`` prints both for a 3-D mission member's 0.70 M numbers: 3.9
-against 7.7 ms on a 2-core Zen 3 EPYC).
+time (``benchmarks/bench_batch.py`` prints both for a 3-D mission member's 0.70 M numbers).
 
 The ziggurat is NumPy's ``random_standard_normal`` (``numpy/random/src/distributions``), with its
 tables as Numba copies them (``numba.np.random._constants``); ``next_double`` of a PCG64

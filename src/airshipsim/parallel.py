@@ -10,7 +10,6 @@ from multiprocessing import current_process, get_context
 from airshipsim.io.errors import InputError
 from airshipsim.memory import keep_freed_memory
 
-
 MAIN_GUARD = ("a Python script that runs a sweep (or the reproduction) in worker processes (more than one "
               "worker, or a LocalCluster) must make that call under 'if __name__ == \"__main__\":', because each "
               "worker process imports the script first (multiprocessing's spawn start method)")

@@ -28,8 +28,8 @@ from scipy.optimize import linprog
 
 from airshipsim.analysis.trim import trim
 from airshipsim.io.outputs import save_figure
-from airshipsim.model.allocation import wrench_reach
 from airshipsim.model.airship import Airship, load_airship
+from airshipsim.model.allocation import wrench_reach
 from airshipsim.model.propulsion import effectiveness_matrix
 
 AXES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")

@@ -7,8 +7,8 @@ Inputs: the wrench ``Fx..Mz`` (wrench mode) or the ten actuators (actuator mode)
 are central differences of the compiled right-hand side.
 """
 
-import numpy as np
 import control
+import numpy as np
 
 from airshipsim.analysis.trim import TrimPoint, trim
 from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES

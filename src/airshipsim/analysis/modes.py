@@ -98,8 +98,10 @@ def mode_name(weight: np.ndarray, value: complex) -> str:
     return "heave" if dominant == "heave" and score["heave"] > 10 * score["pitch subsidence"] else "pitch pendulum"
 
 
-def mode_table(airspeeds=np.arange(0.0, 15.01, 1.0), **trim_options) -> list[Mode]:
-    """Modes at each airspeed (m/s) of the given range, in wrench mode unless told otherwise."""
+def mode_table(airspeeds=None, **trim_options) -> list[Mode]:
+    """Modes at each airspeed (m/s) of the given range (default 0 to 15 by 1), in wrench mode
+    unless told otherwise."""
+    airspeeds = np.arange(0.0, 15.01, 1.0) if airspeeds is None else airspeeds
     table = []
     for V in airspeeds:
         table.extend(classify(linearize(airspeed=float(V), **trim_options), float(V)))
@@ -111,8 +113,9 @@ def plot_modes(table: list[Mode], path):
     import matplotlib
 
     matplotlib.use("Agg")
-    from airshipsim.io.outputs import save_figure
     import matplotlib.pyplot as plt
+
+    from airshipsim.io.outputs import save_figure
 
     fig, (ax_re, ax_im) = plt.subplots(2, 1, figsize=(7.0, 6.0), sharex=True, constrained_layout=True)
     names = sorted({m.name for m in table})

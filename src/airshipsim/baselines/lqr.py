@@ -22,10 +22,10 @@ import numpy as np
 
 from airshipsim.analysis.linearize import linearize
 from airshipsim.analysis.trim import trim
-from airshipsim.jit import block, callback, entry, kernel
-from airshipsim.model.frames import earth_to_body, euler_from_quaternion
 from airshipsim.control.law_callback import SIGNATURE, baseline_step
 from airshipsim.control.law_contract import CompiledLaw, baseline_law
+from airshipsim.jit import block, callback, entry, kernel
+from airshipsim.model.frames import earth_to_body, euler_from_quaternion
 
 
 def schedule(airship, gains):

@@ -17,10 +17,10 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from airshipsim.jit import block, callback, entry
-from airshipsim.model.frames import earth_to_body, euler_from_quaternion
 from airshipsim.control.law_callback import SIGNATURE, baseline_step
 from airshipsim.control.law_contract import CompiledLaw, baseline_law
+from airshipsim.jit import block, callback, entry
+from airshipsim.model.frames import earth_to_body, euler_from_quaternion
 from airshipsim.sim.scenario import PIDGains
 
 

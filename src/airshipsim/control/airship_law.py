@@ -20,8 +20,16 @@ from airshipsim.control.framework import unified_acceleration
 from airshipsim.jit import block
 from airshipsim.model.aerodynamics import aerodynamic_wrench
 from airshipsim.model.frames import earth_to_body, quaternion_rate
-from airshipsim.model.kinodynamics import (D_Omega7_C_x, T_pinv_times, coupling_correction, gravity_wrench,
-                                           mat6_vec, omega6_M_x, position_rate)
+from airshipsim.model.kinodynamics import (
+    D_Omega7_C_x,
+    T_pinv_times,
+    coupling_correction,
+    gravity_wrench,
+    mat6_vec,
+    omega6_M_x,
+    position_rate,
+)
+
 
 class LawWork(NamedTuple):
     """Scratch arrays of the law, allocated once per simulation."""

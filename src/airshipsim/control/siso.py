@@ -109,16 +109,16 @@ class SISOChain:
         t = dt * np.arange(steps + 1)
         x = np.empty((steps + 1, self.n))
         x[0] = x0
+
+        def rhs(state, u):
+            return np.concatenate([state[1:], [self.f(state) + self.g(state) * u]])
+
         for i in range(steps):
             u = self.control(x[i], reference(t[i]))
-
-            def rhs(state):
-                return np.concatenate([state[1:], [self.f(state) + self.g(state) * u]])
-
-            k1 = rhs(x[i])
-            k2 = rhs(x[i] + 0.5 * dt * k1)
-            k3 = rhs(x[i] + 0.5 * dt * k2)
-            k4 = rhs(x[i] + dt * k3)
+            k1 = rhs(x[i], u)
+            k2 = rhs(x[i] + 0.5 * dt * k1, u)
+            k3 = rhs(x[i] + 0.5 * dt * k2, u)
+            k4 = rhs(x[i] + dt * k3, u)
             x[i + 1] = x[i] + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         z = np.array([self.errors(xi, reference(ti)) for xi, ti in zip(x, t)])
         sigma = np.array([self.sliding_variable(zi) for zi in z])

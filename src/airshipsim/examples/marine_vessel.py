@@ -71,21 +71,21 @@ def run(variant="bsmc", t_end=120.0, dt=0.01, plot=False):
     t = dt * np.arange(steps + 1)
     x1, x2 = np.array([-2.0, 0.0, np.radians(30.0)]), np.zeros(3)
     errors = np.empty((steps + 1, 3))
+
+    def rhs(state, t_k, tau):
+        a, b = state[:3], state[3:]
+        return np.concatenate([b, f2(a, b, t_k) + g2(a, b, t_k) @ tau])
+
     for k in range(steps + 1):
         tau, (z1, *_rest) = law(t[k], x1, x2, circle)
         errors[k] = z1
         if k == steps:
             break
-
-        def rhs(state):
-            a, b = state[:3], state[3:]
-            return np.concatenate([b, f2(a, b, t[k]) + g2(a, b, t[k]) @ tau])
-
         s = np.concatenate([x1, x2])
-        k1 = rhs(s)
-        k2 = rhs(s + 0.5 * dt * k1)
-        k3 = rhs(s + 0.5 * dt * k2)
-        k4 = rhs(s + dt * k3)
+        k1 = rhs(s, t[k], tau)
+        k2 = rhs(s + 0.5 * dt * k1, t[k], tau)
+        k3 = rhs(s + 0.5 * dt * k2, t[k], tau)
+        k4 = rhs(s + dt * k3, t[k], tau)
         s = s + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         x1, x2 = s[:3], s[3:]
     if plot:

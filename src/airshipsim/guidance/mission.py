@@ -23,11 +23,17 @@ from functools import lru_cache
 
 import numpy as np
 
-from airshipsim.guidance.paths import (SampledReference, assemble, gradient, half_step_count, smooth_step,
-                                       smooth_step_curvature, smooth_step_slope)
+from airshipsim.guidance.paths import (
+    SampledReference,
+    assemble,
+    gradient,
+    half_step_count,
+    smooth_step,
+    smooth_step_curvature,
+    smooth_step_slope,
+)
 from airshipsim.jit import block, kernel
 from airshipsim.memory import arrays_in_one_block
-
 
 HEADING_SMOOTHING = 2.0  # s, standard deviation of the Gaussian that smooths the heading reference
 

@@ -37,7 +37,6 @@ control direction; they belong to the control input ``f`` (modeling.tex), not to
 import math
 
 from airshipsim.jit import block, kernel
-
 from airshipsim.model.airship import ELEVATOR
 
 

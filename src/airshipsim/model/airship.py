@@ -157,10 +157,12 @@ def derived_table(airship: Airship) -> str:
          "CZ1 V^(2/3) of physics.md 1.4(a), times rho |u| w"),
         ("hull potential moment eta_k (k2 - k1) [xi_0 A + V_f]", f"{P.potential_volume:.2f} m^3",
          "CM1 V (Munk, forebody ahead of xi_0), times rho u w"),
-        ("hull cross-flow C_dc J1, arm J2/J1", f"{P.crossflow_area:.2f} m^2, {P.crossflow_arm:.2f} m", "aft of the separation station"),
+        ("hull cross-flow C_dc J1, arm J2/J1", f"{P.crossflow_area:.2f} m^2, {P.crossflow_arm:.2f} m",
+         "aft of the separation station"),
         ("hull rotational damping C_dc J3", f"{P.crossflow_moment:.1f} m^4", "J3 = int 2r abs(xi)^3, whole hull"),
         ("fin lift slope CL_alpha (one fin)", f"{airship.fin_lift_slope:.3f} /rad", "Helmbold at the geometric aspect ratio"),
-        ("fin centre of pressure", f"x = {P.fin_position[0, 0]:.2f} m, r = {P.fin_position[0, 1]:.3f} m", "hull radius + 45 % span"),
+        ("fin centre of pressure", f"x = {P.fin_position[0, 0]:.2f} m, r = {P.fin_position[0, 1]:.3f} m",
+         "hull radius + 45 % span"),
     ]
     lines = ["| quantity | value | how |", "| --- | --- | --- |"]
     lines += [f"| {name} | {value} | {how} |" for name, value, how in rows]
@@ -348,8 +350,7 @@ def fin_added_mass_matrix(m_f, positions, normals):
 @lru_cache(maxsize=4)
 def gauss_legendre(n: int):
     """Nodes and weights of the ``n``-point Gauss-Legendre rule on ``[-1, 1]``
-    (``numpy.polynomial.legendre.leggauss``, 2.5 ms at 64 points: computed once per process,
-    read only)."""
+    (``numpy.polynomial.legendre.leggauss``: computed once per process, read only)."""
     nodes, weights = np.polynomial.legendre.leggauss(n)
     nodes.flags.writeable = weights.flags.writeable = False
     return nodes, weights

@@ -26,8 +26,8 @@ assumed constant or slowly varying with altitude").
 from typing import NamedTuple
 
 import numpy as np
-from airshipsim.jit import block, kernel
 
+from airshipsim.jit import block, kernel
 from airshipsim.model.aerodynamics import aerodynamic_wrench
 from airshipsim.model.atmosphere import isa_density
 from airshipsim.model.frames import earth_to_body, quaternion_rate

@@ -9,21 +9,8 @@ All functions are compiled with Numba and write into arrays given by the caller.
 import math
 
 import numpy as np
+
 from airshipsim.jit import kernel
-
-
-@kernel
-def skew(a, out):
-    """Cross-product matrix ``a x`` (the paper's ``C3 = c x`` and ``Omega3 = omega x``)."""
-    out[0, 0] = 0.0
-    out[0, 1] = -a[2]
-    out[0, 2] = a[1]
-    out[1, 0] = a[2]
-    out[1, 1] = 0.0
-    out[1, 2] = -a[0]
-    out[2, 0] = -a[1]
-    out[2, 1] = a[0]
-    out[2, 2] = 0.0
 
 
 @kernel

@@ -18,8 +18,8 @@ Conventions and choices (docs/model.md):
 """
 
 import numpy as np
-from airshipsim.jit import block, kernel
 
+from airshipsim.jit import block, kernel
 from airshipsim.model.frames import omega4, quaternion_matrix
 
 
@@ -217,7 +217,8 @@ def coupling_correction(P, x, rho):
 def fin_couple(fin_position, fin_normal, m_f, x):
     """``C_f = sum m_f (n . v_f) (n x v_a)`` (a 3-tuple, N m): the Kirchhoff couple ``-v_a x P_f`` of
     the fins' added mass ``m_f`` (kg) acting along each fin's normal ``n`` at its centre ``r``,
-    whose momentum is ``P_f = sum m_f n (n . v_f)``, ``v_f = v_a + omega x r`` (:func:`~airshipsim.model.airship.fin_added_mass_matrix`).
+    whose momentum is ``P_f = sum m_f n (n . v_f)``, ``v_f = v_a + omega x r``
+    (:func:`~airshipsim.model.airship.fin_added_mass_matrix`).
     At ``alpha > 0`` the horizontal fins' couple is nose-up, like the hull's Munk moment.  A block:
     as a kernel LLVM left its four call sites of a stage as calls, and the open-loop plant took
     1.9 times as long (``jit.block``)."""

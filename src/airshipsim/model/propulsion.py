@@ -11,7 +11,6 @@ wrench is linear: ``f = B(x) nu`` with ``nu = [delta_e, delta_r, X_1, Z_1, ..., 
 import math
 
 from airshipsim.jit import block, kernel
-
 from airshipsim.model.aerodynamics import surface_effectiveness
 
 

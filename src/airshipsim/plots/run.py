@@ -6,6 +6,7 @@ import numpy as np
 from airshipsim.model.airship import WRENCH_NAMES
 from airshipsim.plots.style import LIMIT_STYLE, figure, plt
 
+
 def north_phase(ds):
     """``(z1, z1_dot)``: the true North error ``N - N_ref`` (m) and its rate (m/s)."""
     return ds.N.values - ds.N_ref.values, (ds.v_ground - ds.v_ref).sel(ned="N").values

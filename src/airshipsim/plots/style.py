@@ -7,7 +7,6 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from airshipsim.control.registry import CONTROLLERS  # noqa: E402
 
-
 OTHER_COLOUR = "#555555"  # a law that is not registered (a sweep's module:function)
 
 

@@ -384,7 +384,8 @@ def mission_moments(runs):
 
 FIGURES = {
     "ideal-trajectory": (ideal_trajectory, "fig:ideal:trajetoria",
-                         "Left: positioning with BSMC. Right: phase plane for z1 x dz1/dt, z1 = North error. Ideal controllers case."),
+                         "Left: positioning with BSMC. Right: phase plane for z1 x dz1/dt, z1 = North error. "
+                         "Ideal controllers case."),
     "ideal-responses": (ideal_responses, "fig:ideal:u", "Left: N, -D, V_t. Ideal controllers."),
     "ideal-epsilon": (ideal_epsilon, "fig:ideal:u", "Right: Altitude for different epsilon. Ideal controllers."),
     "ideal-forces": (ideal_forces, "fig:ideal:forca", "Longitudinal actuators signals (Fx, My and Fz). Ideal controllers."),
@@ -394,7 +395,8 @@ FIGURES = {
                     "(b) Lambda1 = diag(0.25 0.25 0.25 0.2 0.2 0.2 0.2)."),
     "actual-path": (actual_path, "fig:pairado:pos:ned1", "Hovering flight path in East x North. Actual controllers."),
     "actual-responses": (actual_responses, "fig:pairado:pos:ned2", "Hovering flight: yaw rate r, airspeed V_t, positions N, -D."),
-    "actual-forces": (actual_forces, "fig:pairado:FM:bs", "Control force/moment signals for hovering flight. Actual controllers."),
+    "actual-forces": (actual_forces, "fig:pairado:FM:bs",
+                      "Control force/moment signals for hovering flight. Actual controllers."),
     "actual-forces-start": (actual_forces_start, "fig:pairado:FM:bs",
                             "The same, 0 to 20 s: Fz (shaded: the first 10 s), My with each controller's range "
                             "(dashed bars) and Mz, the windows claims 16 to 18 read."),

@@ -17,12 +17,12 @@ from airshipsim.guidance.mission import MissionGeometry
 from airshipsim.io.errors import InputError
 from airshipsim.io.outputs import atomic_output, check_output_folder, write_csv
 from airshipsim.jit import COMPILING, is_compiled
-from airshipsim.reproduce.figures import BANDED, FIGURES, WITH_BASELINES, save_all
+from airshipsim.parallel import check_not_in_worker_start
 from airshipsim.plots.interactive import trajectory_3d
-from airshipsim.reproduce.report import write_report
 from airshipsim.reproduce.cases import CONTROLLERS, DETERMINISTIC, Draw, all_cases, draw_cases, turbulent_groups
 from airshipsim.reproduce.claims import CLAIMS
-from airshipsim.parallel import check_not_in_worker_start
+from airshipsim.reproduce.figures import BANDED, FIGURES, WITH_BASELINES, save_all
+from airshipsim.reproduce.report import write_report
 from airshipsim.reproduce.runner import compile_once, fly_draws, load_runs, run_file_name
 from airshipsim.reproduce.statistics import VERDICTS, claim_row
 

@@ -54,8 +54,8 @@ def run_file_name(case: Case, draw: Draw) -> str:
 def fly_draw(draw: Draw, cases: list[Case], runs_dir: str | None) -> dict:
     """Fly the cases of one draw; returns ``{"metrics": {case: row}, "claims": {id: (values, margins)},
     "series": {case: band_series}}`` (series of seeded draws only)."""
-    from airshipsim.reproduce.claims import evaluate_group
     from airshipsim.metrics.run import run_metrics
+    from airshipsim.reproduce.claims import evaluate_group
     from airshipsim.sim.scenario import load_scenario
     from airshipsim.sim.simulate import simulate
 

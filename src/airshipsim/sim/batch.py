@@ -81,7 +81,7 @@ class MemberStack:
 
     def __init__(self, template: xr.Dataset, count: int, t=None):
         t = template["time"].values if t is None else np.asarray(t)
-        # not filled: each member's rows are written by add (a NaN fill first cost 50 ms a member)
+        # not filled: each member's rows are written by add, the rows after its end NaN there
         self.data = {name: (("member", *var.dims), np.empty((count, len(t), *var.shape[1:])), var.attrs)
                      for name, var in template.data_vars.items()}
         self.coords = {**template.coords, "time": ("time", t, template["time"].attrs)}

@@ -202,8 +202,8 @@ def wind_plan(scenario, reference, t, dt) -> WindPlan:
 @lru_cache(maxsize=2)
 def _forming_filters(dryden: DrydenTurbulence, n: int, dt: float, airspeed: bytes) -> tuple:
     """``dryden.forming_filters`` over the ``airspeed`` history (float64 bytes), kept for the next
-    preparation in the same wind: a sweep's controllers of one sample share them (about 17 ms of a
-    3-D mission's preparation).  Nothing writes into them: each draw only reads."""
+    preparation in the same wind: a sweep's controllers of one sample share them (a large share of
+    a 3-D mission's preparation).  Nothing writes into them: each draw only reads."""
     return dryden.forming_filters(n, dt, np.frombuffer(airspeed))
 
 

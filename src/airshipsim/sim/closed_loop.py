@@ -28,8 +28,8 @@ from airshipsim.jit import block, kernel
 from airshipsim.model.atmosphere import isa_density_anchored
 from airshipsim.model.dynamics import air_density, plant_derivative
 from airshipsim.model.frames import quaternion_rate
-from airshipsim.model.kinodynamics import D_Omega7_C_x
 from airshipsim.model.inputs import held_input_derivative
+from airshipsim.model.kinodynamics import D_Omega7_C_x
 from airshipsim.model.propulsion import actuator_wrench
 from airshipsim.sim.blocks.actuation import actuate, held_input, record_actuation
 from airshipsim.sim.blocks.estimator import estimate, record_estimator
@@ -37,9 +37,16 @@ from airshipsim.sim.blocks.ground import on_the_ground, start_flight
 from airshipsim.sim.blocks.own_law import PAPER_LAW, errors_for_record, own_law
 from airshipsim.sim.blocks.reference import follow_wind, record_reference, reference_at
 from airshipsim.sim.blocks.sensors import record_sensors, sense
-from airshipsim.sim.integrate import (copy_into, is_diverged, rk4_combine, rk4_step, stage_state, stage_wind,
-                                      wind_at, wind_rates)
-
+from airshipsim.sim.integrate import (
+    copy_into,
+    is_diverged,
+    rk4_combine,
+    rk4_step,
+    stage_state,
+    stage_wind,
+    wind_at,
+    wind_rates,
+)
 
 RUNNING, DIVERGED, NOT_FINITE, GROUNDED = 0, 1, 2, 3  # codes of a step (and of a flight's end)
 OUTSIDE = -1  # the law of fly_steps that is outside the loop (its command given before each step)
@@ -161,8 +168,8 @@ def unified_law(s):
     """The paper's law (Table 2) on what the loop measured: the wrench into ``bus.f_cmd``."""
     bus = s.bus
     airship_law(s.Pc, s.G, bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot, bus.eta_d_ddot,
-                isa_density_anchored(-bus.eta_hat[2], s.Pc.temperature_offset, s.LW.anchor), bus.f_cmd, bus.z1, bus.z1_dot, bus.z2,
-                bus.sigma, s.LW)
+                isa_density_anchored(-bus.eta_hat[2], s.Pc.temperature_offset, s.LW.anchor), bus.f_cmd, bus.z1, bus.z1_dot,
+                bus.z2, bus.sigma, s.LW)
 
 
 @block

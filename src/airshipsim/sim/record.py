@@ -88,12 +88,10 @@ def small_pages_zeros(shape: tuple) -> np.ndarray:
 
     NumPy asks the kernel for huge pages on every large array; where the kernel then compacts
     memory to find them (``/sys/kernel/mm/transparent_hugepage/defrag`` = ``madvise``, the
-    common default), the first writes into a batch's fresh stack stalled at times on an older
-    machine: 7 to 52 ms a 3-D-mission member against 18 to 20 ms in ordinary pages, and ten members
-    took 1.69 to 1.73 s against 1.32 to 1.44 s.  Where huge pages come without compaction they are
-    faster (on the README's machine 53 to 79 ms a flight into them against 83 to 91 ms), but the
-    choice that cannot stall stays (``benchmarks/bench_batch.py`` times one flight into fresh
-    memory as NumPy allocates it).  The memory is returned when the array is freed."""
+    common default), the first writes into a batch's fresh stack can stall for several times a
+    member's flight.  Where huge pages come without compaction they are faster, but the choice
+    that cannot stall is kept (``benchmarks/bench_batch.py`` times one flight into fresh memory
+    as NumPy allocates it, docs/benchmarks.md).  The memory is returned when the array is freed."""
     size = math.prod(shape)
     if size == 0:
         return np.zeros(shape)

@@ -6,9 +6,9 @@ from enum import Enum
 import numpy as np
 import xarray as xr
 
-from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES
 from airshipsim.jit import block, kernel
 from airshipsim.memory import arrays_in_one_block
+from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
 from airshipsim.model.inputs import MODES
 from airshipsim.sim.record import RESULT_VARIABLES

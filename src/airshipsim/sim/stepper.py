@@ -128,7 +128,7 @@ class Simulator:
 def _compiled(dispatcher, args):
     """The compiled entry point of ``dispatcher`` for these arguments (compiled or loaded from the
     cache once): calling it skips Numba's per-call type dispatch, which would type the whole
-    LoopSpec (a hundred arrays) at every step (it cost 24 us of a step's 42 when measured).  With
+    LoopSpec (a hundred arrays) at every step, half the step API's cost per step.  With
     ``NUMBA_DISABLE_JIT=1`` (plain Python, :mod:`airshipsim.jit`) the function itself."""
     if numba.config.DISABLE_JIT:
         return dispatcher

@@ -8,9 +8,9 @@ does not depend on the engine or the number of workers: every run's randomness i
 
 import os
 import tomllib
-from contextlib import contextmanager
 from concurrent.futures import as_completed
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
 
 import pandas as pd
 from tqdm import tqdm

@@ -10,13 +10,13 @@ from pathlib import Path
 
 from airshipsim.control.registry import is_framework_law, law_of
 from airshipsim.metrics.run import flown, flown_from_record, run_metrics
-from airshipsim.sim.files import compressed
-from airshipsim.sim.record import make_record
-from airshipsim.sim.scenario import Scenario
-from airshipsim.sim.result import exit_status
 from airshipsim.sim.batch import stack_members
 from airshipsim.sim.build import draw, prepare
 from airshipsim.sim.ending import flight_message
+from airshipsim.sim.files import compressed
+from airshipsim.sim.record import make_record
+from airshipsim.sim.result import exit_status
+from airshipsim.sim.scenario import Scenario
 from airshipsim.sim.simulate import label, sampled
 from airshipsim.sim.stepper import fly_drawn, law_name
 from airshipsim.studies.spec import Run, run_scenario

@@ -10,10 +10,10 @@ import numpy as np
 import pandas as pd
 
 from airshipsim.io.outputs import atomic_output, save_figure
-from airshipsim.plots.interactive import trajectory_3d
-from airshipsim.plots.style import controller_colour, controller_label, plt
 from airshipsim.metrics.run import metric_unit
 from airshipsim.plots.html import STYLE, image_uri, table_html
+from airshipsim.plots.interactive import trajectory_3d
+from airshipsim.plots.style import controller_colour, controller_label, plt
 from airshipsim.sim.result import ExitStatus
 from airshipsim.studies.spec import SEED_KEY, SweepSpec
 

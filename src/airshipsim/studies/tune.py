@@ -30,14 +30,14 @@ import numpy as np
 
 from airshipsim.io.errors import InputError
 from airshipsim.io.outputs import atomic_output, check_output_folder, write_csv
-from airshipsim.model.airship import load_airship
-from airshipsim.plugin import import_named
-from airshipsim.parallel import WorkerPool, check_not_in_worker_start, stop_pool
 from airshipsim.metrics.intervals import mean_interval, share_interval
+from airshipsim.model.airship import load_airship
+from airshipsim.parallel import WorkerPool, check_not_in_worker_start, stop_pool
+from airshipsim.plugin import import_named
+from airshipsim.sim import search_space
 from airshipsim.sim.result import ExitStatus
 from airshipsim.sim.scenario import load_scenario, scenario_toml
 from airshipsim.sim.simulate import resolve_scenario
-from airshipsim.sim import search_space
 from airshipsim.studies.engine import dask_client
 
 COMMAND_WEIGHT_M = 1.0  # m per unit of summed RMS command over limits
@@ -247,9 +247,8 @@ def tune(scenario, controller: str, trials: int, seeds, out, validate_seeds=None
                                        gains), resume, sampler_seed)
     workers = workers or os.cpu_count() or 1
     space = distributions(gains)
-    from tqdm import tqdm
-
     import optuna
+    from tqdm import tqdm
 
     done = len(study.get_trials(deepcopy=False, states=(optuna.trial.TrialState.COMPLETE,)))
     bar = tqdm(total=trials, initial=min(done, trials), unit="trial", desc=f"tune {controller}", disable=not progress)

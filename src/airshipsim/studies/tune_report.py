@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 
 from airshipsim.io.outputs import atomic_output, save_figure
-from airshipsim.plots.style import controller_colour, figure, plt
 from airshipsim.plots.html import STYLE, image_uri, table_html
+from airshipsim.plots.style import controller_colour, figure, plt
 
 
 def history_figure(table, path: Path) -> Path:

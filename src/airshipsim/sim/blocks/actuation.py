@@ -26,8 +26,16 @@ import numpy as np
 
 from airshipsim.io.errors import InputError
 from airshipsim.jit import block, kernel
-from airshipsim.model.allocation import (ALLOCATION_GAMMA, AllocationWork, allocate_grouped, axis_reach,
-                                         grouped_bounds, grouped_effectiveness, grouping_matrix, make_allocation_work)
+from airshipsim.model.allocation import (
+    ALLOCATION_GAMMA,
+    AllocationWork,
+    allocate_grouped,
+    axis_reach,
+    grouped_bounds,
+    grouped_effectiveness,
+    grouping_matrix,
+    make_allocation_work,
+)
 from airshipsim.model.dynamics import air_density
 from airshipsim.model.inputs import ACTUATOR_MODE, MODES, WRENCH_MODE
 from airshipsim.model.propulsion import actuator_wrench

@@ -21,8 +21,8 @@ import numpy as np
 from airshipsim.jit import block
 from airshipsim.sim.blocks.sensors import TRUE_STATE, every
 from airshipsim.sim.integrate import copy_into
-from airshipsim.wind.estimator import FilterWork, WindFilter, make_filter_work, wind_predict, wind_update
 from airshipsim.wind.dryden import DrydenTurbulence
+from airshipsim.wind.estimator import FilterWork, WindFilter, make_filter_work, wind_predict, wind_update
 from airshipsim.wind.mean import MeanWind
 
 TRUE_WIND, KALMAN = 0, 1
