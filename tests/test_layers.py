@@ -13,7 +13,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "airshipsim"
 FLOORS = [  # lowest first
     {"io", "jit", "memory", "normals", "version", "parallel", "plugin"},
     {"model", "wind", "guidance"},
-    {"control"},
+    {"control", "sensors", "estimators"},
     {"sim"},
     {"analysis", "metrics", "plots"},
     {"baselines", "envs", "studies", "examples"},

@@ -75,14 +75,14 @@ def test_the_architecture_table_names_each_blocks_record_fields():
     assert table is not None, "docs/architecture.md lost its blocks table"
     rows = [line.split("|")[1:-1] for line in table.group(1).splitlines()[2:]]
     documented = {cells[0].strip(): set(re.findall(r"`(\w+)`", cells[-1])) for cells in rows}
-    assert set(documented) == {f.block for f in RECORD_FIELDS}
+    assert set(documented) >= {f.block for f in RECORD_FIELDS}  # a block may record nothing (navigation)
     for block, names in documented.items():
         assert names == set(fields_of(block)), block
 
 
 def _written(record_function, *args):
     """The record fields a block's ``record_*`` function fills at step 1 (signals and work all 1)."""
-    rec = make_record(3)
+    rec = make_record(3, barometer=True)
     record_function(*args, rec)
     return {name for name, array in zip(Record._fields, rec) if not np.isnan(array[1]).all()}
 
@@ -105,7 +105,9 @@ def test_each_block_records_exactly_its_declared_fields():
     scenario = airshipsim.load_scenario("positioning-actual", {"actuation.mode": "actuator"})
     P = airshipsim.load_airship().plant()
     Ap = actuation.make_actuation(P, scenario, scenario.resolved_configuration(), 0.1)
-    assert _written(sensors.record_sensors, 1, bus) == set(fields_of("sensors"))
+    SW = sensors.make_sensor_work()
+    SW.baro[0] = 1.0
+    assert _written(sensors.record_sensors, 1, bus, SW) == set(fields_of("sensors"))
     assert _written(estimator.record_estimator, 1, bus, EW) == set(fields_of("estimator"))
     assert _written(reference.record_reference, 1, bus) == set(fields_of("reference"))
     assert _written(record_law, 1, bus) == set(fields_of("law"))
@@ -149,5 +151,5 @@ def test_a_record_without_series_holds_the_metrics_fields_as_the_full_one():
     for field, values, reference in zip(RECORD_FIELDS, slim.record, full.record):
         if field.name in kept:
             np.testing.assert_array_equal(values, reference, err_msg=field.name)
-        else:
-            assert len(values) == 0 and len(reference) == prep.n + 1, field.name
+        else:  # no barometer flies: its field is kept in neither
+            assert len(values) == 0 and len(reference) == (0 if field.kept == "barometer" else prep.n + 1), field.name

@@ -22,6 +22,7 @@ from airshipsim.sim import closed_loop as cl
 from airshipsim.sim.blocks.actuation import make_actuation, make_actuation_work
 from airshipsim.sim.blocks.estimator import make_estimator
 from airshipsim.sim.blocks.ground import make_ground, make_ground_work
+from airshipsim.sim.blocks.navigation import make_navigation
 from airshipsim.sim.blocks.own_law import PAPER_LAW
 from airshipsim.sim.blocks.reference import ReferenceWork, make_reference, reference_velocity
 from airshipsim.sim.blocks.sensors import make_sensor_work, make_sensors
@@ -82,9 +83,11 @@ class Prepared:
     wind: "WindPlan"
     ground: object  # GroundParams
 
-    def record_kind(self) -> tuple[bool, bool]:
-        """What the record's arrays depend on besides the steps: ``(diagnostics, actuator mode)``."""
-        return self.scenario.simulation.diagnostics, self.act.mode == MODES["actuator"]
+    def record_kind(self) -> tuple[bool, bool, bool]:
+        """What the record's arrays depend on besides the steps: ``(diagnostics, actuator mode,
+        a barometer flies)``."""
+        barometer = self.scenario.sensors.barometer is not None and self.cfg.sensing == "measured"
+        return self.scenario.simulation.diagnostics, self.act.mode == MODES["actuator"], barometer
 
 
 def prepare(scenario: Scenario, controller: str) -> Prepared:
@@ -122,12 +125,13 @@ def draw(prep: Prepared, seed: int, record: Record | None = None) -> Loop:
     X0 = initial_state(ini.north, ini.east, ini.altitude, math.radians(ini.roll_deg), math.radians(ini.pitch_deg),
                        math.radians(ini.yaw_deg), ini.ground_velocity, wind_ned=wind[0, 0:3])
     rec = record if record is not None else make_record(n, *prep.record_kind())
-    sensors = make_sensors(scenario, cfg.sensing, dt, n, streams[1])
+    sensors = make_sensors(scenario, cfg.sensing, dt, n, streams[1], seed)
+    navigation, navigation_work = make_navigation(scenario, sensors)
     estimator, EW = make_estimator(scenario, cfg.estimator, sensors.kind, dt, prep.wind.dryden, prep.wind.convection)
     RW = ReferenceWork(EW.w_est.copy() if cfg.estimator else wind[0, 0:3].copy())
     spec = cl.LoopSpec(P, prep.Pc, prep.G, reference, sensors, estimator, act, wind, dt, n, rec, make_signals(),
                        make_workspace(), make_sensor_work(), EW, RW, make_actuation_work(act.mode), make_law_work(),
-                       MAX_AIRSPEED, MAX_RATE, prep.ground, make_ground_work())
+                       MAX_AIRSPEED, MAX_RATE, prep.ground, make_ground_work(), navigation, navigation_work)
     return Loop(scenario, prep.controller, cfg, airship, t, wind, spec, X0, rec, act.mode)
 
 

@@ -34,6 +34,7 @@ from airshipsim.model.propulsion import actuator_wrench
 from airshipsim.sim.blocks.actuation import actuate, held_input, record_actuation
 from airshipsim.sim.blocks.estimator import estimate, record_estimator
 from airshipsim.sim.blocks.ground import on_the_ground, start_flight
+from airshipsim.sim.blocks.navigation import navigate
 from airshipsim.sim.blocks.own_law import PAPER_LAW, errors_for_record, own_law
 from airshipsim.sim.blocks.reference import follow_wind, record_reference, reference_at
 from airshipsim.sim.blocks.sensors import record_sensors, sense
@@ -77,6 +78,8 @@ class LoopSpec(NamedTuple):
     max_rate: float
     ground: object  # GroundParams (sim/blocks/ground.py)
     GWk: object  # GroundWork
+    navigation: object  # NavigationParams (sim/blocks/navigation.py)
+    NW: object  # NavigationWork
 
 
 @block
@@ -157,7 +160,8 @@ def observe(s, X, k, heading):
     returns the reference heading."""
     bus, wind_true = s.bus, s.wind[k]
     copy_into(X, s.rec.X[k])
-    sense(s.sensors, X, k, s.dt, wind_true, bus, s.SW)
+    sense(s.sensors, X, k, wind_true, bus, s.SW)
+    navigate(s.navigation, s.sensors, k, s.dt, bus, s.SW, s.NW)
     estimate(s.estimator, s.sensors, k, s.dt, wind_true, bus, s.SW, s.EW)
     follow_wind(s.reference, bus, s.RW)
     return reference_at(s.reference, 2 * k, bus.eta_hat, heading, bus, s.RW)
@@ -189,7 +193,7 @@ def advance(s, X, k, heading, final):
     ground).  Returns :data:`RUNNING`, or :data:`DIVERGED` or :data:`GROUNDED` (the state after
     the step recorded)."""
     W, bus, rec, n = s.W, s.bus, s.rec, s.n
-    record_sensors(k, bus, rec)
+    record_sensors(k, bus, s.SW, rec)
     record_estimator(k, bus, s.EW, rec)
     record_reference(k, bus, rec)
     record_law(k, bus, rec)

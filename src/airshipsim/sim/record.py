@@ -20,7 +20,7 @@ from airshipsim.memory import arrays_in_one_block
 class RecordField(NamedTuple):
     name: str
     width: int  # columns per step (0: one value per step)
-    kept: str  # "always", "diagnostics" (simulation.diagnostics) or "actuator" (actuator mode)
+    kept: str  # "always", "diagnostics" (simulation.diagnostics), "actuator" (actuator mode), "barometer" (one flies)
     block: str  # the block of the loop that records it (sim/blocks, docs/architecture.md)
     meaning: str
     metrics: bool = False  # read by the run's metrics: kept also in a run that keeps no series (a sweep's)
@@ -46,6 +46,7 @@ RECORD_FIELDS = (
     RecordField("alloc_error", 6, "actuator", "actuation", "desired minus allocated wrench"),
     RecordField("x_hat", 6, "always", "sensors", "what the law saw: air-relative velocity and rates"),
     RecordField("eta_hat", 7, "always", "sensors", "what the law saw: position and attitude"),
+    RecordField("baro_altitude", 0, "barometer", "sensors", "the barometer's altitude reading at each sample"),
 )
 
 Record = namedtuple("Record", [f.name for f in RECORD_FIELDS])
@@ -57,10 +58,11 @@ def fields_of(block: str) -> tuple[str, ...]:
     return tuple(f.name for f in RECORD_FIELDS if f.block == block)
 
 
-def record_shapes(n: int, diagnostics: bool = True, actuator: bool = True, series: bool = True) -> list[tuple]:
+def record_shapes(n: int, diagnostics: bool = True, actuator: bool = True, barometer: bool = False, *,
+                  series: bool = True) -> list[tuple]:
     """Shapes of the record arrays of ``n`` steps; a field not kept has no rows (without ``series``,
     only the fields the metrics read are kept; the loop writes no others)."""
-    kept = {"always": True, "diagnostics": diagnostics, "actuator": actuator}
+    kept = {"always": True, "diagnostics": diagnostics, "actuator": actuator, "barometer": barometer}
     shapes = []
     for f in RECORD_FIELDS:
         rows = n + 1 if kept[f.kept] and (series or f.metrics) else 0
@@ -68,19 +70,22 @@ def record_shapes(n: int, diagnostics: bool = True, actuator: bool = True, serie
     return shapes
 
 
-def make_record(n: int, diagnostics: bool = True, actuator: bool = True, series: bool = True) -> Record:
+def make_record(n: int, diagnostics: bool = True, actuator: bool = True, barometer: bool = False, *,
+                series: bool = True) -> Record:
     """The record of ``n`` steps, filled with NaN (:func:`record_shapes`), in one allocation:
     in huge pages (:mod:`airshipsim.memory`).  Where the kernel compacts memory to find them the
     first writes could stall, which is why a batch's stack declines them (:func:`small_pages_zeros`),
     but a single run's record no more than its state and references, which NumPy gives huge pages
     anyway."""
-    return Record(*arrays_in_one_block(record_shapes(n, diagnostics, actuator, series), np.nan))
+    return Record(*arrays_in_one_block(record_shapes(n, diagnostics, actuator, barometer, series=series), np.nan))
 
 
-def make_record_stack(members: int, n: int, diagnostics: bool = True, actuator: bool = True) -> Record:
+def make_record_stack(members: int, n: int, diagnostics: bool = True, actuator: bool = True,
+                      barometer: bool = False) -> Record:
     """The records of ``members`` flights of ``n`` steps, stacked: arrays ``(members, *shape)``,
     zeros until each member's flight writes its rows (:func:`member_record`)."""
-    return Record(*[small_pages_zeros((members, *shape)) for shape in record_shapes(n, diagnostics, actuator)])
+    shapes = record_shapes(n, diagnostics, actuator, barometer)
+    return Record(*[small_pages_zeros((members, *shape)) for shape in shapes])
 
 
 def small_pages_zeros(shape: tuple) -> np.ndarray:
@@ -167,9 +172,12 @@ RESULT_VARIABLES = (
     Variable("actuator_cmd", ACT, "rad or N", "actuator commands from the allocation", "u_cmd", "actuator"),
     Variable("actuator", ACT, "rad or N", "actuators after saturation and lag", "u", "actuator"),
     Variable("allocation_error", AX, "N or N m", "desired minus allocated wrench", "alloc_error", "actuator"),
+    Variable("baro_altitude", T, "m", "the barometer's altitude reading (its bias and noise in it; NaN between "
+             "samples)", "baro_altitude", "barometer"),
 )
 
-KEPT_NOTE = {"always": "", "diagnostics": "with `simulation.diagnostics = true`", "actuator": "actuator mode"}
+KEPT_NOTE = {"always": "", "diagnostics": "with `simulation.diagnostics = true`", "actuator": "actuator mode",
+             "barometer": "with `[sensors.barometer]`"}
 
 
 def variables_table() -> str:

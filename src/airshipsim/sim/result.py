@@ -81,7 +81,8 @@ def result_variables(values: dict, rec, mode: int, leading: tuple) -> dict:
     """The result's variables kept for the record ``rec`` in the actuation ``mode``, from the
     ``values`` of :func:`result_values`; with ``leading = (members, rows)`` the rows of the members
     one after another, given a ``member`` dimension."""
-    kept = {"always": True, "diagnostics": len(rec.V) > 0, "actuator": mode == MODES["actuator"]}
+    kept = {"always": True, "diagnostics": len(rec.V) > 0, "actuator": mode == MODES["actuator"],
+            "barometer": len(rec.baro_altitude) > 0}
     dims = ("member",) if leading else ()
     return {v.name: xr.Variable((*dims, "time", *v.dims), _rows(values[v.source], leading),
                                 {"units": v.units, "long_name": v.long_name})

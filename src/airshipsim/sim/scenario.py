@@ -20,10 +20,12 @@ from importlib import resources
 from pathlib import Path
 from typing import ClassVar, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, Field, ValidationError, field_validator, model_validator
 
 from airshipsim.control.framework import PAPER_GAINS
 from airshipsim.io.errors import InputError, read_toml, validate
+from airshipsim.io.tables import Strict, key
+from airshipsim.sensors.barometer import Barometer
 
 CONFIG_PRESETS = {
     "ideal": dict(control="continuous", sensing="ideal", saturation=False, lag=False, switching="sign",
@@ -33,25 +35,11 @@ CONFIG_PRESETS = {
 }
 
 
-class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
-
-
 def _seven(value):
     """A scalar gain becomes seven equal diagonal entries."""
     if isinstance(value, (int, float)):
         return [float(value)] * 7
     return value
-
-
-def key(default=..., unit: str = "", meaning: str = "", **constraints):
-    """A scenario key with its unit and meaning (``docs/scenarios.md`` is generated from them);
-    a list default is copied for each scenario."""
-    extra = {"json_schema_extra": {"unit": unit}, "description": meaning}
-    if isinstance(default, (list, tuple)):
-        values = list(default)
-        return Field(default_factory=lambda: list(values), **extra, **constraints)
-    return Field(default=default, **extra, **constraints)
 
 
 class ModelError(Strict):
@@ -249,6 +237,7 @@ class Sensors(Strict):
                          "estimator every wind component; false: Pitot only, v_a = S (v_g - w_hat)")
     attitude_noise_deg: float = key(0.2, "deg", "attitude noise, standard deviation per axis", ge=0)
     gyro_noise: float = key(0.005, "rad/s", "gyro noise, standard deviation per axis", ge=0)
+    barometer: Barometer | None = None
 
 
 class Estimator(Strict):
@@ -264,6 +253,9 @@ class Estimator(Strict):
                                "from the mean wind adds their variances)", gt=0)
     initial: Literal["mean-wind", "zero"] = key(
         "mean-wind", "", "start from the mean wind (converged during a pre-flight hover) or from 0")
+    navigation: Literal["dead-reckoning", "gps-barometer"] = key(
+        "dead-reckoning", "", "the position the law sees: the last GPS fix advanced at its velocity, or with its "
+        "Down fused with a barometer's in a Kalman filter (needs [sensors.barometer]; sim/blocks/navigation.py)")
 
 
 class Actuation(Strict):
@@ -342,6 +334,12 @@ class Scenario(Strict):
                              f"{self.ground.altitude:g} m: the flight would start underground")
         return self
 
+    @model_validator(mode="after")
+    def _navigation_has_its_sensors(self):
+        if self.estimator.navigation == "gps-barometer" and self.sensors.barometer is None:
+            raise ValueError("estimator.navigation = 'gps-barometer' needs a barometer: a [sensors.barometer] table")
+        return self
+
     def resolved_configuration(self) -> "ResolvedConfiguration":
         """The preset of ``config`` with the scenario's own ``[configuration]`` keys on top, typed
         and checked (:class:`ResolvedConfiguration`)."""
@@ -370,19 +368,19 @@ def parse_value(text: str):
 def apply_overrides(data: dict, overrides: dict, source) -> dict:
     """Set each dotted key of ``overrides`` in the nested ``data`` (tables created as needed; an
     integer part indexes a list: ``controller.model_error.cg_offset.2``)."""
-    for key, value in overrides.items():
+    for dotted, value in overrides.items():
         node = data
-        parts = key.split(".")
+        parts = dotted.split(".")
         for part in parts[:-1]:
             if isinstance(node, list):
-                node = _entry(node, part, key, value, source)
+                node = _entry(node, part, dotted, value, source)
                 continue
             child = node.setdefault(part, {})
             if not isinstance(child, (dict, list)):
-                raise InputError(f"--set {key}={value!r} (over {source}): '{part}' is a value, not a table")
+                raise InputError(f"--set {dotted}={value!r} (over {source}): '{part}' is a value, not a table")
             node = child
         if isinstance(node, list):
-            _entry(node, parts[-1], key, value, source)
+            _entry(node, parts[-1], dotted, value, source)
             node[int(parts[-1])] = value
         else:
             node[parts[-1]] = value
@@ -426,14 +424,14 @@ def _toml_key(key: str) -> str:
 def dump_toml(data: dict, prefix: str = "") -> str:
     """``data`` (nested dicts of TOML values) as TOML text."""
     scalars, tables = [], []
-    for key, value in data.items():
+    for name, value in data.items():
         if isinstance(value, dict):
-            tables.append((key, value))
+            tables.append((name, value))
         else:
-            scalars.append(f"{_toml_key(key)} = {_toml_value(value)}")
+            scalars.append(f"{_toml_key(name)} = {_toml_value(value)}")
     text = "\n".join(scalars)
-    for key, value in tables:
-        name = f"{prefix}{_toml_key(key)}"
+    for name, value in tables:
+        name = f"{prefix}{_toml_key(name)}"
         text += f"\n\n[{name}]\n" + dump_toml(value, name + ".")
     return text.strip() + "\n" if not prefix else text.strip()
 

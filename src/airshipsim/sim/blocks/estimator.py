@@ -19,7 +19,8 @@ from typing import NamedTuple
 import numpy as np
 
 from airshipsim.jit import block
-from airshipsim.sim.blocks.sensors import TRUE_STATE, every
+from airshipsim.sensors.sampling import every
+from airshipsim.sim.blocks.sensors import TRUE_STATE
 from airshipsim.sim.integrate import copy_into
 from airshipsim.wind.dryden import DrydenTurbulence
 from airshipsim.wind.estimator import FilterWork, WindFilter, make_filter_work, wind_predict, wind_update

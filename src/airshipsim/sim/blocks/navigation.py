@@ -1,0 +1,90 @@
+"""The navigation block: the position, attitude and body rates the law sees (``eta_hat``,
+``x_hat[3:6]``), from the sensors' measurements.
+
+Kinds (``estimator.navigation``; with ``configuration.sensing = "ideal"`` the sensors give the
+true state and this block does nothing):
+
+* ``dead-reckoning`` (:data:`DEAD_RECKONING`): the position of the last GPS fix advanced at its
+  velocity, the measured attitude, the gyros' rates;
+* ``gps-barometer`` (:data:`GPS_BAROMETER`): the same, its Down position the altitude filter's
+  (:mod:`airshipsim.estimators.altitude`: the GPS and the barometer fused).
+
+Contract: :func:`navigate` reads the :class:`~airshipsim.sim.blocks.sensors.SensorWork` and writes
+``eta_hat`` and ``x_hat[3:6]`` of the :class:`~airshipsim.sim.blocks.signals.Signals`; its state
+is its :class:`NavigationWork`.  It records nothing of its own (``eta_hat`` is the sensors').
+"""
+
+from typing import NamedTuple
+
+from airshipsim.estimators.altitude import (
+    AltitudeFilter,
+    AltitudeWork,
+    altitude_predict,
+    altitude_start,
+    altitude_update,
+    make_altitude_work,
+)
+from airshipsim.jit import block
+from airshipsim.sim.blocks.sensors import TRUE_STATE
+
+DEAD_RECKONING, GPS_BAROMETER = 0, 1
+KINDS = {"dead-reckoning": DEAD_RECKONING, "gps-barometer": GPS_BAROMETER}  # estimator.navigation -> kind
+
+
+class NavigationParams(NamedTuple):
+    kind: int  # DEAD_RECKONING or GPS_BAROMETER
+    altitude: AltitudeFilter
+
+
+class NavigationWork(NamedTuple):
+    altitude: AltitudeWork
+
+
+def make_navigation(scenario, sensors) -> tuple[NavigationParams, NavigationWork]:
+    """The navigation of ``scenario`` on its drawn ``sensors`` (SensorParams), and its state."""
+    s, kind, baro = scenario.sensors, KINDS[scenario.estimator.navigation], sensors.barometer
+    gps_period = 1.0 / s.gps_rate
+    altitude = AltitudeFilter(s.gps_position_noise**2, baro.noise_variance, s.gps_velocity_noise**2 * gps_period,
+                              baro.bias_walk_variance, baro.initial_bias_variance)
+    return NavigationParams(kind if sensors.kind != TRUE_STATE else DEAD_RECKONING, altitude), \
+        NavigationWork(make_altitude_work())
+
+
+@block
+def dead_reckoning(Sp, k, dt, bus, SW):
+    """:data:`DEAD_RECKONING`: the last fix's position advanced at its velocity over the time since
+    it, the measured attitude and the gyros."""
+    gps = SW.gps
+    since_fix = (k % Sp.gps_every) * dt
+    for i in range(3):
+        bus.eta_hat[i] = gps[i] + gps[3 + i] * since_fix
+    for i in range(4):
+        bus.eta_hat[3 + i] = SW.q[i]
+    for i in range(3):
+        bus.x_hat[3 + i] = SW.rates[i]
+
+
+@block
+def gps_barometer(Np, Sp, k, dt, bus, SW, NW):
+    """:data:`GPS_BAROMETER`: the dead reckoning with the altitude filter's Down: started at the
+    first fix, updated at each fix and each barometer sample, predicted over the step."""
+    AW, Af, baro = NW.altitude, Np.altitude, Sp.barometer
+    if k % Sp.gps_every == 0:
+        if AW.started[0] == 0.0:
+            altitude_start(Af, AW, SW.gps[2])
+        else:
+            altitude_update(AW, SW.gps[2], 1.0, 0.0, Af.gps_variance)
+    if k % baro.every == 0:
+        altitude_update(AW, SW.baro[0], -1.0, 1.0, Af.baro_variance)
+    bus.eta_hat[2] = AW.x[0]
+    altitude_predict(Af, AW, SW.gps[5], dt)
+
+
+@block
+def navigate(Np, Sp, k, dt, bus, SW, NW):
+    """``eta_hat`` and ``x_hat[3:6]`` at step ``k`` from the measurements in ``SW``."""
+    if Sp.kind == TRUE_STATE:
+        return
+    dead_reckoning(Sp, k, dt, bus, SW)
+    if Np.kind == GPS_BAROMETER:
+        gps_barometer(Np, Sp, k, dt, bus, SW, NW)
