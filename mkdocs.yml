@@ -19,7 +19,7 @@ plugins:
         python:
           paths: [src]
           options:
-            docstring_style: null
+            docstring_style: numpy
             show_source: false
             show_root_heading: true
             members_order: source

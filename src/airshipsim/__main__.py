@@ -1,4 +1,4 @@
-"""``python -m airshipsim``: the command line (:mod:`airshipsim.cli`)."""
+"""``python -m airshipsim``: the command line (``airshipsim.cli``)."""
 
 import sys
 

@@ -4,7 +4,7 @@
 Numba runtime's reference counting (``_nrt=False``).  Such a function cannot allocate (Numba
 refuses to compile one that would), which is how the core guarantees that a simulation step
 allocates nothing, and it does not pay the atomic reference-count updates that Numba otherwise
-emits for every array held in a NamedTuple such as :class:`~airshipsim.model.airship.PlantParams`
+emits for every array held in a NamedTuple such as ``PlantParams``
 (per array member and call).  ``entry`` compiles the functions called
 from Python that allocate or return NumPy arrays, which needs the runtime.  A kernel that returns
 only numbers is called from Python as it is (the loop's ``fly_steps``),
@@ -14,7 +14,7 @@ a caller together with the code of its callees), seconds of the first compile ea
 divergence check reports with the time and the state, instead of raising from inside the loop.
 
 Every compiled function releases the GIL (``nogil=True``): a batch flies its members on threads,
-one per core (:func:`airshipsim.sim.batch.batch`), each with its own arrays.
+one per core (``airshipsim.sim.batch.batch``), each with its own arrays.
 
 Set ``NUMBA_DISABLE_JIT=1`` to run everything as plain Python for debugging and coverage.
 
@@ -77,7 +77,7 @@ def kernel(function):
 def block(function):
     """A block of the loop's step (observe, law, advance), or a function of the hot path that takes
     the loop's named tuples (the plant's parameters, the gains, a block's work): compiled like
-    :func:`kernel` and inlined into its caller at Numba's IR level.  A call passes named tuples by
+    ``kernel`` and inlined into its caller at Numba's IR level.  A call passes named tuples by
     value, copying every array's descriptor, which as calls would cost a large share of a step.
     LLVM inlines most small kernels by itself; it leaves the 6x6 products of the plant and the law
     (``omega6_M_x`` and the products by ``M`` and ``M^-1``: five call sites each in a step) and the
@@ -96,7 +96,7 @@ def entry(function):
 
 def callback(signature):
     """Compile a C callback of ``signature`` that the loop calls at its address (a baseline's law,
-    :mod:`airshipsim.sim.blocks.own_law`), cached on disk and like a :func:`kernel`: no
+    ``airshipsim.sim.blocks.own_law``), cached on disk and like a ``kernel``: no
     reference counting, IEEE division.  Each is a function of its module: one made by a factory
     is never found in the cache again (Numba keys a closure by the pickle of its variables, which
     differs from one process to the next).  In plain Python (``NUMBA_DISABLE_JIT=1``) the function

@@ -4,26 +4,26 @@ kept for the next run instead of given back.
 NumPy asks the kernel for transparent huge pages on an allocation of 4 MiB or more. A flight's
 record (31 MB in 18 fields for the 3-D mission), its sensors' noise tables (6 MB in four), its
 gusts' white noise and axes (4.4 MB in five) and its result's derived quantities (5 MB in two) are
-each one allocation (:func:`arrays_in_one_block`), so they fault in 2 MiB pages instead of 4 KiB
+each one allocation (``arrays_in_one_block``), so they fault in 2 MiB pages instead of 4 KiB
 ones: a fresh ``airshipsim.simulate`` of the 3-D mission then faulted 3.8 to 4.3 thousand pages
 instead of 10.1 to 11.2 thousand, and took 0.119 to 0.127 s instead of 0.138 to 0.193 s on the
 README's machine (``benchmarks/bench_closed_loop.py`` prints both).  So are the 3-D mission's
 path and reference and the gusts' forming filters, which compiled passes fill without
-temporary arrays (:mod:`airshipsim.guidance.mission`, :mod:`airshipsim.wind.dryden`).
+temporary arrays (``airshipsim.guidance.mission``, ``airshipsim.wind.dryden``).
 
 glibc's ``malloc`` gives freed memory back to the kernel (``munmap`` of a block mapped of its own,
 or a trim of its heap's top once more than twice the largest such block freed is free there), and
 the next run faults it in again.  Its thresholds rise with the largest block freed, so a program
 whose runs free blocks that large soon keeps them: a sweep worker's runs faulted 1100 to 1700 pages
 each while every noise table was an array of its own, and now none after the first few.
-:func:`keep_freed_memory` sets the thresholds from the start: ``malloc`` serves blocks below
-:data:`MMAPPED_FROM_BYTES` from its heap and keeps up to :data:`KEPT_BYTES` free at the heap's top
+``keep_freed_memory`` sets the thresholds from the start: ``malloc`` serves blocks below
+``MMAPPED_FROM_BYTES`` from its heap and keeps up to ``KEPT_BYTES`` free at the heap's top
 (``mallopt``'s ``M_MMAP_THRESHOLD`` and ``M_TRIM_THRESHOLD``; ``benchmarks/bench_sweep.py`` prints a
 run's faults and parts both ways).
 
 The ``airshipsim`` command calls it in its own process, and the pools of ``airshipsim reproduce``
 and ``airshipsim sweep`` in each worker process they start
-(:func:`airshipsim.parallel.start_worker`).  Importing airshipsim does not: a Python
+(``airshipsim.parallel.start_worker``).  Importing airshipsim does not: a Python
 program's memory is its own to manage, and a Dask worker's nanny sets its own.
 """
 

@@ -4,7 +4,7 @@ A turbulent run with sensor noise draws most of a million standard normal number
 white noise, the sensors' noise tables).  ``Generator.standard_normal``, and Numba's compiled copy
 of it, call the bit generator through a function pointer between the ziggurat's steps for each
 number and branch on its random sign, which the processor mispredicts half the time.
-:func:`standard_normals` draws the generator's 64-bit outputs a block at a time (through the same
+``standard_normals`` draws the generator's 64-bit outputs a block at a time (through the same
 pointer) and then runs NumPy's ziggurat over the block, the sign taken from a table: the same
 numbers bit for bit, the generator left where NumPy's draw would leave it, in about half the
 time (``benchmarks/bench_batch.py`` prints both for a 3-D mission member's 0.70 M numbers).

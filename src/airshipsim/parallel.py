@@ -17,9 +17,9 @@ NOT_STARTED = f"no worker process could start (the errors they printed are above
 
 
 class WorkerPool(ProcessPoolExecutor):
-    """A pool of ``workers`` spawned processes started by :func:`start_worker`, which count
+    """A pool of ``workers`` spawned processes started by ``start_worker``, which count
     themselves in ``started``: a pool that breaks before any worker started is not a run that
-    killed its worker, and :meth:`result` says why rather than flying its tasks again."""
+    killed its worker, and ``result`` says why rather than flying its tasks again."""
 
     def __init__(self, workers: int):
         context = get_context("spawn")
@@ -27,8 +27,8 @@ class WorkerPool(ProcessPoolExecutor):
         super().__init__(max_workers=workers, mp_context=context, initializer=start_worker, initargs=(self.started,))
 
     def result(self, future):
-        """``future.result()``; :class:`InputError` (:data:`NOT_STARTED`) if the pool broke
-        before a single worker started, else its :class:`BrokenProcessPool`."""
+        """``future.result()``; ``InputError`` (``NOT_STARTED``) if the pool broke
+        before a single worker started, else its ``BrokenProcessPool``."""
         try:
             return future.result()
         except BrokenProcessPool:
@@ -41,9 +41,9 @@ def start_worker(started=None):
     """In a worker: Ctrl-C is the parent's to handle; SIGTERM (the parent stopping the pool) ends
     the worker at once and silently, wherever it is (an exception raised there could land inside
     Numba's compiler callbacks and print a traceback); the parent removes any temporary file it
-    left (:func:`airshipsim.reproduce.runner.fly_draws`), and a sweep's readers ignore them.  The memory its runs free is
-    kept for the next ones (:func:`airshipsim.memory.keep_freed_memory`).  Counts itself in
-    ``started`` (a shared integer, :class:`WorkerPool`) once started."""
+    left (``airshipsim.reproduce.runner.fly_draws``), and a sweep's readers ignore them.  The memory its runs free is
+    kept for the next ones (``airshipsim.memory.keep_freed_memory``).  Counts itself in
+    ``started`` (a shared integer, ``WorkerPool``) once started."""
     keep_freed_memory()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)

@@ -27,7 +27,7 @@ def normalised_innovations(result, skip_seconds: float = SKIP_SECONDS, exclude=N
 
 
 def innovation_consistency(runs: list[np.ndarray], lags=(1, 2, 3), level: float = 0.99) -> dict:
-    """The normalised innovations of several runs (each a sequence of :func:`normalised_innovations`)
+    """The normalised innovations of several runs (each a sequence of ``normalised_innovations``)
     pooled: ``count``, the mean NIS and its two-sided ``level`` interval under consistency
     (``chi2_N / N``), the autocorrelation at each lag (pooled within runs) and the bound a white
     sequence stays inside at ``level``."""

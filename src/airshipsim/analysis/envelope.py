@@ -2,18 +2,18 @@
 
 In level flight at airspeed ``V`` (body velocity ``(V, 0, 0)``, no rates, the reference altitude's
 air density) the actuators' wrench is linear in the virtual inputs, ``f = B(V) nu``
-(:mod:`airshipsim.model.propulsion`): the tail surfaces' columns scale with ``V^2``, the thrusters'
+(``airshipsim.model.propulsion``): the tail surfaces' columns scale with ``V^2``, the thrusters'
 do not depend on ``V``.  Three extents per axis ``i`` (N or N m):
 
 * ``alone``: the largest ``|f_i|`` with every other axis free, each thruster anywhere in its thrust
   disc ``X^2 + Z^2 <= delta_max^2`` and each surface within its deflection: in closed form,
   ``sum_surfaces |B_ij| delta_max + sum_thrusters delta_max |(B_iX, B_iZ)|``;
 * ``low_at_trim``, ``high_at_trim``: the range of ``f_i`` with the five other axes held at the
-  wrench that trims level flight at ``V`` (:func:`airshipsim.analysis.trim.trim`), a linear
-  programme on the discs replaced by their inscribed :data:`DISC_SIDES`-gons (within 0.1 %);
+  wrench that trims level flight at ``V`` (``airshipsim.analysis.trim.trim``), a linear
+  programme on the discs replaced by their inscribed ``DISC_SIDES``-gons (within 0.1 %);
   NaN where the actuators cannot trim that flight at all;
 * ``allocation``: the extent within the allocation's own bounds, the disc's inscribed square
-  (:func:`airshipsim.model.allocation.axis_reach`): what a flight in actuator mode, or in wrench
+  (``airshipsim.model.allocation.axis_reach``): what a flight in actuator mode, or in wrench
   mode with ``actuation.limits = "actuators"``, bounds the law's wrench by.
 
 None of the actuators gives a side force but the rudders: Fy is zero at hover and grows as
@@ -85,7 +85,7 @@ def held_range(airship: Airship, airspeed: float) -> tuple[np.ndarray, np.ndarra
 
 
 def wrench_envelope(airspeeds, airship: Airship | None = None) -> list[dict]:
-    """One row per airspeed (m/s) and axis, with the :data:`COLUMNS` (module docstring)."""
+    """One row per airspeed (m/s) and axis, with the ``COLUMNS`` (module docstring)."""
     airship = airship or load_airship()
     if not all(math.isfinite(V) and V >= 0 for V in airspeeds):
         raise ValueError(f"airspeeds {list(airspeeds)} m/s: expected finite, non-negative airspeeds")

@@ -22,7 +22,7 @@ EULER_STATE_NAMES = ("u_a", "v_a", "w_a", "p", "q", "r", "N", "E", "D", "phi", "
 
 
 def _quat_mul(a, b):
-    """``a (x) b``; the vector part's cross product by :func:`~airshipsim.model.frames.cross`,
+    """``a (x) b``; the vector part's cross product by ``cross``,
     the products ``np.cross`` forms, without its set-up for arrays of vectors."""
     a0, av = a[0], a[1:]
     b0, bv = b[0], b[1:]
@@ -46,11 +46,22 @@ def chart_to_state(point: TrimPoint, z: np.ndarray) -> np.ndarray:
 
 
 def chart_jacobian(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``(T, T_plus)``: the Jacobian (13, 12) of :func:`chart_to_state` at ``z = 0`` about the unit
-    quaternion ``q``, ``diag(I_9, 1/2 Q(q)[:, 1:4])``, and its left inverse (12, 13)
-    ``diag(I_9, 2 Q(q)[:, 1:4]^T)``: a 13-state linear model ``(A13, B13)`` of
-    :func:`~airshipsim.analysis.nlsys.to_nlsys` is the 12-state one of :func:`linearize` as
-    ``A12 = T_plus A13 T``, ``B12 = T_plus B13``."""
+    """The Jacobian between the 13-state system of ``to_nlsys`` and the 12-state one of ``linearize``.
+
+    A 13-state linear model ``(A13, B13)`` of ``to_nlsys`` is the 12-state one of ``linearize``
+    as ``A12 = T_plus A13 T``, ``B12 = T_plus B13``.
+
+    Parameters
+    ----------
+    q : numpy.ndarray
+        The unit quaternion (4,) of the attitude linearised about.
+
+    Returns
+    -------
+    T : numpy.ndarray
+        (13, 12): the Jacobian of ``chart_to_state`` at ``z = 0``, ``diag(I_9, 1/2 Q(q)[:, 1:4])``.
+    T_plus : numpy.ndarray
+        (12, 13): its left inverse, ``diag(I_9, 2 Q(q)[:, 1:4]^T)``."""
     q = np.ascontiguousarray(q, dtype=float)
     T, T_plus = np.zeros((13, 12)), np.zeros((12, 13))
     T[0:9, 0:9] = T_plus[0:9, 0:9] = np.eye(9)
@@ -96,10 +107,32 @@ def jacobians(point: TrimPoint, step: float = 1e-6):
 def linearize(airspeed: float | None = 5.0, wind_speed: float = 0.0, wind_from_deg: float = 0.0,
               mode: str = "wrench", altitude: float | None = None, airship=None,
               grouping: str = "independent", wind: float | None = None) -> control.StateSpace:
-    """Linear model at the trim point of :func:`airshipsim.trim` (same keywords).
+    """Linear model at the trim point of ``airshipsim.trim``.
 
-    ``wind`` is a synonym of ``wind_speed``; ``airspeed=None`` linearises the hover in that wind.
-    The returned system carries the trim point as ``sys.trim``.
+    Parameters
+    ----------
+    airspeed : float or None, default 5
+        True airspeed (m/s); None linearises the hover in the wind (airspeed = wind speed, ground speed 0).
+    wind_speed : float, default 0
+        Mean wind speed (m/s).
+    wind_from_deg : float, default 0
+        Direction the wind blows from (deg); the nose points into it.
+    altitude : float, optional
+        Altitude (m; default the airship file's reference altitude).
+    mode : {"wrench", "actuator"}, default ``"wrench"``
+        Trim on the wrench, or on the ten actuators (pitch and actuators solved together).
+    airship : Airship, optional
+        The airship (default NOAMAY, ``load_airship()``).
+    grouping : str, default ``"independent"``
+        Actuator mode: how the four thrusters are grouped in the allocation.
+    wind : float, optional
+        A synonym of ``wind_speed``.
+
+    Returns
+    -------
+    control.StateSpace
+        States ``u_a .. r, N, E, D, phi, theta, psi`` (the 12-state Euler form), inputs the
+        wrench or the actuators; the trim point as ``sys.trim``.
     """
     if wind is not None:
         wind_speed = wind

@@ -3,19 +3,19 @@
 States: the 13 of the compiled plant, ``u_a, v_a, w_a`` (m/s, air-relative, body axes), ``p, q,
 r`` (rad/s), ``N, E, D`` (m) and the quaternion ``q0..q3`` (eq. ``7D-kinematics-1``); inputs:
 the wrench ``Fx..Mz`` (N, N m, wrench mode) or the ten actuators (actuator mode: rad, N, rad);
-outputs: the states.  The right-hand side is the compiled one (:func:`held_input_derivative`,
+outputs: the states.  The right-hand side is the compiled one (``held_input_derivative``,
 eq. ``dinamica:airship:reformulada``), in a steady wind given as the parameters ``wind_N,
-wind_E, wind_D`` (m/s, NED); the plant's own parameters (:class:`PlantParams`) are the parameter
+wind_E, wind_D`` (m/s, NED); the plant's own parameters (``PlantParams``) are the parameter
 ``plant``.  ``control.find_operating_point``, ``control.linearize`` and
 ``control.input_output_response`` work on it.
 
 Its equilibria are not isolated: with zero rates any quaternion's rate is zero, whatever its norm,
 and the position's rate does not depend on the position, so ``find_operating_point`` left free
-returns a point with a non-unit quaternion, or underground.  :func:`operating_point` fixes the
-13 states at :func:`airshipsim.trim`'s and lets python-control solve for the inputs that make the
+returns a point with a non-unit quaternion, or underground.  ``operating_point`` fixes the
+13 states at ``airshipsim.trim``'s and lets python-control solve for the inputs that make the
 velocity and the rates steady (docs/model.md, "python-control").  The 12-state linear models of
-:func:`airshipsim.linearize` are this system's on the tangent space of the unit quaternions:
-``A12 = T^+ A13 T``, ``B12 = T^+ B13``, with ``T`` (13, 12) :func:`~airshipsim.analysis.linearize.chart_jacobian`.
+``airshipsim.linearize`` are this system's on the tangent space of the unit quaternions:
+``A12 = T^+ A13 T``, ``B12 = T^+ B13``, with ``T`` (13, 12) ``chart_jacobian``.
 """
 
 import warnings
@@ -37,12 +37,23 @@ FIXED_TILTS = [6, 7, 8, 9]  # actuator mode: the tilts held at trim (ten inputs,
 def operating_point(airspeed: float | None = None, wind_speed: float = 0.0, wind_from_deg: float = 0.0,
                     altitude: float | None = None, mode: str = "wrench", airship=None,
                     grouping: str = "independent") -> control.OperatingPoint:
-    """python-control's ``OperatingPoint`` of the trimmed flight (the keywords of
-    :func:`airshipsim.trim`), as ``control.find_operating_point`` finds it on :func:`to_nlsys`
-    with the 13 states fixed at the trim's (a unit quaternion, the trim's altitude) and the
-    inputs solved for steady velocity and rates (in actuator mode the surfaces and thrusts, the
-    tilts held at the trim's).  Its ``result`` is SciPy's; ``.trim`` the
-    :class:`~airshipsim.analysis.trim.TrimPoint` it started from, ``.system`` the system."""
+    """python-control's ``OperatingPoint`` of the trimmed flight.
+
+    ``control.find_operating_point`` on ``to_nlsys`` with the 13 states fixed at the trim's (a
+    unit quaternion, the trim's altitude) and the inputs solved for steady velocity and rates (in
+    actuator mode the surfaces and thrusts, the tilts held at the trim's).
+
+    Parameters
+    ----------
+    airspeed, wind_speed, wind_from_deg, altitude, mode, airship, grouping
+        As ``airshipsim.trim``'s.
+
+    Returns
+    -------
+    control.OperatingPoint
+        Its ``states`` and ``inputs``; ``result`` is SciPy's, ``trim`` the ``TrimPoint`` it
+        started from, ``system`` the system.
+    """
     from airshipsim.analysis.trim import trim
 
     point = trim(airspeed=airspeed, wind_speed=wind_speed, wind_from_deg=wind_from_deg, altitude=altitude,
@@ -59,8 +70,24 @@ def operating_point(airspeed: float | None = None, wind_speed: float = 0.0, wind
 
 
 def to_nlsys(airship=None, mode: str = "wrench", wind_ned=(0.0, 0.0, 0.0), name: str | None = None):
-    """The plant of ``airship`` (default NOAMAY) in ``mode`` (``"wrench"`` or ``"actuator"``) as a
-    ``control.NonlinearIOSystem`` with named states, inputs and outputs (see the module)."""
+    """The plant as a python-control nonlinear system (see the module).
+
+    Parameters
+    ----------
+    airship : Airship, optional
+        The airship (default NOAMAY).
+    mode : {"wrench", "actuator"}, default ``"wrench"``
+        Its inputs: the wrench (6) or the ten actuators.
+    wind_ned : array_like, default (0, 0, 0)
+        A constant wind (m/s, NED).
+    name : str, optional
+        The system's name.
+
+    Returns
+    -------
+    control.NonlinearIOSystem
+        13 named states (``u_a .. r, N, E, D, q0 .. q3``), the inputs, the states as outputs.
+    """
     if mode not in MODES:
         raise ValueError(f"mode must be 'wrench' or 'actuator', got {mode!r}")
     airship = airship or load_airship()

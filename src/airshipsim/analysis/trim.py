@@ -7,7 +7,7 @@ along the heading; ``airspeed=None`` means hover (airspeed = wind speed, ground 
 * wrench mode: the attitude is level and the wrench is ``f = Omega6 M x - E_g S g - F_a1 - F_c``
   (eq. ``dinamica:airship:reformulada`` with ``x_dot = 0``);
 * actuator mode: the pitch attitude and the actuators are solved together: for a pitch
-  ``theta`` the required wrench is allocated (:mod:`airshipsim.model.allocation`), and
+  ``theta`` the required wrench is allocated (``airshipsim.model.allocation``), and
   ``theta`` minimises the allocation error, then the actuator effort relative to its range.
 """
 
@@ -76,7 +76,30 @@ def _residual(P, X, f, wind_ned):
 def trim(airspeed: float | None = None, wind_speed: float = 0.0, wind_from_deg: float = 0.0,
          altitude: float | None = None, mode: str = "wrench", airship: Airship | None = None,
          grouping: str = "independent") -> TrimPoint:
-    """Trim the airship; see the module docstring for the flight condition."""
+    """Trim the airship in steady level flight or hover (the flight condition: module docstring).
+
+    Parameters
+    ----------
+    airspeed : float, optional
+        True airspeed (m/s); None: hover in the wind (airspeed = wind speed, ground speed 0).
+    wind_speed : float, default 0
+        Mean wind speed (m/s).
+    wind_from_deg : float, default 0
+        Direction the wind blows from (deg); the nose points into it.
+    altitude : float, optional
+        Altitude (m; default the airship file's reference altitude).
+    mode : {"wrench", "actuator"}, default ``"wrench"``
+        Trim on the wrench, or on the ten actuators (pitch and actuators solved together).
+    airship : Airship, optional
+        The airship (default NOAMAY, ``load_airship()``).
+    grouping : str, default ``"independent"``
+        Actuator mode: how the four thrusters are grouped in the allocation.
+
+    Returns
+    -------
+    TrimPoint
+        The trimmed state, wrench, actuators (actuator mode), wind and residual.
+    """
     airship = airship or load_airship()
     P = airship.plant()
     altitude = airship.reference_altitude if altitude is None else altitude

@@ -1,9 +1,9 @@
 """LQR baseline, gain-scheduled on the reference airspeed, through the compiled law contract
-``function(t, m, params)`` of :class:`airshipsim.control.law_contract.CompiledLaw` (called back from the
-compiled loop at :func:`lqr_callback`).
+``function(t, m, params)`` of ``airshipsim.control.law_contract.CompiledLaw`` (called back from the
+compiled loop at ``lqr_callback``).
 
 At each airspeed of ``[controller.lqr] airspeeds`` the airship is trimmed in level flight and
-linearised (:func:`airshipsim.linearize`: states ``u_a .. r, N, E, D, phi, theta, psi``, inputs
+linearised (``airshipsim.linearize``: states ``u_a .. r, N, E, D, phi, theta, psi``, inputs
 the wrench); ``K = lqr(A, B, Q, R)`` with Bryson's weights, ``Q = diag(1 / largest error^2)`` from
 the scenario and ``R = diag(1 / limit^2)`` from the wrench limits.  In flight, at the nearest
 airspeed to the reference air velocity ``|v_d - w_hat|``:
@@ -43,7 +43,7 @@ def schedule(airship, gains):
 
 
 class LQRParams(NamedTuple):
-    """A schedule (:func:`schedule`) and the law's scratch."""
+    """A schedule (``schedule``) and the law's scratch."""
 
     airspeeds: np.ndarray  # (n,) m/s
     K: np.ndarray  # (n, 6, 12)
@@ -72,7 +72,7 @@ def nearest(values, value):
 
 @block
 def lqr_into(m, p):
-    """:func:`lqr_wrench` into ``p.out``."""
+    """``lqr_wrench`` into ``p.out``."""
     S, dx, out = p.S, p.dx, p.out
     earth_to_body(m.eta_hat[3:7], S)
     a0, a1, a2 = m.eta_d_dot[0] - m.wind_hat[0], m.eta_d_dot[1] - m.wind_hat[1], m.eta_d_dot[2] - m.wind_hat[2]
@@ -99,7 +99,7 @@ LQR_PARAMS = numba.typeof(LQRParams(np.zeros(1), np.zeros((1, 6, 12)), np.zeros(
 
 @callback(SIGNATURE)
 def lqr_callback(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cmd, params):
-    """:func:`lqr_wrench` as the loop's C callback, its parameters :data:`LQR_PARAMS` at
+    """``lqr_wrench`` as the loop's C callback, its parameters ``LQR_PARAMS`` at
     ``params``: cached on disk like the rest of the core (not compiled again in every process)."""
     baseline_step(lqr_into, LQR_PARAMS, t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cmd, params)
 

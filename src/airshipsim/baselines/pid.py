@@ -1,7 +1,7 @@
 """Cascaded PID baseline: position to velocity to force, attitude PD (the structure ArduPilot's
 Blimp firmware flies), through the compiled law contract ``function(t, m, params)`` of
-:class:`airshipsim.control.law_contract.CompiledLaw` (it flies inside the compiled loop, called back at
-:func:`pid_callback`).
+``airshipsim.control.law_contract.CompiledLaw`` (it flies inside the compiled loop, called back at
+``pid_callback``).
 
     v_cmd = v_d - K_p (p - p_d)                  (NED; clipped at max_speed, max_climb)
     F     = S [ -K_v (v_g - v_cmd) - K_i int (v_g - v_cmd) dt ]     (body axes; v_g = S' v_a + w_hat)
@@ -71,7 +71,7 @@ def pid_wrench(t, m, p):
 
 @block
 def pid_into(m, p):
-    """:func:`pid_wrench` into ``p.out``."""
+    """``pid_wrench`` into ``p.out``."""
     S, v, out = p.S, p.v, p.out
     earth_to_body(m.eta_hat[3:7], S)
     velocity_command(m, p, v)
@@ -94,7 +94,7 @@ PID_PARAMS = numba.typeof(pid_params(PIDGains(), 0.01))  # the Numba type of eve
 
 @callback(SIGNATURE)
 def pid_callback(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cmd, params):
-    """:func:`pid_wrench` as the loop's C callback, its parameters :data:`PID_PARAMS` at
+    """``pid_wrench`` as the loop's C callback, its parameters ``PID_PARAMS`` at
     ``params``: cached on disk like the rest of the core (not compiled again in every process)."""
     baseline_step(pid_into, PID_PARAMS, t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cmd, params)
 

@@ -9,7 +9,7 @@ this is exactly Table 2: ``a = eta_d_ddot - (Lambda1 + Lambda2 K1) z1 - (K1 + La
 ``smc`` has ``Lambda1 = 0``.  The paper omits ``eta_d_ddot`` (zero for positioning and constant
 velocity); ``reference_acceleration = 0`` drops it to reproduce the paper literally.  The
 quaternion error takes the sign of ``q_d`` nearest ``q``.  ``T^+`` is applied in closed form
-(:func:`airshipsim.model.kinodynamics.T_pinv_times`, the product with ``T_pinv``); every model term is the plant's own function.
+(``airshipsim.model.kinodynamics.T_pinv_times``, the product with ``T_pinv``); every model term is the plant's own function.
 """
 
 from typing import NamedTuple

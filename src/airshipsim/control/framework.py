@@ -73,7 +73,7 @@ class Gains:
 
     @classmethod
     def paper_defaults(cls, **changes):
-        """The paper's gains (:data:`PAPER_GAINS`, eq. ``ganha:padrao``) with ``changes``."""
+        """The paper's gains (``PAPER_GAINS``, eq. ``ganha:padrao``) with ``changes``."""
         values = {key: np.array(value) if isinstance(value, tuple) else value for key, value in PAPER_GAINS.items()}
         values.update(changes)
         return cls(**values)

@@ -1,14 +1,14 @@
 """The C side of the law contract: a compiled law called back from inside the compiled loop.
 
-Contract of a compiled law inside the loop: a C callback of :data:`SIGNATURE`,
+Contract of a compiled law inside the loop: a C callback of ``SIGNATURE``,
 ``law(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cmd, params)``, the time (s),
-pointers to the loop's signals (6, 7, 3, 7, 7 and 7 values, :class:`~airshipsim.control.law_contract.Measurement`)
+pointers to the loop's signals (6, 7, 3, 7, 7 and 7 values, ``Measurement``)
 and the address of the law's parameters, writing the 6 wrench values (N, N m) into ``f_cmd``.
 The parameters (a named tuple of numbers, arrays and tuples of them: gains, an integrator's
-state) reach the callback as words (:func:`pack_params`) from which :func:`unpack_params`
+state) reach the callback as words (``pack_params``) from which ``unpack_params``
 rebuilds the named tuple, its arrays the caller's own (a law's state written in them persists).
-:func:`law_callback` makes the callback of a Numba ``law(t, m)`` or of a ``CompiledLaw``; a
-baseline brings its own, cached on disk, whose body is :func:`baseline_step`.  The loop holds the
+``law_callback`` makes the callback of a Numba ``law(t, m)`` or of a ``CompiledLaw``; a
+baseline brings its own, cached on disk, whose body is ``baseline_step``.  The loop holds the
 two addresses (integers), so that one compiled loop, cached on disk, serves every law.
 """
 
@@ -29,7 +29,7 @@ WORD = ir.IntType(64)
 
 @intrinsic
 def call_law(typingctx, address, params, t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cmd):
-    """Call the C function at ``address`` (:data:`SIGNATURE`) with ``t``, the data pointers of
+    """Call the C function at ``address`` (``SIGNATURE``) with ``t``, the data pointers of
     the seven float64 arrays (C-contiguous, as the loop's signals are) and the address ``params``."""
     arrays = (x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cmd)
     if not isinstance(address, types.Integer) or not isinstance(params, types.Integer) or not all(
@@ -73,7 +73,7 @@ def _supported(kind) -> bool:
 
 
 def pack_params(params, kind=None) -> np.ndarray:
-    """The words (int64) from which :func:`unpack_params` rebuilds ``params``, whose Numba type
+    """The words (int64) from which ``unpack_params`` rebuilds ``params``, whose Numba type
     must be ``kind`` (default: its own): a number is one word (a float its IEEE bits), an array
     its data's address, shape and strides, a tuple its items'.  The arrays are borrowed: keep
     ``params`` alive while the words are used."""
@@ -103,7 +103,7 @@ def _pack(value, kind, where: str, words: list):
 @intrinsic
 def unpack_params(typingctx, address, kind):
     """The parameters of Numba type ``kind`` (a type given as a global) whose words
-    (:func:`pack_params`) are at ``address``: the arrays are views of the caller's memory, not
+    (``pack_params``) are at ``address``: the arrays are views of the caller's memory, not
     counted (no reference to release)."""
     if not isinstance(kind, types.TypeRef) or not _supported(kind.instance_type):
         return None
@@ -179,8 +179,8 @@ def _compile_callback(function, kind):
 
 @block
 def measured(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot):
-    """The :class:`Measurement` at time ``t`` (s) of a law's C callback, from the pointers to the
-    loop's signals it is given (:data:`SIGNATURE`)."""
+    """The ``Measurement`` at time ``t`` (s) of a law's C callback, from the pointers to the
+    loop's signals it is given (``SIGNATURE``)."""
     return Measurement(t, signal(x_hat, 6), signal(eta_hat, 7), signal(wind_hat, 3), signal(eta_d, 7),
                        signal(eta_d_dot, 7), signal(eta_d_ddot, 7))
 

@@ -1,11 +1,11 @@
 """Every controller by name: the paper's laws and the baselines, one line each.
 
 The command line's choices, the plots' colours and labels, the sweep specification's names and
-:func:`airshipsim.simulate`'s dispatch are all read from :data:`CONTROLLERS`.  A law of the
+``airshipsim.simulate``'s dispatch are all read from ``CONTROLLERS``.  A law of the
 unified framework (``factory`` None) is flown by the compiled loop itself; any other is a
 ``module:function`` factory ``law(scenario)`` returning a law of the contract
-(:mod:`airshipsim.control.law_contract`), imported only when flown, so that the loop does not depend
-on what a baseline uses (the linearisation, python-control).  :func:`register` adds one from
+(``airshipsim.control.law_contract``), imported only when flown, so that the loop does not depend
+on what a baseline uses (the linearisation, python-control).  ``register`` adds one from
 outside the package (a test file, a user's module).
 """
 
@@ -35,7 +35,7 @@ CONTROLLERS: dict[str, Controller] = {
 
 
 def register(name: str, controller: Controller):
-    """Add ``controller`` (with a ``factory``) under ``name``: flown by :func:`airshipsim.simulate`,
+    """Add ``controller`` (with a ``factory``) under ``name``: flown by ``airshipsim.simulate``,
     drawn in its colour, accepted by a sweep (the command line offers the built-in ones)."""
     if name in CONTROLLERS:
         raise ValueError(f"a controller named {name!r} is already registered")

@@ -7,9 +7,9 @@ and by ``import airshipsim`` when Gymnasium is already imported:
 * ``airshipsim/VelocityTracking-v0``: velocity-tracking.
 
 ``gymnasium.make("airshipsim/Positioning-v0", action="actuators", frame_skip=1,
-randomization=None, render_mode="rgb_array", ...)``: see :class:`airshipsim.envs.airship_env.AirshipEnv`.
+randomization=None, render_mode="rgb_array", ...)``: see ``airshipsim.envs.airship_env.AirshipEnv``.
 Each is registered with ``max_episode_steps`` the mission's duration in steps of the default
-``frame_skip`` (:data:`DEFAULT_FRAME_SKIP`); with another ``frame_skip`` give
+``frame_skip`` (``DEFAULT_FRAME_SKIP``); with another ``frame_skip`` give
 ``max_episode_steps=episode_steps(name, frame_skip)`` to ``gymnasium.make`` (the environment
 truncates at the mission's end itself in any case).  Registering imports nothing but Gymnasium's
 registry: the environment's module loads at ``gymnasium.make``.

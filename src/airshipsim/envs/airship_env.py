@@ -27,15 +27,15 @@ the reference attitudes and ``a`` the ``n`` normalised action values, averaged o
 a step: of order one whatever ``frame_skip``, its position term near -1 far from the reference and
 falling as ``|e| / 10 m`` near it.  An episode terminates when the
 simulation diverges, leaves the region (position error beyond ``max_distance``) or ends on the
-ground (``touched down`` or ``crashed``: :mod:`airshipsim.sim.blocks.ground`), and is truncated at
+ground (``touched down`` or ``crashed``: ``airshipsim.sim.blocks.ground``), and is truncated at
 the mission's end.  ``reset(seed=...)`` seeds everything: the
 randomised conditions (mean wind speed and direction, turbulence intensity, the plant's payload,
-hence its buoyancy; :class:`Randomization`) and the seed of the turbulence and the sensor noise.
+hence its buoyancy; ``Randomization``) and the seed of the turbulence and the sensor noise.
 ``info`` holds plain values only: at reset the scenario's name, the seed drawn and the conditions
 (``wind_speed`` m/s, ``wind_from_deg``, ``turbulence_sigma`` m/s, ``payload_kg``), at each step
 ``t`` (s) and ``status``; the episode's full scenario is ``env.unwrapped.scenario``.
 
-Render modes: ``"rgb_array"`` returns a frame (:mod:`airshipsim.envs.render`: the reference path
+Render modes: ``"rgb_array"`` returns a frame (``airshipsim.envs.render``: the reference path
 and the track flown seen from above, the airship at its heading, the altitude and the time);
 ``"human"`` shows the same frames in a Matplotlib window, where a display exists.
 """

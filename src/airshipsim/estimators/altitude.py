@@ -1,5 +1,5 @@
 """The altitude filter: the GPS's Down and a barometer fused in a two-state Kalman filter of the
-Down position ``D`` and the barometer's bias ``b`` (:mod:`airshipsim.sensors.barometer`).
+Down position ``D`` and the barometer's bias ``b`` (``airshipsim.sensors.barometer``).
 
     predict (each step):   D += v_D dt,    P += diag(q_D, q_b) dt
     GPS fix:               z = D_gps,      H = [1, 0],   R = sigma_p^2

@@ -9,7 +9,7 @@ In the two-block form ``x1 = eta``, ``x2 = eta_dot = R nu``:
 
     x2_dot = R_dot nu + R M^-1 (-C nu - D nu)  +  R M^-1 tau  =  f2(x1, x2) + g2(x1, x2) u
 
-so :class:`airshipsim.control.framework.TwoBlockLaw` applies with ``u = tau``.  The numbers are
+so ``airshipsim.control.framework.TwoBlockLaw`` applies with ``u = tau``.  The numbers are
 those of a small supply-vessel model (mass 23.8 t scaled to a 1:70 model, Fossen 2011 ch. 6),
 rounded; the example tracks a circle at 0.2 m/s.
 """

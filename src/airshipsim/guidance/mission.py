@@ -9,7 +9,7 @@ on the first leg, between about t = 90 and 180 s, a smooth climb by 10 m over 20
 of attack that the 35 N Fz limit cannot overcome), a hold and a return to 50 m; the rest of the
 oval; decelerate back at the start point; hover 5 s; land vertically at 1 m/s, slowing to a
 touchdown speed of 0.5 m/s rather than to rest, so that the reference meets the ground still
-descending (a landing ends on the ground, :mod:`airshipsim.sim.blocks.ground`, not in an
+descending (a landing ends on the ground, ``airshipsim.sim.blocks.ground``, not in an
 approach that never arrives), a second before the mission's end (the slower last ramp covers a
 metre more), and goes on below it at that speed.
 Speeds change along quintic smooth steps, so the reference has continuous first and second
@@ -153,7 +153,7 @@ def _unwrap_step(dd, correction):
 
 @kernel
 def _path_samples(half_dt, phases, speeds, oval, bump, t, p, p_dot, p_ddot, psi_path, v_h, in_cruise):
-    """The rows of :func:`_mission_path` at the times ``t[k] = half_dt k``, in one pass without
+    """The rows of ``_mission_path`` at the times ``t[k] = half_dt k``, in one pass without
     temporary arrays: the three moves' speeds and accelerations, their arc lengths (the
     trapezoid rule, summed from the start), the oval with its altitude bump, and the path's
     heading ``psi_path`` unwrapped as ``np.unwrap`` does (rad).
@@ -202,7 +202,7 @@ def mission_3d(dt: float, wind_from_deg: float, geometry: MissionGeometry = Miss
 
     Its heading keeps the nose on the path in cruise (the paper's reference: the sideslip then
     varies around the oval with the wind); the crab heading is computed in the loop instead
-    (:func:`airshipsim.sim.blocks.reference.crab_heading`)."""
+    (``airshipsim.sim.blocks.reference.crab_heading``)."""
     g = geometry
     t_end = g.duration if t_end is None else t_end
     t, p, p_dot, p_ddot, psi_path, v_h, in_cruise = _mission_path(dt, g, max(t_end, g.duration))
@@ -216,8 +216,8 @@ def _mission_path(dt: float, g: MissionGeometry, span: float):
     """What the wind does not change, at every ``dt/2`` over ``span`` seconds (at least the whole
     mission: a shorter run is its beginning): times (s), position, velocity, acceleration (NED),
     the path's heading (rad, unwrapped), the horizontal speed (m/s) and where it cruises.  Kept,
-    like :func:`mission_3d`, read only; the arrays of numbers are one allocation
-    (:func:`~airshipsim.memory.arrays_in_one_block`)."""
+    like ``mission_3d``, read only; the arrays of numbers are one allocation
+    (``arrays_in_one_block``)."""
     n = half_step_count(dt, span)
     t, p, p_dot, p_ddot, psi_path, v_h = arrays_in_one_block([(n,), (n, 3), (n, 3), (n, 3), (n,), (n,)])
     in_cruise = np.empty(n, dtype=bool)
@@ -235,7 +235,7 @@ def _mission_path(dt: float, g: MissionGeometry, span: float):
 
 def gaussian_smooth(x, sigma, truncate=4.0):
     """``x`` convolved with a normalised Gaussian of ``sigma`` samples, cut at ``truncate`` sigmas,
-    the ends extended with their values: :func:`scipy.ndimage.gaussian_filter1d` with
+    the ends extended with their values: ``scipy.ndimage.gaussian_filter1d`` with
     ``mode="nearest"``, computed as one product of NumPy's real FFTs (the same sums in another
     order: equal to a few ulp, 1e-14 rad on the mission's heading; 20 times faster at the
     400-sample sigma of a 0.01 s mission, where the direct sums took 0.1 to 0.16 s).  SciPy's
@@ -260,7 +260,7 @@ def _heading(t, psi_path, v_h, in_cruise, psi_wind, g: MissionGeometry):
     (a quaternion of opposite sign, which the law's nearest-sign rule takes on the short arc), so
     that its rates are the rates of a continuous heading.  Where a leg meets a turn the path's
     heading rate steps from 0 to ``v / R``; the heading is smoothed by a zero-phase Gaussian of
-    :data:`HEADING_SMOOTHING` seconds, so that its acceleration stays bounded (the nose
+    ``HEADING_SMOOTHING`` seconds, so that its acceleration stays bounded (the nose
     anticipates each turn by about that time) instead of being an impulse.
     """
     cruise = np.nonzero(in_cruise)[0]
@@ -280,7 +280,7 @@ def _heading(t, psi_path, v_h, in_cruise, psi_wind, g: MissionGeometry):
 
 @kernel
 def _heading_target(t, psi_path, v_h, in_cruise, psi_wind, start, offset, turns, t_mid, cruise_speed, target):
-    """The rows of :func:`_heading`'s target heading, unwrapped (rad): ``psi_wind`` plus, in
+    """The rows of ``_heading``'s target heading, unwrapped (rad): ``psi_wind`` plus, in
     cruise, the path's heading relative to ``start`` (``offset`` from the wind's at the start of
     the cruise, ``turns`` less after ``t_mid``) blended by ``v_h / cruise_speed`` (clipped to
     ``[0, 1]``), unwrapped as ``np.unwrap`` does."""

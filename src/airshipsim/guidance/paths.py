@@ -50,7 +50,7 @@ MAX_HEADING_RATE = 1.0  # rad/s: a reference turning faster is a defect of the r
 
 def assemble(t, p, p_dot, p_ddot, psi, psi_dot, psi_ddot) -> SampledReference:
     """The sampled reference of a path and heading; refuses a heading rate above
-    :data:`MAX_HEADING_RATE` (a wrapped or jumping heading would ask the law for an impulse)."""
+    ``MAX_HEADING_RATE`` (a wrapped or jumping heading would ask the law for an impulse)."""
     worst = int(np.argmax(np.abs(psi_dot)))
     if not abs(psi_dot[worst]) <= MAX_HEADING_RATE:
         raise ValueError(f"heading reference rate {psi_dot[worst]:.3g} rad/s at t = {t[worst]:.2f} s exceeds "

@@ -13,7 +13,7 @@ class InputError(Exception):
 
 
 def read_toml(path: Path) -> dict:
-    """Parse a TOML file, turning syntax errors into an :class:`InputError` naming the file."""
+    """Parse a TOML file, turning syntax errors into an ``InputError`` naming the file."""
     try:
         with open(path, "rb") as handle:
             return tomllib.load(handle)

@@ -36,7 +36,7 @@ def atomic_output(target):
 def refuse_non_regular(path: Path, what: str) -> None:
     """Refuse a target that exists and is not a regular file: a directory, a symbolic link (even
     to a regular file), a device, a FIFO or a socket.  An output replaces its file whole
-    (:func:`atomic_output`), so it would replace the link or the device node itself."""
+    (``atomic_output``), so it would replace the link or the device node itself."""
     if not os.path.lexists(path):
         return
     mode = os.lstat(path).st_mode
@@ -51,7 +51,7 @@ def refuse_non_regular(path: Path, what: str) -> None:
 
 def check_output_file(path, what: str = "output file", inputs=()) -> Path:
     """Refuse, before any flight, an output path that cannot be written or must not be: one that
-    exists and is not a regular file (:func:`refuse_non_regular`), one of the command's
+    exists and is not a regular file (``refuse_non_regular``), one of the command's
     ``inputs`` (paths; the same file by any name), a folder under a regular file, or a folder
     without write permission.  Creates the folder."""
     path = Path(path)

@@ -1,4 +1,4 @@
-"""The elements of the metrics' sums over a flight (:mod:`airshipsim.metrics.run`), formed
+"""The elements of the metrics' sums over a flight (``airshipsim.metrics.run``), formed
 in one compiled pass over its arrays by the very operations of the NumPy expressions they stand
 for, so that NumPy's sums of them (in NumPy's own order) give those expressions' values bit for
 bit, without the dozen temporary arrays the expressions would build."""
@@ -19,7 +19,7 @@ def _nan_max(current, value):
 @entry
 def metric_elements(position, position_ref, v_ground, v_ref, force, force_cmd, force_demand, limits, tail_start,
                     merge_steps):
-    """What :func:`airshipsim.metrics.run.run_metrics` sums over a flight of ``k`` rows.
+    """What ``airshipsim.metrics.run.run_metrics`` sums over a flight of ``k`` rows.
 
     ``position`` and ``position_ref`` are (N, E, D) triples of (k,) arrays (m), ``v_ground`` and
     ``v_ref`` (k, 3) m/s, ``force``, ``force_cmd`` and ``force_demand`` (the wrench entering the

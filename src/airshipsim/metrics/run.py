@@ -1,6 +1,6 @@
 """Metrics of one run (one row of ``metrics.csv`` and of a sweep's table), computed from what the
-metrics read of its flight (:class:`Flown`): taken from a labelled result (:func:`flown`) or
-straight from the compiled loop's record (:func:`flown_from_record`, a sweep's run: no labelled
+metrics read of its flight (``Flown``): taken from a labelled result (``flown``) or
+straight from the compiled loop's record (``flown_from_record``, a sweep's run: no labelled
 result is built), the same values either way."""
 
 import math
@@ -56,7 +56,7 @@ def flown(ds) -> Flown:
 
 def flown_from_record(scenario, airship, t, wind, rec, k) -> Flown:
     """What the metrics read of the first ``k`` rows of a compiled loop's record ``rec`` flown in
-    ``wind`` (k, 3, NED) at times ``t`` (s): the values :func:`flown` reads of its labelled result."""
+    ``wind`` (k, 3, NED) at times ``t`` (s): the values ``flown`` reads of its labelled result."""
     X = rec.X[:k]
     attrs = reader_attributes(scenario)
     return Flown(t[:k], tuple(X[:, 6 + i] for i in range(3)), tuple(rec.eta_ref[:k, i] for i in range(3)),
@@ -135,7 +135,7 @@ FORCES, MOMENTS = ("Fx", "Fy", "Fz"), ("Mx", "My", "Mz")
 
 
 def metric_unit(name: str) -> str:
-    """The unit of a metric of :func:`run_metrics` (UDUNITS spelling; ``"1"`` for a count or a
+    """The unit of a metric of ``run_metrics`` (UDUNITS spelling; ``"1"`` for a count or a
     ratio), from its name: ``_m_s`` m/s, ``_m`` m, ``_s`` s, ``effort_<force>`` N s,
     ``effort_<moment>`` N m s, episodes a count, the chattering index and the command's RMS over
     its limits dimensionless."""
@@ -148,16 +148,16 @@ def metric_unit(name: str) -> str:
 
 
 def run_metrics(ds, limits) -> dict:
-    """Every metric of ``metrics.csv`` for one run: its labelled result ``ds`` or :class:`Flown`.
+    """Every metric of ``metrics.csv`` for one run: its labelled result ``ds`` or ``Flown``.
 
-    What the metrics sum over the flight is formed in one compiled pass (:func:`metric_elements`)
+    What the metrics sum over the flight is formed in one compiled pass (``metric_elements``)
     and summed by NumPy: the values of NumPy's expressions, bit for bit (``tests/test_reproduce.py``).
     Saturation is the wrench entering the saturation beyond its limit (``force_demand``: what the
     actuation clips, not the lagged wrench that reaches the limit later and leaves it sooner):
     ``saturated_<axis>_s`` its total time, ``saturation_episodes_<axis>`` the number of episodes
-    (those apart by less than :data:`SATURATION_MERGE_S` joined); in the ideal configuration nothing is clipped, and they count
+    (those apart by less than ``SATURATION_MERGE_S`` joined); in the ideal configuration nothing is clipped, and they count
     the command beyond the limits a real actuator would have.  The airspeed's extremes are those of
-    its :data:`AIRSPEED_WINDOW_S` moving mean.  ``rms_command_over_limits`` is the RMS of the law's
+    its ``AIRSPEED_WINDOW_S`` moving mean.  ``rms_command_over_limits`` is the RMS of the law's
     command over its limit, summed over the six axes (dimensionless).  The chattering index is the roughness of the
     commanded wrench: the mean over steps and axes of its second difference
     ``|f[k+1] - 2 f[k] + f[k-1]|`` relative to the axis limit (a smooth command, however large its

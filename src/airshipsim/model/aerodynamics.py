@@ -4,7 +4,7 @@ The coefficient form of physics.md section 1.4(a) (Jones & DeLaurier lineage), w
 ``qbar = 1/2 rho V_t^2`` and the body air velocity ``v_a = V_t [cos a cos b, sin b, sin a cos b]``:
 
 * hull axial drag ``X = qbar V^(2/3) CX1 cos a |cos a| cos^2 b`` with ``CX1 = -C_DV``
-  (Hoerner, computed by :mod:`airshipsim.model.airship`), written ``-1/2 rho C_DV V^(2/3) u|u|``;
+  (Hoerner, computed by ``airshipsim.model.airship``), written ``-1/2 rho C_DV V^(2/3) u|u|``;
 * the hull's potential (inviscid) flow, after Jones & DeLaurier (1983) in slender-body form
   (Munk): ahead of the separation station ``xi_0`` the flow is potential and each section
   carries ``rho u w (k2 - k1) dA/dxi`` of normal force, aft of it the flow has separated.
@@ -26,7 +26,7 @@ The coefficient form of physics.md section 1.4(a) (Jones & DeLaurier lineage), w
   the normal flow when the flow is reversed.  A centre of pressure holds the Kirchhoff couple
   of the fin's added mass, as in thin-aerofoil theory, where the lift at the quarter chord is a
   force at the plate's centre plus the plate's Munk couple: the inertial terms add that couple
-  less this share (:func:`~airshipsim.model.kinodynamics.coupling_correction`), so that it is
+  less this share (``coupling_correction``), so that it is
   counted once and the ideal fluid (``F_a1`` off) conserves energy.
 
 All coefficients multiply the density ``rho`` of the flight altitude.

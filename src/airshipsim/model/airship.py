@@ -1,9 +1,9 @@
 """An airship described by a parameter file, with every derived quantity computed.
 
-:func:`load_airship` reads a TOML file (``airships/noamay.toml`` by default), validates it and
+``load_airship`` reads a TOML file (``airships/noamay.toml`` by default), validates it and
 derives the equivalent ellipsoid, mass properties, virtual masses (Lamb), the mass matrix ``M``
 of eq. ``dinamica:airship:reformulada`` and its inverse, drag and fin coefficients.
-:meth:`Airship.plant` packs them into :class:`PlantParams`, the flat record the compiled
+``Airship.plant`` packs them into ``PlantParams``, the flat record the compiled
 right-hand side reads.
 """
 
@@ -29,7 +29,7 @@ ELEVATOR, RUDDER = 0, 1
 
 
 class PlantParams(NamedTuple):
-    """Everything the compiled plant reads, SI units (see :class:`Airship` for meanings)."""
+    """Everything the compiled plant reads, SI units (see ``Airship`` for meanings)."""
 
     M: np.ndarray  # (6, 6) generalised mass matrix M = M_RB + M_A, kg / kg m / kg m^2
     M_inv: np.ndarray  # (6, 6)
@@ -66,7 +66,35 @@ class PlantParams(NamedTuple):
 
 @dataclass(frozen=True)
 class Airship:
-    """A validated airship with its derived quantities (SI units)."""
+    """A validated airship with its derived quantities (SI units), made by ``load_airship``.
+
+    Attributes
+    ----------
+    name, source : str
+        The airship's name and where its data comes from.
+    length, diameter, volume : float
+        Hull length (m), largest diameter (m), envelope volume (m^3).
+    semi_axes : tuple of float
+        ``(a, b)`` of the equal-volume, equal-length ellipsoid (m).
+    reference_altitude, rho_ref : float
+        The reference altitude (m) and its air density (kg/m^3).
+    mass, helium_mass : float
+        Structural mass and the lifting gas's (kg).
+    cg : numpy.ndarray
+        Centre of gravity from the centre of volume (m, body axes).
+    inertia : numpy.ndarray
+        ``J_CV`` (3, 3), kg m^2, about the centre of volume.
+    virtual : VirtualMasses
+        The hull's added masses (Lamb's factors).
+    fin_added_mass : float
+        Each fin's added mass normal to its plane (kg).
+    M_fins, M : numpy.ndarray
+        (6, 6) the fins' share of the mass matrix and the whole mass matrix at the CV.
+    drag_coefficient, fin_lift_slope : float
+        ``C_DV`` (volume-referenced) and one fin's ``CL_alpha`` on the hull (per rad).
+    params : PlantParams
+        What the compiled plant reads.
+    """
 
     name: str
     source: str
@@ -98,7 +126,7 @@ class Airship:
         return self.params._replace(**changes)
 
     def with_params(self, params: PlantParams) -> "Airship":
-        """This airship as a model that believes ``params`` (e.g. :func:`model_params`)."""
+        """This airship as a model that believes ``params`` (e.g. ``model_params``)."""
         return replace(self, params=params, M=params.M)
 
 
@@ -115,6 +143,22 @@ def model_params(airship: Airship, mass_scale=1.0, inertia_scale=1.0, added_mass
       is ``m_w + weighting_mass`` (kg), whatever ``mass_scale``: a mass error is an inertia error;
     * every coefficient of ``F_a1`` times ``aerodynamics_scale`` (the fin lift's share of the
       couple with them).
+
+    Parameters
+    ----------
+    airship : Airship
+        The true airship.
+    mass_scale, inertia_scale, added_mass_scale, aerodynamics_scale : float, default 1
+        The factors above.
+    cg_offset : array_like, default (0, 0, 0)
+        The centre of gravity's error (m, body axes).
+    weighting_mass : float, default 0
+        The static balance's error (kg).
+
+    Returns
+    -------
+    PlantParams
+        The plant as the model believes it.
     """
     P, v, rho, k = airship.params, airship.virtual, airship.rho_ref, aerodynamics_scale
     mass = mass_scale * P.mass
@@ -174,12 +218,23 @@ def default_airship_path() -> Path:
 
 
 def load_airship(path: str | Path | None = None, changes: dict | None = None) -> Airship:
-    """Read, validate and derive an airship from its TOML file (NOAMAY by default).
+    """Read, validate and derive an airship from its TOML file.
 
-    ``changes`` maps dotted keys of the file to new values (a list index is a key:
-    ``{"aerodynamics.munk_efficiency": 0.3, "mass.component.2.position": [0.6, 0, 0.7]}``);
-    an entry given as ``{value, unit, source}`` gets its ``value`` replaced, and its source then
-    names the change."""
+    Parameters
+    ----------
+    path : str or path, optional
+        The airship file (default NOAMAY's, bundled).
+    changes : dict, optional
+        Dotted keys of the file and their new values (a list index is a key:
+        ``{"aerodynamics.munk_efficiency": 0.3, "mass.component.2.position": [0.6, 0, 0.7]}``); an
+        entry given as ``{value, unit, source}`` gets its ``value`` replaced, and its source then
+        names the change.
+
+    Returns
+    -------
+    Airship
+        The parameters with their sources and the derived plant (``.plant()``).
+    """
     path = Path(path) if path is not None else default_airship_path()
     data = read_toml(path)
     for key, value in (changes or {}).items():

@@ -1,12 +1,12 @@
 """Control allocation: desired wrench ``f`` (6) to actuators ``u`` (10) (physics.md section 5).
 
-Thrust-vector decomposition (:mod:`airshipsim.model.propulsion`) makes the wrench linear in the
+Thrust-vector decomposition (``airshipsim.model.propulsion``) makes the wrench linear in the
 virtual inputs ``nu``; a weighted least-squares problem with bounds (Haerkegaard, CDC 2002)
 
     min ||W_v (B G nu_g - f)||^2 + gamma ||nu_g / nu_max||^2   s.t.  nu_min <= nu_g <= nu_max
 
-is solved by a compiled active-set method (:func:`bounded_least_squares`, from the normal
-equations :func:`allocation_normal_equations` forms), tested against
+is solved by a compiled active-set method (``bounded_least_squares``, from the normal
+equations ``allocation_normal_equations`` forms), tested against
 ``scipy.optimize.lsq_linear``.  ``G`` expands the grouped inputs of the thrust grouping (the
 thrusters commanded alike) to the four thrusters:
 
@@ -42,7 +42,7 @@ _THRUSTER_GROUPS = {
 
 def grouping_matrix(grouping: str) -> np.ndarray:
     """``G`` (10, 2 + 2 n_groups) mapping the grouped virtual inputs of the thrust ``grouping``
-    (one of :data:`GROUPINGS`) to ``nu``."""
+    (one of ``GROUPINGS``) to ``nu``."""
     if grouping not in _THRUSTER_GROUPS:
         raise ValueError(f"unknown thrust grouping {grouping!r}; expected one of {GROUPINGS}")
     groups = _THRUSTER_GROUPS[grouping]
@@ -138,7 +138,7 @@ def bounded_least_squares(A, b, lower, upper, x, AW, max_iter=100):
 
 @kernel
 def bounded_normal_least_squares(H, c, n, lower, upper, x, AW, max_iter=100):
-    """:func:`bounded_least_squares` from its normal equations ``H = A'A`` and ``c = A'b``
+    """``bounded_least_squares`` from its normal equations ``H = A'A`` and ``c = A'b``
     (``H[:n, :n]``, ``c[:n]``), started from ``x`` and the active set ``AW.state`` (0 free, -1 at
     lower, +1 at upper; ``x`` at those bounds): a solution started anywhere ends on the same
     bits where it ends on the same active set, since its free variables are then the last solve
@@ -225,7 +225,7 @@ def grouped_effectiveness(P, x, rho, G, B, AW):
 def axis_reach(G, upper, AW, out):
     """The largest ``|f_i|`` (6,) each wrench axis can be given alone, the others free, within the
     allocation's symmetric box ``|nu_g| <= upper``: ``sum_j |(B G)_ij| upper_j`` (``AW.Bg`` from
-    :func:`grouped_effectiveness`).  The extreme of a linear function over a box is at a corner,
+    ``grouped_effectiveness``).  The extreme of a linear function over a box is at a corner,
     each input at the bound whose sign matches its column."""
     ng = G.shape[1]
     for i in range(6):
@@ -237,7 +237,7 @@ def axis_reach(G, upper, AW, out):
 
 @kernel
 def allocate_grouped(f_desired, G, weights, gamma, lower, upper, B, u_out, error_out, AW):
-    """:func:`allocate` from ``B`` and ``AW.Bg`` already formed by :func:`grouped_effectiveness`."""
+    """``allocate`` from ``B`` and ``AW.Bg`` already formed by ``grouped_effectiveness``."""
     ng = G.shape[1]
     Bg, A, rhs, nu_g, nu = AW.Bg[:, :ng], AW.A[:, :ng], AW.rhs, AW.nu_g[:ng], AW.nu
     for i in range(6):
@@ -302,7 +302,7 @@ def allocation_normal_equations(A, rhs, gamma, upper, AW):
 
 
 def wrench_reach(P, x, rho, grouping="independent") -> np.ndarray:
-    """Python convenience: :func:`axis_reach` (6,) at the body velocities ``x`` (6,), N and N m."""
+    """Python convenience: ``axis_reach`` (6,) at the body velocities ``x`` (6,), N and N m."""
     G = grouping_matrix(grouping)
     work, reach = make_allocation_work(), np.zeros(6)
     grouped_effectiveness(P, np.asarray(x, float), rho, G, np.zeros((6, 10)), work)

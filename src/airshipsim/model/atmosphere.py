@@ -3,7 +3,7 @@
 ``rho = p / (R (T + dT))`` with ``T = T0 - lambda h`` and ``p = p0 (T/T0)^(g/(R lambda))``;
 ``dT`` is a hot-day offset applied to the temperature only (pressure unchanged).
 
-Near an altitude whose pressure is known, :func:`isa_density_anchored` gives the same density by a
+Near an altitude whose pressure is known, ``isa_density_anchored`` gives the same density by a
 short series instead of an ``exp`` and a ``log``: what the plant's RK4 stages and the law use.
 """
 
@@ -36,13 +36,13 @@ def isa_density(h_m, dT_K=0.0):
 
 @kernel
 def isa_density_anchored(h_m, dT_K, anchor):
-    """:func:`isa_density` ``(h_m, dT_K)`` from the pressure at the altitude of ``anchor``
+    """``isa_density`` ``(h_m, dT_K)`` from the pressure at the altitude of ``anchor``
     (``[h_a, p_a]``: m and Pa, NaN when not yet set): ``p = p_a (1 + e)^c`` with
     ``1 + e = T(h) / T(h_a)`` and ``c = g / (R lambda)``, by its binomial series to ``e^3``.  The
     anchor moves to ``h_m`` (its pressure computed anew) once ``h_m`` is 1 m or more from it.
     ``|e| < 2.3e-5`` within 1 m, where the first term left out (``6.9 e^4``) is below 2e-18 of the
     sum: the density to its rounding, without the ``exp(c log)`` of each call, which was a tenth of
-    a closed-loop step.  Where the anchor has just moved it is :func:`isa_density` bit for bit."""
+    a closed-loop step.  Where the anchor has just moved it is ``isa_density`` bit for bit."""
     if not abs(h_m - anchor[0]) < 1.0:
         anchor[0] = h_m
         anchor[1] = isa_pressure(h_m)

@@ -1,6 +1,6 @@
 """Static aerodynamic coefficients of hull, fins and the whole airship over alpha and beta.
 
-The wrench ``F_a1`` of :func:`airshipsim.model.aerodynamics.aerodynamic_wrench` at zero body
+The wrench ``F_a1`` of ``airshipsim.model.aerodynamics.aerodynamic_wrench`` at zero body
 rates, in body axes FRD, at airspeed ``V_t`` and the reference density: forces on
 ``qbar V^(2/3)``, moments on ``qbar V`` about the centre of volume, ``qbar = 1/2 rho V_t^2``, with
 ``v_a = V_t [cos a cos b, sin b, sin a cos b]``.  The parts split the same terms: ``hull`` (axial
@@ -29,7 +29,7 @@ def part_parameters(P) -> dict:
 
 def static_coefficients(airship, airspeed: float = 5.0, alphas_deg=DEFAULT_ANGLES_DEG,
                         betas_deg=DEFAULT_ANGLES_DEG) -> list[dict]:
-    """Rows of :data:`COLUMNS` for every part, angle of attack and sideslip (deg) at ``airspeed`` (m/s)."""
+    """Rows of ``COLUMNS`` for every part, angle of attack and sideslip (deg) at ``airspeed`` (m/s)."""
     if not airspeed > 0:
         raise ValueError(f"airspeed {airspeed} m/s: the coefficients need a positive airspeed")
     rho, V = airship.rho_ref, airship.volume

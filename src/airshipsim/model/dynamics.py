@@ -77,10 +77,10 @@ def plant_derivative(P, X, f, wind_ned, wind_rate_ned, air_mass_rate_ned, Xdot, 
 
 @block
 def derivative_at_density(P, X, rho, f, wind_ned, wind_rate_ned, air_mass_rate_ned, Xdot, W):
-    """:func:`plant_derivative` at the air density ``rho = air_density(P, X)`` (kg/m^3) already known.
+    """``plant_derivative`` at the air density ``rho = air_density(P, X)`` (kg/m^3) already known.
 
     The right-hand side's terms are summed as numbers, in the order written above, and only
-    ``M^-1`` of their sum is stored (:func:`~airshipsim.model.kinodynamics.omega6_M_x` says why)."""
+    ``M^-1`` of their sum is stored (``omega6_M_x`` says why)."""
     x = X[0:6]
     q = X[9:13]
     S = W.S

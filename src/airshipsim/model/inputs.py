@@ -13,7 +13,7 @@ MODES = {"wrench": WRENCH_MODE, "actuator": ACTUATOR_MODE}
 def held_input_derivative(P, X, held, mode, W, Xdot):
     """Plant derivative with the held input (the wrench itself, or ``f(u, x)`` in actuator
     mode) in the wind ``W.wind, W.wind_rate, W.air_mass_rate``
-    (:func:`airshipsim.sim.integrate.stage_wind`)."""
+    (``airshipsim.sim.integrate.stage_wind``)."""
     held_virtual_inputs(held, mode, W)
     held_virtual_derivative(P, X, air_density(P, X), held, mode, W, Xdot)
 
@@ -27,10 +27,10 @@ def held_virtual_inputs(held, mode, W):
 
 @block
 def held_virtual_derivative(P, X, rho, held, mode, W, Xdot):
-    """:func:`held_input_derivative` at the air density ``rho`` (kg/m^3) of ``X``, once
-    :func:`held_virtual_inputs` has put the held actuators' virtual inputs in ``W.nu``: what an
+    """``held_input_derivative`` at the air density ``rho`` (kg/m^3) of ``X``, once
+    ``held_virtual_inputs`` has put the held actuators' virtual inputs in ``W.nu``: what an
     integrator's stages call, the inputs held over the step (and the density from a series,
-    :func:`airshipsim.model.atmosphere.isa_density_anchored`)."""
+    ``airshipsim.model.atmosphere.isa_density_anchored``)."""
     f = held
     if mode == ACTUATOR_MODE:
         virtual_wrench(P, X[0:6], rho, W.nu, W.B, W.f_stage)

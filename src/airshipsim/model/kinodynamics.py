@@ -11,10 +11,10 @@ Conventions and choices (docs/model.md):
   hull's potential-flow (Munk) moment is therefore not produced here; it lives in ``F_a1``.
 * With the origin at the centre of volume and the CG offset by ``c``, the paper's block-diagonal
   ``Omega6`` misses the rigid-body term ``m v_a x (c x omega)`` of the exact Newton-Euler
-  equations, and the Kirchhoff couple of the fins' added mass; :func:`coupling_correction` adds
+  equations, and the Kirchhoff couple of the fins' added mass; ``coupling_correction`` adds
   them (``PlantParams.coupling = 1``) or leaves them out (``coupling = 0``, the paper literally).
 * An air mass accelerating as a whole at ``a_w`` adds ``-E_g S a_w``: the plant uses ``E_g S (g - a_w)``;
-  a frozen gust field adds ``-M [S w_dot; 0]`` instead (:mod:`airshipsim.model.dynamics`).
+  a frozen gust field adds ``-M [S w_dot; 0]`` instead (``airshipsim.model.dynamics``).
 """
 
 import numpy as np
@@ -50,7 +50,7 @@ def omega6_M_x(M, x):
 def K_matrix(M, omega):
     """``K = -M^-1 Omega6 M`` (6, 6), linear in ``omega`` (eq. ``final:aceleracao``).
 
-    The compiled core never forms ``K``: it needs ``M K x = -Omega6 M x`` (:func:`omega6_M_x`).
+    The compiled core never forms ``K``: it needs ``M K x = -Omega6 M x`` (``omega6_M_x``).
     """
     Omega3 = np.array([[0.0, -omega[2], omega[1]], [omega[2], 0.0, -omega[0]], [-omega[1], omega[0], 0.0]])
     Omega6 = np.kron(np.eye(2), Omega3)
@@ -75,7 +75,7 @@ def T_matrix(q, S, out):
 
 @kernel
 def T_pinv(q, S, out):
-    """Closed-form pseudo-inverse ``T^+ = diag(S, 2 Q(q)[:, 1:4]^T)`` (6, 7) of :func:`T_matrix`.
+    """Closed-form pseudo-inverse ``T^+ = diag(S, 2 Q(q)[:, 1:4]^T)`` (6, 7) of ``T_matrix``.
 
     ``S`` is orthogonal and the last three columns of ``Q(q)`` are orthonormal for a unit ``q``,
     so ``T^+ T = I_6`` and ``T T^+`` projects the quaternion rate onto the tangent space.
@@ -195,12 +195,12 @@ def coupling_correction(P, x, rho):
     * the rigid body with the CG offset by ``c``: ``-v_a x (m v_a - m c x omega) = m v_a x (c x omega)``
       (Newton-Euler about the CV; ``-Omega3 (m c x v_a + J omega)`` differs from it by exactly
       this, Jacobi identity);
-    * the fins' added mass ``M_fins``: their couple (:func:`fin_couple` with ``m_f``), less the share
+    * the fins' added mass ``M_fins``: their couple (``fin_couple`` with ``m_f``), less the share
       that the fin lift of ``F_a1``, acting at its centre of pressure, already holds (``rho
-      fin_added_volume``, :mod:`airshipsim.model.aerodynamics`): ``C_f`` with ``m_f - rho V_f``,
+      fin_added_volume``, ``airshipsim.model.aerodynamics``): ``C_f`` with ``m_f - rho V_f``,
       which vanishes at the reference density and is the whole couple with ``F_a1`` off;
     * the hull's virtual masses: Munk's moment, which the potential flow of ``F_a1`` holds with
-      its separation and efficiency (:mod:`airshipsim.model.aerodynamics`).
+      its separation and efficiency (``airshipsim.model.aerodynamics``).
 
     With all three the ideal fluid conserves ``1/2 x^T M x`` exactly (``tests/test_plant_physics.py``).
     """
@@ -218,7 +218,7 @@ def fin_couple(fin_position, fin_normal, m_f, x):
     """``C_f = sum m_f (n . v_f) (n x v_a)`` (a 3-tuple, N m): the Kirchhoff couple ``-v_a x P_f`` of
     the fins' added mass ``m_f`` (kg) acting along each fin's normal ``n`` at its centre ``r``,
     whose momentum is ``P_f = sum m_f n (n . v_f)``, ``v_f = v_a + omega x r``
-    (:func:`~airshipsim.model.airship.fin_added_mass_matrix`).
+    (``fin_added_mass_matrix``).
     At ``alpha > 0`` the horizontal fins' couple is nose-up, like the hull's Munk moment.  A block:
     as a kernel LLVM left its four call sites of a stage as calls, and the open-loop plant took
     1.9 times as long (``jit.block``)."""

@@ -40,7 +40,7 @@ def virtual_inputs(u, nu):
 
 @kernel
 def actuator_inputs(nu, u):
-    """Inverse of :func:`virtual_inputs`: ``delta_i = |(X, Z)|``, ``delta_vi = atan2(-Z, X)``."""
+    """Inverse of ``virtual_inputs``: ``delta_i = |(X, Z)|``, ``delta_vi = atan2(-Z, X)``."""
     u[0] = nu[0]
     u[1] = nu[1]
     for i in range(4):

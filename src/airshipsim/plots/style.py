@@ -11,7 +11,7 @@ OTHER_COLOUR = "#555555"  # a law that is not registered (a sweep's module:funct
 
 
 def controller_colour(controller: str) -> str:
-    """The registry's colour of ``controller`` (:data:`~airshipsim.control.registry.CONTROLLERS`)."""
+    """The registry's colour of ``controller`` (``CONTROLLERS``)."""
     entry = CONTROLLERS.get(controller)
     return entry.colour if entry else OTHER_COLOUR
 

@@ -2,10 +2,10 @@
 
 A claim is a function of one draw's runs (``{case: Dataset}``, every controller flown in the same
 turbulence and noise) and their metrics (``{case: row}``) returning ``(values, margins)``: the
-values that document it and its *parts*, each a :class:`~airshipsim.reproduce.statistics.Margin`
+values that document it and its *parts*, each a ``Margin``
 in the metric's unit, positive on the claimed side, with the smallest effect that matters
-(:data:`RELEVANCE`, each with its reason, fixed before any run).
-:mod:`airshipsim.reproduce.statistics` turns the margins over the seeds into a verdict by one
+(``RELEVANCE``, each with its reason, fixed before any run).
+``airshipsim.reproduce.statistics`` turns the margins over the seeds into a verdict by one
 rule.  Nothing is typed in; the notes of ``claims.csv`` are computed too.
 """
 
@@ -65,7 +65,7 @@ AIRSPEED_NEARLY_8 = (7.5, 8.5)  # m/s, claim 23: "nearly 8 m/s": what rounds to 
 
 
 def margin(value, kind) -> Margin:
-    """A part's margin of the kind ``kind`` of :data:`RELEVANCE`."""
+    """A part's margin of the kind ``kind`` of ``RELEVANCE``."""
     r = RELEVANCE[kind]
     return Margin(float(value), r.unit, r.value, kind)
 
@@ -267,7 +267,7 @@ def _c8(runs, m):
 
 def chattering_margin(value, dt) -> Margin:
     """A chattering-index margin: relevant beyond the index of a command that switches by
-    :data:`CHATTERING_RELEVANCE_SWITCH` of its limit once a second (``2 * share * dt / 1 s``)."""
+    ``CHATTERING_RELEVANCE_SWITCH`` of its limit once a second (``2 * share * dt / 1 s``)."""
     return Margin(float(value), "1", 2.0 * CHATTERING_RELEVANCE_SWITCH * dt, "chattering")
 
 
@@ -310,9 +310,9 @@ def _c10(runs, m):
 
 def north_overshoot(ds):
     """``(overshoot, duration)`` (m, s): the first excursion of North past the resting point (the
-    mean North over the last :data:`RESTING_WINDOW_S`; the target is a 2.5 m circle, and the
+    mean North over the last ``RESTING_WINDOW_S``; the target is a 2.5 m circle, and the
     airship rests where it meets it), from crossing to return
-    (:func:`~airshipsim.metrics.run.overshoot`); an excursion within the GPS noise is none,
+    (``overshoot``); an excursion within the GPS noise is none,
     and a run without overshoot has ``(0, 0)``."""
     t, north = ds.time.values, ds.N.values
     rest = float(np.mean(north[t >= t[-1] - RESTING_WINDOW_S]))
@@ -403,7 +403,7 @@ def activity(values):
        "total variation of the acting Fz over 0-10 s (N)", "actual")
 def _c17(runs, m):
     """results.tex: "in the first 10 seconds of flight, the vertical force F_z is much more active
-    for BSMC than for SMC": activity is how much the force moves (:func:`activity`), not its size."""
+    for BSMC than for SMC": activity is how much the force moves (``activity``), not its size."""
     r = {c: activity(_window(runs[f"actual-{c}"], "force", 0, 10, "Fz")) for c in ("smc", "bsmc")}
     return r, {"more_active": wrench_margin(r["bsmc"] - r["smc"], "Fz")}
 
@@ -484,7 +484,7 @@ def swings(values, band):
 
 def _oscillations(ds, t0, t1, smoothing_s=1.0):
     """Swings of the vertical velocity error, averaged over 1 s, between ``t0`` and ``t1``, past
-    :data:`OSCILLATION_BAND`."""
+    ``OSCILLATION_BAND``."""
     err = (ds.v_ground - ds.v_ref).sel(ned="D").values
     smooth = moving_mean(ds.time.values, err, smoothing_s)
     window = (ds.time.values >= t0) & (ds.time.values <= t1)
@@ -513,7 +513,7 @@ def _c22(runs, m):
 def _c23(runs, m):
     """results.tex: "the V_t airspeed response ... varies from about 1m/s to nearly 8m/s during the
     overall path."  The figure's signal, not the gusts' extremes: the 2 s moving mean
-    (:data:`~airshipsim.metrics.run.AIRSPEED_WINDOW_S`); about 1 and nearly 8: the values
+    (``AIRSPEED_WINDOW_S``); about 1 and nearly 8: the values
     that round to them."""
     lo, hi = _per(m, "mission", "min_airspeed_m_s"), _per(m, "mission", "max_airspeed_m_s")
     values = {**{f"min_{c}": x for c, x in lo.items()}, **{f"max_{c}": x for c, x in hi.items()}}
@@ -573,8 +573,8 @@ def evaluate_group(group, runs, metrics) -> dict:
 
 
 def claims_markdown(verdicts: list[dict] | None = None, parts: list[dict] | None = None) -> str:
-    """docs/claims.md: the rule, the relevance of each kind of margin (:data:`RELEVANCE`), every
-    claim (:data:`CLAIMS`) and, given the rows of a reproduction's ``claims.csv`` and
+    """docs/claims.md: the rule, the relevance of each kind of margin (``RELEVANCE``), every
+    claim (``CLAIMS``) and, given the rows of a reproduction's ``claims.csv`` and
     ``claim_parts.csv``, its verdict over the seeds and every part's interval."""
     by_id = {int(row["id"]): row for row in verdicts or []}
     lines = ["# The paper's claims", "",

@@ -1,7 +1,7 @@
 """The figures of section IV, drawn from the runs (``{case name: Dataset}``); the paper's figures belong to the reproduction.
 
-Every function returns a :class:`matplotlib.figure.Figure` whose lines carry the data they show
-(the tests read them back); :data:`FIGURES` maps each figure's name to its function, the
+Every function returns a ``matplotlib.figure.Figure`` whose lines carry the data they show
+(the tests read them back); ``FIGURES`` maps each figure's name to its function, the
 paper's label and caption.
 """
 

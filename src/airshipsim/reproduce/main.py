@@ -2,8 +2,8 @@
 
 Every turbulent case flies over ``seeds`` seeds (the same seed for every controller), and calm
 with the same seeds (their sensor noise); the deterministic cases fly once.  Each turbulent figure
-draws the seed that is median on the margins of the claims it illustrates (:data:`FIGURE_CLAIMS`,
-:func:`figure_seed`).
+draws the seed that is median on the margins of the claims it illustrates (``FIGURE_CLAIMS``,
+``figure_seed``).
 """
 
 import json
@@ -96,7 +96,7 @@ def figure_seed(results: dict, group: str, claims: tuple, seeds: list[int]) -> i
 
 
 def figure_seeds(results: dict, seeds: list[int]) -> dict:
-    """``{figure: seed}`` of every turbulent figure (:data:`FIGURE_CLAIMS`)."""
+    """``{figure: seed}`` of every turbulent figure (``FIGURE_CLAIMS``)."""
     group_of = {name: name.split("-")[0] for name in FIGURE_CLAIMS}
     return {name: figure_seed(results, group_of[name], claims, seeds) for name, claims in FIGURE_CLAIMS.items()}
 

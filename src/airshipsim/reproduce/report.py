@@ -35,7 +35,7 @@ def write_report(path: Path, figures: dict, claim_rows: list[dict], part_rows: l
                  interactive: str | None = None):
     """The page; ``figure_notes`` adds a sentence to a figure's caption (which seed it draws);
     ``sensitivity_rows`` (sensitivity.csv) adds the table of one change at a time; ``interactive``
-    (an HTML div, :func:`airshipsim.plots.interactive.trajectory_3d`) the 3-D mission to turn around.
+    (an HTML div, ``airshipsim.plots.interactive.trajectory_3d``) the 3-D mission to turn around.
     The metrics are the CSV beside the page (``metrics.csv``, linked)."""
     counts = {v: sum(r["verdict"] == v for r in claim_rows) for v in VERDICTS}
     dependent = sum(bool(r["seed_dependent"]) for r in claim_rows)

@@ -24,7 +24,7 @@ BAND_VARIABLES = ("N", "E", "D", "N_error", "E_error", "D_error", "airspeed")
 
 
 def band_series(result: xr.Dataset) -> dict:
-    """The variables the figures draw as bands across seeds, every :data:`BAND_STEP_S`."""
+    """The variables the figures draw as bands across seeds, every ``BAND_STEP_S``."""
     t = result.time.values
     every = max(1, int(round(BAND_STEP_S / (t[1] - t[0]))))
     series = {"time": t[::every]}
@@ -38,7 +38,7 @@ FIGURE_SAMPLES = 5000  # a run file keeps at most about this many times: a figur
 
 
 def _write_run(result: xr.Dataset, path: Path):
-    """Write a run file for the figures, in float32 and thinned to about :data:`FIGURE_SAMPLES`
+    """Write a run file for the figures, in float32 and thinned to about ``FIGURE_SAMPLES``
     times (metrics and claims are computed at the full rate before), through a temporary name."""
     every = -(-result.sizes["time"] // FIGURE_SAMPLES)
     thinned = result.isel(time=slice(None, None, every))

@@ -3,12 +3,12 @@
 A claim is one or more *parts*, each a paired margin in its metric's unit, positive on the
 claimed side (for instance ``overshoot_BS - overshoot_BSMC`` for "the overshoot is bigger with
 BS"), computed per seed from runs that share the seed's turbulence and noise, with a *relevance*
-``r >= 0`` stated before the runs in the same unit (:data:`airshipsim.reproduce.claims.RELEVANCE`:
+``r >= 0`` stated before the runs in the same unit (``airshipsim.reproduce.claims.RELEVANCE``:
 a sensor's noise, the actuators' time constant, a share of a limit): the smallest effect that
 matters.  Over the seeds, each part gets
 
 - a 95 % interval of its mean margin: a seeded bias-corrected and accelerated bootstrap
-  (:func:`~airshipsim.metrics.intervals.mean_interval`), since margins are skewed or bimodal (an overshoot that is there or not);
+  (``mean_interval``), since margins are skewed or bimodal (an overshoot that is there or not);
 - its *share*: the fraction of the seeds whose margin exceeds ``r``, with its 95 % Clopper-Pearson
   interval.
 
@@ -19,7 +19,7 @@ lies within ``[-r, r]``, and is **indeterminate** otherwise.  A claim is contrad
 is; holds when every part holds and the share of the seeds in which every part exceeds its
 relevance has its interval above one half; shows no effect when a part does; else is
 indeterminate.  With one draw (the deterministic ideal cases) the interval is the margin plus or
-minus a numerical tolerance (:data:`NUMERICAL_TOLERANCE` of the relevance) and no share is needed.
+minus a numerical tolerance (``NUMERICAL_TOLERANCE`` of the relevance) and no share is needed.
 
 A seed whose margin is not finite (a flight that failed, or never reached what the metric reads)
 is left out of the interval and of the share alike, and counted (``failed``).  Each claim also
@@ -82,7 +82,7 @@ def part_verdict(low, high, relevance, above_low, below_low, one_draw) -> str:
 
 
 def summarise_part(name: str, margins: list[Margin], method: str = "bootstrap") -> PartSummary:
-    """A part's interval, share and verdict over the draws (one :class:`Margin` each)."""
+    """A part's interval, share and verdict over the draws (one ``Margin`` each)."""
     first = margins[0]
     x = np.array([m.value for m in margins], dtype=float)
     finite = x[np.isfinite(x)]
@@ -147,7 +147,7 @@ def deciding_part(parts: list[PartSummary], verdict: str) -> PartSummary:
 
 def judge(margins_by_draw: list[dict], method: str = "bootstrap") -> tuple[str, list[PartSummary], tuple]:
     """``(verdict, parts, joint share)`` of a claim's margins over the draws (one dict of
-    :class:`Margin` by part name per draw)."""
+    ``Margin`` by part name per draw)."""
     by_part = {name: [draw[name] for draw in margins_by_draw] for name in margins_by_draw[0]}
     parts = [summarise_part(name, margins, method) for name, margins in by_part.items()]
     share = joint_share(by_part)

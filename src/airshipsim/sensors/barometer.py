@@ -7,7 +7,7 @@ bias stands for what a static-pressure altimeter cannot tell from a change of al
 ambient pressure's drift (weather), the sensor's thermal drift and the offset left by the
 pre-flight zeroing.  Every number is the scenario's ``[sensors.barometer]`` table; the errors of
 the whole flight are drawn before it from the barometer's own stream
-(:func:`airshipsim.sensors.sampling.named_stream`).
+(``airshipsim.sensors.sampling.named_stream``).
 """
 
 import math

@@ -18,15 +18,35 @@ from airshipsim.sim.stepper import fly_drawn, law_name
 
 def batch(scenario, controller="bsmc", seeds=range(1, 11), config: str | None = None,
           workers: int | None = None, **overrides) -> xr.Dataset:
-    """Fly the scenario once per seed: what no seed changes (airship, gains, reference, actuation,
-    the wind's mean and forming filters) is prepared once, then each member draws its wind,
-    turbulence and noise and flies into its own rows of one stacked record, labelled once for all
-    members at the end.  ``controller`` is any of :func:`simulate`'s (a law of the framework, a
-    baseline, your own law); each member flies its own copy of a ``CompiledLaw``'s parameters.
-    The members fly on ``workers`` threads (default: one per core; the compiled code releases
-    the GIL), each from its own seed: the result is the same for any number.  The results are
-    stacked on a ``member`` dimension (coordinate ``seed``) over the scenario's time; ``status``
-    and ``message`` are per member, and a member that diverged is NaN after its end."""
+    """Fly the scenario once per seed, the members stacked.
+
+    What no seed changes (airship, gains, reference, actuation, the wind's mean and forming
+    filters) is prepared once, then each member draws its wind, turbulence and noise and flies
+    into its own rows of one stacked record, labelled once for all members at the end.  The
+    members fly on threads (the compiled code releases the GIL), each from its own seed: the
+    result is the same for any number of them.
+
+    Parameters
+    ----------
+    scenario : str, path or Scenario
+        As ``simulate``'s.
+    controller : str, callable or CompiledLaw, default ``"bsmc"``
+        As ``simulate``'s; each member flies its own copy of a ``CompiledLaw``'s parameters.
+    seeds : iterable of int, default 1 to 10
+        One member per seed.
+    config : {"ideal", "actual"}, optional
+        The configuration preset over the scenario's.
+    workers : int, optional
+        Threads (default: one per core).
+    **overrides
+        Scenario keys by their dotted path, ``__`` for the dots.
+
+    Returns
+    -------
+    xarray.Dataset
+        The members on a ``member`` dimension (coordinate ``seed``) over the scenario's time;
+        ``status`` and ``message`` per member; a member that diverged is NaN after its end.
+    """
     scenario = resolve_scenario(scenario, config, None, overrides)
     seeds = [int(s) for s in seeds]
     if not seeds:
@@ -106,7 +126,7 @@ class MemberStack:
 
 def stack_members(members: list, label: str, labels: list) -> xr.Dataset:
     """Members on a ``member`` dimension labelled by the coordinate ``label`` (``labels``), on the
-    longest member's time (:class:`MemberStack`)."""
+    longest member's time (``MemberStack``)."""
     stack = MemberStack(max(members, key=lambda m: m.sizes["time"]), len(members))
     for i, member in enumerate(members):
         stack.add(i, member)

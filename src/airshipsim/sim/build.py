@@ -1,5 +1,5 @@
-"""The build of a flight: what no seed changes, once (:func:`prepare`), then each seed's draws and
-arrays (:func:`draw`), into the :class:`Loop` the compiled closed loop flies.
+"""The build of a flight: what no seed changes, once (``prepare``), then each seed's draws and
+arrays (``draw``), into the ``Loop`` the compiled closed loop flies.
 
 Everything that does not depend on the state (wind, turbulence, sensor noise, sampled
 references) is drawn here, before the compiled loop, from one seeded generator split into
@@ -36,7 +36,7 @@ from airshipsim.wind import DrydenTurbulence, MeanWind, WindShift
 
 @dataclass
 class Loop:
-    """Everything the compiled loop needs, built from a scenario (see :func:`build_loop`)."""
+    """Everything the compiled loop needs, built from a scenario (see ``build_loop``)."""
 
     scenario: Scenario
     controller: str
@@ -53,7 +53,7 @@ class Loop:
         """Run the compiled loop from ``X0`` with the paper's law (fills ``record``); returns the
         steps completed (all of them, or up to the divergence or the ground, whose state is the
         last row).  The
-        rows the loop did not reach are NaN (a record may be reused, :func:`draw`)."""
+        rows the loop did not reach are NaN (a record may be reused, ``draw``)."""
         k, code, _ = cl.fly_steps(self.spec, self.X0.copy(), PAPER_LAW, 0, -1, self.spec.n, 0.0)
         done = k + 1 if code == cl.DIVERGED else k
         if done < len(self.t) - 1:  # a diverged flight's last row holds its state alone
@@ -91,7 +91,7 @@ class Prepared:
 
 
 def prepare(scenario: Scenario, controller: str) -> Prepared:
-    """Build, once, everything of the scenario that no seed changes (see :func:`draw`)."""
+    """Build, once, everything of the scenario that no seed changes (see ``draw``)."""
     airship = load_airship(scenario.airship, scenario.airship_changes)
     P = airship.plant()
     cfg = scenario.resolved_configuration()
@@ -106,7 +106,7 @@ def prepare(scenario: Scenario, controller: str) -> Prepared:
 
 
 def build_loop(scenario: Scenario, controller: str) -> Loop:
-    """The loop of a scenario with its own seed: :func:`prepare`, then :func:`draw`."""
+    """The loop of a scenario with its own seed: ``prepare``, then ``draw``."""
     return draw(prepare(scenario, controller), scenario.simulation.seed)
 
 
@@ -141,7 +141,7 @@ MAX_BATCH_BYTES = 8 * 1024**3  # the stacked records of a batch's members
 
 def check_size(scenario, n, runs: int = 1):
     """Refuse, before allocating, ``runs`` runs (a batch's members) whose arrays would pass
-    :data:`MAX_MEMORY_BYTES` each or together."""
+    ``MAX_MEMORY_BYTES`` each or together."""
     per_step = record_bytes_per_step() + 8 * (6 + 15 + 2 * 21 + 1)
     if (n + 1) * per_step > MAX_MEMORY_BYTES:
         s = scenario.simulation
@@ -158,7 +158,7 @@ def check_size(scenario, n, runs: int = 1):
 
 def law_model(airship, scenario):
     """The plant parameters as the law believes them (``controller.model_error``,
-    :func:`airshipsim.model.airship.model_params`)."""
+    ``airshipsim.model.airship.model_params``)."""
     try:
         return model_params(airship, **scenario.controller.model_error.model_dump())
     except ValueError as exc:
@@ -169,7 +169,7 @@ def law_model(airship, scenario):
 class WindPlan:
     """What a scenario's wind table needs besides the seed: the mean wind (an air mass: its shift
     accelerates the air as a whole unless ``form = 'frozen'``) and the Dryden gusts' forming
-    filters, convected at the reference airspeed ``|v_d - v_w|`` (:mod:`airshipsim.wind.dryden`)."""
+    filters, convected at the reference airspeed ``|v_d - v_w|`` (``airshipsim.wind.dryden``)."""
 
     mean: np.ndarray  # (n + 1, 3) NED, m/s
     air_mass: np.ndarray | None  # (n + 1, 3) the part that is an air mass accelerating as a whole
@@ -180,7 +180,7 @@ class WindPlan:
     dt: float
 
     def table(self, rng) -> np.ndarray:
-        """The wind table (:func:`airshipsim.sim.integrate.wind_table`) with the gusts of ``rng``."""
+        """The wind table (``airshipsim.sim.integrate.wind_table``) with the gusts of ``rng``."""
         wind = self.mean
         if self.dryden is not None:
             wind = self.mean + self.dryden.sample(len(self.mean), self.dt, rng, mean_from_deg=self.from_deg,
@@ -189,7 +189,7 @@ class WindPlan:
 
 
 def wind_plan(scenario, reference, t, dt) -> WindPlan:
-    """The :class:`WindPlan` of ``scenario`` over the times ``t`` (s)."""
+    """The ``WindPlan`` of ``scenario`` over the times ``t`` (s)."""
     w = scenario.wind
     shift = WindShift(w.shift.time, w.shift.speed, w.shift.from_deg, w.shift.duration) if w.shift else None
     mean = MeanWind(w.speed, w.from_deg, shift).sample(t)

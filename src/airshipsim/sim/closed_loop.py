@@ -13,7 +13,7 @@ Two ways of closing the loop:
 ``lyapunov`` and ``lyapunov_dot`` are Table 1's ``V`` on the true state and its true rate along
 the trajectory (from the plant's own acceleration), not the design formula.
 
-Every compiled function takes the run's :class:`LoopSpec` whole (one argument: its blocks'
+Every compiled function takes the run's ``LoopSpec`` whole (one argument: its blocks'
 parameters and work), the state ``X`` and the step ``k``.
 """
 
@@ -190,7 +190,7 @@ def record_law(k, bus, rec):
 def advance(s, X, k, heading, final):
     """End of step ``k``: record what the blocks saw and asked, actuate, and integrate the plant
     over the step (none from the ``final`` sample: the last step, or the contact with the
-    ground).  Returns :data:`RUNNING`, or :data:`DIVERGED` or :data:`GROUNDED` (the state after
+    ground).  Returns ``RUNNING``, or ``DIVERGED`` or ``GROUNDED`` (the state after
     the step recorded)."""
     W, bus, rec, n = s.W, s.bus, s.rec, s.n
     record_sensors(k, bus, s.SW, rec)
@@ -252,8 +252,8 @@ def outside_command(s, X):
 def law_at(s, X, k, law, params):
     """The law of step ``k`` on what the loop measured, its wrench into ``bus.f_cmd``: the paper's
     (``law = PAPER_LAW``), a law outside the loop that gave its command before the step
-    (:data:`OUTSIDE`), or the compiled law whose C callback is at the address ``law``, with its
-    parameters at the address ``params`` (:mod:`~airshipsim.sim.blocks.own_law`).  Returns whether
+    (``OUTSIDE``), or the compiled law whose C callback is at the address ``law``, with its
+    parameters at the address ``params`` (``own_law``).  Returns whether
     its command is finite."""
     if law == PAPER_LAW:
         unified_law(s)
@@ -266,14 +266,14 @@ def law_at(s, X, k, law, params):
 @kernel
 def fly_steps(s, X, law, params, first, last, heading):
     """Steps ``first`` to ``last`` of the loop from ``X`` (in place), every block inlined into one
-    kernel; fills ``s.rec``.  Step ``k`` is the law (:func:`law_at`: ``law`` and ``params`` the
-    addresses of a compiled law's callback and parameters, 0 for none), :func:`advance`, and the
+    kernel; fills ``s.rec``.  Step ``k`` is the law (``law_at``: ``law`` and ``params`` the
+    addresses of a compiled law's callback and parameters, 0 for none), ``advance``, and the
     observation of step ``k + 1``; step -1 is the observation of step 0 alone.  The paper's flight
     is steps -1 to ``s.n`` in one call, and so is a compiled law's; the step API calls it for step
-    -1, then once per step, with ``law = OUTSIDE``.  Returns the last step flown, :data:`RUNNING` (all of them),
-    :data:`DIVERGED` or :data:`GROUNDED` (the state after it is recorded) or :data:`NOT_FINITE` (the
+    -1, then once per step, with ``law = OUTSIDE``.  Returns the last step flown, ``RUNNING`` (all of them),
+    ``DIVERGED`` or ``GROUNDED`` (the state after it is recorded) or ``NOT_FINITE`` (the
     law's command at that step: nothing done), and the reference heading.  A flight that comes down
-    to the ground ends at the step of the contact (``GROUNDED``, :mod:`~airshipsim.sim.blocks.ground`),
+    to the ground ends at the step of the contact (``GROUNDED``, ``ground``),
     which is recorded whole as the last sample (a law outside the loop holds its last command).
 
     A step called as a function of its own copied the loop's tuples every step and cost 20 % more;

@@ -1,5 +1,5 @@
 """How a closed-loop flight ended: its message (the result's ``message`` attribute, from which
-:func:`airshipsim.sim.result.exit_status` reads its ``status``)."""
+``airshipsim.sim.result.exit_status`` reads its ``status``)."""
 
 from airshipsim.sim.blocks.ground import ground_message
 from airshipsim.sim.integrate import is_diverged
@@ -8,9 +8,9 @@ from airshipsim.sim.open_loop import divergence_message
 
 def flight_message(loop, done: int) -> str:
     """``completed``, or where and how the flight of ``loop`` (a drawn
-    :class:`~airshipsim.sim.build.Loop`) that completed ``done`` steps ended: diverged
-    (:func:`~airshipsim.sim.open_loop.divergence_message`) or on the ground
-    (:func:`~airshipsim.sim.blocks.ground.ground_message`), its state the record's row ``done``."""
+    ``Loop``) that completed ``done`` steps ended: diverged
+    (``divergence_message``) or on the ground
+    (``ground_message``), its state the record's row ``done``."""
     if done == len(loop.t) - 1:
         return "completed"
     spec, X = loop.spec, loop.record.X[done]

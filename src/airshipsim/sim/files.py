@@ -1,10 +1,10 @@
 """Result files: NetCDF (compressed), and the exports people open elsewhere.
 
-* :func:`save_result` writes a result as NetCDF-4 (HDF5, zlib-compressed, lossless), whole or
+* ``save_result`` writes a result as NetCDF-4 (HDF5, zlib-compressed, lossless), whole or
   not at all;
-* :func:`export_result` writes it as CSV (a header of names and units), MATLAB ``.mat`` (one
+* ``export_result`` writes it as CSV (a header of names and units), MATLAB ``.mat`` (one
   variable per signal) or Parquet (units and attributes in the file's metadata);
-* :func:`open_result` reads any of them back as the same labelled dataset (values, units,
+* ``open_result`` reads any of them back as the same labelled dataset (values, units,
   long names; the attributes too except from CSV).
 
 A signal of a result variable with a second dimension is named ``VARIABLE.LABEL`` in CSV and
@@ -36,7 +36,7 @@ def save_result(ds: xr.Dataset, path, dtype: str | None = None) -> Path:
 
 
 def compressed(ds: xr.Dataset, dtype: str | None = None) -> dict:
-    """The NetCDF-4 encoding of :func:`save_result`: zlib on every floating-point variable."""
+    """The NetCDF-4 encoding of ``save_result``: zlib on every floating-point variable."""
     precision = {"dtype": dtype} if dtype else {}
     return {name: {**COMPRESSION, **precision} for name in ds.data_vars if ds[name].dtype.kind == "f"}
 
@@ -62,7 +62,7 @@ def _attrs_json(ds: xr.Dataset) -> str:
 
 
 def export_result(ds: xr.Dataset, path, fmt: str) -> Path:
-    """Write ``ds`` as ``fmt`` (:data:`FORMATS`) to ``path``, whole or not at all."""
+    """Write ``ds`` as ``fmt`` (``FORMATS``) to ``path``, whole or not at all."""
     path = Path(path)
     if fmt == "mat":
         from scipy.io import savemat
@@ -106,7 +106,7 @@ def _split(name: str, separator: str) -> tuple[str, str]:
 
 
 def _dataset(columns: dict[str, np.ndarray], units: dict, attrs: dict, separator: str) -> xr.Dataset:
-    """The labelled dataset of flat signals (the inverse of :func:`signals`)."""
+    """The labelled dataset of flat signals (the inverse of ``signals``)."""
     time = columns.pop("time")
     grouped: dict[str, list] = {}
     for name, values in columns.items():
@@ -126,7 +126,18 @@ def _dataset(columns: dict[str, np.ndarray], units: dict, attrs: dict, separator
 
 
 def open_result(path) -> xr.Dataset:
-    """A result file (``.nc``, ``.parquet``, ``.mat`` or ``.csv``) as the labelled dataset."""
+    """A result file as the labelled dataset.
+
+    Parameters
+    ----------
+    path : str or path
+        A result written by ``simulate`` or ``export`` (``.nc``, ``.parquet``, ``.mat`` or ``.csv``).
+
+    Returns
+    -------
+    xarray.Dataset
+        The result, as ``airshipsim.simulate`` returned it (to the file's precision).
+    """
     path = Path(path)
     if not path.is_file():
         raise InputError(f"{path}: no such result file")

@@ -2,10 +2,10 @@
 
 Inputs are held over a step (zero-order hold).  The wind is given at the step boundaries and
 varies linearly inside a step, so its rate is constant over the step and the wind-rate terms of
-the dynamics are consistent with the kinematics.  A wind table (:func:`wind_table`) has six
+the dynamics are consistent with the kinematics.  A wind table (``wind_table``) has six
 columns per step boundary: the wind met by the airship (NED, m/s) and the part of it that is an
 air mass accelerating as a whole (its rate enters as ``a_w``; the rest is a frozen field, see
-:mod:`airshipsim.model.dynamics`).  The quaternion is renormalised after every
+``airshipsim.model.dynamics``).  The quaternion is renormalised after every
 step.  In *wrench mode* the held input is the wrench ``f``; in *actuator mode* it is the
 actuator vector ``u``, and ``f(u, x)`` is re-evaluated at each stage (the tail-surface forces
 depend on the airspeed).
@@ -37,7 +37,7 @@ def wind_table(wind_ned, air_mass_ned=None) -> np.ndarray:
 @block
 def wind_rates(wind0, wind1, dt, W):
     """Rates over the step (constant inside it) of the wind met and of the air mass, into
-    ``W.wind_rate`` and ``W.air_mass_rate``, from two rows of a wind table (:func:`wind_table`)."""
+    ``W.wind_rate`` and ``W.air_mass_rate``, from two rows of a wind table (``wind_table``)."""
     for i in range(3):
         W.wind_rate[i] = (wind1[i] - wind0[i]) / dt
         W.air_mass_rate[i] = (wind1[3 + i] - wind0[3 + i]) / dt
@@ -86,7 +86,7 @@ def rk4_step(P, X, held, mode, wind0, wind1, dt, W):
     step holds the plant once and calls nothing per stage.  What the held input and the wind
     table fix for the whole step (the wind's rates, the virtual inputs of held actuators) is
     computed once, before the stages.  Each stage's air density follows from the pressure at the
-    workspace's anchor by a series (:func:`~airshipsim.model.atmosphere.isa_density_anchored`)."""
+    workspace's anchor by a series (``isa_density_anchored``)."""
     wind_rates(wind0, wind1, dt, W)
     held_virtual_inputs(held, mode, W)
     for stage in range(4):
@@ -146,7 +146,7 @@ def wrap_angle(angle):
 def lag_step(y, command, low, high, decay, periodic, max_step):
     """Saturate ``command`` to ``[low, high]`` and advance the first-order lag ``y`` in place,
     exactly: ``y <- c + exp(-dt/tau) (y - c)`` (physics.md 1.3), ``decay = exp(-dt/tau)``; no
-    periodic channel (a tilt, the only inputs with a rate limit, :func:`max_steps`) moves by more
+    periodic channel (a tilt, the only inputs with a rate limit, ``max_steps``) moves by more
     than ``max_step`` in a step (its rate limit times ``dt``; ``inf``: none).  The other channels
     skip that test: the loop over them stays as fast as the plain lag.
 
@@ -171,7 +171,7 @@ def lag_step(y, command, low, high, decay, periodic, max_step):
 def max_steps(P, mode, dt) -> np.ndarray:
     """Each input's largest change in a step of ``dt`` seconds: the tilt servos' rate limit
     (``P.tilt_rate``, rad/s) in actuator mode, no limit (``inf``) for every other input (which
-    :func:`lag_step` applies to the periodic channels alone: the tilts)."""
+    ``lag_step`` applies to the periodic channels alone: the tilts)."""
     if mode != ACTUATOR_MODE:
         return np.full(6, np.inf)
     steps = np.full(10, np.inf)
@@ -195,9 +195,9 @@ def fly_open_loop(P, X, commands, mode, lagged, low, high, decay, periodic, max_
     """Fly ``len(commands)`` steps with the given input history (wrench or actuator).
 
     Each command passes saturation ``[low, high]`` and the lag (``decay = exp(-dt/tau)``, state
-    ``lagged``; ``periodic`` channels are angles, ``max_step`` the rate limits, see :func:`lag_step`)
+    ``lagged``; ``periodic`` channels are angles, ``max_step`` the rate limits, see ``lag_step``)
     and is held over its step.
-    ``wind`` is a wind table (:func:`wind_table`), one row per step boundary.  ``X_out[k]`` is
+    ``wind`` is a wind table (``wind_table``), one row per step boundary.  ``X_out[k]`` is
     the state at step ``k``, ``applied_out[k]`` the input applied from step ``k``.  Returns the number of
     steps completed: fewer than requested if the state diverged.
     """
@@ -208,7 +208,7 @@ def fly_open_loop(P, X, commands, mode, lagged, low, high, decay, periodic, max_
 @kernel
 def _open_loop_steps(P, X, commands, mode, lagged, low, high, decay, periodic, max_step, wind, dt, X_out,
                      applied_out, max_airspeed, max_rate, W):
-    """The steps of :func:`fly_open_loop` in a kernel: the inlined RK4 step counts no references."""
+    """The steps of ``fly_open_loop`` in a kernel: the inlined RK4 step counts no references."""
     n = commands.shape[0]
     copy_into(X, X_out[0])
     for k in range(n):

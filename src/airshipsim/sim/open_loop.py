@@ -47,7 +47,7 @@ class OpenLoopFlight:
 
 
 def divergence_cause(X: np.ndarray) -> str:
-    """Which variable tripped :func:`airshipsim.sim.integrate.is_diverged`, with its value."""
+    """Which variable tripped ``airshipsim.sim.integrate.is_diverged``, with its value."""
     for name, value in zip(STATE_NAMES, X):
         if not np.isfinite(value):
             return f"{name} = {value}"

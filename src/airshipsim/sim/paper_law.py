@@ -1,6 +1,6 @@
 """The paper's law (Table 2, eq. ``imple:13``) as a law of the step API's contract ``law(t, m)``.
 
-The same compiled :func:`airshipsim.control.airship_law.airship_law` the loop runs, called from
+The same compiled ``airshipsim.control.airship_law.airship_law`` the loop runs, called from
 Python on the measurement: a policy for the Gymnasium environments (``airshipsim.envs``), a
 reference for your own laws, and a check of the contract (flown through the step API it gives the
 built-in loop's flight bit for bit).
@@ -14,8 +14,15 @@ from airshipsim.sim.build import prepare
 
 
 class PaperLaw:
-    """The unified law ``controller`` (``bs``, ``smc``, ``bsmc``, ``bsmc1``) with the scenario's
-    gains and the law's model (``controller.model_error``): ``law(t, m)`` returns the wrench (6,)."""
+    """The paper's law as a law of the contract: ``law(t, m)`` returns the wrench (6,).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Its gains and the law's model (``controller.model_error``).
+    controller : {"bs", "smc", "bsmc", "bsmc1"}, default ``"bsmc"``
+        The law of the unified framework.
+    """
 
     def __init__(self, scenario, controller: str = "bsmc"):
         prep = prepare(scenario, controller)

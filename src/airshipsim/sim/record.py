@@ -1,10 +1,10 @@
 """The record of a flight, declared once.
 
-:data:`RECORD_FIELDS` lists the arrays the compiled loop fills (one row per step boundary);
-it generates the :class:`Record` named tuple and its arrays (:func:`make_record`).
-:data:`RESULT_VARIABLES` lists the labelled result's variables, each with its dimensions, units
+``RECORD_FIELDS`` lists the arrays the compiled loop fills (one row per step boundary);
+it generates the ``Record`` named tuple and its arrays (``make_record``).
+``RESULT_VARIABLES`` lists the labelled result's variables, each with its dimensions, units
 and meaning and where its values come from; it generates the result (``sim/result.py``) and the
-variables table of docs/results.md (:func:`variables_table`, kept equal by a test).
+variables table of docs/results.md (``variables_table``, kept equal by a test).
 """
 
 import math
@@ -50,7 +50,7 @@ RECORD_FIELDS = (
 )
 
 Record = namedtuple("Record", [f.name for f in RECORD_FIELDS])
-Record.__doc__ = "The compiled loop's preallocated outputs (:data:`RECORD_FIELDS`), one row per step boundary."
+Record.__doc__ = "The compiled loop's preallocated outputs (``RECORD_FIELDS``), one row per step boundary."
 
 
 def fields_of(block: str) -> tuple[str, ...]:
@@ -72,9 +72,9 @@ def record_shapes(n: int, diagnostics: bool = True, actuator: bool = True, barom
 
 def make_record(n: int, diagnostics: bool = True, actuator: bool = True, barometer: bool = False, *,
                 series: bool = True) -> Record:
-    """The record of ``n`` steps, filled with NaN (:func:`record_shapes`), in one allocation:
-    in huge pages (:mod:`airshipsim.memory`).  Where the kernel compacts memory to find them the
-    first writes could stall, which is why a batch's stack declines them (:func:`small_pages_zeros`),
+    """The record of ``n`` steps, filled with NaN (``record_shapes``), in one allocation:
+    in huge pages (``airshipsim.memory``).  Where the kernel compacts memory to find them the
+    first writes could stall, which is why a batch's stack declines them (``small_pages_zeros``),
     but a single run's record no more than its state and references, which NumPy gives huge pages
     anyway."""
     return Record(*arrays_in_one_block(record_shapes(n, diagnostics, actuator, barometer, series=series), np.nan))
@@ -83,7 +83,7 @@ def make_record(n: int, diagnostics: bool = True, actuator: bool = True, baromet
 def make_record_stack(members: int, n: int, diagnostics: bool = True, actuator: bool = True,
                       barometer: bool = False) -> Record:
     """The records of ``members`` flights of ``n`` steps, stacked: arrays ``(members, *shape)``,
-    zeros until each member's flight writes its rows (:func:`member_record`)."""
+    zeros until each member's flight writes its rows (``member_record``)."""
     shapes = record_shapes(n, diagnostics, actuator, barometer)
     return Record(*[small_pages_zeros((members, *shape)) for shape in shapes])
 
@@ -181,7 +181,7 @@ KEPT_NOTE = {"always": "", "diagnostics": "with `simulation.diagnostics = true`"
 
 
 def variables_table() -> str:
-    """The Markdown table of :data:`RESULT_VARIABLES` (docs/results.md, "Variables")."""
+    """The Markdown table of ``RESULT_VARIABLES`` (docs/results.md, "Variables")."""
     lines = ["| variable | dims | units | meaning | kept |", "| --- | --- | --- | --- | --- |"]
     for v in RESULT_VARIABLES:
         dims = ", ".join(("time", *v.dims))

@@ -51,7 +51,7 @@ def exit_status(message: str) -> ExitStatus:
 def labelled_result(scenario, controller, airship, t, wind, rec, done, mode, message,
                     status: ExitStatus | None = None) -> xr.Dataset:
     """The record of a flight as an ``xarray.Dataset`` with units, names and attributes
-    (:data:`airshipsim.sim.record.RESULT_VARIABLES`, docs/results.md)."""
+    (``airshipsim.sim.record.RESULT_VARIABLES``, docs/results.md)."""
     data = result_variables(result_values(rec, done + 1, wind), rec, mode, ())
     attrs = {**run_attributes(scenario, controller, airship), "scenario": scenario_toml(scenario),
              "seed": scenario.simulation.seed, "status": (status or exit_status(message)).value, "message": message}
@@ -64,7 +64,7 @@ def stacked_result(scenario, controller, airship, t, winds, records, mode, label
     as ``winds`` ``(members, len(t), 3)``), member ``i`` up to its row ``ends[i]``, as one
     ``xarray.Dataset`` on a ``member`` dimension labelled by the coordinate ``label``; ``status``
     and ``message`` are per member, the attributes those of every member (not the seed, nor the
-    scenario's text).  Its variables are those :func:`labelled_result` gives each member, computed
+    scenario's text).  Its variables are those ``labelled_result`` gives each member, computed
     once for them all, and NaN after a member's end."""
     leading = records.X.shape[:2]
     flat = type(records)(*[values.reshape(-1, *values.shape[2:]) for values in records])
@@ -79,7 +79,7 @@ def stacked_result(scenario, controller, airship, t, winds, records, mode, label
 
 def result_variables(values: dict, rec, mode: int, leading: tuple) -> dict:
     """The result's variables kept for the record ``rec`` in the actuation ``mode``, from the
-    ``values`` of :func:`result_values`; with ``leading = (members, rows)`` the rows of the members
+    ``values`` of ``result_values``; with ``leading = (members, rows)`` the rows of the members
     one after another, given a ``member`` dimension."""
     kept = {"always": True, "diagnostics": len(rec.V) > 0, "actuator": mode == MODES["actuator"],
             "barometer": len(rec.baro_altitude) > 0}
@@ -101,7 +101,7 @@ def result_coords(t) -> dict:
 
 
 def run_attributes(scenario, controller, airship) -> dict:
-    """The result's attributes that no seed changes (:func:`reader_attributes` among them)."""
+    """The result's attributes that no seed changes (``reader_attributes`` among them)."""
     return {"controller": controller, "config": scenario.config, "airshipsim_version": __version__,
             "scenario_name": scenario.name, "airship": airship.name,
             "wrench_limits": [float(v) for v in airship.params.wrench_max],
@@ -121,7 +121,7 @@ DERIVED = ("phi", "theta", "psi", "u_ground", "v_ground_body", "w_ground", "airs
 def result_values(rec, k, wind) -> dict:
     """The values of every result variable's ``source`` for the first ``k`` rows of ``rec``:
     the record's own fields (by their names) and the quantities derived from them (angles, ground
-    velocity, air data; named apart from the record's fields, :data:`DERIVED`)."""
+    velocity, air data; named apart from the record's fields, ``DERIVED``)."""
     values = {name: getattr(rec, name)[:k] for name in rec._fields}
     X = np.ascontiguousarray(values["X"])
     derived, values["v_ground"] = arrays_in_one_block([(len(DERIVED), len(X)), (len(X), 3)])  # in huge pages
@@ -137,10 +137,10 @@ def result_values(rec, k, wind) -> dict:
 
 @kernel
 def _derived_quantities(X, eta_ref, wind, S, body, derived, ned):
-    """The :data:`DERIVED` rows of ``derived`` and the NED ground velocity ``ned`` (k, 3) of each
+    """The ``DERIVED`` rows of ``derived`` and the NED ground velocity ``ned`` (k, 3) of each
     state of ``X`` (k, 13) in the wind ``wind`` (k, 3) with the reference ``eta_ref`` (k, 7), in one
-    pass: Euler angles (:func:`~airshipsim.model.frames.euler_from_quaternion`), ground velocity
-    (:func:`_ground_velocity`), true airspeed ``V_t``, ``alpha = atan2(w_a, u_a)`` and
+    pass: Euler angles (``euler_from_quaternion``), ground velocity
+    (``_ground_velocity``), true airspeed ``V_t``, ``alpha = atan2(w_a, u_a)`` and
     ``beta = asin(v_a / V_t)`` (0 at rest), and the reference yaw (``S``, ``body``: work)."""
     for k in range(X.shape[0]):
         derived[0, k], derived[1, k], derived[2, k] = euler_from_quaternion(X[k, 9:13])

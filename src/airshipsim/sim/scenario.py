@@ -44,7 +44,7 @@ def _seven(value):
 
 class ModelError(Strict):
     """What the law's model gets wrong (0 and 1: the exact model); see
-    :func:`airshipsim.model.airship.model_params`.  The framework's laws use this model; the LQR
+    ``airshipsim.model.airship.model_params``.  The framework's laws use this model; the LQR
     baseline is designed on it; the PID has none."""
 
     weighting_mass: float = key(0.0, "kg", "added to the law's weighting mass m_w (buoyancy error)")
@@ -289,7 +289,7 @@ class Actuation(Strict):
 
 
 class ResolvedConfiguration(Strict):
-    """The configuration a run flies: every key of :class:`Configuration` set, from the preset of
+    """The configuration a run flies: every key of ``Configuration`` set, from the preset of
     ``config`` and the scenario's own keys."""
 
     control: Literal["continuous", "sampled"]
@@ -342,7 +342,7 @@ class Scenario(Strict):
 
     def resolved_configuration(self) -> "ResolvedConfiguration":
         """The preset of ``config`` with the scenario's own ``[configuration]`` keys on top, typed
-        and checked (:class:`ResolvedConfiguration`)."""
+        and checked (``ResolvedConfiguration``)."""
         resolved = dict(CONFIG_PRESETS[self.config])
         resolved.update({k: v for k, v in self.configuration.model_dump().items() if v is not None})
         try:
@@ -396,7 +396,20 @@ def _entry(items: list, part: str, key: str, value, source):
 
 
 def load_scenario(name_or_path, overrides: dict | None = None) -> Scenario:
-    """The validated scenario of a bundled name or a TOML path, with dotted-key overrides."""
+    """The validated scenario of a bundled name or a TOML file.
+
+    Parameters
+    ----------
+    name_or_path : str or path
+        A bundled scenario's name (``airshipsim scenarios``) or a TOML file.
+    overrides : dict, optional
+        Keys by their dotted path over the file's: ``{"wind.speed": 3.0}``.
+
+    Returns
+    -------
+    Scenario
+        The typed scenario (docs/scenarios.md).
+    """
     bundled = bundled_scenarios()
     path = bundled.get(str(name_or_path), Path(name_or_path))
     if str(name_or_path) not in bundled and not path.exists():

@@ -1,7 +1,7 @@
 """The gains a tuner may search, per controller, beside the gains tables of ``sim/scenario.py``
 (``[controller]``, ``[controller.pid]``, ``[controller.lqr]``): each a name, a range (log-uniform
 where a gain spans decades), and the scenario keys a value sets, with the constraints the law's
-theory puts on them (:func:`check_ranges`).
+theory puts on them (``check_ranges``).
 
 The paper's law searches its diagonal gain matrices by block, the position block (N, E, D) and
 the attitude block (q0..q3), as eq. ``ganha:padrao`` sets them: BS ``K1, Lambda1, Lambda2`` (its
@@ -61,9 +61,9 @@ SWITCHING_MARGIN = 1.5  # the declared Lambda_s range starts at least this far a
 
 def space(controller: str, ranges: dict | None = None, bound: float = 0.0) -> list[Gain]:
     """The gains of ``controller`` with ``ranges`` (``{name: (low, high)}``) over the declared ones;
-    the declared range of ``Lambda_s_position`` starts :data:`SWITCHING_MARGIN` times above the
+    the declared range of ``Lambda_s_position`` starts ``SWITCHING_MARGIN`` times above the
     disturbance ``bound`` (m/s^2) where the declared low end is below (a range given in ``ranges``
-    is checked, :func:`check_ranges`, not moved)."""
+    is checked, ``check_ranges``, not moved)."""
     if controller not in SPACES:
         raise InputError(f"controller {controller!r}: no search space; expected one of {', '.join(SPACES)}")
     gains = {g.name: g for g in SPACES[controller]}

@@ -1,7 +1,7 @@
 """The front door: ``simulate(scenario, controller=...)`` returns a labelled ``xarray.Dataset``.
 
 A law of the unified framework is flown by the compiled loop the build makes
-(:mod:`airshipsim.sim.build`); any other law through the step API (:mod:`airshipsim.sim.stepper`),
+(``airshipsim.sim.build``); any other law through the step API (``airshipsim.sim.stepper``),
 called back from inside the same loop when it is compiled.
 """
 
@@ -18,16 +18,30 @@ from airshipsim.sim.stepper import fly_law
 
 def simulate(scenario, controller="bsmc", config: str | None = None, seed: int | None = None,
              **overrides) -> xr.Dataset:
-    """Fly a scenario (bundled name, TOML path or :class:`Scenario`) with a controller of the
-    unified framework (``bs``, ``smc``, ``bsmc``, ``bsmc1``), a baseline (``pid``, ``lqr``), any
-    controller of :data:`airshipsim.control.registry.CONTROLLERS`, a law named ``module:function``
-    or your own law: a callable ``law(t, m)`` returning the 6 wrench values (N, N m) from the
-    measurement ``m`` (:class:`airshipsim.control.law_contract.Measurement`), flown through the step
-    API (inside the compiled loop if it is a Numba function), or a
-    :class:`airshipsim.control.law_contract.CompiledLaw`.
+    """Fly a scenario with a controller and return the labelled result.
 
-    ``config`` (``ideal`` or ``actual``) and ``seed`` override the scenario's; further keyword
-    overrides use ``__`` for the dots of a key path: ``wind__speed=3.0``.
+    Parameters
+    ----------
+    scenario : str, path or Scenario
+        A bundled scenario's name (``airshipsim scenarios``), a TOML file or a ``Scenario``.
+    controller : str, callable or CompiledLaw, default ``"bsmc"``
+        A law of the unified framework (``bs``, ``smc``, ``bsmc``, ``bsmc1``), a baseline
+        (``pid``, ``lqr``) or any controller of ``airshipsim.CONTROLLERS``; a law named
+        ``"module:function"``; or your own law: a callable ``law(t, m)`` returning the 6 wrench
+        values (N, N m) from the ``Measurement`` ``m``, flown through the step API (inside the
+        compiled loop if it is a Numba function), or a ``CompiledLaw``.
+    config : {"ideal", "actual"}, optional
+        The configuration preset over the scenario's.
+    seed : int, optional
+        The seed of the wind, turbulence and sensor noise over the scenario's.
+    **overrides
+        Scenario keys by their dotted path, ``__`` for the dots: ``wind__speed=3.0``.
+
+    Returns
+    -------
+    xarray.Dataset
+        The flight on a ``time`` coordinate (s), every variable with its units
+        (docs/results.md), the scenario, the controller and the exit ``status`` in its attributes.
     """
     scenario = resolve_scenario(scenario, config, seed, overrides)
     if is_framework_law(controller):
@@ -46,7 +60,7 @@ def sampled(scenario: Scenario) -> Scenario:
 
 
 def resolve_scenario(scenario, config=None, seed=None, overrides=None) -> Scenario:
-    """A bundled name, TOML path or :class:`Scenario` with ``config``, ``seed`` and ``__``-keyed overrides."""
+    """A bundled name, TOML path or ``Scenario`` with ``config``, ``seed`` and ``__``-keyed overrides."""
     dotted = {key.replace("__", "."): value for key, value in (overrides or {}).items()}
     if config is not None:
         dotted["config"] = config

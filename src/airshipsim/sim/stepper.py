@@ -35,17 +35,34 @@ TOUCHED_DOWN, CRASHED = ExitStatus.TOUCHED_DOWN.value, ExitStatus.CRASHED.value
 class Simulator:
     """One scenario flown a step at a time (see the module docstring).
 
-    ``label`` names the law in the result (``controller`` attribute); the scenario's gains of
-    ``gains_of`` (default ``bsmc``) define the recorded ``z2`` and ``sigma`` and the Lyapunov
-    diagnostics, which are the paper's quantities whatever law flies."""
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario to fly (``airshipsim.load_scenario``).
+    label : str, default ``"user"``
+        The law's name in the result (its ``controller`` attribute).
+    gains_of : str, default ``"bsmc"``
+        The law of the framework whose gains define the recorded ``z2`` and ``sigma`` and the
+        Lyapunov diagnostics, the paper's quantities whatever law flies.
+    """
 
     def __init__(self, scenario: Scenario, label: str = "user", gains_of: str = "bsmc"):
         self.scenario, self.label, self.gains_of = scenario, label, gains_of
         self.loop = None
 
     def reset(self, seed: int | None = None) -> Measurement:
-        """Draw the wind, turbulence and noise of ``seed`` (default the scenario's) and return the
-        first measurement."""
+        """Draw the wind, turbulence and noise of a seed and start the flight.
+
+        Parameters
+        ----------
+        seed : int, optional
+            The seed (default: the scenario's).
+
+        Returns
+        -------
+        Measurement
+            What the law sees at ``t = 0``.
+        """
         scenario = self.scenario
         if seed is not None:
             data = scenario.model_dump(exclude_none=True)
@@ -54,8 +71,19 @@ class Simulator:
         return self.start(build_loop(scenario, self.gains_of))
 
     def start(self, loop) -> Measurement:
-        """Start flying ``loop``, drawn for this simulator's scenario with the gains of ``gains_of``
-        (:func:`airshipsim.sim.build.draw`); returns the first measurement."""
+        """Start flying a drawn loop (a batch's member, a sweep's run).
+
+        Parameters
+        ----------
+        loop : Loop
+            Drawn for this simulator's scenario with the gains of ``gains_of``
+            (``airshipsim.sim.build.draw``).
+
+        Returns
+        -------
+        Measurement
+            What the law sees at its first step.
+        """
         spec = loop.spec
         if spec.act.continuous:
             raise InputError(f"scenario {loop.scenario.name}: key 'configuration.control' = 'continuous': a law "
@@ -68,11 +96,24 @@ class Simulator:
         return self._measurement()
 
     def step(self, command) -> tuple[Measurement, str]:
-        """Hold ``command`` over one step: the wrench (6 values, N and N m, through the scenario's
-        actuation), or in actuator mode the ten actuator commands (``delta_e, delta_r`` rad,
-        ``delta_1..4`` N, ``delta_v1..4`` rad: saturation and lag, no allocation).  Returns the next
-        measurement and the status: ``running``, ``completed`` (the scenario's duration is flown),
-        ``touched down`` or ``crashed`` (on the ground, sim/blocks/ground.py) or ``diverged``."""
+        """Hold a command over one step.
+
+        Parameters
+        ----------
+        command : array_like
+            The wrench (6 values: ``Fx, Fy, Fz`` in N, ``Mx, My, Mz`` in N m, body axes, through
+            the scenario's actuation), or in actuator mode the ten actuator commands
+            (``delta_e, delta_r`` rad, ``delta_1..4`` N, ``delta_v1..4`` rad: saturation and
+            lag, no allocation).
+
+        Returns
+        -------
+        measurement : Measurement
+            What the law sees at the next step.
+        status : str
+            ``running``, ``completed`` (the scenario's duration is flown), ``touched down`` or
+            ``crashed`` (on the ground, sim/blocks/ground.py) or ``diverged``.
+        """
         if self.loop is None or self.status != RUNNING:
             raise RuntimeError("call reset() first (and again after the run ended)")
         spec = self.loop.spec
@@ -110,7 +151,15 @@ class Simulator:
                            bus.eta_d_ddot)
 
     def outcome(self) -> tuple[str, ExitStatus]:
-        """The message and exit status of what was flown so far (the last step is ``self.k``)."""
+        """How what was flown so far (its last step ``self.k``) ended.
+
+        Returns
+        -------
+        message : str
+            What happened, with the time.
+        status : ExitStatus
+            ``stopped`` while the flight is still running.
+        """
         loop, done = self.loop, self.k
         if self.status == RUNNING:
             return f"stopped at t = {loop.t[done]:.2f} s by the caller", ExitStatus.STOPPED
@@ -118,7 +167,13 @@ class Simulator:
         return message, exit_status(message)
 
     def result(self) -> xr.Dataset:
-        """The labelled result of what was flown so far (as :func:`airshipsim.simulate`)."""
+        """The labelled result of what was flown so far.
+
+        Returns
+        -------
+        xarray.Dataset
+            As ``airshipsim.simulate``'s, up to the last step flown.
+        """
         loop, done = self.loop, self.k
         message, status = self.outcome()
         return labelled_result(loop.scenario, self.label, loop.airship, loop.t[: done + 1], loop.wind[: done + 1, 0:3],
@@ -129,14 +184,14 @@ def _compiled(dispatcher, args):
     """The compiled entry point of ``dispatcher`` for these arguments (compiled or loaded from the
     cache once): calling it skips Numba's per-call type dispatch, which would type the whole
     LoopSpec (a hundred arrays) at every step, half the step API's cost per step.  With
-    ``NUMBA_DISABLE_JIT=1`` (plain Python, :mod:`airshipsim.jit`) the function itself."""
+    ``NUMBA_DISABLE_JIT=1`` (plain Python, ``airshipsim.jit``) the function itself."""
     if numba.config.DISABLE_JIT:
         return dispatcher
     return dispatcher.compile(tuple(numba.typeof(a) for a in args))
 
 
 def fly_law(scenario: Scenario, law) -> xr.Dataset:
-    """Fly ``law(t, m)`` returning the 6 wrench values (:func:`fly_rest`); the recorded errors and
+    """Fly ``law(t, m)`` returning the 6 wrench values (``fly_rest``); the recorded errors and
     diagnostics are those of the scenario's BSMC gains, as with the step API."""
     sim = Simulator(scenario, label=law_name(law))
     sim.reset()
@@ -146,7 +201,7 @@ def fly_law(scenario: Scenario, law) -> xr.Dataset:
 
 def fly_rest(sim: Simulator, law):
     """Fly the started ``sim`` to its end (or divergence) with ``law``: a Numba function or a
-    :class:`CompiledLaw` called back from inside the paper's compiled loop (:func:`fly_to_the_end`;
+    ``CompiledLaw`` called back from inside the paper's compiled loop (``fly_to_the_end``;
     in plain Python, ``NUMBA_DISABLE_JIT=1``, the loop cannot call a C function and it is stepped
     from Python), any other callable ``law(t, m)`` through the step API, one call per period."""
     compiled = as_compiled(law)
@@ -160,9 +215,9 @@ def fly_rest(sim: Simulator, law):
 
 
 def fly_drawn(loop, law, label: str) -> Simulator:
-    """Fly a drawn loop (:func:`airshipsim.sim.build.draw`, the gains of BSMC) with a law from
-    outside the paper's, with its own copy of a :class:`CompiledLaw`'s parameters, through a
-    :class:`Simulator` started on it (:func:`fly_rest`); returns that simulator, flown: a batch's
+    """Fly a drawn loop (``airshipsim.sim.build.draw``, the gains of BSMC) with a law from
+    outside the paper's, with its own copy of a ``CompiledLaw``'s parameters, through a
+    ``Simulator`` started on it (``fly_rest``); returns that simulator, flown: a batch's
     member and a sweep's run."""
     sim = Simulator(loop.scenario, label=label)
     sim.start(loop)
@@ -171,9 +226,9 @@ def fly_drawn(loop, law, label: str) -> Simulator:
 
 
 def fly_to_the_end(sim: Simulator, law: CompiledLaw):
-    """Fly the started ``sim`` to its end (or divergence) with a :class:`CompiledLaw`, called
-    back from inside the paper's compiled loop (:func:`law_callback`, its parameters passed as
-    :func:`~airshipsim.sim.blocks.own_law.pack_params` words); a law that raised raises its own
+    """Fly the started ``sim`` to its end (or divergence) with a ``CompiledLaw``, called
+    back from inside the paper's compiled loop (``law_callback``, its parameters passed as
+    ``pack_params`` words); a law that raised raises its own
     exception, and a wrench that is not finite a ``ValueError`` naming the time."""
     spec = sim.loop.spec
     words = pack_params(law.params, law.callback.params_type if law.callback is not None else None)  # checked first

@@ -36,16 +36,37 @@ def resolved_sweep(spec: SweepSpec, base) -> dict:
 
 def sweep(spec, out, workers: int | None = None, scheduler: str | None = None, resume: bool = False,
           force: bool = False, keep_series: bool = False, progress: bool = True, report: bool = True) -> pd.DataFrame:
-    """Run the sweep ``spec`` (a bundled name, a sweep file or a :class:`SweepSpec`) into the
-    folder ``out`` and return its runs table (one row per run).
+    """Run a sweep (a Monte Carlo study or a parameter sweep) into a folder.
 
-    ``workers``: local processes (default every core; 1 flies in this process); ``scheduler``:
-    ``"local"`` for a Dask ``LocalCluster`` of ``workers`` processes, or a Dask scheduler's
-    address (``tcp://host:8786``).  Finished runs in ``out`` are kept and skipped (``resume``
-    demands that there are some); a folder holding a different sweep is refused unless ``force``.
-    ``keep_series`` also writes the time series of the chunks it flies, one NetCDF file per chunk
-    in ``out/series`` (the runs on a ``member`` dimension, coordinate ``run_id``; on a cluster the
-    workers write there, so ``out`` must be a folder they share).
+    Parameters
+    ----------
+    spec : str, path or SweepSpec
+        A bundled sweep's name, a sweep file (docs/sweeps.md) or a ``SweepSpec``.
+    out : str or path
+        The output folder: ``runs.parquet``, ``report.html``, the finished parts.
+    workers : int, optional
+        Local processes (default every core; 1 flies in this process).
+    scheduler : str, optional
+        ``"local"`` for a Dask ``LocalCluster`` of ``workers`` processes, or a Dask scheduler's
+        address (``tcp://host:8786``).
+    resume : bool, default False
+        Demand that ``out`` holds this sweep started before (finished runs are always kept and
+        skipped).
+    force : bool, default False
+        Discard another sweep's runs in ``out`` and start anew.
+    keep_series : bool, default False
+        Also write the time series of the chunks it flies, one NetCDF file per chunk in
+        ``out/series`` (the runs on a ``member`` dimension, coordinate ``run_id``; on a cluster
+        the workers write there, so ``out`` must be a folder they share).
+    progress : bool, default True
+        Show a progress bar.
+    report : bool, default True
+        Write ``report.html``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The runs table: one row per run, its varied keys, status, message and metrics.
     """
     check_not_in_worker_start("airshipsim.sweep")
     spec, source = (spec, "sweep") if isinstance(spec, SweepSpec) else load_sweep(spec)
@@ -90,7 +111,7 @@ def execute(base, chunks, todo, folder: SweepFolder, bar, workers, scheduler, ke
 
 def _on_pool(tasks, done, workers):
     """A local process pool; a worker that dies breaks the pool: it is replaced and the chunks not
-    yet written are flown again, at most :data:`POOL_RESTARTS` times, then one by one, a chunk
+    yet written are flown again, at most ``POOL_RESTARTS`` times, then one by one, a chunk
     that still kills its worker being recorded as ``worker died``."""
     pending = list(tasks)
     for _ in range(POOL_RESTARTS + 1):
@@ -156,7 +177,7 @@ def dask_client(scheduler: str, workers: int | None):
 
 
 def _on_dask(tasks, done, scheduler, workers):
-    """A Dask cluster (:func:`dask_client`).  Dask reschedules the tasks of a worker that dies."""
+    """A Dask cluster (``dask_client``).  Dask reschedules the tasks of a worker that dies."""
     from dask.distributed import as_completed as dask_completed
 
     with dask_client(scheduler, workers) as client:

@@ -3,7 +3,7 @@ optimiser with the same budget on the paper's positioning and 3-D mission, on tr
 and judged with their scenario's gains and their tuned gains on validation seeds none of them
 saw (docs/results.md, "Are the paper's conclusions robust to tuning?").
 
-Writes ``DIR/SCENARIO/CONTROLLER/`` (each study's folder, :func:`airshipsim.studies.tune.tune`),
+Writes ``DIR/SCENARIO/CONTROLLER/`` (each study's folder, ``airshipsim.studies.tune.tune``),
 ``DIR/summary.csv`` (one row per scenario and controller) and ``DIR/tuned-gains.toml`` (the
 tuned gains as dotted scenario keys, per scenario and controller: the file that
 ``reproduce --sensitivity``'s ``tuned-gains`` variant reads, bundled as

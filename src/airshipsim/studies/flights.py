@@ -1,6 +1,6 @@
 """One sweep run: its scenario flown with its controller, reduced to one row of metrics.
 
-This is what a worker (a local process or a Dask worker) executes: :func:`fly_chunk` over a
+This is what a worker (a local process or a Dask worker) executes: ``fly_chunk`` over a
 chunk of runs.  A run that diverges keeps its metrics up to the divergence and its status; a
 run that raises is recorded with status ``error`` and the exception's text; the chunk goes on.
 """
@@ -41,13 +41,13 @@ def run_row(run: Run, status: str, message: str) -> dict:
 
 
 def fly(scenario: Scenario, controller: str, keep: bool = True):
-    """One flight: what its metrics read (:class:`~airshipsim.metrics.run.Flown`), its
+    """One flight: what its metrics read (``Flown``), its
     status and message, and with ``keep`` its labelled result (else None).  Every law flies from
     a prepared loop kept per worker (what no seed changes is built once; a baseline's or a user's
     law's is that of the gains it records, BSMC's); without ``keep`` into the record of the
     worker's last flight of the same size (whatever its scenario), and the metrics read the record
     itself (no labelled result is built).  A baseline or a user's law (``module:function``) flies
-    through the step API's :class:`~airshipsim.sim.stepper.Simulator` started on that loop, with
+    through the step API's ``Simulator`` started on that loop, with
     its own copy of a ``CompiledLaw``'s parameters: a law's state does not pass from one run to
     the next, whatever runs a worker flew before."""
     if is_framework_law(controller):
@@ -82,7 +82,7 @@ def _drawn(scenario: Scenario, controller: str, keep: bool):
 
 
 def _prepared(scenario: Scenario, controller: str):
-    """The :class:`~airshipsim.sim.build.Prepared` loop of ``scenario`` without its seed, kept per worker."""
+    """The ``Prepared`` loop of ``scenario`` without its seed, kept per worker."""
     unseeded = scenario.model_copy(update={"simulation": scenario.simulation.model_copy(update={"seed": 0})})
     key = (controller, unseeded.model_dump_json())
     if key not in _PREPARED:
@@ -94,7 +94,7 @@ def _prepared(scenario: Scenario, controller: str):
 
 def fly_run(base: Scenario, run: Run, keep: bool = True):
     """One run's row (its values, exit status and message, and every metric of
-    :func:`airshipsim.metrics.run.run_metrics`) and, with ``keep``, its labelled result
+    ``airshipsim.metrics.run.run_metrics``) and, with ``keep``, its labelled result
     (None without, or if it raised)."""
     try:
         flight, status, message, result = fly(run_scenario(base, run), run.controller, keep)

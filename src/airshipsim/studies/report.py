@@ -72,7 +72,7 @@ def rerun_command(spec: SweepSpec, row) -> str:
 
 
 def worst_rows(table: pd.DataFrame, spec: SweepSpec) -> list[dict]:
-    """Per controller: the runs that did not complete, then the largest :data:`RANKED_BY`."""
+    """Per controller: the runs that did not complete, then the largest ``RANKED_BY``."""
     rows = []
     for controller in spec.controllers:
         runs = table[table.controller == controller].copy()
@@ -109,7 +109,7 @@ def worst_flights(table: pd.DataFrame, spec: SweepSpec, base, worst: list[dict])
 
 def distributions_figure(table: pd.DataFrame, spec: SweepSpec, metrics: list[str], path: Path) -> Path:
     """Box plots of each metric per controller (the runs flown), small multiples, each axis in the
-    metric's unit (:func:`~airshipsim.metrics.run.metric_unit`); :func:`write_report` gives it
+    metric's unit (``metric_unit``); ``write_report`` gives it
     only the metrics that vary, so that no panel is empty."""
     cols = 4
     rows = math.ceil(len(metrics) / cols) or 1

@@ -6,11 +6,11 @@ The cost of one flight (docs/tuning.md) is, by default,
 ``J = rms_distance_m + COMMAND_WEIGHT_M * rms_command_over_limits``: the RMS distance to the
 reference (m) plus 1 m times the RMS of the commanded wrench over its limits summed over the six
 axes (a law that sits at its limits on one axis pays 1 m, as much as a metre of tracking error);
-a flight that does not complete costs :data:`PENALTY_COST`.  A trial's cost is the mean over the
+a flight that does not complete costs ``PENALTY_COST``.  A trial's cost is the mean over the
 training seeds.  ``cost="module:function"`` takes ``function(result) -> float`` of the labelled
 result instead.
 
-Two trials are in flight at once (:data:`PIPELINE`): the sampler proposes the next while the
+Two trials are in flight at once (``PIPELINE``): the sampler proposes the next while the
 workers fly one, and sees every finished trial but the one still flying; the order of its
 proposals and results is the same whatever the number of workers, so a fixed sampler seed gives
 the same study on one worker or many.  A trial's seeds are split over its share of the workers:
@@ -156,7 +156,7 @@ def submit_costs(submit, base, controller, keys, seeds, cost_reference, chunks) 
 
 
 def costs_over(run, base, controller, keys, seeds, cost_reference, chunks) -> list[dict]:
-    """The seeds' cost rows of the gains ``keys`` (``run``: an :func:`executor`'s pair)."""
+    """The seeds' cost rows of the gains ``keys`` (``run``: an ``executor``'s pair)."""
     submit, gather = run
     return [row for rows in gather(submit_costs(submit, base, controller, keys, seeds, cost_reference, chunks))
             for row in rows]
@@ -226,10 +226,41 @@ def probe_cost(base, controller, seed, cost_reference):
 def tune(scenario, controller: str, trials: int, seeds, out, validate_seeds=None, workers: int | None = None,
          scheduler: str | None = None, resume: bool = False, cost: str | None = None, sampler_seed: int = 0,
          overrides: dict | None = None, ranges: dict | None = None, progress: bool = True, say=print) -> dict:
-    """Tune ``controller``'s gains on ``scenario`` (a bundled name or file, with ``overrides``)
-    over ``trials`` trials of the training ``seeds``, into the folder ``out``: ``trials.parquet``,
-    ``tuned.toml``, ``validation.csv`` and ``report.html``; returns the best gains, the best cost
-    and the validation's summary.  ``seeds`` and ``validate_seeds`` are lists or ``"A-B"``."""
+    """Tune a controller's gains (Optuna TPE) on training seeds, validated on others.
+
+    Parameters
+    ----------
+    scenario : str or path
+        A bundled scenario's name or a scenario file, with ``overrides`` (dotted keys).
+    controller : str
+        The controller whose gains are searched (its search space: docs/tuning.md).
+    trials : int
+        Trials of the study; each flies every training seed.
+    seeds : list of int or str
+        The training seeds (``"A-B"`` inclusive, or a list).
+    out : str or path
+        The output folder: ``trials.parquet``, ``tuned.toml``, ``validation.csv``, ``report.html``
+        and the journal that resumes a killed study.
+    validate_seeds : list of int or str, optional
+        Seeds the best gains and the scenario's own are flown on afterwards, disjoint from ``seeds``.
+    workers, scheduler, resume, progress
+        As ``airshipsim.sweep``'s.
+    cost : str, optional
+        A cost ``"module:function"`` over the runs' metrics (default: docs/tuning.md's).
+    sampler_seed : int, default 0
+        The TPE sampler's seed.
+    overrides : dict, optional
+        Scenario keys by their dotted path.
+    ranges : dict, optional
+        ``{gain: (low, high)}`` over the declared search space.
+    say : callable, default print
+        Where the study's lines go.
+
+    Returns
+    -------
+    dict
+        The best gains, the best cost and the validation's summary.
+    """
     check_not_in_worker_start("airshipsim.tune")
     seeds = parse_seeds(seeds) if isinstance(seeds, str) else [int(s) for s in seeds]
     validate_seeds = (parse_seeds(validate_seeds, "--validate-seeds") if isinstance(validate_seeds, str)

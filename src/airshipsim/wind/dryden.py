@@ -10,8 +10,8 @@ hypothesis) convected past the aircraft at its *airspeed* ``V``: the spectra are
 ``Phi(Omega)`` with ``Omega`` in rad/m, and the corner frequency of the gusts met is ``V / L``.
 The field is therefore generated in space, along the distance flown through the air
 ``s_k = sum V_k dt``, with the convection speed ``V_k`` given per step (the airspeed of the
-reference motion, see :func:`airshipsim.sim.build.wind_plan`) and floored at
-:data:`CONVECTION_SPEED_FLOOR` for hover, where Taylor's hypothesis has no airspeed to work with
+reference motion, see ``airshipsim.sim.build.wind_plan``) and floored at
+``CONVECTION_SPEED_FLOOR`` for hover, where Taylor's hypothesis has no airspeed to work with
 (physics.md 3, "airship caveats").  Each step of ``ds_k = V_k dt`` is discretised exactly in closed
 form (transition ``exp(A ds / L)``, noise covariance ``P - Ad P Ad^T`` of the stationary state
 covariance ``P``), so the output variance is exactly ``sigma^2`` for any step and any speed
@@ -92,7 +92,7 @@ ORDERS = (1, 2, 2)  # the forming filters' orders: u, then v and w
 class DrydenTurbulence:
     """Dryden gusts with intensities ``sigma`` (m/s) and scale lengths ``L`` (m) per axis
     ``(u, v, w)``, convected at ``convection_speed`` (m/s, floored; 0: at the airspeed given to
-    :meth:`sample`)."""
+    ``sample``)."""
 
     sigma: tuple[float, float, float]
     L: tuple[float, float, float]
@@ -126,7 +126,7 @@ class DrydenTurbulence:
 
     def forming_filters(self, n: int, dt: float, airspeed=None) -> tuple:
         """The exact steps of the three forming filters over ``n`` samples flown at ``airspeed``
-        (see :meth:`speeds`): per axis ``(Ad, Lq, c)``, the transitions, the Cholesky factors of
+        (see ``speeds``): per axis ``(Ad, Lq, c)``, the transitions, the Cholesky factors of
         the step noise and the output row.  No randomness: a batch of seeds computes them once."""
         ds = self.speeds(n, airspeed) * dt
         steps = arrays_in_one_block([(n, m, m) for m in ORDERS for _ in range(2)])  # one allocation: huge pages
@@ -149,7 +149,7 @@ class DrydenTurbulence:
         walk of rate ``k sigma^2 V / L``, the high-frequency asymptote of the spectra:
         ``Phi_u -> 2 sigma^2 / (pi L Omega^2)`` (``k = 2``) and ``Phi_v,w -> 3 sigma^2 / (pi L Omega^2)``
         (``k = 3``, the numerator ``1 + 3 (L Omega)^2`` of the second-order forms).  What the
-        Kalman wind filter assumes of the turbulence (:mod:`airshipsim.wind.estimator`)."""
+        Kalman wind filter assumes of the turbulence (``airshipsim.wind.estimator``)."""
         k = (2.0, 3.0, 3.0)
         return along_mean_wind([factor * sigma**2 / L for factor, sigma, L in zip(k, self.sigma, self.L)],
                                mean_from_deg)
@@ -161,9 +161,9 @@ class DrydenTurbulence:
     def sample(self, n: int, dt: float, rng: np.random.Generator, mean_from_deg: float = 0.0,
                airspeed=None, filters=None) -> np.ndarray:
         """``n`` gust samples (m/s, NED, shape ``(n, 3)``) at step ``dt``, met along an air path
-        flown at ``airspeed`` (m/s, a scalar or one per sample; see :meth:`speeds`), started in the
+        flown at ``airspeed`` (m/s, a scalar or one per sample; see ``speeds``), started in the
         stationary distribution.  ``u_g`` lies along the mean wind blowing from ``mean_from_deg``.
-        ``filters`` are :meth:`forming_filters` of the same arguments, if already computed."""
+        ``filters`` are ``forming_filters`` of the same arguments, if already computed."""
         filters = self.forming_filters(n, dt, airspeed) if filters is None else filters
         # the white noise, the gusts and their NED axes in one block: in huge pages (airshipsim.memory)
         *white, gusts, ned = arrays_in_one_block([(n, Ad.shape[1]) for Ad, _, _ in filters] + [(n, 3), (n, 3)])

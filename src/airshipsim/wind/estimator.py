@@ -2,8 +2,8 @@
 
 State: the NED wind ``w`` (3), a random walk whose rate is the turbulence's own at the speed ``V``
 the gust field is convected at, ``Q = Q_g V + Q_d``: ``V`` the planned airspeed ``|v_d - v_w|``
-floored for hover (:func:`airshipsim.sim.build.wind_plan`), ``Q_g`` the Dryden gusts' rates per unit speed
-(:meth:`~airshipsim.wind.dryden.DrydenTurbulence.random_walk_rates`), ``Q_d`` a drift of the mean
+floored for hover (``airshipsim.sim.build.wind_plan``), ``Q_g`` the Dryden gusts' rates per unit speed
+(``random_walk_rates``), ``Q_d`` a drift of the mean
 wind beyond them.  The filter updates at each GPS fix, where the ground velocity is measured
 (between fixes it is held and its error would repeat in every update), so each measurement's
 error is the fix's and the air data's alone: ``R = sigma_gps^2 + sigma_pitot^2``.  With the attitude and the GPS

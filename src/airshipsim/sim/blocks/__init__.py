@@ -8,8 +8,8 @@ Every block has the same contract:
 * a ``Work`` named tuple of preallocated scratch and state (nothing is allocated per step);
 * one compiled function that dispatches on ``kind`` (an ``if`` per variant: the registry line of a
   new variant), reads its inputs from and writes its outputs to the loop's
-  :class:`~airshipsim.sim.blocks.signals.Signals`;
-* its record fields (the ``block`` column of :data:`airshipsim.sim.record.RECORD_FIELDS`).
+  ``Signals``;
+* its record fields (the ``block`` column of ``airshipsim.sim.record.RECORD_FIELDS``).
 
 The blocks are compiled with ``inline="always"`` into the loop's step, so the split costs no
 time per step.

@@ -1,22 +1,22 @@
 """The actuation block: what the law's command becomes before it acts on the airship.
 
-Kinds (``actuation.mode``, :data:`airshipsim.model.inputs.MODES`):
+Kinds (``actuation.mode``, ``airshipsim.model.inputs.MODES``):
 
-* ``wrench`` (:data:`WRENCH_MODE`): the wrench itself, with the attitude priority (or per-axis
+* ``wrench`` (``WRENCH_MODE``): the wrench itself, with the attitude priority (or per-axis
   clipping), saturation at the wrench limits and a first-order lag per axis.  The limits are the
   paper's fixed ones (``actuation.limits = "paper"``) or what the actuators can give each axis at
-  the measured state (``"actuators"``: :func:`~airshipsim.model.allocation.axis_reach`, which
+  the measured state (``"actuators"``: ``axis_reach``, which
   grows with the airspeed for the tail surfaces);
-* ``actuator`` (:data:`ACTUATOR_MODE`): the wrench, bounded by the actuators' reach with the same
+* ``actuator`` (``ACTUATOR_MODE``): the wrench, bounded by the actuators' reach with the same
   attitude priority, allocated to the ten actuators
-  (:func:`airshipsim.model.allocation.allocate_grouped`; or ten actuator commands from outside the
+  (``airshipsim.model.allocation.allocate_grouped``; or ten actuator commands from outside the
   loop), with the tilt hold of idle thrusters, saturation and the actuators' lags; the wrench
   acting is the actuators' on the true state.
 
-Contract: :func:`actuate` reads ``f_cmd`` (and ``x_hat`` for the allocation) of the
-:class:`~airshipsim.sim.blocks.signals.Signals` and writes the lagged input ``AWk.lagged`` and
-``f_acting``; :func:`held_input` is what the plant integrates.  Records ``f`` and ``f_demand``, and in actuator
-mode ``u_cmd``, ``u`` and ``alloc_error`` (:func:`record_actuation`).  The ideal configuration's continuous law bypasses it
+Contract: ``actuate`` reads ``f_cmd`` (and ``x_hat`` for the allocation) of the
+``Signals`` and writes the lagged input ``AWk.lagged`` and
+``f_acting``; ``held_input`` is what the plant integrates.  Records ``f`` and ``f_demand``, and in actuator
+mode ``u_cmd``, ``u`` and ``alloc_error`` (``record_actuation``).  The ideal configuration's continuous law bypasses it
 (no saturation, no lag).
 """
 
@@ -111,7 +111,7 @@ def make_actuation(P, scenario, cfg, dt) -> ActuationParams:
 
 
 def priority_matrix(M, on):
-    """``M_rt M_tt^-1`` (3, 3) of :func:`attitude_priority`, or zeros."""
+    """``M_rt M_tt^-1`` (3, 3) of ``attitude_priority``, or zeros."""
     if not on:
         return np.zeros((3, 3))
     return np.ascontiguousarray(np.linalg.solve(M[0:3, 0:3].T, M[3:6, 0:3].T).T)
@@ -147,7 +147,7 @@ def attitude_priority(priority, low, high, f):
 @kernel
 def reach_limits(Ap, P, X, bus, AWk):
     """``AWk.reach_low/high``: what the actuators can give each wrench axis at the measured state
-    ``bus.x_hat`` (:func:`~airshipsim.model.allocation.axis_reach`, ``AWk.AW.Bg`` formed).  A
+    ``bus.x_hat`` (``axis_reach``, ``AWk.AW.Bg`` formed).  A
     kernel, called only on the actuators' limits; the paper's limits (the hot path) do without it."""
     grouped_effectiveness(P, bus.x_hat, air_density(P, X), Ap.grouping, AWk.B, AWk.AW)
     axis_reach(Ap.grouping, Ap.nu_high, AWk.AW, AWk.reach_high)
@@ -157,8 +157,8 @@ def reach_limits(Ap, P, X, bus, AWk):
 
 @kernel
 def allocated_command(Ap, P, X, k, bus, AWk):
-    """:data:`ACTUATOR_MODE`: the ten actuator commands into ``AWk.command``.  The law's wrench is
-    first bounded by the reach with the attitude priority (:func:`attitude_priority`): a force the
+    """``ACTUATOR_MODE``: the ten actuator commands into ``AWk.command``.  The law's wrench is
+    first bounded by the reach with the attitude priority (``attitude_priority``): a force the
     actuators cannot give (Fy at low airspeed, where only the rudders give it) does not take with
     it the moment the mass matrix couples to it, and the allocation is not asked for more than
     the actuators have."""
@@ -180,7 +180,7 @@ def allocated_command(Ap, P, X, k, bus, AWk):
 
 @block
 def wrench_command(Ap, P, X, bus, AWk):
-    """:data:`WRENCH_MODE`: the law's wrench with the attitude priority into ``AWk.command``;
+    """``WRENCH_MODE``: the law's wrench with the attitude priority into ``AWk.command``;
     returns the step's limits (the fixed ones, or the actuators' reach in ``AWk.reach_low/high``)."""
     low, high = Ap.low, Ap.high
     if Ap.actuator_limits:

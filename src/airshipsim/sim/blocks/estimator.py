@@ -2,16 +2,16 @@
 
 Kinds (``configuration.estimator``):
 
-* ``false`` (:data:`TRUE_WIND`): the law is given the true wind;
-* ``true`` (:data:`KALMAN`): the Kalman wind filter of :mod:`airshipsim.wind.estimator`, a
+* ``false`` (``TRUE_WIND``): the law is given the true wind;
+* ``true`` (``KALMAN``): the Kalman wind filter of ``airshipsim.wind.estimator``, a
   random-walk prediction every step and the Pitot (or air-data) update at every GPS fix
   (``update_every`` steps), from the fix, the measured rotation and air velocity.
 
-Contract: :func:`estimate` reads the :class:`~airshipsim.sim.blocks.sensors.SensorWork` and
+Contract: ``estimate`` reads the ``SensorWork`` and
 writes ``wind_hat`` and the law's air velocity ``x_hat[0:3]`` of the
-:class:`~airshipsim.sim.blocks.signals.Signals`: the measured one with an air-data probe (or the
+``Signals``: the measured one with an air-data probe (or the
 true state), else ``S (v_g - w_hat)`` from the fix and the estimate.  Records ``wind_est``,
-``P_diag`` and ``innovation`` (:func:`record_estimator`).
+``P_diag`` and ``innovation`` (``record_estimator``).
 """
 
 from typing import NamedTuple

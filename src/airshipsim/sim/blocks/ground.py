@@ -1,15 +1,15 @@
 """The ground: a flight that comes down to it ends there, touched down or crashed.
 
 The ground is the level ``ground.altitude`` (m) of the scenario; a flight ends at the first step
-whose state is at or below it after the airship has once risen :data:`LIFT_OFF_HEIGHT` above it
+whose state is at or below it after the airship has once risen ``LIFT_OFF_HEIGHT`` above it
 (the missions start on the ground, where the unmodelled ground reaction holds the airship while
 the thrust builds up: a few centimetres of sink then are not a landing), or that is more than
-:data:`MAX_PENETRATION` below it at any time (an airship that never lifts off).  The state of
-that step is kept; :func:`ground_message` says how it ended: ``touched down`` when it descended no
+``MAX_PENETRATION`` below it at any time (an airship that never lifts off).  The state of
+that step is kept; ``ground_message`` says how it ended: ``touched down`` when it descended no
 faster than ``ground.landing_speed``, ``crashed`` otherwise, with the time and the speeds.
 
-Contract: :func:`start_flight` sets ``GroundWork.airborne`` from the initial state;
-:func:`on_the_ground` reads the state after a step and updates it.
+Contract: ``start_flight`` sets ``GroundWork.airborne`` from the initial state;
+``on_the_ground`` reads the state after a step and updates it.
 """
 
 import math
@@ -38,13 +38,13 @@ def make_ground(scenario) -> GroundParams:
 
 
 def make_ground_work() -> GroundWork:
-    """The flag, set by :func:`start_flight` when a flight starts (``closed_loop.fly_steps``)."""
+    """The flag, set by ``start_flight`` when a flight starts (``closed_loop.fly_steps``)."""
     return GroundWork(np.zeros(1))
 
 
 @block
 def start_flight(Gp, X0, GWk):
-    """At a flight's start from ``X0``: airborne if it starts :data:`LIFT_OFF_HEIGHT` above the
+    """At a flight's start from ``X0``: airborne if it starts ``LIFT_OFF_HEIGHT`` above the
     ground (a loop flown again starts afresh, not airborne from its last flight)."""
     GWk.airborne[0] = 1.0 if Gp.down - X0[8] > LIFT_OFF_HEIGHT else 0.0
 

@@ -4,14 +4,14 @@
 Kinds (``estimator.navigation``; with ``configuration.sensing = "ideal"`` the sensors give the
 true state and this block does nothing):
 
-* ``dead-reckoning`` (:data:`DEAD_RECKONING`): the position of the last GPS fix advanced at its
+* ``dead-reckoning`` (``DEAD_RECKONING``): the position of the last GPS fix advanced at its
   velocity, the measured attitude, the gyros' rates;
-* ``gps-barometer`` (:data:`GPS_BAROMETER`): the same, its Down position the altitude filter's
-  (:mod:`airshipsim.estimators.altitude`: the GPS and the barometer fused).
+* ``gps-barometer`` (``GPS_BAROMETER``): the same, its Down position the altitude filter's
+  (``airshipsim.estimators.altitude``: the GPS and the barometer fused).
 
-Contract: :func:`navigate` reads the :class:`~airshipsim.sim.blocks.sensors.SensorWork` and writes
-``eta_hat`` and ``x_hat[3:6]`` of the :class:`~airshipsim.sim.blocks.signals.Signals`; its state
-is its :class:`NavigationWork`.  It records nothing of its own (``eta_hat`` is the sensors').
+Contract: ``navigate`` reads the ``SensorWork`` and writes
+``eta_hat`` and ``x_hat[3:6]`` of the ``Signals``; its state
+is its ``NavigationWork``.  It records nothing of its own (``eta_hat`` is the sensors').
 """
 
 from typing import NamedTuple
@@ -52,7 +52,7 @@ def make_navigation(scenario, sensors) -> tuple[NavigationParams, NavigationWork
 
 @block
 def dead_reckoning(Sp, k, dt, bus, SW):
-    """:data:`DEAD_RECKONING`: the last fix's position advanced at its velocity over the time since
+    """``DEAD_RECKONING``: the last fix's position advanced at its velocity over the time since
     it, the measured attitude and the gyros."""
     gps = SW.gps
     since_fix = (k % Sp.gps_every) * dt
@@ -66,7 +66,7 @@ def dead_reckoning(Sp, k, dt, bus, SW):
 
 @block
 def gps_barometer(Np, Sp, k, dt, bus, SW, NW):
-    """:data:`GPS_BAROMETER`: the dead reckoning with the altitude filter's Down: started at the
+    """``GPS_BAROMETER``: the dead reckoning with the altitude filter's Down: started at the
     first fix, updated at each fix and each barometer sample, predicted over the step."""
     AW, Af, baro = NW.altitude, Np.altitude, Sp.barometer
     if k % Sp.gps_every == 0:

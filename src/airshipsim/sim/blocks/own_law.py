@@ -1,8 +1,8 @@
 """The law block's variant for a law that is not the paper's: a compiled law called back from
-inside the loop (:mod:`airshipsim.control.law_callback`, whose contract it is), and the paper's
+inside the loop (``airshipsim.control.law_callback``, whose contract it is), and the paper's
 errors recorded for any outside law.  The loop holds the callback's and the parameters'
 addresses (integers), so that one compiled loop, cached on disk, serves every law: the loop is
-the paper's own (:func:`airshipsim.sim.closed_loop.fly_steps`), with no reference counting and no
+the paper's own (``airshipsim.sim.closed_loop.fly_steps``), with no reference counting and no
 per-step call of the step with the loop's tuples (the cost the step API's loop pays).
 """
 

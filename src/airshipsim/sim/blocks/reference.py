@@ -2,16 +2,16 @@
 
 Kinds (``mission.kind``):
 
-* ``positioning`` (:data:`CIRCLE`): the nearest point of the virtual circle around the target,
-  the nose towards it (:func:`airshipsim.guidance.positioning.circle_reference`), at rest;
-* ``mission-3d``, ``velocity``, ``hold`` (:data:`SAMPLED_PATH`): a reference sampled before the
-  flight at half steps (:mod:`airshipsim.guidance`), with a heading law (``mission.heading``):
-  the path's own, the crab or the least crab (:func:`crab_heading`).
+* ``positioning`` (``CIRCLE``): the nearest point of the virtual circle around the target,
+  the nose towards it (``airshipsim.guidance.positioning.circle_reference``), at rest;
+* ``mission-3d``, ``velocity``, ``hold`` (``SAMPLED_PATH``): a reference sampled before the
+  flight at half steps (``airshipsim.guidance``), with a heading law (``mission.heading``):
+  the path's own, the crab or the least crab (``crab_heading``).
 
-Contract: :func:`reference_at` writes ``eta_d``, ``eta_d_dot``, ``eta_d_ddot`` of the
-:class:`~airshipsim.sim.blocks.signals.Signals` from the measured (or, within continuous RK4
-stages, the true) pose; :func:`follow_wind` keeps the crab heading's low-passed wind in
-:class:`ReferenceWork`.  Records ``eta_ref`` and ``v_ref`` (:func:`record_reference`).
+Contract: ``reference_at`` writes ``eta_d``, ``eta_d_dot``, ``eta_d_ddot`` of the
+``Signals`` from the measured (or, within continuous RK4
+stages, the true) pose; ``follow_wind`` keeps the crab heading's low-passed wind in
+``ReferenceWork``.  Records ``eta_ref`` and ``v_ref`` (``record_reference``).
 """
 
 import math
@@ -55,7 +55,7 @@ class ReferenceWork(NamedTuple):
 def side_force_slope(airship) -> float:
     """``1/2 rho dY/dbeta`` (N per rad per (m/s)^2): the side force per radian of sideslip and unit
     ``qbar`` is ``2 (potential_area + fin_lift)`` (hull potential flow and the two vertical fins,
-    linear terms of :func:`airshipsim.model.aerodynamics.aerodynamic_wrench`)."""
+    linear terms of ``airshipsim.model.aerodynamics.aerodynamic_wrench``)."""
     P = airship.params
     return float(0.5 * airship.rho_ref * 2.0 * (P.potential_area + P.fin_lift))
 
@@ -72,7 +72,7 @@ def sideslip_limits(airship, share, actuators: bool) -> tuple[float, float]:
 
     The paper's fixed limit (``actuators`` false) gives ``share Fy_max / (1/2 rho dY/dbeta)`` (m^2/s^2)
     and no floor.  On the airship's own actuators Fy comes from the rudders alone, whose reach
-    grows as ``|v_a|^2`` (:func:`~airshipsim.model.allocation.wrench_reach` at 1 m/s): the limit is
+    grows as ``|v_a|^2`` (``wrench_reach`` at 1 m/s): the limit is
     then the constant ``share (Fy reach at 1 m/s) / (1/2 rho dY/dbeta)``, 2.7 deg for NOAMAY at one
     half, so that the nose is kept close to the air velocity at every speed."""
     if not actuators:
@@ -159,7 +159,7 @@ def reference_at(Rp, half_index, eta, heading, bus, RW):
 @block
 def follow_wind(Rp, bus, RW):
     """Low-pass the wind estimate into ``RW.crab_wind`` (time constant
-    :data:`CRAB_WIND_TIME_CONSTANT`), for the crab headings."""
+    ``CRAB_WIND_TIME_CONSTANT``), for the crab headings."""
     if Rp.crab:
         for i in range(3):
             RW.crab_wind[i] = bus.wind_hat[i] + Rp.crab_decay * (RW.crab_wind[i] - bus.wind_hat[i])
@@ -171,11 +171,11 @@ def crab_heading(Rp, bus, RW):
     w_hat`` (horizontal; ``w_hat`` the wind estimate low-passed in ``RW.crab_wind``), so that the
     wind met, mean and slow gusts, needs no side force, turned into the turn by the sideslip
     ``delta = turn_gain a_lat / |v_a|^2`` whose hull and fin side force gives the reference's
-    lateral acceleration ``a_lat`` (a coordinated turn; clipped at :data:`MAX_TURN_SIDESLIP`).
+    lateral acceleration ``a_lat`` (a coordinated turn; clipped at ``MAX_TURN_SIDESLIP``).
 
     Least crab: the nose stays on the path (the paper's reference, the turns flown on Fy) unless
     its sideslip from ``v_a``, ``psi_path - psi_a``, exceeds ``beta_max = sideslip_gain / |v_a|^2 +
-    sideslip_floor`` (:func:`sideslip_limits`), the sideslip whose linear hull and fin side force
+    sideslip_floor`` (``sideslip_limits``), the sideslip whose linear hull and fin side force
     is the stated share of the Fy limit (the paper's, or the actuators' reach); beyond,
     the nose turns into the wind just enough to keep ``beta_max``.
 

@@ -2,21 +2,21 @@
 
 Kinds (``configuration.sensing``):
 
-* ``ideal`` (:data:`TRUE_STATE`): the true state, noise-free;
-* ``measured`` (:data:`NAVIGATION`): GPS fixes of position and ground velocity every
+* ``ideal`` (``TRUE_STATE``): the true state, noise-free;
+* ``measured`` (``NAVIGATION``): GPS fixes of position and ground velocity every
   ``gps_every`` steps, attitude with small-rotation noise, gyro rates and the air-data probe's
   (or Pitot's) body air velocity, each with its noise table drawn from the run's seed: one row per
   fix for the GPS, one per step for the others; and the optional measurement models of the
-  ``sensors`` room (a barometer, :mod:`airshipsim.sensors.barometer`), each drawing from its own
+  ``sensors`` room (a barometer, ``airshipsim.sensors.barometer``), each drawing from its own
   stream.
 
-Contract: with the true state, :func:`sense` fills ``eta_hat`` and the body rates ``x_hat[3:6]``
-of the :class:`~airshipsim.sim.blocks.signals.Signals` itself; measured, it leaves the raw
-measurements in :class:`SensorWork` (the fix, the measured attitude and rotation, the gyros, the
+Contract: with the true state, ``sense`` fills ``eta_hat`` and the body rates ``x_hat[3:6]``
+of the ``Signals`` itself; measured, it leaves the raw
+measurements in ``SensorWork`` (the fix, the measured attitude and rotation, the gyros, the
 air velocity, the barometer's reading) for the navigation block
-(:mod:`airshipsim.sim.blocks.navigation`: ``eta_hat``, ``x_hat[3:6]``) and the estimator (the
+(``airshipsim.sim.blocks.navigation``: ``eta_hat``, ``x_hat[3:6]``) and the estimator (the
 wind, the law's air velocity ``x_hat[0:3]``).  Records ``x_hat`` and ``eta_hat`` and, with a
-barometer, ``baro_altitude`` (:func:`record_sensors`).
+barometer, ``baro_altitude`` (``record_sensors``).
 """
 
 import math
@@ -85,7 +85,7 @@ def make_sensors(scenario, kind: str, dt: float, n: int, rng, seed: int) -> Sens
 def noise_table(rng, scale, out):
     """``out`` (m, len(scale)) filled with noise, column ``j`` of standard deviation ``scale[j]``: the
     values of ``rng.standard_normal((m, len(scale))) * scale``, drawn by
-    :func:`airshipsim.normals.standard_normals`."""
+    ``airshipsim.normals.standard_normals``."""
     _scale_columns(standard_normals(rng, out=out), scale)
     return out
 
@@ -101,7 +101,7 @@ def _scale_columns(noise, scale):
 
 @block
 def true_state(X, bus, SW):
-    """:data:`TRUE_STATE`: the law sees the state itself."""
+    """``TRUE_STATE``: the law sees the state itself."""
     for i in range(3):
         SW.air[i] = X[i]
         bus.x_hat[3 + i] = X[3 + i]
@@ -111,7 +111,7 @@ def true_state(X, bus, SW):
 
 @block
 def measured(Sp, X, k, wind_true, SW):
-    """:data:`NAVIGATION`: the GPS fix (at a fix), the noisy attitude, gyros, air data and the
+    """``NAVIGATION``: the GPS fix (at a fix), the noisy attitude, gyros, air data and the
     optional sensors into ``SW``."""
     S_true, gps = SW.S_true, SW.gps
     if k % Sp.gps_every == 0:

@@ -1,6 +1,6 @@
 """The signals that pass between the loop's blocks (one set per run, no allocation per step).
 
-The first six are the measurement a law sees (:class:`airshipsim.control.law_contract.Measurement`);
+The first six are the measurement a law sees (``airshipsim.control.law_contract.Measurement``);
 the law writes ``f_cmd`` and the paper's errors; the actuation writes ``f_acting``, the wrench that
 acts on the plant over the step.
 """
