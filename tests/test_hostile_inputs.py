@@ -82,6 +82,19 @@ SCENARIO_CASES = [
     ("airship-change-nan", [], "[airship_changes]\n\"hull.length\" = nan\n", "airship_changes"),
     ("airship-change-unknown", [], "[airship_changes]\n\"hull.lenght\" = 11.0\n", "hull.lenght"),
     ("airship-change-negative", [], "[airship_changes]\n\"hull.volume\" = -40.0\n", "hull.volume"),
+    # strict types: a number is never a string or a boolean, a boolean never a number or a string
+    ("duration-string", ["simulation.duration='0.3'"], "", "simulation.duration': Input should be a valid number"),
+    ("duration-boolean", ["simulation.duration=true"], "", "simulation.duration': Input should be a valid number"),
+    ("seed-boolean", ["simulation.seed=true"], "", "simulation.seed': Input should be a valid integer"),
+    ("seed-float", ["simulation.seed=1.5"], "", "simulation.seed': Input should be a valid integer"),
+    ("diagnostics-string", ["simulation.diagnostics='no'"], "", "simulation.diagnostics': Input should be a valid "
+     "boolean"),
+    ("diagnostics-number", ["simulation.diagnostics=1"], "", "simulation.diagnostics': Input should be a valid "
+     "boolean"),
+    ("air-data-string", ["sensors.air_data='false'"], "", "sensors.air_data"),
+    ("gain-strings", ["controller.K1=['1', '1', '1', '1', '1', '1', '1']"], "", "controller.K1"),
+    ("file-duration-string", [], "[wind]\nspeed = \"2\"\n", "wind.speed': Input should be a valid number"),
+    ("file-lag-number", [], "[configuration]\nlag = 0\n", "configuration.lag': Input should be a valid boolean"),
 ]
 
 
@@ -122,6 +135,8 @@ AIRSHIP_CASES = [
      "wrench_limits"),
     ("volume-zero", "volume = { value = 40.0", "volume = { value = 0.0", "hull.volume"),
     ("fin-area-inf", "fin_area = { value = 1.6", "fin_area = { value = inf", "tail.fin_area"),
+    ("volume-string", "volume = { value = 40.0", 'volume = { value = "40.0"', "hull.volume"),
+    ("volume-boolean", "volume = { value = 40.0", "volume = { value = true", "hull.volume"),
 ]
 
 
@@ -398,3 +413,20 @@ def test_a_reproduction_removes_only_what_an_earlier_one_wrote(tmp_path):
     assert "removing the" in second.stdout and "the folder's other files stay" in second.stdout
     assert all(path.read_bytes() == data for path, data in mine.items())
     assert (out / "runs" / "stale-from-before.nc").exists() and (out / "claims.csv").exists()
+
+
+def test_the_python_api_is_as_strict_but_takes_numpys_numbers():
+    """A string or a boolean where a number is asked is refused from Python as from a file; a
+    NumPy number (a pandas cell, a seed of ``numpy.arange``) is the number it holds."""
+    import airshipsim
+    from airshipsim.io.errors import InputError
+
+    for overrides in ({"simulation__duration": "0.3"}, {"simulation__duration": True}, {"seed": True}):
+        with pytest.raises(InputError, match="Input should be a valid"):
+            airshipsim.simulate("positioning-ideal", **overrides)
+    options = dict(simulation__duration=np.float32(0.2), simulation__diagnostics=np.bool_(False))
+    by_numpy = airshipsim.simulate("positioning-ideal", seed=np.int64(3), **options)
+    by_python = airshipsim.simulate("positioning-ideal", seed=3, simulation__duration=float(np.float32(0.2)),
+                                    simulation__diagnostics=False)
+    assert by_numpy.attrs["seed"] == 3
+    np.testing.assert_array_equal(by_numpy.N.values, by_python.N.values)

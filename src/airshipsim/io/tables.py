@@ -1,11 +1,17 @@
-"""The base of every input table (a scenario's, a block's, a sweep's): unknown keys and
-non-finite numbers refused, and each key declared with its unit and meaning."""
+"""The base of every input table (a scenario's, a block's, a sweep's, an airship file's): unknown
+keys, non-finite numbers and values of another type refused, and each key declared with its unit
+and meaning.
 
+Types are strict: a number is a TOML number (an integer where a float is asked is one), never a
+string (``"0.3"``) or a boolean (``true``); a boolean is ``true`` or ``false``, never a number or
+``"no"``; an integer never a float or a boolean.  The message names the key and the type asked."""
+
+import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, strict=True)
 
 
 def key(default=..., unit: str = "", meaning: str = "", **constraints):
@@ -16,3 +22,14 @@ def key(default=..., unit: str = "", meaning: str = "", **constraints):
         values = list(default)
         return Field(default_factory=lambda: list(values), **extra, **constraints)
     return Field(default=default, **extra, **constraints)
+
+
+def plain(value):
+    """A value given from Python as its TOML type: a NumPy scalar (a pandas cell, a seed from
+    ``numpy.arange``) as the Python number or boolean it holds, a NumPy array as a list; anything
+    else as it is (a string stays a string, and is refused where a number is asked)."""
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    return value

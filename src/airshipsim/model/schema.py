@@ -6,12 +6,9 @@ comes from; the loader refuses a value without a source.
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import Field, field_validator
 
-
-class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
-
+from airshipsim.io.tables import Strict
 
 # The unit the code expects for every entry (list indices as ``*``): a file in other units is refused.
 EXPECTED_UNITS = {

@@ -9,6 +9,7 @@ import xarray as xr
 
 from airshipsim.control.registry import is_framework_law, law_of
 from airshipsim.io.errors import validate
+from airshipsim.io.tables import plain
 from airshipsim.sim.build import Loop, build_loop
 from airshipsim.sim.ending import flight_message
 from airshipsim.sim.result import labelled_result
@@ -61,11 +62,11 @@ def sampled(scenario: Scenario) -> Scenario:
 
 def resolve_scenario(scenario, config=None, seed=None, overrides=None) -> Scenario:
     """A bundled name, TOML path or ``Scenario`` with ``config``, ``seed`` and ``__``-keyed overrides."""
-    dotted = {key.replace("__", "."): value for key, value in (overrides or {}).items()}
+    dotted = {key.replace("__", "."): plain(value) for key, value in (overrides or {}).items()}
     if config is not None:
         dotted["config"] = config
     if seed is not None:
-        dotted["simulation.seed"] = seed
+        dotted["simulation.seed"] = plain(seed)
     if isinstance(scenario, Scenario):
         data = apply_overrides(scenario.model_dump(exclude_none=True), dotted, scenario.name)
         return validate(Scenario, data, scenario.name)

@@ -36,9 +36,9 @@ SEED_KEY = "simulation.seed"
 class Distribution(Strict):
     """One random key: exactly one of ``uniform``, ``normal`` or ``log_uniform``."""
 
-    uniform: tuple[float, float] | None = None
-    normal: tuple[float, float] | None = None  # mean, standard deviation
-    log_uniform: tuple[float, float] | None = None
+    uniform: list[float] | None = Field(default=None, min_length=2, max_length=2)  # low, high
+    normal: list[float] | None = Field(default=None, min_length=2, max_length=2)  # mean, standard deviation
+    log_uniform: list[float] | None = Field(default=None, min_length=2, max_length=2)  # low, high
 
     @model_validator(mode="after")
     def _exactly_one(self):
