@@ -152,6 +152,9 @@ def _file_cases(tmp_path):
     (tmp_path / "empty.toml").write_text("")
     (tmp_path / "folder.toml").mkdir()
     (tmp_path / "regular").write_text("")
+    os.mkfifo(tmp_path / "fifo.toml")  # opened for reading it would wait for a writer forever
+    (tmp_path / "huge.toml").write_text("# " + "x" * (2 * 1024**2) + "\n")
+    (tmp_path / "fifo.parquet").symlink_to(tmp_path / "fifo.toml")
     return {
         "missing-scenario": (["simulate", str(tmp_path / "nope.toml")], "nope.toml"),
         "binary-scenario": (["simulate", str(tmp_path / "binary.toml")], "binary.toml"),
@@ -173,13 +176,22 @@ def _file_cases(tmp_path):
         "set-without-key": (["simulate", "positioning-ideal", "--set", "=3"], "--set '=3'"),
         "set-bundled-key": (["simulate", "positioning-ideal", "--set", "wind.speed=-2"], "--set wind.speed=-2"),
         "unknown-scenario-name": (["simulate", "no-such-scenario"], "not a bundled scenario"),
+        "fifo-scenario": (["simulate", str(tmp_path / "fifo.toml")], "fifo.toml: not a regular file"),
+        "urandom-airship": (["airship", "--airship", "/dev/urandom"], "/dev/urandom: not a regular file"),
+        "zero-airship": (["trim", "--airship", "/dev/zero"], "/dev/zero: not a regular file"),
+        "huge-scenario": (["simulate", str(tmp_path / "huge.toml")], "expected a TOML file of at most 1 MB"),
+        "fifo-sweep": (["sweep", str(tmp_path / "fifo.toml"), "--out", str(tmp_path / "sw")], "not a regular file"),
+        "fifo-result": (["plot", str(tmp_path / "fifo.parquet"), "--out", str(tmp_path / "p.png")], "not a regular file"),
+        "device-result": (["export", "/dev/zero", "--format", "csv", "--out", str(tmp_path / "e.csv")],
+                          "/dev/zero: not a regular file"),
     }
 
 
 FILE_CASES = ["missing-scenario", "binary-scenario", "syntax-scenario", "empty-scenario", "directory-scenario",
               "binary-airship", "missing-airship", "out-in-proc", "out-under-a-file", "out-a-directory",
               "csv-under-a-file", "modes-under-a-file", "reproduce-under-a-file", "set-without-equals",
-              "set-without-key", "set-bundled-key", "unknown-scenario-name"]
+              "set-without-key", "set-bundled-key", "unknown-scenario-name", "fifo-scenario", "urandom-airship",
+              "zero-airship", "huge-scenario", "fifo-sweep", "fifo-result", "device-result"]
 
 
 @pytest.mark.parametrize("case", FILE_CASES)

@@ -71,7 +71,7 @@ def test_the_export_command(result, tmp_path, capsys):
     assert main(["export", str(nc), "--format", "parquet"]) == 0
     assert (tmp_path / "run.parquet").exists()
     assert main(["export", str(tmp_path / "missing.nc"), "--format", "csv"]) == 2
-    assert "no such result file" in capsys.readouterr().err
+    assert "file not found" in capsys.readouterr().err
 
 
 def test_a_file_that_is_no_result_is_a_clear_error(tmp_path):

@@ -1,6 +1,8 @@
 """Errors a user can act on: they name the file, the key and what was expected."""
 
 import difflib
+import os
+import stat
 import tomllib
 import typing
 from pathlib import Path
@@ -12,15 +14,41 @@ class InputError(Exception):
     """Bad user input; the command line prints the message and exits non-zero."""
 
 
-def read_toml(path: Path) -> dict:
-    """Parse a TOML file, turning syntax errors into an ``InputError`` naming the file."""
+MAX_TOML_BYTES = 1024**2  # a scenario or sweep is a few kB, the bundled airship file 20 kB: 1 MB is no input of ours
+
+
+def check_input_file(path: Path, what: str, max_bytes: int | None = None) -> int:
+    """The size (bytes) of the input ``path``, a regular file (or a link to one) of at most
+    ``max_bytes``; else an ``InputError`` naming it: a FIFO or a device (``/dev/urandom``,
+    ``/dev/zero``) would hang the reader or fill the memory, a directory is not a file."""
     try:
-        with open(path, "rb") as handle:
-            return tomllib.load(handle)
+        status = os.stat(path)
     except FileNotFoundError:
         raise InputError(f"{path}: file not found") from None
-    except IsADirectoryError:
-        raise InputError(f"{path}: is a directory; expected a TOML file") from None
+    except OSError as exc:
+        raise InputError(f"{path}: cannot be read ({exc.strerror or exc})") from None
+    if stat.S_ISDIR(status.st_mode):
+        raise InputError(f"{path}: is a directory; expected {what}") from None
+    if not stat.S_ISREG(status.st_mode):
+        raise InputError(f"{path}: not a regular file (a FIFO, a socket or a device); expected {what}")
+    if max_bytes is not None and status.st_size > max_bytes:
+        raise InputError(f"{path}: {status.st_size / 1024**2:.1f} MB; expected {what} of at most "
+                         f"{max_bytes / 1024**2:.0f} MB")
+    return status.st_size
+
+
+def read_toml(path: Path) -> dict:
+    """Parse a TOML file, turning syntax errors into an ``InputError`` naming the file (a regular
+    file of at most :data:`MAX_TOML_BYTES`, ``check_input_file``)."""
+    check_input_file(path, "a TOML file", MAX_TOML_BYTES)
+    try:
+        with open(path, "rb") as handle:
+            text = handle.read(MAX_TOML_BYTES + 1)  # the file may have grown since it was checked
+        if len(text) > MAX_TOML_BYTES:
+            raise InputError(f"{path}: grew beyond {MAX_TOML_BYTES / 1024**2:.0f} MB while read")
+        return tomllib.loads(text.decode("utf-8"))
+    except FileNotFoundError:
+        raise InputError(f"{path}: file not found") from None
     except PermissionError:
         raise InputError(f"{path}: cannot be read (permission denied)") from None
     except UnicodeDecodeError:

@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from airshipsim.io.errors import InputError
+from airshipsim.io.errors import InputError, check_input_file
 from airshipsim.io.outputs import atomic_output
 from airshipsim.sim.record import RESULT_VARIABLES
 
@@ -139,8 +139,7 @@ def open_result(path) -> xr.Dataset:
         The result, as ``airshipsim.simulate`` returned it (to the file's precision).
     """
     path = Path(path)
-    if not path.is_file():
-        raise InputError(f"{path}: no such result file")
+    check_input_file(path, "a result file (.nc, .parquet, .mat or .csv)")
     suffix = path.suffix.lower()
     try:
         if suffix == ".nc":
