@@ -82,6 +82,21 @@ SCENARIO_CASES = [
     ("airship-change-nan", [], "[airship_changes]\n\"hull.length\" = nan\n", "airship_changes"),
     ("airship-change-unknown", [], "[airship_changes]\n\"hull.lenght\" = 11.0\n", "hull.lenght"),
     ("airship-change-negative", [], "[airship_changes]\n\"hull.volume\" = -40.0\n", "hull.volume"),
+    # bounds before arithmetic: each number in the range the model supports, checked before it is used
+    ("duration-max-float", ["simulation.duration=1e308"], "", "simulation.duration"),
+    ("dt-subnormal", ["simulation.dt=5e-324"], "", "simulation.dt"),
+    ("gps-rate-tiny", ["sensors.gps_rate=1e-300"], "", "sensors.gps_rate"),
+    ("gps-rate-huge", ["sensors.gps_rate=1e300"], "", "sensors.gps_rate"),
+    ("north-far", ["initial.north=1e300"], "", "initial.north"),
+    ("velocity-far", ["initial.ground_velocity=[1e300, 0, 0]"], "", "initial.ground_velocity"),
+    ("gain-huge", ["controller.K1=1e300"], "", "controller.K1"),
+    ("epsilon-huge", ["controller.epsilon=1e300"], "", "controller.epsilon"),
+    ("noise-huge", ["sensors.gyro_noise=1e300"], "", "sensors.gyro_noise"),
+    ("target-far", ["mission.target=[1e300, 0, 50]"], "", "mission.target"),
+    ("seed-beyond-63-bits", ["simulation.seed=9223372036854775808"], "", "simulation.seed"),
+    ("direction-huge", ["wind.from_deg=1e300"], "", "wind.from_deg"),
+    ("pid-gain-huge", ["controller.pid.attitude_gain=[1e300, 1, 1]"], "", "controller.pid.attitude_gain"),
+    ("lqr-airspeed-beyond", ["controller.lqr.airspeeds=[0, 100]"], "", "controller.lqr.airspeeds"),
     # strict types: a number is never a string or a boolean, a boolean never a number or a string
     ("duration-string", ["simulation.duration='0.3'"], "", "simulation.duration': Input should be a valid number"),
     ("duration-boolean", ["simulation.duration=true"], "", "simulation.duration': Input should be a valid number"),
@@ -213,6 +228,11 @@ NUMBER_CASES = [
     ("trim-direction-nan", ["trim", "--wind-from", "nan"], "--wind-from"),
     ("coefficients-airspeed-zero", ["airship", "--coefficients", "--airspeed", "0"], "--airspeed"),
     ("envelope-airspeed-beyond-model", ["airship", "--envelope", "--airspeed", "1e7"], "--airspeed"),
+    ("trim-airspeed-huge", ["trim", "--airspeed", "1e300"], "--airspeed"),
+    ("trim-wind-beyond-model", ["trim", "--wind", "25"], "--wind"),
+    ("linearize-airspeed-beyond-model", ["linearize", "--airspeed", "100"], "--airspeed"),
+    ("modes-airspeed-huge", ["modes", "--max-airspeed", "1e7", "--step", "1"], "--max-airspeed"),
+    ("modes-step-tiny", ["modes", "--step", "1e-9"], "--step"),
     ("envelope-airspeed-negative", ["airship", "--envelope", "--airspeed", "5", "-2"], "--airspeed"),
     ("envelope-airspeed-nan", ["airship", "--envelope", "--airspeed", "nan"], "--airspeed"),
     ("envelope-out-suffix", ["airship", "--envelope", "--out", "envelope.txt"], "--out"),
@@ -315,12 +335,13 @@ def test_ctrl_c_and_sigterm_exit_130_and_143_with_one_line(tmp_path):
 
 
 @pytest.mark.parametrize("kw", [{"airspeed": -1.0}, {"airspeed": float("nan")}, {"wind_speed": float("inf")},
-                                {"wind_from_deg": float("nan")}])
+                                {"wind_from_deg": float("nan")}, {"airspeed": 1e300}, {"airspeed": 31.0},
+                                {"wind_speed": 25.0}, {"altitude": 20000.0}])
 def test_the_trim_api_refuses_what_the_command_line_refuses(kw):
     from airshipsim.analysis.trim import trim
     from airshipsim.io.errors import InputError
 
-    with pytest.raises(InputError, match="trim: airspeed"):
+    with pytest.raises(InputError, match="trim: airspeed.*model/ranges.py"):
         trim(**kw)
 
 

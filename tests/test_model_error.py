@@ -65,6 +65,6 @@ def test_the_lqr_designs_on_the_laws_model():
 
 
 def test_a_model_beyond_the_buoyancys_reach_is_refused_with_its_key():
-    scenario = load_scenario("positioning-actual", {"controller.model_error.weighting_mass": 1e4})
+    scenario = load_scenario("positioning-actual", {"controller.model_error.weighting_mass": 60.0})  # > rho V
     with pytest.raises(InputError, match="controller.model_error"):
         law_model(load_airship(), scenario)

@@ -25,8 +25,9 @@ def test_every_key_has_a_meaning_and_every_number_a_unit():
 def test_the_range_column_states_the_validated_bounds():
     rows = {r["key"]: r for r in scenario_key_rows()}
     assert rows["wind.turbulence.sigma"]["range"] == "0 <= x <= 5"
-    assert rows["simulation.dt"]["range"] == "0 < x <= 0.1"
-    assert rows["controller.K1"]["range"] == "7 values"
+    assert rows["simulation.dt"]["range"] == "0.0001 <= x <= 0.1"
+    assert rows["controller.K1"]["range"] == "7 values, each 0 <= x <= 10000"
+    assert rows["controller.lqr.airspeeds"]["range"] == "1 to 100 values, each 0 <= x <= 30"
 
 
 def test_show_prints_a_resolved_scenario_that_loads_back_as_the_same(capsys, tmp_path):

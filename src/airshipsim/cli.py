@@ -12,6 +12,7 @@ from pathlib import Path
 from airshipsim.control.registry import CONTROLLERS
 from airshipsim.io.errors import InputError
 from airshipsim.memory import keep_freed_memory
+from airshipsim.model.ranges import MAX_AIRSPEED, MAX_ANGLE_DEG, MAX_WIND
 from airshipsim.version import __version__
 
 
@@ -168,7 +169,7 @@ def _coefficients(args, airship):
 
 
 SCENARIO_SUMMARY_WIDTH = 100  # characters of a description in the scenario list, cut at a word
-MAX_ENVELOPE_AIRSPEED = 30.0  # m/s: twice the fastest trim the model is checked at (docs/model.md)
+MIN_MODES_STEP = 0.01  # m/s: modes over the model's airspeeds in at most 3000 trims
 ENVELOPE_AIRSPEEDS = (0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 15.0)  # m/s, airship --envelope
 
 
@@ -367,9 +368,11 @@ def _plot(args):
 
 def _trim_point_arguments(parser, mode_help: str):
     """The flight condition of a trim point: airspeed, wind, input mode, airship file."""
-    parser.add_argument("--airspeed", type=number(float, 0.0), default=None, help="m/s (default: hover in the wind)")
-    parser.add_argument("--wind", type=number(float, 0.0), default=0.0, help="wind speed, m/s (default 0)")
-    parser.add_argument("--wind-from", type=number(float), default=0.0,
+    parser.add_argument("--airspeed", type=number(float, 0.0, high=MAX_AIRSPEED), default=None,
+                        help=f"m/s, at most {MAX_AIRSPEED:g} (default: hover in the wind)")
+    parser.add_argument("--wind", type=number(float, 0.0, high=MAX_WIND), default=0.0,
+                        help=f"wind speed, m/s, at most {MAX_WIND:g} (default 0)")
+    parser.add_argument("--wind-from", type=number(float, -MAX_ANGLE_DEG, high=MAX_ANGLE_DEG), default=0.0,
                         help="direction the wind blows from, deg (default 0)")
     parser.add_argument("--mode", choices=("wrench", "actuator"), default="wrench", help=mode_help)
     parser.add_argument("--airship", help="airship parameter file (default: bundled NOAMAY)")
@@ -393,8 +396,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     modes = sub.add_parser("modes", help="eigenvalues of the linearised airship over airspeed, with a plot")
     modes.add_argument("--out", default="modes", help="output folder (default: modes; results is the reproduction's)")
-    modes.add_argument("--max-airspeed", type=number(float, 0.0), default=15.0, help="m/s (default 15)")
-    modes.add_argument("--step", type=number(float, 0.0, strict=True), default=0.5, help="airspeed step, m/s (default 0.5)")
+    modes.add_argument("--max-airspeed", type=number(float, 0.0, high=MAX_AIRSPEED), default=15.0,
+                       help=f"m/s, at most {MAX_AIRSPEED:g} (default 15)")
+    modes.add_argument("--step", type=number(float, MIN_MODES_STEP, high=MAX_AIRSPEED), default=0.5,
+                       help=f"airspeed step, m/s, at least {MIN_MODES_STEP:g} (default 0.5)")
     modes.add_argument("--mode", choices=("wrench", "actuator"), default="wrench",
                        help="inputs: the wrench Fx..Mz (N, N m) or the ten actuators (rad, N) (default: wrench)")
     modes.add_argument("--airship", help="airship parameter file (default: bundled NOAMAY)")
@@ -495,9 +500,9 @@ def build_parser() -> argparse.ArgumentParser:
     ship.add_argument("--envelope", action="store_true",
                       help="print the wrench the actuators reach per axis over airspeed, beside the paper's limits "
                            "(docs/model.md)")
-    ship.add_argument("--airspeed", type=number(float, 0.0, high=MAX_ENVELOPE_AIRSPEED), nargs="+",
+    ship.add_argument("--airspeed", type=number(float, 0.0, high=MAX_AIRSPEED), nargs="+",
                       help="m/s: one for --coefficients (default 5, above 0), any for --envelope (default 0 to 15), "
-                           f"at most {MAX_ENVELOPE_AIRSPEED:g}")
+                           f"at most {MAX_AIRSPEED:g}")
     ship.add_argument("--out", help="--coefficients: a CSV file (part, alpha_deg, beta_deg, CX, ..., Cn); --envelope: "
                                     "a CSV table or a .png, .svg or .pdf figure")
     ship.set_defaults(run=_airship)

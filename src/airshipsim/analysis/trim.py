@@ -23,6 +23,7 @@ from airshipsim.model.allocation import ALLOCATION_GAMMA, allocate_wrench
 from airshipsim.model.dynamics import air_density, make_workspace, plant_derivative
 from airshipsim.model.frames import quaternion_from_euler
 from airshipsim.model.propulsion import actuator_wrench
+from airshipsim.model.ranges import MAX_AIRSPEED, MAX_ALTITUDE, MAX_ANGLE_DEG, MAX_WIND
 from airshipsim.wind.mean import wind_vector
 
 
@@ -104,15 +105,17 @@ def trim(airspeed: float | None = None, wind_speed: float = 0.0, wind_from_deg: 
     P = airship.plant()
     altitude = airship.reference_altitude if altitude is None else altitude
     V = wind_speed if airspeed is None else airspeed
-    if not all(math.isfinite(v) and v >= 0 for v in (V, wind_speed)) or not math.isfinite(wind_from_deg):
-        raise InputError(f"trim: airspeed {V} m/s, wind {wind_speed} m/s from {wind_from_deg} deg: expected finite, "
-                         "non-negative speeds and a finite direction")
+    if not (0 <= V <= MAX_AIRSPEED and 0 <= wind_speed <= MAX_WIND and abs(wind_from_deg) <= MAX_ANGLE_DEG
+            and 0 <= altitude <= MAX_ALTITUDE):
+        raise InputError(f"trim: airspeed {V} m/s, wind {wind_speed} m/s from {wind_from_deg} deg at {altitude} m: "
+                         f"expected an airspeed of 0 to {MAX_AIRSPEED:g} m/s, a wind of 0 to {MAX_WIND:g} m/s from "
+                         f"within {MAX_ANGLE_DEG:g} deg, an altitude of 0 to {MAX_ALTITUDE:g} m (model/ranges.py)")
     wind = wind_vector(wind_speed, wind_from_deg)
     psi = math.radians(wind_from_deg)
     if mode == "wrench":
         X = _state(V, 0.0, psi, altitude)
         f = required_wrench(P, X, wind)
-        return TrimPoint(airship, mode, X, f, None, wind, _residual(P, X, f, wind))
+        return _finite(TrimPoint(airship, mode, X, f, None, wind, _residual(P, X, f, wind)))
     if mode != "actuator":
         raise ValueError(f"mode must be 'wrench' or 'actuator', got {mode!r}")
 
@@ -131,4 +134,13 @@ def trim(airspeed: float | None = None, wind_speed: float = 0.0, wind_from_deg: 
     X, u, _ = allocated(theta)
     f = np.empty(6)
     actuator_wrench(P, X[0:6], air_density(P, X), u, np.zeros((6, 10)), np.zeros(10), f)
-    return TrimPoint(airship, mode, X, f, u, wind, _residual(P, X, f, wind))
+    return _finite(TrimPoint(airship, mode, X, f, u, wind, _residual(P, X, f, wind)))
+
+
+def _finite(point: TrimPoint) -> TrimPoint:
+    """``point`` if every number of it is finite; a NaN trim is an error, never a result."""
+    values = [point.X, point.wrench, [point.residual]] + ([point.actuators] if point.actuators is not None else [])
+    if not all(np.all(np.isfinite(v)) for v in values):
+        raise InputError(f"trim: no finite trim at airspeed {point.airspeed:g} m/s in a {np.linalg.norm(point.wind_ned):g} "
+                         "m/s wind: the condition is beyond what the model holds")
+    return point

@@ -39,7 +39,7 @@ def check_input_file(path: Path, what: str, max_bytes: int | None = None) -> int
 
 def read_toml(path: Path) -> dict:
     """Parse a TOML file, turning syntax errors into an ``InputError`` naming the file (a regular
-    file of at most :data:`MAX_TOML_BYTES`, ``check_input_file``)."""
+    file of at most ``MAX_TOML_BYTES``, ``check_input_file``)."""
     check_input_file(path, "a TOML file", MAX_TOML_BYTES)
     try:
         with open(path, "rb") as handle:

@@ -6,6 +6,8 @@ Types are strict: a number is a TOML number (an integer where a float is asked i
 string (``"0.3"``) or a boolean (``true``); a boolean is ``true`` or ``false``, never a number or
 ``"no"``; an integer never a float or a boolean.  The message names the key and the type asked."""
 
+from typing import Annotated
+
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -22,6 +24,11 @@ def key(default=..., unit: str = "", meaning: str = "", **constraints):
         values = list(default)
         return Field(default_factory=lambda: list(values), **extra, **constraints)
     return Field(default=default, **extra, **constraints)
+
+
+def within(low: float, high: float):
+    """A number in ``[low, high]``: the type of a list's entries (``list[within(0, 30)]``)."""
+    return Annotated[float, Field(ge=low, le=high)]
 
 
 def plain(value):

@@ -17,6 +17,7 @@ import numpy as np
 
 from airshipsim.io.tables import Strict, key
 from airshipsim.jit import block
+from airshipsim.model.ranges import MAX_RATE, MIN_RATE
 from airshipsim.sensors.sampling import every, named_stream
 
 STREAM = "barometer"
@@ -26,7 +27,7 @@ DOWN = 8  # the state's index of D (model/dynamics.py::STATE_NAMES)
 class Barometer(Strict):
     """``[sensors.barometer]``: a barometric altimeter (absent: none)."""
 
-    rate: float = key(20.0, "Hz", "samples per second", gt=0, le=1000)
+    rate: float = key(20.0, "Hz", "samples per second (from one in 100 s to 1000 a second)", ge=MIN_RATE, le=MAX_RATE)
     noise: float = key(0.15, "m", "white noise of one sample, standard deviation (an assumption: an MS5611-class "
                        "sensor resolves 0.012 mbar, 0.1 m, at its finest oversampling; the static port adds some)",
                        ge=0, le=100)

@@ -24,7 +24,19 @@ from pydantic import BaseModel, Field, ValidationError, field_validator, model_v
 
 from airshipsim.control.framework import PAPER_GAINS
 from airshipsim.io.errors import InputError, read_toml, validate
-from airshipsim.io.tables import Strict, key
+from airshipsim.io.tables import Strict, key, within
+from airshipsim.model.ranges import (
+    MAX_AIRSPEED,
+    MAX_ALTITUDE,
+    MAX_ANGLE_DEG,
+    MAX_DISTANCE,
+    MAX_DURATION,
+    MAX_RATE,
+    MAX_SEED,
+    MAX_WIND,
+    MIN_DT,
+    MIN_RATE,
+)
 from airshipsim.sensors.barometer import Barometer
 
 CONFIG_PRESETS = {
@@ -34,6 +46,7 @@ CONFIG_PRESETS = {
                    estimator=True),
 }
 
+MAX_GAIN = 1.0e4  # 20 000 times the paper's largest gains (the tuning's search spaces end at 5): a typing error
 
 def _seven(value):
     """A scalar gain becomes seven equal diagonal entries."""
@@ -47,7 +60,8 @@ class ModelError(Strict):
     ``airshipsim.model.airship.model_params``.  The framework's laws use this model; the LQR
     baseline is designed on it; the PID has none."""
 
-    weighting_mass: float = key(0.0, "kg", "added to the law's weighting mass m_w (buoyancy error)")
+    weighting_mass: float = key(0.0, "kg", "added to the law's weighting mass m_w (buoyancy error; within 100 kg, "
+                                "twice the airship's displaced air)", ge=-100, le=100)
     aerodynamics_scale: float = key(1.0, "1", "factor on the law's F_a1 coefficients", gt=0, le=10)
     mass_scale: float = key(1.0, "1", "factor on the law's rigid-body mass (an inertia error: the static "
                             "balance keeps weighting_mass)", gt=0, le=10)
@@ -67,49 +81,47 @@ class ModelError(Strict):
 class PIDGains(Strict):
     """The cascaded PID baseline's gains (baselines/pid.py); the defaults fly every bundled scenario."""
 
-    position_gain: float = key(0.2, "1/s", "position error to velocity command", ge=0)
-    max_speed: float = key(5.0, "m/s", "horizontal velocity command limit", gt=0)
-    max_climb: float = key(1.0, "m/s", "vertical velocity command limit", gt=0)
-    velocity_gain: float = key(40.0, "N s/m", "velocity error to force", ge=0)
-    velocity_integral: float = key(4.0, "N/m", "integral of the velocity error to force", ge=0)
-    integral_limit: float = key(30.0, "N", "the integral term's bound (anti-windup)", ge=0)
-    attitude_gain: list[float] = key([20.0, 200.0, 60.0], "N m/rad", "on the roll, pitch, yaw errors",
-                                     min_length=3, max_length=3)
-    rate_gain: list[float] = key([40.0, 400.0, 200.0], "N m s/rad", "on the rates p, q, r", min_length=3,
-                                 max_length=3)
+    position_gain: float = key(0.2, "1/s", "position error to velocity command", ge=0, le=MAX_GAIN)
+    max_speed: float = key(5.0, "m/s", "horizontal velocity command limit", gt=0, le=MAX_AIRSPEED)
+    max_climb: float = key(1.0, "m/s", "vertical velocity command limit", gt=0, le=10)
+    velocity_gain: float = key(40.0, "N s/m", "velocity error to force (at most 100 times the default)", ge=0, le=4000)
+    velocity_integral: float = key(4.0, "N/m", "integral of the velocity error to force (at most 100 times the "
+                                   "default)", ge=0, le=400)
+    integral_limit: float = key(30.0, "N", "the integral term's bound (anti-windup; at most ten times the 150 N "
+                                "limit)", ge=0, le=1500)
+    attitude_gain: list[within(0, 2e4)] = key([20.0, 200.0, 60.0], "N m/rad", "on the roll, pitch, yaw errors "
+                                              "(each at most 100 times the largest default)", min_length=3,
+                                              max_length=3)
+    rate_gain: list[within(0, 4e4)] = key([40.0, 400.0, 200.0], "N m s/rad", "on the rates p, q, r (each at most "
+                                          "100 times the largest default)", min_length=3, max_length=3)
 
 
 class LQRWeights(Strict):
     """The LQR baseline's schedule and Bryson weights (baselines/lqr.py)."""
 
-    airspeeds: list[float] = key([0.0, 2.0, 4.0, 6.0, 8.0], "m/s", "the trim airspeeds of the gain schedule",
-                                 min_length=1)
-    max_velocity_error: float = key(1.0, "m/s", "Bryson's largest velocity error", gt=0)
-    max_rate_error: float = key(0.2, "rad/s", "Bryson's largest rate error", gt=0)
-    max_position_error: float = key(5.0, "m", "Bryson's largest position error", gt=0)
-    max_angle_error: float = key(0.2, "rad", "Bryson's largest attitude error", gt=0)
-
-    @field_validator("airspeeds")
-    @classmethod
-    def _non_negative(cls, value):
-        if any(v < 0 for v in value):
-            raise ValueError("trim airspeeds must be non-negative")
-        return value
+    airspeeds: list[within(0, MAX_AIRSPEED)] = key([0.0, 2.0, 4.0, 6.0, 8.0], "m/s", "the trim airspeeds of the "
+                                                    "gain schedule (each within the model's airspeeds)",
+                                                    min_length=1, max_length=100)
+    max_velocity_error: float = key(1.0, "m/s", "Bryson's largest velocity error", gt=0, le=MAX_AIRSPEED)
+    max_rate_error: float = key(0.2, "rad/s", "Bryson's largest rate error", gt=0, le=10)
+    max_position_error: float = key(5.0, "m", "Bryson's largest position error", gt=0, le=1000)
+    max_angle_error: float = key(0.2, "rad", "Bryson's largest attitude error", gt=0, le=3.2)
 
 
-SEVEN = "diagonal over N, E, D, q0..q3 (a number: all seven)"
+SEVEN = "diagonal over N, E, D, q0..q3 (a number: all seven; each from 0 to 1e4)"
+GAINS = list[within(0, MAX_GAIN)]
 
 
 class Controller(Strict):
-    K1: list[float] = key(PAPER_GAINS["K1"], "1/s", f"K1 of eq. ganha:padrao, {SEVEN}", min_length=7, max_length=7)
-    Lambda1: list[float] = key(PAPER_GAINS["Lambda1"], "1/s^2", f"Lambda1, {SEVEN}", min_length=7, max_length=7)
-    Lambda2: list[float] = key(PAPER_GAINS["Lambda2"], "1/s", f"Lambda2, {SEVEN}", min_length=7, max_length=7)
-    Lambda_s: list[float] = key(PAPER_GAINS["Lambda_s"], "m/s^2 or 1/s^2", f"switching gain Lambda_s, {SEVEN}",
-                                min_length=7, max_length=7)
+    K1: GAINS = key(PAPER_GAINS["K1"], "1/s", f"K1 of eq. ganha:padrao, {SEVEN}", min_length=7, max_length=7)
+    Lambda1: GAINS = key(PAPER_GAINS["Lambda1"], "1/s^2", f"Lambda1, {SEVEN}", min_length=7, max_length=7)
+    Lambda2: GAINS = key(PAPER_GAINS["Lambda2"], "1/s", f"Lambda2, {SEVEN}", min_length=7, max_length=7)
+    Lambda_s: GAINS = key(PAPER_GAINS["Lambda_s"], "m/s^2 or 1/s^2", f"switching gain Lambda_s, {SEVEN}",
+                          min_length=7, max_length=7)
     epsilon: float = key(PAPER_GAINS["epsilon"], "m/s or 1/s", "boundary layer of the sat smoothing (eq. suavizacao)",
-                         gt=0)
+                         gt=0, le=10)
     variable_gain: bool = key(False, "", "the variable switching gain rho(z) = max|Lambda1 z1| + rho0")
-    rho0: float = key(PAPER_GAINS["rho0"], "m/s^2", "rho0 of the variable switching gain", ge=0)
+    rho0: float = key(PAPER_GAINS["rho0"], "m/s^2", "rho0 of the variable switching gain", ge=0, le=MAX_GAIN)
     reference_acceleration: bool = key(True, "", "feed the reference acceleration eta_d'' forward")
     model_error: ModelError = ModelError()
     pid: PIDGains = PIDGains()
@@ -117,12 +129,6 @@ class Controller(Strict):
 
     _broadcast = field_validator("K1", "Lambda1", "Lambda2", "Lambda_s", mode="before")(_seven)
 
-    @field_validator("K1", "Lambda1", "Lambda2", "Lambda_s")
-    @classmethod
-    def _non_negative(cls, value):
-        if any(v < 0 for v in value):
-            raise ValueError("gains must be non-negative")
-        return value
 
 
 class Configuration(Strict):
@@ -138,9 +144,12 @@ class Configuration(Strict):
 
 
 class Simulation(Strict):
-    duration: float = key(..., "s", "simulated time", gt=0)
-    dt: float = key(0.01, "s", "step (the control period and the RK4 step)", gt=0, le=0.1)
-    seed: int = key(1, "", "seed of the turbulence and the sensor noise", ge=0)
+    duration: float = key(..., "s", "simulated time (at most 11.6 days, beyond any airship mission)", gt=0,
+                          le=MAX_DURATION)
+    dt: float = key(0.01, "s", "step (the control period and the RK4 step; at least 0.1 ms, which the 0.5 s lag "
+                    "and the sensors' rates never need)", ge=MIN_DT, le=0.1)
+    seed: int = key(1, "", "seed of the turbulence and the sensor noise (a 63-bit integer, as every writer takes)",
+                    ge=0, le=MAX_SEED)
     diagnostics: bool = key(True, "", "compute lyapunov and lyapunov_dot (5 to 10 % of a closed-loop step)")
 
     @model_validator(mode="after")
@@ -151,14 +160,16 @@ class Simulation(Strict):
 
 
 class Initial(Strict):
-    north: float = key(0.0, "m", "initial North position")
-    east: float = key(0.0, "m", "initial East position")
-    altitude: float = key(50.0, "m", "initial altitude, within the ISA troposphere", ge=0, le=11000)
-    roll_deg: float = key(0.0, "deg", "initial roll")
-    pitch_deg: float = key(0.0, "deg", "initial pitch")
-    yaw_deg: float = key(0.0, "deg", "initial yaw")
-    ground_velocity: list[float] = key([0.0, 0.0, 0.0], "m/s", "initial ground velocity, body axes", min_length=3,
-                                       max_length=3)
+    north: float = key(0.0, "m", "initial North position (within 100 km: a flat earth's frame)", ge=-MAX_DISTANCE,
+                       le=MAX_DISTANCE)
+    east: float = key(0.0, "m", "initial East position (within 100 km)", ge=-MAX_DISTANCE, le=MAX_DISTANCE)
+    altitude: float = key(50.0, "m", "initial altitude, within the ISA troposphere", ge=0, le=MAX_ALTITUDE)
+    roll_deg: float = key(0.0, "deg", "initial roll", ge=-MAX_ANGLE_DEG, le=MAX_ANGLE_DEG)
+    pitch_deg: float = key(0.0, "deg", "initial pitch", ge=-MAX_ANGLE_DEG, le=MAX_ANGLE_DEG)
+    yaw_deg: float = key(0.0, "deg", "initial yaw", ge=-MAX_ANGLE_DEG, le=MAX_ANGLE_DEG)
+    ground_velocity: list[within(-MAX_AIRSPEED, MAX_AIRSPEED)] = key(
+        [0.0, 0.0, 0.0], "m/s", "initial ground velocity, body axes (each within the model's airspeeds)",
+        min_length=3, max_length=3)
 
 
 class Ground(Strict):
@@ -172,13 +183,15 @@ class Ground(Strict):
 class Mission(Strict):
     kind: Literal["positioning", "mission-3d", "velocity", "hold"] = key(
         ..., "", "positioning on a virtual circle, the paper's 3-D mission, velocity tracking, or hold a point")
-    target: list[float] = key([0.0, 0.0, 50.0], "m", "north, east, altitude of the target (positioning, hold) "
-                              "or the start (velocity)", min_length=3, max_length=3)
-    radius: float = key(2.5, "m", "positioning: radius of the virtual circle", ge=0)
-    velocity: list[float] = key([5.0, 0.0, 0.0], "m/s", "velocity tracking: the reference ground velocity (NED)",
-                                min_length=3, max_length=3)
-    heading_deg: float = key(0.0, "deg", "hold: the reference heading")
-    turn_radius: float = key(100.0, "m", "the 3-D mission's turns (the paper's figure: about 100 m)", gt=0)
+    target: list[within(-MAX_DISTANCE, MAX_DISTANCE)] = key(
+        [0.0, 0.0, 50.0], "m", "north, east, altitude of the target (positioning, hold) or the start (velocity); "
+        "within 100 km, the altitude within the troposphere", min_length=3, max_length=3)
+    radius: float = key(2.5, "m", "positioning: radius of the virtual circle", ge=0, le=1000)
+    velocity: list[within(-MAX_WIND, MAX_WIND)] = key(
+        [5.0, 0.0, 0.0], "m/s", "velocity tracking: the reference ground velocity (NED; each within 20 m/s)",
+        min_length=3, max_length=3)
+    heading_deg: float = key(0.0, "deg", "hold: the reference heading", ge=-MAX_ANGLE_DEG, le=MAX_ANGLE_DEG)
+    turn_radius: float = key(100.0, "m", "the 3-D mission's turns (the paper's figure: about 100 m)", gt=0, le=10000)
     heading: Literal["path", "crab", "least-crab", "auto"] = key(
         "path", "", "3-D mission heading in cruise: 'path', the nose on the path (the paper's); "
         "'crab', the nose along the reference air velocity in the mean wind (zero sideslip in a steady wind); "
@@ -193,14 +206,12 @@ class Mission(Strict):
         "half is left to the gusts and the turns)", gt=0, le=1)
 
 
-MAX_WIND = 20.0  # m/s: the aerodynamic model is built for airspeeds of an 11 m airship (docs/model.md)
-
-
 class Shift(Strict):
-    time: float = key(..., "s", "when the wind shift starts", ge=0)
+    time: float = key(..., "s", "when the wind shift starts", ge=0, le=MAX_DURATION)
     speed: float = key(..., "m/s", "the mean wind after the shift", ge=0, le=MAX_WIND)
-    from_deg: float = key(..., "deg", "direction the wind blows from after the shift")
-    duration: float = key(0.0, "s", "the shift's ramp (0: a step)", ge=0)
+    from_deg: float = key(..., "deg", "direction the wind blows from after the shift", ge=-MAX_ANGLE_DEG,
+                          le=MAX_ANGLE_DEG)
+    duration: float = key(0.0, "s", "the shift's ramp (0: a step)", ge=0, le=MAX_DURATION)
     form: Literal["air-mass", "frozen"] = key(
         "air-mass", "", "how the shift acts (docs/model.md, gust forms): 'air-mass', the wind changes in time "
         "everywhere, so the air mass accelerates as a whole (pressure-gradient push); 'frozen', a wind front the "
@@ -220,7 +231,7 @@ class Turbulence(Strict):
 
 class Wind(Strict):
     speed: float = key(0.0, "m/s", "mean wind speed", ge=0, le=MAX_WIND)
-    from_deg: float = key(0.0, "deg", "direction the mean wind blows from")
+    from_deg: float = key(0.0, "deg", "direction the mean wind blows from", ge=-MAX_ANGLE_DEG, le=MAX_ANGLE_DEG)
     shift: Shift | None = None
     turbulence: Turbulence | None = None
 
@@ -229,14 +240,19 @@ class Sensors(Strict):
     removed_keys: ClassVar[dict[str, str]] = {
         "pitot_rate": "the air data is sampled every step and the wind filter updates at each GPS fix "
                       "(sensors.gps_rate)"}
-    gps_rate: float = key(4.0, "Hz", "GPS fixes (physics.md 4)", gt=0)
-    gps_position_noise: float = key(0.3, "m", "GPS position noise, standard deviation per axis", ge=0)
-    gps_velocity_noise: float = key(0.1, "m/s", "GPS velocity noise, standard deviation per axis", ge=0)
-    pitot_noise: float = key(0.1, "m/s", "Pitot noise (also the air-data probe's, per axis)", ge=0)
+    gps_rate: float = key(4.0, "Hz", "GPS fixes (physics.md 4; from one in 100 s to 1000 a second)", ge=MIN_RATE,
+                          le=MAX_RATE)
+    gps_position_noise: float = key(0.3, "m", "GPS position noise, standard deviation per axis (at most 100 m)",
+                                    ge=0, le=100)
+    gps_velocity_noise: float = key(0.1, "m/s", "GPS velocity noise, standard deviation per axis (at most 10 m/s)",
+                                    ge=0, le=10)
+    pitot_noise: float = key(0.1, "m/s", "Pitot noise (also the air-data probe's, per axis; at most 10 m/s)", ge=0,
+                             le=10)
     air_data: bool = key(True, "", "a three-axis air-data probe gives the law v_a (the paper's x) and the "
                          "estimator every wind component; false: Pitot only, v_a = S (v_g - w_hat)")
-    attitude_noise_deg: float = key(0.2, "deg", "attitude noise, standard deviation per axis", ge=0)
-    gyro_noise: float = key(0.005, "rad/s", "gyro noise, standard deviation per axis", ge=0)
+    attitude_noise_deg: float = key(0.2, "deg", "attitude noise, standard deviation per axis (at most 30 deg)", ge=0,
+                                    le=30)
+    gyro_noise: float = key(0.005, "rad/s", "gyro noise, standard deviation per axis (at most 1 rad/s)", ge=0, le=1)
     barometer: Barometer | None = None
 
 
@@ -246,11 +262,13 @@ class Estimator(Strict):
                       "and q_vertical add the mean wind's drift"}
     q_horizontal: float = key(1e-3, "(m/s)^2/s", "random walk of the horizontal mean wind, beyond the turbulence's "
                               "own rates, which the filter takes from [wind.turbulence] (an assumption: 0.3 m/s of "
-                              "drift in 100 s)", gt=0)
-    q_vertical: float = key(1e-3, "(m/s)^2/s", "random walk of the vertical mean wind, beyond the turbulence's", gt=0)
-    r_vertical: float = key(0.25, "(m/s)^2", "variance of the vertical pseudo-measurement (Pitot only)", gt=0)
+                              "drift in 100 s)", gt=0, le=100)
+    q_vertical: float = key(1e-3, "(m/s)^2/s", "random walk of the vertical mean wind, beyond the turbulence's",
+                            gt=0, le=100)
+    r_vertical: float = key(0.25, "(m/s)^2", "variance of the vertical pseudo-measurement (Pitot only)", gt=0,
+                            le=400)
     initial_sigma: float = key(0.5, "m/s", "initial standard deviation of the estimate beyond the gusts' (a start "
-                               "from the mean wind adds their variances)", gt=0)
+                               "from the mean wind adds their variances; at most 20 m/s)", gt=0, le=MAX_WIND)
     initial: Literal["mean-wind", "zero"] = key(
         "mean-wind", "", "start from the mean wind (converged during a pre-flight hover) or from 0")
     navigation: Literal["dead-reckoning", "gps-barometer"] = key(
@@ -461,22 +479,35 @@ def _toml_value(value):
     return json.dumps(str(value))  # a JSON string is a valid TOML basic string
 
 
-def _range(info) -> str:
-    """The constraints of a field as text (``0 <= x <= 5``, ``3 values``)."""
-    bounds, length = {}, []
-    for item in info.metadata:
+def _bounds_text(metadata) -> str:
+    """Bounds of a number as text (``0 <= x <= 5``)."""
+    bounds = {}
+    for item in metadata:
         for attr, symbol in (("ge", ">="), ("gt", ">"), ("le", "<="), ("lt", "<")):
             if getattr(item, attr, None) is not None:
                 bounds[symbol] = getattr(item, attr)
+    low = next((f"{bounds[s]:g} {'<=' if s == '>=' else '<'} " for s in (">=", ">") if s in bounds), "")
+    high = next((f" {s} {bounds[s]:g}" for s in ("<=", "<") if s in bounds), "")
+    return f"{low}x{high}" if low or high else ""
+
+
+def _range(info) -> str:
+    """The constraints of a field as text (``0 <= x <= 5``, ``3 values``, ``3 values, each 0 <= x <= 30``)."""
+    length = []
+    for item in info.metadata:
         for attr in ("min_length", "max_length"):
             if getattr(item, attr, None) is not None:
                 length.append(getattr(item, attr))
-    low = next((f"{bounds[s]:g} {'<=' if s == '>=' else '<'} " for s in (">=", ">") if s in bounds), "")
-    high = next((f" {s} {bounds[s]:g}" for s in ("<=", "<") if s in bounds), "")
-    text = f"{low}x{high}" if low or high else ""
+    text = _bounds_text(info.metadata)
     if length:
-        count = f"{length[0]} values" if len(set(length)) == 1 and len(length) == 2 else f"at least {length[0]} values"
-        text = f"{text}, {count}" if text else count
+        if len(length) == 2:
+            count = f"{length[0]} values" if length[0] == length[1] else f"{length[0]} to {length[1]} values"
+        else:
+            count = f"at least {length[0]} values"
+        entries = [_bounds_text([c for m in getattr(a, "__metadata__", ()) for c in (*getattr(m, "metadata", ()), m)])
+                   for a in typing.get_args(info.annotation)]
+        each = next((f", each {e}" for e in entries if e), "")
+        text = f"{text}, {count}{each}" if text else count + each
     return text
 
 
