@@ -31,7 +31,7 @@ from airshipsim.sim.build import draw, prepare
 from airshipsim.sim.ending import flight_message
 from airshipsim.sim.record import Record, make_record_stack, member_record, record_shapes
 from airshipsim.sim.result import stacked_result
-from airshipsim.sim.simulate import resolve_scenario
+from airshipsim.sim.scenario import resolve_scenario
 
 SEEDS = range(1, 11)
 TARGET_MS = 10.0

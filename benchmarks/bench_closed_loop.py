@@ -59,7 +59,7 @@ def main():
           f"second: {per_sim_s / (seconds / simulated):.1f}x")
     from airshipsim.guidance.mission import _mission_path, mission_3d
     from airshipsim.sim.build import _forming_filters, prepare
-    from airshipsim.sim.simulate import resolve_scenario
+    from airshipsim.sim.scenario import resolve_scenario
 
     def cleared():  # as in a first call: the 3-D reference and the gusts' forming filters built anew
         mission_3d.cache_clear()

@@ -10,7 +10,7 @@ import airshipsim.envs  # noqa: F401 - registers the environments
 from airshipsim.control.law_contract import Measurement
 from airshipsim.envs import TASKS
 from airshipsim.sim.paper_law import PaperLaw
-from airshipsim.sim.simulate import resolve_scenario
+from airshipsim.sim.scenario import resolve_scenario
 
 
 @pytest.mark.parametrize("name", sorted(TASKS))

@@ -47,7 +47,7 @@ def test_a_fall_ends_by_the_descent_speed_and_keeps_what_was_computed(push_down,
     """Dropped from 10 m with no thrust, the airship's small heaviness against the hull's drag
     brings it down under the 1 m/s landing limit: touched down; pushed down by the 35 N Fz limit
     as well, faster: crashed; each at the time and speed the record's last two samples give."""
-    from airshipsim.sim.simulate import resolve_scenario
+    from airshipsim.sim.scenario import resolve_scenario
     from airshipsim.sim.stepper import RUNNING, Simulator
 
     sim = Simulator(resolve_scenario("positioning-actual", overrides={
@@ -73,7 +73,7 @@ def test_a_loop_flown_again_starts_on_the_ground_afresh():
     """The airborne flag is the flight's, not the loop's: flown twice, the same loop flies the
     same mission to the same touchdown (it ended at the first step when the flag stayed set)."""
     from airshipsim.sim.build import build_loop
-    from airshipsim.sim.simulate import resolve_scenario
+    from airshipsim.sim.scenario import resolve_scenario
 
     loop = build_loop(resolve_scenario("mission-3d"), "bsmc")
     first = loop.fly()

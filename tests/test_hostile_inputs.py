@@ -454,7 +454,7 @@ def test_the_python_api_is_as_strict_but_takes_numpys_numbers():
     import airshipsim
     from airshipsim.io.errors import InputError
 
-    for overrides in ({"simulation__duration": "0.3"}, {"simulation__duration": True}, {"seed": True}):
+    for overrides in ({"simulation__duration": "0.3"}, {"simulation__duration": True}, {"simulation__seed": True}):
         with pytest.raises(InputError, match="Input should be a valid"):
             airshipsim.simulate("positioning-ideal", **overrides)
     options = dict(simulation__duration=np.float32(0.2), simulation__diagnostics=np.bool_(False))
@@ -463,3 +463,55 @@ def test_the_python_api_is_as_strict_but_takes_numpys_numbers():
                                     simulation__diagnostics=False)
     assert by_numpy.attrs["seed"] == 3
     np.testing.assert_array_equal(by_numpy.N.values, by_python.N.values)
+
+
+def test_the_python_api_refuses_a_bad_argument_by_its_name_before_anything_flies(tmp_path):
+    """The rules of the command line from Python: a clear error naming the argument (or the law,
+    what it returned and what was expected) before the flight, never a bare TypeError deep inside,
+    a silent truncation or a read past an array's end."""
+    import numba
+
+    import airshipsim
+    from airshipsim.io.errors import InputError
+
+    sim = airshipsim.Simulator("positioning-actual")  # a name, as simulate takes
+    with pytest.raises(RuntimeError, match="call reset"):
+        sim.result()
+    m = sim.reset(seed=2)
+    assert m.t == 0.0
+    for command, shown in ((np.zeros((2, 3)), r"shape \(2, 3\)"), (np.zeros(6, dtype=complex), "complex"),
+                           (["1"] * 6, "<U1"), (np.zeros(3), r"shape \(3,\)")):
+        with pytest.raises(ValueError, match=f"the law user must return 6 values .*{shown}"):
+            sim.step(command)
+    with pytest.raises(TypeError, match=r"reset: seed: expected an integer, got 2.7"):
+        sim.reset(seed=2.7)
+
+    @numba.njit
+    def three(t, m, params):
+        return np.zeros(3)
+
+    short = airshipsim.CompiledLaw(three, (), "three")
+    with pytest.raises(ValueError, match=r"the law three must return 6 values .*shape \(3,\)"):
+        airshipsim.simulate("positioning-actual", controller=short, simulation__duration=1.0)
+    with pytest.raises(TypeError, match=r"seed: expected an integer, got True"):
+        airshipsim.simulate("positioning-ideal", seed=True)
+    with pytest.raises(TypeError, match=r"batch: seeds: expected an integer, got 1.9"):
+        airshipsim.batch("positioning-ideal", seeds=[1.9])
+    with pytest.raises(TypeError, match="batch: seeds: expected an iterable of integers, got None"):
+        airshipsim.batch("positioning-ideal", seeds=None)
+    with pytest.raises(TypeError, match="scenario: expected a bundled scenario's name.*got 123"):
+        airshipsim.simulate(123)
+    with pytest.raises(TypeError, match="spec: expected a bundled sweep's name"):
+        airshipsim.sweep(3.5, out=tmp_path / "s")
+    with pytest.raises(InputError, match="key 'chunk_size'"):
+        airshipsim.sweep({"name": "d", "scenario": "positioning-ideal", "controllers": ["bs"], "chunk_size": 0},
+                         out=tmp_path / "s")
+    assert not (tmp_path / "s").exists()
+
+
+def test_a_gym_environment_refuses_a_frame_skip_that_never_advances():
+    from airshipsim.envs.airship_env import AirshipEnv
+
+    for bad, error in ((0, ValueError), (2.5, TypeError), (True, TypeError)):
+        with pytest.raises(error, match="frame_skip"):
+            AirshipEnv(frame_skip=bad)

@@ -49,8 +49,9 @@ import gymnasium as gym
 import numpy as np
 
 from airshipsim.envs.tasks import DEFAULT_FRAME_SKIP
+from airshipsim.io.tables import integer
 from airshipsim.sim.open_loop import MAX_AIRSPEED, MAX_RATE
-from airshipsim.sim.simulate import resolve_scenario
+from airshipsim.sim.scenario import resolve_scenario
 from airshipsim.sim.stepper import CRASHED, DIVERGED, RUNNING, TOUCHED_DOWN, Simulator
 
 POSITION_SCALE = 10.0  # m: the reward's position error at which its term is -1/2
@@ -97,7 +98,7 @@ class AirshipEnv(gym.Env):
         self.render_mode, self.screen = render_mode, None
         extra = {"actuation__mode": "actuator"} if action == "actuators" else {}
         self.base = resolve_scenario(scenario, overrides={**extra, **(overrides or {})})
-        self.action_kind, self.frame_skip = action, int(frame_skip)
+        self.action_kind, self.frame_skip = action, integer("frame_skip", frame_skip, low=1)
         self.metadata = {"render_modes": modes, "render_fps": 1.0 / (self.base.simulation.dt * self.frame_skip)}
         self.randomization, self.max_distance = randomization, float(max_distance)
         self.sim = None

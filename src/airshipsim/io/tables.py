@@ -40,3 +40,13 @@ def plain(value):
     if isinstance(value, np.ndarray):
         return value.tolist()
     return value
+
+
+def integer(what: str, value, low: int = 0) -> int:
+    """``value`` as an ``int`` if it is an integer of at least ``low`` (a Python or NumPy integer,
+    never a float such as 2.7 or a boolean), else a ``TypeError`` or ``ValueError`` naming ``what``."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{what}: expected an integer, got {value!r} ({type(value).__name__})")
+    if value < low:
+        raise ValueError(f"{what}: expected an integer of at least {low}, got {value}")
+    return int(value)

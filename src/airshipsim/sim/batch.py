@@ -8,11 +8,13 @@ import numpy as np
 import xarray as xr
 
 from airshipsim.control.registry import is_framework_law, law_of
+from airshipsim.io.tables import integer
 from airshipsim.sim.build import check_size, draw, prepare
 from airshipsim.sim.ending import flight_message
 from airshipsim.sim.record import make_record_stack, member_record
 from airshipsim.sim.result import stacked_result
-from airshipsim.sim.simulate import resolve_scenario, sampled
+from airshipsim.sim.scenario import resolve_scenario
+from airshipsim.sim.simulate import sampled
 from airshipsim.sim.stepper import fly_drawn, law_name
 
 
@@ -48,7 +50,12 @@ def batch(scenario, controller="bsmc", seeds=range(1, 11), config: str | None = 
         ``status`` and ``message`` per member; a member that diverged is NaN after its end.
     """
     scenario = resolve_scenario(scenario, config, None, overrides)
-    seeds = [int(s) for s in seeds]
+    try:
+        seeds = [integer("batch: seeds", s) for s in seeds]
+    except TypeError as exc:
+        if "expected an integer" in str(exc):
+            raise
+        raise TypeError(f"batch: seeds: expected an iterable of integers, got {seeds!r}") from None
     if not seeds:
         raise ValueError("batch: no seeds to fly (seeds is empty)")
     own = not is_framework_law(controller)  # a law from outside the paper's

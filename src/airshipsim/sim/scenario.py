@@ -13,6 +13,7 @@ Keys given in the scenario's own ``[configuration]`` table win over the preset.
 """
 
 import json
+import os
 import tomllib
 import types
 import typing
@@ -24,7 +25,7 @@ from pydantic import BaseModel, Field, ValidationError, field_validator, model_v
 
 from airshipsim.control.framework import PAPER_GAINS
 from airshipsim.io.errors import InputError, read_toml, validate
-from airshipsim.io.tables import Strict, key, within
+from airshipsim.io.tables import Strict, integer, key, plain, within
 from airshipsim.model.ranges import (
     MAX_AIRSPEED,
     MAX_ALTITUDE,
@@ -381,6 +382,22 @@ def parse_value(text: str):
         return tomllib.loads(f"v = {text}")["v"]
     except tomllib.TOMLDecodeError:
         return text
+
+
+def resolve_scenario(scenario, config=None, seed=None, overrides=None) -> Scenario:
+    """A bundled name, TOML path or ``Scenario`` with ``config``, ``seed`` and ``__``-keyed overrides."""
+    if not isinstance(scenario, (str, os.PathLike, Scenario)):
+        raise TypeError(f"scenario: expected a bundled scenario's name, a TOML path or a Scenario, got {scenario!r} "
+                        f"({type(scenario).__name__})")
+    dotted = {key.replace("__", "."): plain(value) for key, value in (overrides or {}).items()}
+    if config is not None:
+        dotted["config"] = config
+    if seed is not None:
+        dotted["simulation.seed"] = integer("seed", seed)
+    if isinstance(scenario, Scenario):
+        data = apply_overrides(scenario.model_dump(exclude_none=True), dotted, scenario.name)
+        return validate(Scenario, data, scenario.name)
+    return load_scenario(scenario, dotted)
 
 
 def apply_overrides(data: dict, overrides: dict, source) -> dict:

@@ -8,12 +8,10 @@ called back from inside the same loop when it is compiled.
 import xarray as xr
 
 from airshipsim.control.registry import is_framework_law, law_of
-from airshipsim.io.errors import validate
-from airshipsim.io.tables import plain
 from airshipsim.sim.build import Loop, build_loop
 from airshipsim.sim.ending import flight_message
 from airshipsim.sim.result import labelled_result
-from airshipsim.sim.scenario import Scenario, apply_overrides, load_scenario
+from airshipsim.sim.scenario import Scenario, resolve_scenario
 from airshipsim.sim.stepper import fly_law
 
 
@@ -58,19 +56,6 @@ def sampled(scenario: Scenario) -> Scenario:
         return scenario
     configuration = scenario.configuration.model_copy(update={"control": "sampled"})
     return scenario.model_copy(update={"configuration": configuration})
-
-
-def resolve_scenario(scenario, config=None, seed=None, overrides=None) -> Scenario:
-    """A bundled name, TOML path or ``Scenario`` with ``config``, ``seed`` and ``__``-keyed overrides."""
-    dotted = {key.replace("__", "."): plain(value) for key, value in (overrides or {}).items()}
-    if config is not None:
-        dotted["config"] = config
-    if seed is not None:
-        dotted["simulation.seed"] = plain(seed)
-    if isinstance(scenario, Scenario):
-        data = apply_overrides(scenario.model_dump(exclude_none=True), dotted, scenario.name)
-        return validate(Scenario, data, scenario.name)
-    return load_scenario(scenario, dotted)
 
 
 def run(scenario: Scenario, controller: str) -> xr.Dataset:

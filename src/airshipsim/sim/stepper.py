@@ -13,6 +13,8 @@ lag, or allocation to the actuators) like the paper's law's.  Sensors, wind esti
 reference are the scenario's.  A law from outside is sampled: each wrench is held over one step.
 """
 
+import copy
+
 import numba
 import numpy as np
 import xarray as xr
@@ -20,12 +22,13 @@ import xarray as xr
 from airshipsim.control.law_callback import law_callback, pack_params
 from airshipsim.control.law_contract import CompiledLaw, Measurement, as_compiled, law_name, with_own_state
 from airshipsim.io.errors import InputError
+from airshipsim.io.tables import integer
 from airshipsim.model.inputs import MODES
 from airshipsim.sim import closed_loop as cl
 from airshipsim.sim.build import build_loop
 from airshipsim.sim.ending import flight_message
 from airshipsim.sim.result import ExitStatus, exit_status, labelled_result
-from airshipsim.sim.scenario import Scenario
+from airshipsim.sim.scenario import Scenario, resolve_scenario
 
 RUNNING = "running"
 COMPLETED, DIVERGED, STOPPED = ExitStatus.COMPLETED.value, ExitStatus.DIVERGED.value, ExitStatus.STOPPED.value
@@ -37,8 +40,8 @@ class Simulator:
 
     Parameters
     ----------
-    scenario : Scenario
-        The scenario to fly (``airshipsim.load_scenario``).
+    scenario : str, path or Scenario
+        The scenario to fly: a bundled name, a TOML file or a ``Scenario``.
     label : str, default ``"user"``
         The law's name in the result (its ``controller`` attribute).
     gains_of : str, default ``"bsmc"``
@@ -46,8 +49,8 @@ class Simulator:
         Lyapunov diagnostics, the paper's quantities whatever law flies.
     """
 
-    def __init__(self, scenario: Scenario, label: str = "user", gains_of: str = "bsmc"):
-        self.scenario, self.label, self.gains_of = scenario, label, gains_of
+    def __init__(self, scenario, label: str = "user", gains_of: str = "bsmc"):
+        self.scenario, self.label, self.gains_of = resolve_scenario(scenario), label, gains_of
         self.loop = None
 
     def reset(self, seed: int | None = None) -> Measurement:
@@ -66,7 +69,7 @@ class Simulator:
         scenario = self.scenario
         if seed is not None:
             data = scenario.model_dump(exclude_none=True)
-            data["simulation"]["seed"] = int(seed)
+            data["simulation"]["seed"] = integer("reset: seed", seed)
             scenario = Scenario.model_validate(data)
         return self.start(build_loop(scenario, self.gains_of))
 
@@ -117,16 +120,11 @@ class Simulator:
         if self.loop is None or self.status != RUNNING:
             raise RuntimeError("call reset() first (and again after the run ended)")
         spec = self.loop.spec
-        try:
-            values = np.asarray(command, dtype=float).ravel()
-        except (ValueError, TypeError):
-            values = np.empty(0)
-        if values.size == 10 and self.loop.mode == MODES["actuator"]:
+        values = self._checked_command(command, self.label)
+        if values.size == 10:
             spec.AWk.u_cmd[:], spec.AWk.direct[0] = values, 1.0
-        elif values.size == 6:
-            spec.bus.f_cmd[:], spec.AWk.direct[0] = values, 0.0
         else:
-            raise ValueError(f"a law must return 6 values Fx, Fy, Fz, Mx, My, Mz{self._or_actuators}; got {command!r}")
+            spec.bus.f_cmd[:], spec.AWk.direct[0] = values, 0.0
         if self._step is None:
             self._step = _compiled(cl.fly_steps, (spec, self.X, cl.OUTSIDE, 0, self.k, self.k, self.heading))
         _, code, self.heading = self._step(spec, self.X, cl.OUTSIDE, 0, self.k, self.k, self.heading)
@@ -141,9 +139,22 @@ class Simulator:
             self.k += 1
         return self._measurement(), self.status
 
-    @property
-    def _or_actuators(self) -> str:
-        return " (or the 10 actuator commands)" if self.loop.mode == MODES["actuator"] else ""
+    def _checked_command(self, command, law: str, actuators: bool = True) -> np.ndarray:
+        """``command`` as the float array a step takes: 6 real values (the wrench), or 10 in
+        actuator mode (if ``actuators``); else a ``ValueError`` naming the law ``law``, what it
+        gave and what is expected (a 2x3 array, a complex or a text value is refused, not reshaped
+        or cast)."""
+        sizes = (6, 10) if actuators and self.loop.mode == MODES["actuator"] else (6,)
+        expected = "6 values Fx, Fy, Fz, Mx, My, Mz" + (" (or the 10 actuator commands)" if len(sizes) == 2 else "")
+        try:
+            values = np.asarray(command)
+        except (ValueError, TypeError):
+            values = np.empty(0, dtype=object)
+        if values.ndim != 1 or values.size not in sizes or values.dtype.kind not in "iuf":
+            shown = " ".join(repr(command).split())  # one line
+            raise ValueError(f"the law {law} must return {expected} as real numbers; got {shown} (shape "
+                             f"{values.shape}, {values.dtype})")
+        return values.astype(float)
 
     def _measurement(self) -> Measurement:
         bus = self.loop.spec.bus
@@ -174,6 +185,8 @@ class Simulator:
         xarray.Dataset
             As ``airshipsim.simulate``'s, up to the last step flown.
         """
+        if self.loop is None:
+            raise RuntimeError("call reset() first: nothing has been flown")
         loop, done = self.loop, self.k
         message, status = self.outcome()
         return labelled_result(loop.scenario, self.label, loop.airship, loop.t[: done + 1], loop.wind[: done + 1, 0:3],
@@ -229,9 +242,13 @@ def fly_to_the_end(sim: Simulator, law: CompiledLaw):
     """Fly the started ``sim`` to its end (or divergence) with a ``CompiledLaw``, called
     back from inside the paper's compiled loop (``law_callback``, its parameters passed as
     ``pack_params`` words); a law that raised raises its own
-    exception, and a wrench that is not finite a ``ValueError`` naming the time."""
+    exception, and a wrench that is not finite a ``ValueError`` naming the time.  The law is called
+    once from Python first, on a copy of its parameters, to check what it returns: the callback
+    reads 6 values and cannot tell a shorter array."""
     spec = sim.loop.spec
     words = pack_params(law.params, law.callback.params_type if law.callback is not None else None)  # checked first
+    trial = law.function(float(sim.loop.t[sim.k]), sim._measurement(), copy.deepcopy(law.params))  # its own state
+    sim._checked_command(trial, law.name, actuators=False)  # the callback reads 6 values, whatever it returns
     callback = law_callback(law)
     done, code, sim.heading = cl.fly_steps(spec, sim.X, callback.cfunc.address, words.ctypes.data, sim.k, spec.n,
                                            sim.heading)

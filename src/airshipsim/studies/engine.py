@@ -15,7 +15,7 @@ from contextlib import contextmanager
 import pandas as pd
 from tqdm import tqdm
 
-from airshipsim.io.errors import InputError
+from airshipsim.io.errors import InputError, validate
 from airshipsim.io.outputs import check_output_folder
 from airshipsim.parallel import MAIN_GUARD, WorkerPool, check_not_in_worker_start, stop_pool
 from airshipsim.sim.scenario import dump_toml
@@ -40,8 +40,8 @@ def sweep(spec, out, workers: int | None = None, scheduler: str | None = None, r
 
     Parameters
     ----------
-    spec : str, path or SweepSpec
-        A bundled sweep's name, a sweep file (docs/sweeps.md) or a ``SweepSpec``.
+    spec : str, path, dict or SweepSpec
+        A bundled sweep's name, a sweep file (docs/sweeps.md), its tables as a dict or a ``SweepSpec``.
     out : str or path
         The output folder: ``runs.parquet``, ``report.html``, the finished parts.
     workers : int, optional
@@ -69,6 +69,11 @@ def sweep(spec, out, workers: int | None = None, scheduler: str | None = None, r
         The runs table: one row per run, its varied keys, status, message and metrics.
     """
     check_not_in_worker_start("airshipsim.sweep")
+    if isinstance(spec, dict):  # the tables of a sweep file, as Python
+        spec = validate(SweepSpec, spec, "sweep")
+    elif not isinstance(spec, (str, os.PathLike, SweepSpec)):
+        raise TypeError(f"spec: expected a bundled sweep's name, a sweep file, its tables (a dict) or a SweepSpec, "
+                        f"got {spec!r} ({type(spec).__name__})")
     spec, source = (spec, "sweep") if isinstance(spec, SweepSpec) else load_sweep(spec)
     base = base_scenario(spec, source)
     runs = expand(spec)

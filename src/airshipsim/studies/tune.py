@@ -36,8 +36,7 @@ from airshipsim.parallel import WorkerPool, check_not_in_worker_start, stop_pool
 from airshipsim.plugin import import_named
 from airshipsim.sim import search_space
 from airshipsim.sim.result import ExitStatus
-from airshipsim.sim.scenario import load_scenario, scenario_toml
-from airshipsim.sim.simulate import resolve_scenario
+from airshipsim.sim.scenario import load_scenario, resolve_scenario, scenario_toml
 from airshipsim.studies.engine import dask_client
 
 COMMAND_WEIGHT_M = 1.0  # m per unit of summed RMS command over limits
