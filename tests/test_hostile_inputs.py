@@ -515,3 +515,27 @@ def test_a_gym_environment_refuses_a_frame_skip_that_never_advances():
     for bad, error in ((0, ValueError), (2.5, TypeError), (True, TypeError)):
         with pytest.raises(error, match="frame_skip"):
             AirshipEnv(frame_skip=bad)
+
+
+@pytest.mark.parametrize("name", ["other.nc", "text.nc", "text.mat", "zero.mat", "other.parquet", "other.csv"])
+def test_a_file_that_holds_no_result_is_one_line_for_plot_and_export(tmp_path, capsys, name):
+    import pandas as pd
+
+    path = tmp_path / name
+    if name == "other.nc":
+        xr.Dataset({"x": ("t", np.arange(3.0))}).to_netcdf(path, engine="h5netcdf")
+    elif name == "zero.mat":
+        path.write_bytes(bytes(4096))
+    elif name == "other.parquet":
+        pd.DataFrame({"a": [1, 2]}).to_parquet(path)
+    elif name == "other.csv":
+        path.write_text("time [s],a\n0,1\n")
+    else:
+        path.write_text("not a result\n")
+    out = tmp_path / "out"
+    out.mkdir()
+    for argv in (["plot", str(path), "--out", str(out / "p.png")],
+                 ["export", str(path), "--format", "csv", "--out", str(out / "e.csv")]):
+        err = _check_refused(capsys, argv, 2, name, out)
+        assert "not a readable result file" in err or "not an airshipsim result" in err
+        assert err.count("\n") == 1 and not list(out.iterdir())

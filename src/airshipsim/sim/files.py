@@ -140,10 +140,30 @@ def open_result(path) -> xr.Dataset:
     """
     path = Path(path)
     check_input_file(path, "a result file (.nc, .parquet, .mat or .csv)")
+    return _holds_a_result(_read_result(path), path)
+
+
+RESULT_SIGNATURE = ("N", "E", "D")  # variables every result has (sim/record.py::RESULT_VARIABLES)
+
+
+def _holds_a_result(ds: xr.Dataset, path: Path) -> xr.Dataset:
+    """``ds`` if it is a result: a ``time`` coordinate, the position's variables and (but in a CSV,
+    which keeps no attributes) the ``airshipsim_version`` attribute; else an ``InputError`` saying
+    what the file holds instead."""
+    attributes = path.suffix.lower() == ".csv" or "airshipsim_version" in ds.attrs
+    if "time" in ds.coords and all(name in ds for name in RESULT_SIGNATURE) and attributes:
+        return ds
+    held = ", ".join(list(ds.data_vars)[:8]) or "no variables"
+    raise InputError(f"{path}: not an airshipsim result (it holds {held}; a result has a time coordinate, the "
+                     f"variables {', '.join(RESULT_SIGNATURE)} and the attribute airshipsim_version)")
+
+
+def _read_result(path: Path) -> xr.Dataset:
+    """The dataset in the file ``path``, by its suffix."""
     suffix = path.suffix.lower()
     try:
         if suffix == ".nc":
-            return xr.load_dataset(path)
+            return xr.load_dataset(path, engine="h5netcdf")  # results are NetCDF-4 (HDF5)
         if suffix == ".parquet":
             import pyarrow.parquet as pq
 
@@ -165,6 +185,7 @@ def open_result(path) -> xr.Dataset:
             names = {c: c.rsplit(" [", 1)[0] for c in frame.columns}
             units = {names[c]: c.rsplit(" [", 1)[1].rstrip("]") for c in frame.columns if " [" in c}
             return _dataset({names[c]: frame[c].to_numpy() for c in frame.columns}, units, {}, ".")
-    except (OSError, ValueError, KeyError) as exc:
-        raise InputError(f"{path}: not a readable result file ({exc})") from None
+    except Exception as exc:  # noqa: BLE001 - whatever a reader raises on a file it cannot read
+        reason = " ".join(str(exc).split())[:200]  # one line
+        raise InputError(f"{path}: not a readable result file ({type(exc).__name__}: {reason})") from None
     raise InputError(f"{path}: unknown result file type {suffix!r}; expected .nc, .parquet, .mat or .csv")
