@@ -81,7 +81,7 @@ def _down_error(ds) -> float:
     return float(np.sqrt(np.mean((ds.eta_hat.sel(eta="D").values - ds.D.values) ** 2)))
 
 
-def test_the_gps_barometer_navigation_halves_the_altitude_error_over_seeds():
+def test_the_gps_barometer_navigation_cuts_the_altitude_error_to_a_fraction_over_seeds():
     """The barometer's samples (0.15 m at 20 Hz) between the GPS fixes (0.3 m at 4 Hz, dead
     reckoned between them) carry the filter: the law's Down error is a fraction, seed by seed (0.30 to
     0.07 m over seeds 1 to 20, docs/control.md)."""

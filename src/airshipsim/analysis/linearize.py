@@ -112,19 +112,9 @@ def linearize(airspeed: float | None = 5.0, wind_speed: float = 0.0, wind_from_d
     Parameters
     ----------
     airspeed : float or None, default 5
-        True airspeed (m/s); None linearises the hover in the wind (airspeed = wind speed, ground speed 0).
-    wind_speed : float, default 0
-        Mean wind speed (m/s).
-    wind_from_deg : float, default 0
-        Direction the wind blows from (deg); the nose points into it.
-    altitude : float, optional
-        Altitude (m; default the airship file's reference altitude).
-    mode : {"wrench", "actuator"}, default ``"wrench"``
-        Trim on the wrench, or on the ten actuators (pitch and actuators solved together).
-    airship : Airship, optional
-        The airship (default NOAMAY, ``load_airship()``).
-    grouping : str, default ``"independent"``
-        Actuator mode: how the four thrusters are grouped in the allocation.
+        True airspeed (m/s); None linearises the hover in the wind.
+    wind_speed, wind_from_deg, altitude, mode, airship, grouping
+        As ``airshipsim.trim``'s.
     wind : float, optional
         A synonym of ``wind_speed``.
 

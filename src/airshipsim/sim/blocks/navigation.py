@@ -46,8 +46,8 @@ def make_navigation(scenario, sensors) -> tuple[NavigationParams, NavigationWork
     gps_period = 1.0 / s.gps_rate
     altitude = AltitudeFilter(s.gps_position_noise**2, baro.noise_variance, s.gps_velocity_noise**2 * gps_period,
                               baro.bias_walk_variance, baro.initial_bias_variance)
-    return NavigationParams(kind if sensors.kind != TRUE_STATE else DEAD_RECKONING, altitude), \
-        NavigationWork(make_altitude_work())
+    kind = DEAD_RECKONING if sensors.kind == TRUE_STATE else kind  # the true state needs no estimate
+    return NavigationParams(kind, altitude), NavigationWork(make_altitude_work())
 
 
 @block
