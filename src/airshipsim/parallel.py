@@ -1,11 +1,14 @@
 """The worker pool of the reproduction, the sweeps and the tuning studies: spawned processes that
-count themselves when they start, leave Ctrl-C to their parent, and keep the memory their runs
-free for the next ones."""
+count themselves when they start, leave Ctrl-C to their parent, end when their parent dies, and
+keep the memory their runs free for the next ones."""
 
+import os
 import signal
+import threading
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
-from multiprocessing import current_process, get_context
+from multiprocessing import current_process, get_context, parent_process
+from multiprocessing.connection import wait
 
 from airshipsim.io.errors import InputError
 from airshipsim.memory import keep_freed_memory
@@ -41,15 +44,37 @@ def start_worker(started=None):
     """In a worker: Ctrl-C is the parent's to handle; SIGTERM (the parent stopping the pool) ends
     the worker at once and silently, wherever it is (an exception raised there could land inside
     Numba's compiler callbacks and print a traceback); the parent removes any temporary file it
-    left (``airshipsim.reproduce.runner.fly_draws``), and a sweep's readers ignore them.  The memory its runs free is
+    left (``airshipsim.reproduce.runner.fly_draws``), and a sweep's readers ignore them.  It ends
+    when its parent dies (``end_with_parent``).  The memory its runs free is
     kept for the next ones (``airshipsim.memory.keep_freed_memory``).  Counts itself in
     ``started`` (a shared integer, ``WorkerPool``) once started."""
     keep_freed_memory()
+    end_with_parent()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     if started is not None:
         with started.get_lock():
             started.value += 1
+
+
+PARENT_DIED_STATUS = 1  # a worker's exit status when it ends because its parent died
+
+
+def end_with_parent():
+    """In a spawned process: a thread that waits on the parent's sentinel (the pipe
+    multiprocessing holds open to the parent, which closes when the parent dies, however it dies:
+    SIGKILL included) and then ends this process at once.  A worker whose parent was killed would
+    else fly its chunk to the end (minutes, hundreds of MB) and wait for tasks forever, and keep
+    multiprocessing's resource tracker alive with it."""
+    parent = parent_process()
+    if parent is None:
+        return
+
+    def watch():
+        wait([parent.sentinel])
+        os._exit(PARENT_DIED_STATUS)
+
+    threading.Thread(target=watch, name="airshipsim-parent-watch", daemon=True).start()
 
 
 def check_not_in_worker_start(call: str):
