@@ -27,7 +27,7 @@ def rng():
 def quick(tmp_path_factory):
     """``airshipsim reproduce --quick`` run once: ``(folder, stdout, {case: dataset})``."""
     out = tmp_path_factory.mktemp("reproduce")
-    run = subprocess.run([sys.executable, "-m", "airshipsim.cli", "reproduce", "--quick", "--out", str(out),
+    run = subprocess.run([sys.executable, "-m", "airshipsim", "reproduce", "--quick", "--out", str(out),
                           "--workers", "2"], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr[-3000:]
     runs = {p.stem: xr.load_dataset(p) for p in (out / "runs").glob("*.nc")}

@@ -3,6 +3,7 @@
 import csv
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -16,9 +17,10 @@ def test_help_and_version(capsys):
 
 
 def test_the_installed_command_answers(tmp_path):
-    for module in ("airshipsim.cli", "airshipsim"):  # python -m airshipsim is the command too
-        run = subprocess.run([sys.executable, "-m", module, "--version"], capture_output=True, text=True)
-        assert run.returncode == 0 and airshipsim.__version__ in run.stdout, module
+    script = Path(sys.executable).with_name("airshipsim")  # the console script of pyproject's [project.scripts]
+    for command in ([sys.executable, "-m", "airshipsim"], *([[str(script)]] if script.exists() else [])):
+        run = subprocess.run([*command, "--version"], capture_output=True, text=True)
+        assert run.returncode == 0 and airshipsim.__version__ in run.stdout, command
 
 
 def test_simulate_ends_with_the_numbers_a_user_compares(tmp_path, capsys):
@@ -115,3 +117,13 @@ def test_the_scenario_list_cuts_descriptions_at_a_word(capsys):
         words = " ".join(load_scenario(path).description.split()).split()
         shown = summary.removesuffix(" ...").split()
         assert len(summary) <= 100 and shown == words[:len(shown)], (name, summary)
+
+
+def test_a_reader_that_closes_the_pipe_ends_the_command_quietly():
+    """``airshipsim scenarios | head -1``: the command's next write finds the pipe closed; exit 141
+    (128 + SIGPIPE, as the shell reports it), and no traceback."""
+    process = subprocess.Popen([sys.executable, "-m", "airshipsim", "scenarios"], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    process.stdout.close()  # before the command writes a line
+    err = process.stderr.read()
+    assert process.wait(timeout=60) == 141 and err == ""

@@ -14,6 +14,7 @@ import xarray as xr
 
 from airshipsim.cli import main
 from airshipsim.model.airship import default_airship_path
+from airshipsim.sim.files import open_result
 
 BASE = """name = "hostile"
 config = "ideal"
@@ -286,7 +287,7 @@ def test_a_killed_simulation_leaves_the_previous_result_intact(tmp_path):
     """SIGKILL at several moments of a flight and its write: the earlier file stays readable and
     unchanged, or is the new one whole; no partial file is left under the target's name."""
     out = tmp_path / "r.nc"
-    command = [sys.executable, "-m", "airshipsim.cli", "simulate", "mission-3d", "--out", str(out)]
+    command = [sys.executable, "-m", "airshipsim", "simulate", "mission-3d", "--out", str(out)]
     subprocess.run(command + ["--set", "simulation.duration=20", "--set", "mission.partial=true"], check=True,
                    capture_output=True)
     before = xr.load_dataset(out)
@@ -319,7 +320,7 @@ def test_ctrl_c_and_sigterm_exit_130_and_143_with_one_line(tmp_path):
     for sig, status in ((signal.SIGINT, 130), (signal.SIGTERM, 143)):
         # as from a terminal: a test run in the background (CI under nohup ... &) inherits an ignored
         # SIGINT, under which Python installs no Ctrl-C handler at all
-        process = subprocess.Popen([sys.executable, "-m", "airshipsim.cli", "reproduce", "--quick", "--out",
+        process = subprocess.Popen([sys.executable, "-m", "airshipsim", "reproduce", "--quick", "--out",
                                     str(tmp_path / sig.name), "--workers", "2"], stdout=subprocess.PIPE,
                                    stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONUNBUFFERED": "1"},
                                    preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
@@ -332,6 +333,50 @@ def test_ctrl_c_and_sigterm_exit_130_and_143_with_one_line(tmp_path):
         assert "stopped by" in err and "Traceback" not in err
         assert not list((tmp_path / sig.name).rglob("*.partial*"))
         assert np.all([p.stat().st_size > 0 for p in (tmp_path / sig.name).rglob("*.nc")])
+
+
+def _timed_lines(stream, lines: list):
+    """Append ``(time, line)`` for each line of ``stream`` as it comes."""
+    for line in stream:
+        lines.append((time.monotonic(), line))
+
+
+def test_a_signal_at_any_moment_stops_the_command_with_one_line(tmp_path):
+    """Ctrl-C or SIGTERM at moments spread over a whole ``simulate`` (the imports, the cache's
+    load, the flight, the metrics, the write): exit 130 or 143, the stop line last, no traceback and
+    no "Exception ignored" (an interrupt raised in a finalizer is recorded, not swallowed), and the
+    result either the previous file or the new one whole.  Exit 0 only if the command had written
+    its result and said so before the signal was sent."""
+    import threading
+
+    out = tmp_path / "r.nc"
+    command = [sys.executable, "-m", "airshipsim", "simulate", "positioning-ideal", "--out", str(out)]
+    subprocess.run(command, check=True, capture_output=True)  # the compiled core is cached now
+    started = time.monotonic()
+    subprocess.run(command, check=True, capture_output=True)
+    duration = time.monotonic() - started  # of a warm command
+    for i, delay in enumerate(np.linspace(0.2, duration, 10)):  # from after Python's own start-up (tens of ms)
+        (sig, status), name = ((signal.SIGINT, 130), (signal.SIGTERM, 143))[i % 2], ("Ctrl-C", "SIGTERM")[i % 2]
+        process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                   env={**os.environ, "PYTHONUNBUFFERED": "1"},
+                                   preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+        lines = []
+        reader = threading.Thread(target=_timed_lines, args=(process.stdout, lines))
+        reader.start()
+        time.sleep(delay)
+        sent = time.monotonic()
+        process.send_signal(sig)
+        err = process.stderr.read()
+        process.wait(timeout=60)
+        reader.join()
+        assert "Traceback" not in err and "Exception ignored" not in err, (delay, err[-2000:])
+        if process.returncode == 0:  # the signal came after the work: the result written and said so
+            assert [t for t, line in lines if line.startswith("wrote")][0] < sent, (delay, lines)
+        else:
+            assert process.returncode == status, (delay, err[-2000:])
+            assert err.strip().splitlines()[-1].startswith(f"airshipsim: stopped by {name}")
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["r.nc"]
+        assert float(open_result(out).time[-1]) > 0
 
 
 @pytest.mark.parametrize("kw", [{"airspeed": -1.0}, {"airspeed": float("nan")}, {"wind_speed": float("inf")},

@@ -144,7 +144,7 @@ def test_a_figure_draws_the_seed_median_on_the_margins_of_its_claims():
 
 @pytest.mark.slow
 def test_full_reproduction(tmp_path):
-    run = subprocess.run([sys.executable, "-m", "airshipsim.cli", "reproduce", "--out", str(tmp_path)],
+    run = subprocess.run([sys.executable, "-m", "airshipsim", "reproduce", "--out", str(tmp_path)],
                          capture_output=True, text=True)
     assert run.returncode == 0, run.stderr[-3000:]
     assert len(list((tmp_path / "runs").glob("*.nc"))) >= len(all_cases())

@@ -340,7 +340,7 @@ def test_a_sweep_killed_by_sigkill_resumes_to_the_same_table(tmp_path):
                                                                              '"simulation.duration" = 60.0'))
     whole = airshipsim.sweep(path, out=tmp_path / "whole", workers=1, progress=False, report=False)
     out = tmp_path / "killed"
-    command = [sys.executable, "-m", "airshipsim.cli", "sweep", str(path), "--out", str(out), "--workers", "1"]
+    command = [sys.executable, "-m", "airshipsim", "sweep", str(path), "--out", str(out), "--workers", "1"]
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 120
     while _parts(out) < 2 and process.poll() is None and time.monotonic() < deadline:

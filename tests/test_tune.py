@@ -87,7 +87,7 @@ def test_a_study_writes_its_outputs_and_its_tuned_scenario_flies(tmp_path):
     tuned = airshipsim.load_scenario(tmp_path / "tuned.toml")
     assert tuned.controller.K1[0] == pytest.approx(result["best"]["K1_position"])
     assert tuned.controller.Lambda_s[3] == pytest.approx(result["best"]["Lambda_s_attitude"])
-    run = subprocess.run([sys.executable, "-m", "airshipsim.cli", "simulate", str(tmp_path / "tuned.toml"),
+    run = subprocess.run([sys.executable, "-m", "airshipsim", "simulate", str(tmp_path / "tuned.toml"),
                           "--controller", "bsmc", "--out", str(tmp_path / "tuned.nc")], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     html = (tmp_path / "report.html").read_text()
@@ -109,7 +109,7 @@ def test_a_fixed_sampler_seed_gives_the_same_study_with_one_worker_or_two(tmp_pa
 def test_a_killed_study_resumes_without_losing_a_finished_trial(tmp_path):
     """SIGKILL the study once two trials are in its journal; --resume finishes it, the two
     trials kept as they were (their gains and costs), and the study has every trial it asked for."""
-    command = [sys.executable, "-m", "airshipsim.cli", "tune", "positioning-actual", "--controller", "bs",
+    command = [sys.executable, "-m", "airshipsim", "tune", "positioning-actual", "--controller", "bs",
                "--trials", "8", "--seeds", "1-2", "--out", str(tmp_path), "--workers", "1",
                "--set", "simulation.duration=8"]
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

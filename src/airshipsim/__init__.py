@@ -11,9 +11,8 @@ costs no Numba, SciPy or python-control import until a name that needs them is u
 import sys
 from importlib import import_module
 
-from airshipsim.version import __version__
-
 _PUBLIC = {
+    "__version__": "airshipsim.version",  # importlib.metadata costs 50 ms: the command's first moments are Ctrl-C's
     "Airship": "airshipsim.model.airship",
     "load_airship": "airshipsim.model.airship",
     "trim": "airshipsim.analysis.trim",
@@ -32,7 +31,7 @@ _PUBLIC = {
     "tune": "airshipsim.studies.tune",
 }
 
-__all__ = [*_PUBLIC, "__version__"]
+__all__ = list(_PUBLIC)
 
 
 _SUBPACKAGES = {"analysis", "control", "examples", "guidance", "io", "model", "plots", "reproduce", "sim", "studies",

@@ -3,25 +3,17 @@
 import argparse
 import math
 import os
-import signal
 import sys
 import textwrap
 import threading
 from pathlib import Path
 
+import airshipsim.interrupts as interrupts
 from airshipsim.control.registry import CONTROLLERS
 from airshipsim.io.errors import InputError
 from airshipsim.memory import keep_freed_memory
 from airshipsim.model.ranges import MAX_AIRSPEED, MAX_ANGLE_DEG, MAX_WIND
 from airshipsim.version import __version__
-
-
-class Terminated(BaseException):
-    """SIGTERM, raised in the main thread so that outputs are cleaned up as for Ctrl-C."""
-
-
-def _terminate(signum, frame):
-    raise Terminated()
 
 
 def number(kind=float, low=None, strict=False, high=None):
@@ -523,29 +515,47 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    """Run a command: 0 done, 1 a flight diverged, 2 bad input, 130 Ctrl-C, 143 SIGTERM (outputs
-    are written whole or not at all, so an interrupt leaves every finished file and no partial one)."""
+    """Run a command: 0 done, 1 a flight diverged or runs failed, 2 bad input, 130 Ctrl-C, 141 the
+    reader of its output went away, 143 SIGTERM.  A signal stops the command at a safe point
+    (``airshipsim.interrupts``) and outputs are written whole or not at all, so an interrupt
+    leaves every finished file and no partial one.  ``argv`` None: the process's own command
+    line, whose process keeps the signal handlers."""
     try:
         args = build_parser().parse_args(argv)
     except SystemExit as exc:  # argparse: --help, --version (0) or a bad argument (2, its message printed)
         return exc.code
     keep_freed_memory()  # this process is the command's own
-    in_main_thread = threading.current_thread() is threading.main_thread()
-    previous = signal.signal(signal.SIGTERM, _terminate) if in_main_thread else None
+    if threading.current_thread() is not threading.main_thread():  # no signal reaches another thread
+        return _run(args)
+    status = 0
+    try:
+        with interrupts.on_signals(restore=argv is not None):
+            status = _run(args)
+    except interrupts.Interrupted:
+        pass
+    except Exception:  # noqa: BLE001 - what an interrupt broke where it landed (a pool, a writer) is the interrupt
+        if interrupts.received() is None:
+            raise
+    stopped = interrupts.received()
+    if stopped is None:
+        return status
+    print(f"airshipsim: stopped by {stopped[0]}; the files already written are whole, none is half-written",
+          file=sys.stderr)
+    return stopped[1]
+
+
+BROKEN_PIPE = 141  # 128 + SIGPIPE: what a shell reports for a command whose reader closed the pipe
+
+
+def _run(args) -> int:
+    """The command's exit status; bad input is one line (status 2)."""
     try:
         return args.run(args) or 0
     except InputError as exc:
-        print(f"airshipsim: error: {exc}", file=sys.stderr)
+        if interrupts.received() is None:
+            print(f"airshipsim: error: {exc}", file=sys.stderr)
         return 2
-    except (KeyboardInterrupt, Terminated) as exc:
-        name, status = ("SIGTERM", 143) if isinstance(exc, Terminated) else ("Ctrl-C", 130)
-        print(f"airshipsim: stopped by {name}; the files already written are whole, none is half-written",
-              file=sys.stderr)
-        return status
-    finally:
-        if in_main_thread:
-            signal.signal(signal.SIGTERM, previous)
+    except BrokenPipeError:  # the reader of the output went away (| head): nothing more to say
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # the final flush must not fail again
+        return BROKEN_PIPE
 
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -6,6 +6,7 @@ import stat
 from contextlib import contextmanager
 from pathlib import Path
 
+from airshipsim.interrupts import finish_first
 from airshipsim.io.errors import InputError
 
 PARTIAL = ".partial"  # the temporary name of an output is ``.NAME.partial.SUFFIX`` beside it
@@ -19,18 +20,20 @@ def partial_path(target: Path) -> Path:
 @contextmanager
 def atomic_output(target):
     """Yield a temporary path beside ``target``; on success it is renamed over ``target`` (an
-    atomic replace: a reader sees the old file or the new one, never a part), on any failure or
-    interrupt it is removed.  A temporary left by a killed process is removed first."""
+    atomic replace: a reader sees the old file or the new one, never a part), on any failure it is
+    removed.  A Ctrl-C or SIGTERM meanwhile stops the command once the file is in place
+    (``airshipsim.interrupts.finish_first``).  A temporary left by a killed process is removed first."""
     target = Path(target)
     refuse_non_regular(target, "output")
     tmp = partial_path(target)
     tmp.unlink(missing_ok=True)
-    try:
-        yield tmp
-        os.replace(tmp, target)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
+    with finish_first():
+        try:
+            yield tmp
+            os.replace(tmp, target)
+        except BaseException:
+            tmp.unlink(missing_ok=True)
+            raise
 
 
 def refuse_non_regular(path: Path, what: str) -> None:

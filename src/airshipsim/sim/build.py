@@ -12,6 +12,7 @@ from functools import lru_cache
 
 import numpy as np
 
+import airshipsim.interrupts as interrupts
 from airshipsim.control.airship_law import make_law_work
 from airshipsim.control.framework import Gains, SwitchingLaw, law_gains
 from airshipsim.io.errors import InputError
@@ -55,6 +56,7 @@ class Loop:
         last row).  The
         rows the loop did not reach are NaN (a record may be reused, ``draw``)."""
         k, code, _ = cl.fly_steps(self.spec, self.X0.copy(), PAPER_LAW, 0, -1, self.spec.n, 0.0)
+        interrupts.check()  # a safe point: a Ctrl-C that came during the flight stops the command here
         done = k + 1 if code == cl.DIVERGED else k
         if done < len(self.t) - 1:  # a diverged flight's last row holds its state alone
             for name, values in zip(self.record._fields, self.record):

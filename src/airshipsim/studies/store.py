@@ -13,6 +13,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from airshipsim.interrupts import finish_first
 from airshipsim.io.errors import InputError
 from airshipsim.io.outputs import partial_path
 from airshipsim.sim.scenario import dump_toml
@@ -51,15 +52,16 @@ def write_durably(path: Path, write) -> Path:
     """``write(temporary_path)``, then flush it to the disk and rename it over ``path``."""
     tmp = partial_path(path)
     tmp.unlink(missing_ok=True)
-    try:
-        write(tmp)
-        with open(tmp, "rb+") as handle:
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    _fsync_folder(path.parent)
+    with finish_first():  # an interrupt meanwhile stops the sweep once the file is in place
+        try:
+            write(tmp)
+            with open(tmp, "rb+") as handle:
+                os.fsync(handle.fileno())
+            os.replace(tmp, path)
+        except BaseException:
+            tmp.unlink(missing_ok=True)
+            raise
+        _fsync_folder(path.parent)
     return path
 
 
