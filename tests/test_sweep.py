@@ -239,7 +239,7 @@ def test_a_run_that_raises_or_diverges_is_recorded_and_the_sweep_goes_on(tmp_pat
     assert set(diverged.status) == {"diverged"} and diverged.message.str.contains("diverged at t = ").all()
     assert len(table) == 6 and set(table[table.controller == "bsmc"].status) == {"completed"}
     page = (tmp_path / "out" / "report.html").read_text()
-    assert "from sweep_laws import raising" in page  # a user's law reruns through Python
+    assert "python -c" in page and "controller=&quot;sweep_laws:raising&quot;" in page  # a user's law: Python
 
 
 def test_a_compiled_law_with_a_state_starts_each_run_afresh(tmp_path):
@@ -420,3 +420,111 @@ def test_every_metric_has_its_unit_and_each_box_plot_says_it(tmp_path, monkeypat
                                 tmp_path / "d.png")
     labels = [ax.get_ylabel() for ax in saved["fig"].axes if ax.get_visible()]
     assert labels == ["m", "N m s"]
+
+
+TINY = """
+name = "tiny"
+scenario = "positioning-actual"
+config = "ideal"
+controllers = {controllers}
+[set]
+"simulation.duration" = 2.0
+"""
+
+
+@pytest.mark.parametrize("law, expected", [("sweep_laws:nothing_of_that_name", "cannot import it"),
+                                           ("no_such_module_anywhere:law", "cannot import it"),
+                                           ("sweep_laws:KILL_MARKER", "expected a name")])
+def test_a_plug_in_law_is_imported_and_checked_before_any_run(tmp_path, law, expected):
+    path = write(tmp_path, TINY.format(controllers=f'["bsmc", "{law}"]'))
+    with pytest.raises(InputError, match=expected) as error:
+        airshipsim.sweep(path, out=tmp_path / "out", workers=1, progress=False)
+    assert f"{path}: key 'controllers'" in str(error.value)
+    assert not (tmp_path / "out").exists()  # refused before the folder was made
+
+
+def test_the_command_exits_1_naming_how_many_runs_failed_and_the_first_message(tmp_path, capsys):
+    path = write(tmp_path, TINY.format(controllers='["bsmc", "sweep_laws:raising"]'))
+    assert main(["sweep", str(path), "--out", str(tmp_path / "out"), "--workers", "1"]) == 1
+    err = [line for line in capsys.readouterr().err.splitlines() if line.startswith("airshipsim:")]  # not the bar
+    assert len(err) == 1 and "1 of 2 runs failed" in err[0] and "run 1 (sweep_laws:raising)" in err[0]
+    assert "gives up after 1 s" in err[0]
+    assert (tmp_path / "out" / "runs.parquet").exists() and (tmp_path / "out" / "report.html").exists()
+
+
+def test_a_sweep_above_the_run_limit_is_refused_before_it_is_expanded(tmp_path, monkeypatch, capsys):
+    from airshipsim.studies import engine
+
+    monkeypatch.setattr(engine, "expand", lambda spec: pytest.fail("expanded a sweep above the limit"))
+    path = write(tmp_path, SMALL)
+    big = write(tmp_path, SMALL.replace("count = 3", "count = 1000000").replace(
+        '"controller.epsilon" = [0.05, 0.2]', '"controller.epsilon" = [0.05, 0.1, 0.2, 0.3, 0.4]'), "big.toml")
+    assert main(["sweep", str(big), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert f"{big}: 10,000,000 runs (2 controllers x 5 values of controller.epsilon x 1000000 random samples)" in err
+    assert "above the limit of 100,000" in err and "--max-runs" in err
+    assert main(["sweep", str(path), "--out", str(tmp_path / "out"), "--max-runs", "11"]) == 2
+    assert "12 runs" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+def _folder_with(tmp_path, junk) -> Path:
+    out = tmp_path / "out"
+    out.mkdir()
+    junk(out)
+    return out
+
+
+@pytest.mark.parametrize("junk, named, expected", [
+    (lambda out: (out / "spec.toml").write_bytes(b"\x00\xff not toml"), "spec.toml", "this folder holds another sweep"),
+    (lambda out: (out / "spec.toml").mkdir(), "spec.toml", "is a folder, where a sweep keeps its file"),
+    (lambda out: (out / "parts").write_text("junk"), "parts", "is a file, where a sweep keeps its folder"),
+    (lambda out: (out / "runs.parquet").mkdir(), "runs.parquet", "is a folder"),
+    (lambda out: ((out / "parts").mkdir(), (out / "parts" / "chunk-00000.parquet").write_bytes(b"PAR1junk")),
+     "parts/chunk-00000.parquet", "not a whole Parquet table"),
+    (lambda out: (out / "runs.parquet").write_bytes(b"\x00" * 64), "runs.parquet", "not a whole Parquet table"),
+    (lambda out: (out / ".sweep.lock").mkdir(), ".sweep.lock", "cannot open the sweep folder's lock"),
+])
+def test_a_sweep_folder_holding_junk_is_refused_naming_the_file(tmp_path, capsys, junk, named, expected):
+    path = write(tmp_path, TINY.format(controllers='["bsmc"]'))
+    out = _folder_with(tmp_path, junk)
+    before = sorted(p.name for p in out.rglob("*"))
+    assert main(["sweep", str(path), "--out", str(out), "--workers", "1"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert f"{out / named}" in err and expected in err and "Traceback" not in err
+    assert sorted(p.name for p in out.rglob("*") if p.name != ".sweep.lock") == [n for n in before if n != ".sweep.lock"]
+
+
+def test_a_second_sweep_into_a_folder_in_use_is_refused(tmp_path):
+    path = write(tmp_path, TINY.format(controllers='["bsmc"]'))
+    (tmp_path / "out").mkdir()
+    with SweepFolder(tmp_path / "out").locked():  # a sweep running there (the lock is per open file)
+        with pytest.raises(InputError, match=f"another sweep is running into this folder \\(process {os.getpid()}\\)"):
+            airshipsim.sweep(path, out=tmp_path / "out", workers=1, progress=False)
+    assert not (tmp_path / "out" / "runs.parquet").exists()
+    assert len(airshipsim.sweep(path, out=tmp_path / "out", workers=1, progress=False, report=False)) == 1
+
+
+def test_resume_and_force_together_are_refused(tmp_path):
+    with pytest.raises(InputError, match="contradict each other"):
+        airshipsim.sweep(write(tmp_path, TINY.format(controllers='["bsmc"]')), out=tmp_path / "out", resume=True,
+                         force=True)
+
+
+def test_the_rerun_command_of_a_users_law_survives_the_shell(tmp_path):
+    """A scenario path with a space and a quote: the rerun command splits back into
+    ``python -c CODE`` and CODE is the Python call with the law's name."""
+    import ast
+    import shlex
+
+    from airshipsim.studies.report import rerun_command
+
+    scenario = tmp_path / "it's a scenario.toml"
+    spec = load_sweep(write(tmp_path, TINY.format(controllers='["sweep_laws:hold"]')))[0]
+    spec = spec.model_copy(update={"scenario": str(scenario)})
+    row = pd.Series({"controller": "sweep_laws:hold", SEED_KEY: 7, "run_id": 0})
+    words = shlex.split(rerun_command(spec, row))
+    assert words[:2] == ["python", "-c"] and len(words) == 3
+    call = ast.parse(words[2]).body[1].value
+    assert ast.literal_eval(call.args[0]) == str(scenario)
+    assert {k.arg: ast.literal_eval(k.value) for k in call.keywords}["controller"] == "sweep_laws:hold"

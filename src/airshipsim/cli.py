@@ -12,7 +12,7 @@ import airshipsim.interrupts as interrupts
 from airshipsim.control.registry import CONTROLLERS
 from airshipsim.io.errors import InputError
 from airshipsim.memory import keep_freed_memory
-from airshipsim.model.ranges import MAX_AIRSPEED, MAX_ANGLE_DEG, MAX_WIND
+from airshipsim.model.ranges import MAX_AIRSPEED, MAX_ANGLE_DEG, MAX_RUNS, MAX_WIND
 from airshipsim.version import __version__
 
 
@@ -280,9 +280,10 @@ def _reproduce(args):
 
 def _sweep(args):
     from airshipsim.studies.engine import sweep
+    from airshipsim.studies.flights import FAILED
 
     table = sweep(args.sweep, out=args.out, workers=_workers(args.workers), scheduler=args.scheduler,
-                  resume=args.resume, force=args.force, keep_series=args.keep_series)
+                  resume=args.resume, force=args.force, keep_series=args.keep_series, max_runs=args.max_runs)
     completed = table.status.eq("completed")
     for controller, runs in table.groupby("controller", sort=False):
         done = completed[runs.index]
@@ -290,7 +291,13 @@ def _sweep(args):
         summary = f", RMS distance median {rms.median():.2f} m, worst {rms.max():.2f} m" if len(rms) else ""
         print(f"  {controller:10s} {int(done.sum()):5d} of {len(runs)} runs completed{summary}")
     print(f"wrote {Path(args.out) / 'runs.parquet'} ({len(table)} runs) and {Path(args.out) / 'report.html'}")
-    return 0
+    failed = table[table.status.isin(FAILED)]
+    if failed.empty:
+        return 0
+    first = failed.iloc[0]
+    print(f"airshipsim: error: {len(failed)} of {len(table)} runs failed (status {' or '.join(FAILED)}, not a flight's "
+          f"outcome); the first, run {first.run_id} ({first.controller}): {first.message}", file=sys.stderr)
+    return 1
 
 
 def _tune(args):
@@ -437,6 +444,8 @@ def build_parser() -> argparse.ArgumentParser:
                     "(tcp://host:8786) or 'local' for a LocalCluster of --workers processes (needs airshipsim[cluster])")
     sw.add_argument("--resume", action="store_true", help="demand that OUT holds this sweep started before")
     sw.add_argument("--force", action="store_true", help="OUT holds another sweep: discard its runs and start anew")
+    sw.add_argument("--max-runs", type=number(int, 1), default=MAX_RUNS, metavar="N",
+                    help=f"refuse a sweep of more than N runs before expanding it (default {MAX_RUNS:,})")
     sw.add_argument("--keep-series", action="store_true", help="also keep every run's time series "
                     "(OUT/series/chunk-NNNNN.nc, one NetCDF file per chunk; large: ~50 MB per 495 s run)")
     sw.set_defaults(run=_sweep)

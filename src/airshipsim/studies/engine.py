@@ -15,12 +15,14 @@ from contextlib import contextmanager
 import pandas as pd
 from tqdm import tqdm
 
+from airshipsim.control.registry import CONTROLLERS, law_of
 from airshipsim.io.errors import InputError, validate
 from airshipsim.io.outputs import check_output_folder
+from airshipsim.model.ranges import MAX_RUNS
 from airshipsim.parallel import MAIN_GUARD, WorkerPool, check_not_in_worker_start, stop_pool
 from airshipsim.sim.scenario import dump_toml
 from airshipsim.studies.flights import WORKER_DIED, fly_chunk, run_row
-from airshipsim.studies.spec import SEED_KEY, SweepSpec, base_scenario, check_runs, expand, load_sweep
+from airshipsim.studies.spec import SEED_KEY, SweepSpec, base_scenario, check_run_count, check_runs, expand, load_sweep
 from airshipsim.studies.store import SweepFolder
 
 POOL_RESTARTS = 3  # a worker that dies: the pool is replaced and its chunks redone, this many times
@@ -35,7 +37,8 @@ def resolved_sweep(spec: SweepSpec, base) -> dict:
 
 
 def sweep(spec, out, workers: int | None = None, scheduler: str | None = None, resume: bool = False,
-          force: bool = False, keep_series: bool = False, progress: bool = True, report: bool = True) -> pd.DataFrame:
+          force: bool = False, keep_series: bool = False, progress: bool = True, report: bool = True,
+          max_runs: int = MAX_RUNS) -> pd.DataFrame:
     """Run a sweep (a Monte Carlo study or a parameter sweep) into a folder.
 
     Parameters
@@ -62,6 +65,8 @@ def sweep(spec, out, workers: int | None = None, scheduler: str | None = None, r
         Show a progress bar.
     report : bool, default True
         Write ``report.html``.
+    max_runs : int, default ``MAX_RUNS`` (100 000)
+        The most runs the sweep may have: a larger one is refused before it is expanded.
 
     Returns
     -------
@@ -74,12 +79,39 @@ def sweep(spec, out, workers: int | None = None, scheduler: str | None = None, r
     elif not isinstance(spec, (str, os.PathLike, SweepSpec)):
         raise TypeError(f"spec: expected a bundled sweep's name, a sweep file, its tables (a dict) or a SweepSpec, "
                         f"got {spec!r} ({type(spec).__name__})")
+    if resume and force:
+        raise InputError("sweep: --resume (demand this sweep's runs) and --force (discard them) contradict each other; "
+                         "give one")
     spec, source = (spec, "sweep") if isinstance(spec, SweepSpec) else load_sweep(spec)
+    check_run_count(spec, source, max_runs)
     base = base_scenario(spec, source)
+    check_laws(spec, base, source)
     runs = expand(spec)
     check_runs(spec, base, runs, source)
-    folder = SweepFolder(check_output_folder(out, "sweep folder"))
-    folder.open(resolved_sweep(spec, base), resume=resume, force=force)
+    with SweepFolder(check_output_folder(out, "sweep folder")).locked() as folder:
+        folder.open(resolved_sweep(spec, base), resume=resume, force=force)
+        table = fly_sweep(spec, base, runs, folder, workers, scheduler, keep_series, progress)
+        if report:
+            from airshipsim.studies.report import write_report
+
+            write_report(folder.folder / "report.html", spec, table, base)
+    return table
+
+
+def check_laws(spec: SweepSpec, base, source) -> None:
+    """Import each law named ``module:function`` in this process, before any run: one that
+    cannot be imported or is not a law is an ``InputError`` naming the sweep file (a worker would
+    record every run of it as an error)."""
+    for controller in spec.controllers:
+        if controller not in CONTROLLERS:
+            try:
+                law_of(controller, base)
+            except (ValueError, TypeError) as exc:
+                raise InputError(f"{source}: key 'controllers': {exc}") from None
+
+
+def fly_sweep(spec: SweepSpec, base, runs, folder: SweepFolder, workers, scheduler, keep_series, progress):
+    """Fly the runs whose chunks ``folder`` does not hold yet, and return the compacted table."""
     chunks = [runs[i: i + spec.chunk_size] for i in range(0, len(runs), spec.chunk_size)]
     varied = [*spec.varied, *([SEED_KEY] if SEED_KEY not in spec.varied else [])]
     if not folder.runs.exists() or any(folder.parts.glob("chunk-*.parquet")):
@@ -90,12 +122,7 @@ def sweep(spec, out, workers: int | None = None, scheduler: str | None = None, r
             execute(base, chunks, todo, folder, bar, workers, scheduler, keep_series)
         finally:
             bar.close()
-    table = folder.compact(len(chunks), varied)
-    if report:
-        from airshipsim.studies.report import write_report
-
-        write_report(folder.folder / "report.html", spec, table, base)
-    return table
+    return folder.compact(len(chunks), varied)
 
 
 def execute(base, chunks, todo, folder: SweepFolder, bar, workers, scheduler, keep_series=False):

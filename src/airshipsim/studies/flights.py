@@ -24,6 +24,7 @@ from airshipsim.studies.store import write_durably
 
 ERROR = "error"  # status of a run that raised (its message says what)
 WORKER_DIED = "worker died"  # status of a run whose worker process died every time it was flown
+FAILED = (ERROR, WORKER_DIED)  # the statuses of runs that did not fly to an outcome (a sweep exits 1)
 _PREPARED = {}  # per worker: (controller, scenario without its seed) -> Prepared
 _PREPARED_KEPT = 16
 _RECORDS = {}  # per worker: (steps, diagnostics, actuator mode) -> record of the metrics' fields, flown into again

@@ -2,6 +2,7 @@
 plots), a summary table, and the worst runs, each with the command that reruns it alone."""
 
 import html
+import json
 import math
 import shlex
 from pathlib import Path
@@ -53,14 +54,20 @@ def summary_rows(table: pd.DataFrame, spec: SweepSpec, metrics: list[str]) -> li
     return rows
 
 
+def _literal(value) -> str:
+    """``value`` as Python source; a string in double quotes (JSON's escapes are Python's), so
+    that the shell's single quotes around the call need no escaping of their own."""
+    return json.dumps(value) if isinstance(value, str) else repr(value)
+
+
 def rerun_command(spec: SweepSpec, row) -> str:
     """The command that flies this run alone (a user's law: the Python call)."""
     sets = {**spec.set, **{k: row[k] for k in [*spec.varied, SEED_KEY] if k in row.index}}
-    if ":" in row.controller:
-        keywords = ", ".join(f"{k.replace('.', '__')}={v!r}" for k, v in sets.items())
-        module, _, name = row.controller.partition(":")
-        return (f"python -c \"import airshipsim; from {module} import {name}; "
-                f"airshipsim.simulate('{spec.scenario}', controller={name}, config={spec.config!r}, {keywords})\"")
+    if ":" in row.controller:  # a user's law: the Python call, quoted for the shell as a whole
+        keywords = "".join(f", {k.replace('.', '__')}={_literal(v)}" for k, v in sets.items())
+        call = (f"import airshipsim; airshipsim.simulate({_literal(spec.scenario)}, "
+                f"controller={_literal(row.controller)}, config={_literal(spec.config)}{keywords})")
+        return shlex.join(["python", "-c", call])
     words = ["airshipsim", "simulate", spec.scenario, "--controller", row.controller]
     if spec.config:
         words += ["--config", spec.config]

@@ -27,6 +27,7 @@ from pydantic import Field, field_validator, model_validator
 
 from airshipsim.control.registry import CONTROLLERS
 from airshipsim.io.errors import InputError, read_toml, validate
+from airshipsim.model.ranges import MAX_RUNS
 from airshipsim.sim.scenario import Scenario, Strict, apply_overrides, bundled_scenarios, load_scenario
 
 BUNDLED_FOLDER = Path(str(resources.files("airshipsim") / "sweeps"))
@@ -129,6 +130,25 @@ def sample_values(spec: SweepSpec, sample: int) -> dict:
         return {}
     rng = np.random.default_rng([spec.seed, sample, 1])
     return {key: dist.draw(rng) for key, dist in spec.random.keys.items()}
+
+
+def run_count(spec: SweepSpec) -> int:
+    """The number of runs of ``spec`` (``expand``'s length), computed without expanding them."""
+    points = math.prod(len(values) for values in spec.grid.values())
+    return len(spec.controllers) * points * max(len(spec.cases), 1) * (spec.random.count if spec.random else 1)
+
+
+def check_run_count(spec: SweepSpec, source, max_runs: int = MAX_RUNS) -> int:
+    """``run_count(spec)``, or an ``InputError`` naming the sweep file if it exceeds
+    ``max_runs``, before anything is expanded or validated."""
+    count = run_count(spec)
+    if count > max_runs:
+        sizes = [f"{len(spec.controllers)} controllers", *(f"{len(v)} values of {k}" for k, v in spec.grid.items()),
+                 *([f"{len(spec.cases)} cases"] if spec.cases else []),
+                 *([f"{spec.random.count} random samples"] if spec.random else [])]
+        raise InputError(f"{source}: {count:,} runs ({' x '.join(sizes)}), above the limit of {max_runs:,}; "
+                         "expected a smaller sweep, or raise the limit (--max-runs, sweep(max_runs=...))")
+    return count
 
 
 def expand(spec: SweepSpec) -> list[Run]:

@@ -3,10 +3,12 @@
 ``DIR/spec.toml`` is the resolved sweep; each finished chunk of runs is one Parquet part
 ``DIR/parts/chunk-NNNNN.parquet``, written to a temporary name, flushed to the disk and renamed
 (a part is whole or absent, whatever kills the process); at the end the parts are compacted into
-``DIR/runs.parquet`` (the same way) and removed.  A folder is resumed only by the same sweep.
+``DIR/runs.parquet`` (the same way) and removed.  A folder is resumed only by the same sweep,
+and only one sweep runs into it at a time (``DIR/.sweep.lock``).
 """
 
 import os
+from contextlib import contextmanager
 from pathlib import Path
 
 import pandas as pd
@@ -14,11 +16,12 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from airshipsim.interrupts import finish_first
-from airshipsim.io.errors import InputError
+from airshipsim.io.errors import InputError, read_toml
 from airshipsim.io.outputs import partial_path
 from airshipsim.sim.scenario import dump_toml
 
 FIXED_FIRST = ("run_id", "sample", "controller")
+LOCK = ".sweep.lock"  # held by the sweep running into the folder (``SweepFolder.locked``)
 AFTER_VALUES = ("status", "message")
 
 
@@ -75,14 +78,44 @@ class SweepFolder:
         self.runs = self.folder / "runs.parquet"
         self.series = self.folder / "series"
 
-    def open(self, resolved: dict, resume: bool, force: bool) -> None:
-        """Start the sweep ``resolved`` here, or resume it: a folder holding another sweep is
-        refused (naming what differs) unless ``force``, which clears it."""
-        import tomllib
+    @contextmanager
+    def locked(self):
+        """Hold the folder's lock (``LOCK``, an advisory ``flock`` the system releases when the
+        process ends, however it ends) while the sweep runs: a second sweep into the same folder is
+        refused, naming the process that holds it."""
+        import fcntl
 
+        path = self.folder / LOCK
+        try:
+            handle = open(path, "a+")
+        except OSError as exc:
+            raise InputError(f"{path}: cannot open the sweep folder's lock ({exc.strerror or exc}); "
+                             "remove it, or give another --out") from None
+        with handle:
+            try:
+                fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                handle.seek(0)
+                holder = handle.read().strip() or "unknown"
+                raise InputError(f"{self.folder}: another sweep is running into this folder (process {holder}); "
+                                 "wait for it to end, or give another --out") from None
+            handle.seek(0)
+            handle.truncate()
+            handle.write(str(os.getpid()))
+            handle.flush()
+            yield self
+
+    def open(self, resolved: dict, resume: bool, force: bool) -> None:
+        """Start the sweep ``resolved`` here, or resume it: a folder holding another sweep (or one
+        whose ``spec.toml`` cannot be read) is refused, naming what differs, unless ``force``,
+        which clears it.  What this class would not have written is refused, naming it
+        (``check_contents``)."""
+        self.check_contents()
         if self.spec.exists():
-            old = tomllib.loads(self.spec.read_text())
-            changed = differences(old, resolved)
+            try:
+                changed = differences(read_toml(self.spec), resolved)
+            except InputError as exc:
+                changed = [f"its spec.toml cannot be read ({exc})"]
             if changed and not force:
                 raise InputError(f"{self.spec}: this folder holds another sweep; what differs:\n  "
                                  + "\n  ".join(changed) + "\n(use another --out, or --force to discard its runs)")
@@ -93,6 +126,24 @@ class SweepFolder:
         self.parts.mkdir(parents=True, exist_ok=True)
         if not self.spec.exists():
             write_durably(self.spec, lambda tmp: tmp.write_text(dump_toml(resolved)))
+
+    def check_contents(self) -> None:
+        """Refuse, naming it, what a sweep does not write: a folder where its file goes
+        (``spec.toml``, ``runs.parquet``) or a file where its folder goes (``parts``,
+        ``series``), and a Parquet file that is not whole (the table, a part: they are written
+        whole or not at all, so another program wrote or damaged it)."""
+        for path, folder in ((self.spec, False), (self.runs, False), (self.parts, True), (self.series, True)):
+            if os.path.lexists(path) and (path.is_symlink() or path.is_dir() != folder):
+                found = "a symbolic link" if path.is_symlink() else "a folder" if path.is_dir() else "a file"
+                raise InputError(f"{path}: is {found}, where a sweep keeps its {'folder' if folder else 'file'} of "
+                                 f"that name; remove it, or give another --out")
+        for path in [self.runs, *self.parts.glob("chunk-*.parquet")] if self.parts.is_dir() else [self.runs]:
+            if path.exists():
+                try:
+                    pq.read_metadata(path)
+                except (OSError, pa.ArrowException) as exc:
+                    raise InputError(f"{path}: not a whole Parquet table ({exc}); remove it (the sweep flies "
+                                     "its runs again), or give another --out") from None
 
     def clear(self) -> None:
         for path in [*self.parts.glob("*"), *self.series.glob("*"), self.runs, self.spec]:
