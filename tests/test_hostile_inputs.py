@@ -153,7 +153,23 @@ AIRSHIP_CASES = [
     ("fin-area-inf", "fin_area = { value = 1.6", "fin_area = { value = inf", "tail.fin_area"),
     ("volume-string", "volume = { value = 40.0", 'volume = { value = "40.0"', "hull.volume"),
     ("volume-boolean", "volume = { value = 40.0", "volume = { value = true", "hull.volume"),
-]
+    # physical validity: each entry's range and the relations between entries (model/schema.py)
+    ("cg-above-the-centre-of-buoyancy", "position = { value = [0.6, 0.0, 1.6]", "position = { value = [0.6, 0.0, -1.6]",
+     "the centre of gravity is at z = -0.6"),
+    ("wrench-limit-negative", "value = [150.0, 30.0,", "value = [-150.0, 30.0,", "wrench_limits"),
+    ("tilt-min-not-below-max", "tilt_min = { value = -180.0", "tilt_min = { value = 180.0", "thrusters.tilt_min"),
+    ("deflection-1e6", "max_deflection = { value = 25.0", "max_deflection = { value = 1e6", "tail.max_deflection"),
+    ("diameter-20-m-on-40-m3", "diameter = { value = 2.55", "diameter = { value = 20.0",
+     "key 'hull.volume': 40 m^3 on a hull of 11 m by 20 m"),
+    ("reference-altitude-30-km", "reference_altitude = { value = 50.0", "reference_altitude = { value = 30000.0",
+     "environment.reference_altitude"),
+    ("gravity-near-zero", "gravity = { value = 9.80665", "gravity = { value = 0.01", "environment.gravity"),
+    ("viscosity-near-zero", "air_viscosity = { value = 1.79e-5", "air_viscosity = { value = 1e-12",
+     "aerodynamics.air_viscosity"),
+    ("too-heavy-to-hold", "mass = { value = 22.0", "mass = { value = 200.0", "weight less buoyancy"),
+    ("hold-thrust-above-max", "tilt_hold_thrust = { value = 0.5", "tilt_hold_thrust = { value = 50.0",
+     "thrusters.tilt_hold_thrust"),
+    ("thruster-off-the-airship", "value = [[2.0, 1.6, 0.8]
 
 
 @pytest.mark.parametrize("old, new, names", [c[1:] for c in AIRSHIP_CASES], ids=[c[0] for c in AIRSHIP_CASES])

@@ -19,7 +19,7 @@ import numpy as np
 from airshipsim.io.errors import InputError, read_toml, validate
 from airshipsim.model.added_mass import VirtualMasses, lamb_factors, virtual_masses
 from airshipsim.model.atmosphere import helium_density, isa_density
-from airshipsim.model.schema import AirshipFile, unit_errors
+from airshipsim.model.schema import AirshipFile, balance_errors, range_errors, relation_errors, unit_errors
 
 N_ACTUATORS = 10  # u = [delta_e, delta_r, delta_1..4, delta_v1..4] (modeling.tex)
 ACTUATOR_NAMES = ("delta_e", "delta_r", "delta_1", "delta_2", "delta_3", "delta_4",
@@ -240,13 +240,17 @@ def load_airship(path: str | Path | None = None, changes: dict | None = None) ->
     for key, value in (changes or {}).items():
         _change(data, key, value, path)
     spec = validate(AirshipFile, data, path)
-    wrong_units = unit_errors(data)
-    if wrong_units:
-        raise InputError("\n".join(f"{path}: {e}" for e in wrong_units))
-    try:
-        return _derive(spec, str(path))
-    except ValueError as exc:
-        raise InputError(f"{path}: {exc}") from None
+    _refuse(path, unit_errors(data))
+    _refuse(path, range_errors(spec) + relation_errors(spec))
+    airship = _derive(spec, str(path))
+    _refuse(path, balance_errors(spec, airship.mass, airship.cg, airship.rho_ref * airship.volume))
+    return airship
+
+
+def _refuse(path: Path, errors: list[str]):
+    """An ``InputError`` of one line per error, each naming the file, if there are any."""
+    if errors:
+        raise InputError("\n".join(f"{path}: {e}" for e in errors))
 
 
 def _change(data: dict, key: str, value, path: Path):
@@ -271,14 +275,9 @@ def _change(data: dict, key: str, value, path: Path):
 def _derive(spec: AirshipFile, source: str) -> Airship:
     length, diameter, volume = spec.hull.length.value, spec.hull.diameter.value, spec.hull.volume.value
     a = length / 2.0
-    b = math.sqrt(3.0 * volume / (4.0 * math.pi * a))  # equal-volume, equal-length ellipsoid
-    if b >= a:
-        raise ValueError(f"key 'hull': volume {volume} m^3 too large for a prolate hull of length {length} m")
+    b = math.sqrt(3.0 * volume / (4.0 * math.pi * a))  # equal-volume, equal-length ellipsoid (b < a: relation_errors)
     h_ref = spec.environment.reference_altitude.value
     dT = spec.environment.temperature_offset.value
-    if not 288.15 - 0.0065 * h_ref + dT > 0.0:
-        raise ValueError(f"key 'environment.temperature_offset': {dT} K makes the ISA temperature at "
-                         f"{h_ref} m fall to or below 0 K")
     rho = float(isa_density(h_ref, dT))
     helium = helium_density(h_ref, dT) * volume
     thrusters = np.array(spec.thrusters.positions.value, dtype=float)
@@ -289,16 +288,12 @@ def _derive(spec: AirshipFile, source: str) -> Airship:
 
     aero, tail = spec.aerodynamics, spec.tail
     xi_s = aero.separation_station.value
-    if not -a < xi_s < a:
-        raise ValueError(f"key 'aerodynamics.separation_station': {xi_s} m must lie inside the hull (+-{a:.2f} m)")
     k1, k2, _ = lamb_factors(a / b)
     J1, J2 = hull_moment(a, b, 0, -a, xi_s), hull_moment(a, b, 1, -a, xi_s, signed=True)
     drag = aero.appendage_drag_factor.value * hoerner_hull_drag(
         length / diameter, rho * aero.drag_reference_speed.value * volume ** (1 / 3) / aero.air_viscosity.value)
     cl_alpha = helmbold_lift_slope(tail.fin_aspect_ratio.value)
     S_f, arm = tail.fin_area.value, tail.fin_arm.value
-    if arm >= a:
-        raise ValueError(f"key 'tail.fin_arm': {arm} m must lie inside the hull half-length {a:.2f} m")
     span = math.sqrt(tail.fin_aspect_ratio.value * S_f)
     r_cp = b * math.sqrt(1.0 - (arm / a) ** 2) + 0.45 * span  # centre of pressure near 45 % span
     fin_position = np.array([[-arm, r_cp, 0.0], [-arm, -r_cp, 0.0], [-arm, 0.0, -r_cp], [-arm, 0.0, r_cp]])
@@ -312,8 +307,6 @@ def _derive(spec: AirshipFile, source: str) -> Airship:
     delta_max = math.radians(tail.max_deflection.value)
     t_max = spec.thrusters.max_thrust.value
     tilt = (math.radians(spec.thrusters.tilt_min.value), math.radians(spec.thrusters.tilt_max.value))
-    if tilt[0] >= tilt[1]:
-        raise ValueError("keys 'thrusters.tilt_min/tilt_max': tilt_min must be below tilt_max")
     u_min = np.array([-delta_max, -delta_max] + [0.0] * 4 + [tilt[0]] * 4)
     u_max = np.array([delta_max, delta_max] + [t_max] * 4 + [tilt[1]] * 4)
     tau = spec.actuators.time_constant.value

@@ -1,14 +1,18 @@
 """Schema of an airship parameter file (see ``airships/noamay.toml``).
 
 Every numeric entry is a table ``{ value, unit, source }`` so that each default says where it
-comes from; the loader refuses a value without a source.
+comes from; the loader refuses a value without a source, in another unit than the code's
+(``EXPECTED_UNITS``), outside its physical range (``RANGES``) or breaking a relation between
+entries (``relation_errors``, ``balance_errors``), each with its reason.
 """
 
+import math
 from typing import Literal
 
 from pydantic import Field, field_validator
 
 from airshipsim.io.tables import Strict
+from airshipsim.model.ranges import MAX_AIRSPEED, MAX_ALTITUDE
 
 # The unit the code expects for every entry (list indices as ``*``): a file in other units is refused.
 EXPECTED_UNITS = {
@@ -155,3 +159,110 @@ class AirshipFile(Strict):
     thrusters: Thrusters
     actuators: Actuators
     wrench_limits: WrenchLimits
+
+
+# The physical range of each entry (low, high, reason), checked after the types and units and before
+# anything is derived; every bound holds for any airship the model describes, not only NOAMAY.
+RANGES = {
+    "hull.length": (0.5, 300.0, "from a model airship to beyond the largest ever built (the Hindenburg, 245 m)"),
+    "hull.diameter": (0.05, 60.0, "the Hindenburg's 41 m with margin"),
+    "hull.volume": (0.01, 3.0e5, "the Hindenburg's 200 000 m^3 with margin"),
+    "environment.reference_altitude": (-430.0, MAX_ALTITUDE, "the Dead Sea shore to the top of the ISA "
+                                       "troposphere, the atmosphere model's reach"),
+    "environment.temperature_offset": (-50.0, 50.0, "ISA deviations on Earth stay within +-40 K"),
+    "environment.gravity": (9.76, 9.84, "Earth's gravity from the equator to the poles, sea level to 11 km: "
+                            "the atmosphere and the buoyancy are Earth's ISA"),
+    "aerodynamics.appendage_drag_factor": (1.0, 3.0, "appendages add to the hull's drag, at most twice it "
+                                           "(physics.md 1.4(c): 50-150 %)"),
+    "aerodynamics.drag_reference_speed": (0.1, MAX_AIRSPEED, "an airspeed the aerodynamics are built for"),
+    "aerodynamics.crossflow_drag_coefficient": (0.05, 2.0, "a circular cylinder's is 1.2 (Hoerner)"),
+    "aerodynamics.air_viscosity": (1.3e-5, 2.0e-5, "air's dynamic viscosity from -60 to +50 C (Sutherland)"),
+    "tail.fin_aspect_ratio": (0.1, 10.0, "from a strake to a sailplane's wing"),
+    "tail.fin_crossflow_drag_coefficient": (0.05, 2.0, "a flat plate's normal drag is 1.2 to 2 (Hoerner)"),
+    "tail.max_deflection": (0.1, 45.0, "beyond 45 deg a control surface is stalled, where the linear flap model "
+                            "does not reach"),
+    "thrusters.max_thrust": (0.01, 1.0e4, "N: a thruster of an airship of at most 300 m"),
+    "thrusters.tilt_min": (-180.0, 180.0, "a tilt is an angle within one turn"),
+    "thrusters.tilt_max": (-180.0, 180.0, "a tilt is an angle within one turn"),
+    "thrusters.tilt_rate": (0.1, 3600.0, "from a slow servo to ten turns a second"),
+    "actuators.time_constant": (0.01, 60.0, "a lag below 10 ms is none at the loop's rates; above a minute no "
+                                "actuator of a flying vehicle"),
+}
+
+
+def _entries(spec: AirshipFile):
+    """``(dotted key, Quantity)`` of every scalar entry of ``spec``."""
+    for table in type(spec).model_fields:
+        node = getattr(spec, table)
+        if isinstance(node, Strict):
+            for key in type(node).model_fields:
+                entry = getattr(node, key)
+                if isinstance(entry, Quantity):
+                    yield f"{table}.{key}", entry
+
+
+def range_errors(spec: AirshipFile) -> list[str]:
+    """``key 'K': ...`` for every entry outside its physical range (``RANGES``)."""
+    errors = []
+    for key, entry in _entries(spec):
+        if key in RANGES:
+            low, high, reason = RANGES[key]
+            if not low <= entry.value <= high:
+                errors.append(f"key '{key}': {entry.value:g} {entry.unit}, expected {low:g} to {high:g} "
+                              f"{entry.unit} ({reason})")
+    return errors
+
+
+def relation_errors(spec: AirshipFile) -> list[str]:
+    """``key 'K': ...`` for every relation between entries that does not hold, each with its reason."""
+    hull, errors = spec.hull, []
+    a, length, diameter, volume = hull.length.value / 2, hull.length.value, hull.diameter.value, hull.volume.value
+    ellipsoid = math.pi / 6 * length * diameter**2
+    if not 0.5 <= volume / ellipsoid <= 1.5:
+        errors.append(f"key 'hull.volume': {volume:g} m^3 on a hull of {length:g} m by {diameter:g} m, expected "
+                      f"{0.5 * ellipsoid:.3g} to {1.5 * ellipsoid:.3g} m^3 (a body of revolution holds between the "
+                      "double cone and the cylinder of its length and diameter)")
+    if volume >= 4 / 3 * math.pi * a**3:
+        errors.append(f"key 'hull.volume': {volume:g} m^3, expected less than the sphere of the hull's length "
+                      f"{length:g} m ({4 / 3 * math.pi * a**3:.3g} m^3; the hull is a prolate body)")
+    inside = {"aerodynamics.separation_station": spec.aerodynamics.separation_station.value,
+              "tail.fin_arm": spec.tail.fin_arm.value}
+    for key, station in inside.items():
+        if not abs(station) < a:
+            errors.append(f"key '{key}': {station:g} m, expected inside the hull's half-length {a:g} m")
+    thrusters = spec.thrusters
+    if not thrusters.tilt_min.value < thrusters.tilt_max.value:
+        errors.append(f"key 'thrusters.tilt_min': {thrusters.tilt_min.value:g} deg, expected below tilt_max "
+                      f"({thrusters.tilt_max.value:g} deg)")
+    if not thrusters.tilt_hold_thrust.value < thrusters.max_thrust.value:
+        errors.append(f"key 'thrusters.tilt_hold_thrust': {thrusters.tilt_hold_thrust.value:g} N, expected below "
+                      f"max_thrust ({thrusters.max_thrust.value:g} N): below it a thruster holds its tilt")
+    if not spec.tail.fin_area.value <= math.pi / 4 * length * diameter:
+        errors.append(f"key 'tail.fin_area': {spec.tail.fin_area.value:g} m^2, expected at most the hull's side "
+                      f"view ({math.pi / 4 * length * diameter:.3g} m^2)")
+    points = [(f"thrusters.positions.{i}", p) for i, p in enumerate(thrusters.positions.value)]
+    points += [(f"mass.component.{i}.position", c.position.value) for i, c in enumerate(spec.mass.component)]
+    for key, (x, y, z) in points:
+        if not (abs(x) <= a and math.hypot(y, z) <= diameter):
+            errors.append(f"key '{key}': [{x:g}, {y:g}, {z:g}] m, expected on the airship: |x| at most "
+                          f"{a:g} m, within {diameter:g} m of the hull's axis")
+    return errors
+
+
+def balance_errors(spec: AirshipFile, mass: float, cg, displaced_mass: float) -> list[str]:
+    """``key 'K': ...`` if the airship cannot float as the paper's model has it: its centre of
+    gravity (m, body axes from the centre of volume, z down) below the centre of buoyancy, and its
+    weight less its buoyancy within what the four thrusters can hold.  ``mass`` (kg, with the
+    helium) and ``displaced_mass`` (kg, the air of the hull's volume)."""
+    errors = []
+    if not cg[2] > 0:
+        errors.append(f"key 'mass.component': the centre of gravity is at z = {cg[2]:.3g} m, expected below the "
+                      "centre of buoyancy (z > 0, body axes down): above it the airship capsizes, and the model's "
+                      "restoring moment has the wrong sign")
+    gravity, thrust = spec.environment.gravity.value, 4 * spec.thrusters.max_thrust.value
+    heaviness = (mass - displaced_mass) * gravity
+    if abs(heaviness) > thrust:
+        errors.append(f"key 'mass.component': weight less buoyancy {heaviness:.4g} N ({mass:.4g} kg against "
+                      f"{displaced_mass:.4g} kg of displaced air), expected within the four thrusters' "
+                      f"{thrust:g} N: the airship could not hold its altitude")
+    return errors
