@@ -169,7 +169,8 @@ AIRSHIP_CASES = [
     ("too-heavy-to-hold", "mass = { value = 22.0", "mass = { value = 200.0", "weight less buoyancy"),
     ("hold-thrust-above-max", "tilt_hold_thrust = { value = 0.5", "tilt_hold_thrust = { value = 50.0",
      "thrusters.tilt_hold_thrust"),
-    ("thruster-off-the-airship", "value = [[2.0, 1.6, 0.8]
+    ("thruster-off-the-airship", "value = [[2.0, 1.6, 0.8]", "value = [[20.0, 1.6, 0.8]", "thrusters.positions.0"),
+]
 
 
 @pytest.mark.parametrize("old, new, names", [c[1:] for c in AIRSHIP_CASES], ids=[c[0] for c in AIRSHIP_CASES])
@@ -252,7 +253,7 @@ NUMBER_CASES = [
     ("modes-step-tiny", ["modes", "--step", "1e-9"], "--step"),
     ("envelope-airspeed-negative", ["airship", "--envelope", "--airspeed", "5", "-2"], "--airspeed"),
     ("envelope-airspeed-nan", ["airship", "--envelope", "--airspeed", "nan"], "--airspeed"),
-    ("envelope-out-suffix", ["airship", "--envelope", "--out", "envelope.txt"], "--out"),
+    ("envelope-out-suffix", ["airship", "--envelope", "--out", "envelope.txt"], "envelope.txt: expected the name"),
     ("actuation-limits-unknown", ["simulate", "positioning-ideal", "--set", "actuation.limits=motors"],
      "actuation.limits"),
 ]
@@ -600,3 +601,104 @@ def test_a_file_that_holds_no_result_is_one_line_for_plot_and_export(tmp_path, c
         err = _check_refused(capsys, argv, 2, name, out)
         assert "not a readable result file" in err or "not an airshipsim result" in err
         assert err.count("\n") == 1 and not list(out.iterdir())
+
+
+@pytest.fixture(scope="module")
+def small_result(tmp_path_factory):
+    """A short flight's result file, outside the folders the tests check for leftovers."""
+    folder = tmp_path_factory.mktemp("result")
+    (folder / "s.toml").write_text(BASE)
+    assert main(["simulate", str(folder / "s.toml"), "--out", str(folder / "r.nc")]) == 0
+    return folder / "r.nc"
+
+
+def _output_name_cases(folder, result):
+    return {
+        "out-nul-byte": (["simulate", "positioning-ideal", "--out", str(folder / "r\x00.nc")], "NUL byte"),
+        "out-name-too-long": (["simulate", "positioning-ideal", "--out", str(folder / ("x" * 245 + ".nc"))],
+                              "a name too long for the file system"),
+        "simulate-out-not-nc": (["simulate", "positioning-ideal", "--out", str(folder / "r.txt")], "ending in .nc"),
+        "plot-out-no-suffix": (["plot", str(result), "--kind", "path", "--out", str(folder / "fig")],
+                               "ending in .png, .pdf or .svg, got no suffix"),
+        "plot-out-nc": (["plot", str(result), "--kind", "path", "--out", str(folder / "x.nc")],
+                        "ending in .png, .pdf or .svg, got .nc"),
+        "export-out-another-format": (["export", str(result), "--format", "csv", "--out", str(folder / "x.parquet")],
+                                      "ending in .csv"),
+        "linearize-out-csv": (["linearize", "--out", str(folder / "lin.csv")], "ending in .npz or .mat"),
+    }
+
+
+@pytest.mark.parametrize("case", ["out-nul-byte", "out-name-too-long", "simulate-out-not-nc", "plot-out-no-suffix",
+                                  "plot-out-nc", "export-out-another-format", "linearize-out-csv"])
+def test_an_output_name_that_cannot_be_written_is_refused_before_the_work(tmp_path, capsys, small_result, case):
+    argv, names = _output_name_cases(tmp_path, small_result)[case]
+    _check_refused(capsys, argv, 2, names, tmp_path)
+    assert not list(tmp_path.iterdir())
+
+
+def _limited_file_size(limit_bytes: int):
+    """For a child process: files it writes may not exceed ``limit_bytes`` (a write beyond fails
+    with EFBIG, File too large, as a full disk fails with ENOSPC)."""
+    def limit():
+        import resource
+
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit_bytes, limit_bytes))
+    return limit
+
+
+@pytest.mark.parametrize("command, target", [
+    (["simulate", "positioning-ideal", "--out", "{folder}/r.nc"], "r.nc"),
+    (["export", "{result}", "--format", "csv", "--out", "{folder}/r.csv"], "r.csv"),
+    (["export", "{result}", "--format", "parquet", "--out", "{folder}/r.parquet"], "r.parquet"),
+    (["plot", "{result}", "--kind", "responses", "--out", "{folder}/r.png"], "r.png"),
+])
+def test_a_write_that_fails_is_one_line_exit_1_and_leaves_the_previous_file(tmp_path, small_result, command, target):
+    """Writes fail part-way (a file-size limit stands in for a full disk): exit 1, one line naming
+    the file and the reason, the previous file unchanged, no temporary left."""
+    previous = tmp_path / target
+    previous.write_bytes(b"the previous file")
+    argv = [a.format(folder=tmp_path, result=small_result) for a in command]
+    run = subprocess.run([sys.executable, "-m", "airshipsim", *argv], capture_output=True, text=True,
+                         preexec_fn=_limited_file_size(4096))
+    errors = [line for line in run.stderr.splitlines() if line.startswith("airshipsim: error")]
+    assert run.returncode == 1, run.stderr[-2000:]
+    assert len(errors) == 1 and f"{previous}: cannot be written (File too large)" in errors[0]
+    assert "Traceback" not in run.stderr
+    assert previous.read_bytes() == b"the previous file"
+    assert sorted(p.name for p in tmp_path.iterdir()) == [target]
+
+
+def test_a_result_larger_than_the_free_space_is_not_written_at_all(tmp_path, small_result, monkeypatch, capsys):
+    import shutil
+
+    from airshipsim.io import outputs
+
+    monkeypatch.setattr(outputs.shutil, "disk_usage", lambda folder: shutil._ntuple_diskusage(10**9, 10**9, 1000))
+    assert main(["export", str(small_result), "--format", "csv", "--out", str(tmp_path / "r.csv")]) == 0  # streamed
+    assert main(["simulate", str(small_result.with_name("s.toml")), "--out", str(tmp_path / "r.nc")]) == 1
+    err = capsys.readouterr().err
+    assert "r.nc: cannot be written (it takes" in err and "the disk has 0.0 MB free" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.csv"]
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="mounts a small file system (root)")
+def test_a_full_disk_is_one_line_and_no_crash(tmp_path, small_result):
+    """A real full disk (a 256 kB tmpfs): HDF5 writing to it once crashed the process (SIGSEGV);
+    the result is built in memory and refused for want of room, and a CSV that fills the disk while
+    streamed is removed, each with one line and exit 1."""
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=256k", "tmpfs", str(disk)], capture_output=True).returncode:
+        pytest.skip("cannot mount a tmpfs here")
+    try:
+        for argv, reason in ((["simulate", "mission-3d", "--set", "simulation.duration=60", "--set",
+                               "mission.partial=true", "--out", str(disk / "r.nc")], "the disk has"),
+                             (["export", str(small_result), "--format", "csv", "--out", str(disk / "r.csv")],
+                              "No space left on device")):
+            (disk / "filler").write_bytes(b"x" * 250_000)  # 8 kB left: less than the 0.2 s flight's csv
+            run = subprocess.run([sys.executable, "-m", "airshipsim", *argv], capture_output=True, text=True)
+            assert run.returncode == 1 and reason in run.stderr and "Traceback" not in run.stderr, run.stderr[-2000:]
+            assert sorted(p.name for p in disk.iterdir()) == ["filler"]
+    finally:
+        subprocess.run(["umount", "-l", str(disk)], check=False)

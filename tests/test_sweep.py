@@ -492,7 +492,7 @@ def test_a_sweep_folder_holding_junk_is_refused_naming_the_file(tmp_path, capsys
     assert main(["sweep", str(path), "--out", str(out), "--workers", "1"]) == 2
     err = capsys.readouterr().err.strip()
     assert f"{out / named}" in err and expected in err and "Traceback" not in err
-    assert sorted(p.name for p in out.rglob("*") if p.name != ".sweep.lock") == [n for n in before if n != ".sweep.lock"]
+    assert sorted(p.name for p in out.rglob("*")) == before
 
 
 def test_a_second_sweep_into_a_folder_in_use_is_refused(tmp_path):
@@ -503,6 +503,7 @@ def test_a_second_sweep_into_a_folder_in_use_is_refused(tmp_path):
             airshipsim.sweep(path, out=tmp_path / "out", workers=1, progress=False)
     assert not (tmp_path / "out" / "runs.parquet").exists()
     assert len(airshipsim.sweep(path, out=tmp_path / "out", workers=1, progress=False, report=False)) == 1
+    assert not (tmp_path / "out" / ".sweep.lock").exists()  # there while a sweep runs
 
 
 def test_resume_and_force_together_are_refused(tmp_path):

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import airshipsim.interrupts as interrupts
 from airshipsim.control.registry import CONTROLLERS
-from airshipsim.io.errors import InputError
+from airshipsim.io.errors import InputError, WriteError
 from airshipsim.memory import keep_freed_memory
 from airshipsim.model.ranges import MAX_AIRSPEED, MAX_ANGLE_DEG, MAX_RUNS, MAX_WIND
 from airshipsim.version import __version__
@@ -72,9 +72,7 @@ def _linearize(args):
     from airshipsim.io.outputs import atomic_output, check_output_file
     from airshipsim.model.airship import load_airship
 
-    out = check_output_file(args.out, "linear model") if args.out else None
-    if out is not None and out.suffix not in (".npz", ".mat"):
-        raise InputError(f"{out}: expected a .npz or .mat file for the linear model")
+    out = check_output_file(args.out, "linear model", suffixes=(".npz", ".mat")) if args.out else None
     sys = linearize(airspeed=args.airspeed, wind_speed=args.wind, wind_from_deg=args.wind_from, mode=args.mode,
                     airship=load_airship(args.airship))
     point = sys.trim
@@ -150,7 +148,7 @@ def _coefficients(args, airship):
     airspeed = args.airspeed[0] if args.airspeed else 5.0
     if airspeed <= 0:
         raise InputError(f"airship --coefficients --airspeed {airspeed:g}: expected an airspeed above 0 m/s")
-    out = check_output_file(args.out, "coefficient table", inputs=(airship.source,)) if args.out else None
+    out = check_output_file(args.out, "coefficient table", inputs=(airship.source,), suffixes=(".csv",)) if args.out else None
     rows = static_coefficients(airship, airspeed=airspeed)
     print(f"{airship.name} static coefficients at {airspeed:g} m/s, rho = {airship.rho_ref:.4f} kg/m^3; "
           "body axes FRD, forces on qbar V^(2/3), moments on qbar V about the CV")
@@ -167,11 +165,10 @@ ENVELOPE_AIRSPEEDS = (0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 15.0) 
 
 def _envelope(args, airship):
     from airshipsim.analysis.envelope import COLUMNS, format_envelope, plot_envelope, wrench_envelope
-    from airshipsim.io.outputs import check_output_file, write_csv
+    from airshipsim.io.outputs import FIGURE_FORMATS, check_output_file, write_csv
 
-    out = check_output_file(args.out, "envelope table or figure", inputs=(airship.source,)) if args.out else None
-    if out and out.suffix.lower() not in (".csv", ".png", ".svg", ".pdf"):
-        raise InputError(f"airship --envelope --out {out}: expected a .csv table or a .png, .svg or .pdf figure")
+    out = check_output_file(args.out, "envelope table or figure", inputs=(airship.source,),
+                            suffixes=(".csv", *FIGURE_FORMATS)) if args.out else None
     rows = wrench_envelope(args.airspeed or ENVELOPE_AIRSPEEDS, airship)
     print(f"{airship.name}: the wrench its actuators reach in level flight, rho = {airship.rho_ref:.4f} kg/m^3 "
           "(alone: the others free; at trim: the others at the level-flight trim; allocation: within the "
@@ -229,7 +226,7 @@ def _simulate(args):
         overrides["simulation.seed"] = args.seed
     scenario = load_scenario(args.scenario, overrides)
     out = check_output_file(args.out or f"{safe_file_name(scenario.name)}-{args.controller}.nc", "NetCDF result",
-                            inputs=(args.scenario, scenario.airship))
+                            inputs=(args.scenario, scenario.airship), suffixes=(".nc",))
     if not is_compiled():
         print(f"airshipsim: {COMPILING}", file=sys.stderr)
     result = simulate(scenario, controller=args.controller)
@@ -334,13 +331,13 @@ def _export(args):
 
     ds = open_result(args.result)
     out = check_output_file(args.out or Path(args.result).with_suffix(f".{args.format}"), f"{args.format} export",
-                            inputs=(args.result,))
+                            inputs=(args.result,), suffixes=(f".{args.format}",))
     export_result(ds, out, args.format)
     print(f"wrote {out} ({ds.sizes['time']} samples)")
 
 
 def _plot(args):
-    from airshipsim.io.outputs import check_output_file, save_figure
+    from airshipsim.io.outputs import FIGURE_FORMATS, check_output_file, save_figure
     from airshipsim.plots.run import FIGURES
     from airshipsim.plots.style import plt
     from airshipsim.sim.files import open_result
@@ -350,7 +347,7 @@ def _plot(args):
     stem = Path(args.out) if args.out else Path(args.result).with_suffix(".png")
     targets = {kind: check_output_file(args.out if args.out and len(kinds) == 1 else
                                        stem.with_name(f"{stem.stem}-{kind}{stem.suffix or '.png'}"), "figure",
-                                       inputs=(args.result,))
+                                       inputs=(args.result,), suffixes=FIGURE_FORMATS)
                for kind in kinds}
     for kind, out in targets.items():
         try:
@@ -524,7 +521,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    """Run a command: 0 done, 1 a flight diverged or runs failed, 2 bad input, 130 Ctrl-C, 141 the
+    """Run a command: 0 done, 1 a flight diverged, runs failed or an output could not be written, 2 bad input, 130 Ctrl-C, 141 the
     reader of its output went away, 143 SIGTERM.  A signal stops the command at a safe point
     (``airshipsim.interrupts``) and outputs are written whole or not at all, so an interrupt
     leaves every finished file and no partial one.  ``argv`` None: the process's own command
@@ -564,6 +561,10 @@ def _run(args) -> int:
         if interrupts.received() is None:
             print(f"airshipsim: error: {exc}", file=sys.stderr)
         return 2
+    except WriteError as exc:  # a full disk, a file too large: what was written before stays whole
+        if interrupts.received() is None:
+            print(f"airshipsim: error: {exc}", file=sys.stderr)
+        return 1
     except BrokenPipeError:  # the reader of the output went away (| head): nothing more to say
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # the final flush must not fail again
         return BROKEN_PIPE

@@ -14,6 +14,11 @@ class InputError(Exception):
     """Bad user input; the command line prints the message and exits non-zero."""
 
 
+class WriteError(Exception):
+    """An output that could not be written (a full disk, a file too large, an I/O error): nothing
+    was written under its name; the command line prints the message and exits 1."""
+
+
 MAX_TOML_BYTES = 1024**2  # a scenario or sweep is a few kB, the bundled airship file 20 kB: 1 MB is no input of ours
 
 

@@ -2,12 +2,13 @@
 
 import os
 import re
+import shutil
 import stat
 from contextlib import contextmanager
 from pathlib import Path
 
 from airshipsim.interrupts import finish_first
-from airshipsim.io.errors import InputError
+from airshipsim.io.errors import InputError, WriteError
 
 PARTIAL = ".partial"  # the temporary name of an output is ``.NAME.partial.SUFFIX`` beside it
 
@@ -31,9 +32,33 @@ def atomic_output(target):
         try:
             yield tmp
             os.replace(tmp, target)
+        except OSError as exc:
+            tmp.unlink(missing_ok=True)
+            raise write_error(target, exc) from None
         except BaseException:
             tmp.unlink(missing_ok=True)
             raise
+
+
+def write_error(target: Path, exc: OSError) -> WriteError:
+    """The one-line ``WriteError`` of ``exc`` raised while ``target`` was written."""
+    code = exc.errno or next(map(int, re.findall(r"\[errno (\d+)\]", str(exc))), None)  # Arrow names it in its text
+    reason = os.strerror(code) if code else exc.strerror or str(exc).splitlines()[0]
+    return WriteError(f"{target}: cannot be written ({reason}); nothing was written under that name")
+
+
+def write_bytes(target, data: bytes) -> Path:
+    """Write ``data`` whole or not at all (``atomic_output``), after checking that the disk has
+    room for it: a writer that fills the disk may fail in ways a library does not survive (HDF5
+    crashed on a full disk), so files are built in memory and written here."""
+    target = Path(target)
+    free = shutil.disk_usage(target.parent).free
+    if len(data) > free:
+        raise WriteError(f"{target}: cannot be written (it takes {len(data) / 1024**2:.1f} MB and the disk has "
+                         f"{free / 1024**2:.1f} MB free); nothing was written under that name")
+    with atomic_output(target) as tmp:
+        tmp.write_bytes(data)
+    return target
 
 
 def refuse_non_regular(path: Path, what: str) -> None:
@@ -52,19 +77,49 @@ def refuse_non_regular(path: Path, what: str) -> None:
                      "one to replace)")
 
 
-def check_output_file(path, what: str = "output file", inputs=()) -> Path:
-    """Refuse, before any flight, an output path that cannot be written or must not be: one that
-    exists and is not a regular file (``refuse_non_regular``), one of the command's
-    ``inputs`` (paths; the same file by any name), a folder under a regular file, or a folder
-    without write permission.  Creates the folder."""
+def check_output_file(path, what: str = "output file", inputs=(), suffixes=None) -> Path:
+    """Refuse, before any flight, an output path that cannot be written or must not be: a name
+    holding a NUL byte or too long for the file system (its temporary's name counted), one
+    without one of ``suffixes`` (the formats, lower case, with their dot) when given, one that
+    exists and is not a regular file (``refuse_non_regular``), one of the command's ``inputs``
+    (paths; the same file by any name), a folder under a regular file, or a folder without write
+    permission.  Creates the folder."""
+    if "\x00" in str(path):
+        raise InputError(f"{str(path)!r}: a file name cannot hold a NUL byte; expected the name of the {what}")
     path = Path(path)
+    _check_name_length(path, what)
     refuse_non_regular(path, what)
     for source in inputs:
         if source is not None and _same_file(path, Path(source)):
             raise InputError(f"{path}: is this command's input {source}; writing the {what} there would destroy "
                              "it (give another --out)")
+    if suffixes is not None and path.suffix.lower() not in suffixes:
+        raise InputError(f"{path}: expected the name of the {what} ending in {_one_of(suffixes)}, got "
+                         f"{path.suffix or 'no suffix'} (the format is the suffix's)")
     check_output_folder(path.parent, what, named=path)
     return path
+
+
+def _one_of(suffixes) -> str:
+    """``".png, .pdf or .svg"``."""
+    return " or ".join([", ".join(suffixes[:-1]), suffixes[-1]] if len(suffixes) > 1 else suffixes)
+
+
+NAME_MAX, PATH_MAX = 255, 4096  # bytes: Linux's limits, where the file system does not say its own
+
+
+def _check_name_length(path: Path, what: str) -> None:
+    """Refuse a name the file system cannot hold (the temporary's, the longer, counted)."""
+    name = os.fsencode(partial_path(path).name)
+    folder = next((p for p in [path.parent, *path.parent.parents] if p.exists()), Path("."))
+    try:
+        name_max = os.pathconf(folder, "PC_NAME_MAX")
+    except (OSError, ValueError):
+        name_max = NAME_MAX
+    if len(name) > name_max or len(os.fsencode(str(path.absolute()))) > PATH_MAX:
+        raise InputError(f"{str(path)[:80]}...: a name too long for the file system ({len(name)} bytes with the "
+                         f"temporary's prefix, at most {name_max}; a path at most {PATH_MAX}); expected a shorter "
+                         f"name of the {what}")
 
 
 def _same_file(a: Path, b: Path) -> bool:
@@ -109,8 +164,18 @@ def write_csv(path, rows: list[dict], columns: list[str] | None = None) -> Path:
     return Path(path)
 
 
+FIGURE_FORMATS = (".png", ".pdf", ".svg")  # what save_figure writes (matplotlib's format from the suffix)
+
+
 def save_figure(fig, path, **kw) -> Path:
-    """``fig.savefig`` whole or not at all (the format from the suffix)."""
-    with atomic_output(path) as tmp:
-        fig.savefig(tmp, **kw)
-    return Path(path)
+    """``fig.savefig`` whole or not at all, as the format of its suffix (``FIGURE_FORMATS``),
+    drawn in memory first (``write_bytes``)."""
+    import io
+
+    path = Path(path)
+    if path.suffix.lower() not in FIGURE_FORMATS:
+        raise InputError(f"{path}: expected a figure ending in {_one_of(FIGURE_FORMATS)}, got "
+                         f"{path.suffix or 'no suffix'}")
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format=path.suffix[1:].lower(), **kw)
+    return write_bytes(path, buffer.getvalue())

@@ -4,16 +4,31 @@ and meaning.
 
 Types are strict: a number is a TOML number (an integer where a float is asked is one), never a
 string (``"0.3"``) or a boolean (``true``); a boolean is ``true`` or ``false``, never a number or
-``"no"``; an integer never a float or a boolean.  The message names the key and the type asked."""
+``"no"``; an integer never a float or a boolean; a string holds no NUL and nothing UTF-8 cannot
+encode (it goes into the result's attributes).  The message names the key and the type asked."""
 
 from typing import Annotated
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 
 class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, strict=True)
+
+    @field_validator("*", mode="after")
+    @classmethod
+    def _writable_text(cls, value):
+        """A string is text every output holds (a result's attributes, a table's cells, a file
+        name): no NUL character, nothing UTF-8 cannot encode (a lone surrogate from Python)."""
+        if isinstance(value, str):
+            try:
+                value.encode("utf-8")
+            except UnicodeEncodeError:
+                raise ValueError("expected text that UTF-8 can encode (it holds a lone surrogate)") from None
+            if "\x00" in value:
+                raise ValueError("expected text without a NUL character")
+        return value
 
 
 def key(default=..., unit: str = "", meaning: str = "", **constraints):

@@ -19,7 +19,7 @@ import pandas as pd
 import xarray as xr
 
 from airshipsim.io.errors import InputError, check_input_file
-from airshipsim.io.outputs import atomic_output
+from airshipsim.io.outputs import atomic_output, write_bytes
 from airshipsim.sim.record import RESULT_VARIABLES
 
 FORMATS = ("csv", "mat", "parquet")
@@ -29,10 +29,16 @@ LONG_NAMES = {v.name: v.long_name for v in RESULT_VARIABLES}
 
 def save_result(ds: xr.Dataset, path, dtype: str | None = None) -> Path:
     """Write ``ds`` as zlib-compressed NetCDF-4, lossless unless ``dtype`` (``"float32"``) asks
-    for a smaller precision of its floating-point variables."""
-    with atomic_output(path) as tmp:
-        ds.to_netcdf(tmp, engine="h5netcdf", encoding=compressed(ds, dtype))
-    return Path(path)
+    for a smaller precision of its floating-point variables (``netcdf_bytes``, then
+    ``io.outputs.write_bytes``: whole or not at all, refused if the disk has no room)."""
+    return write_bytes(path, netcdf_bytes(ds, dtype))
+
+
+def netcdf_bytes(ds: xr.Dataset, dtype: str | None = None) -> memoryview:
+    """``ds`` as the bytes of a compressed NetCDF-4 file (``compressed``), built in memory: HDF5
+    writing to a disk that fills crashes the process (SIGSEGV), and this way no HDF5 call
+    touches the disk."""
+    return ds.to_netcdf(engine="h5netcdf", encoding=compressed(ds, dtype))
 
 
 def compressed(ds: xr.Dataset, dtype: str | None = None) -> dict:

@@ -13,7 +13,7 @@ from airshipsim.metrics.run import flown, flown_from_record, run_metrics
 from airshipsim.sim.batch import stack_members
 from airshipsim.sim.build import draw, prepare
 from airshipsim.sim.ending import flight_message
-from airshipsim.sim.files import compressed
+from airshipsim.sim.files import netcdf_bytes
 from airshipsim.sim.record import make_record
 from airshipsim.sim.result import exit_status
 from airshipsim.sim.scenario import Scenario
@@ -118,6 +118,7 @@ def fly_chunk(base: Scenario, runs: list[Run], series: Path | None = None) -> li
             results.append((run.run_id, result))
     if results:
         stacked = stack_members([r for _, r in results], "run_id", [i for i, _ in results])
-        write_durably(Path(series), lambda tmp: stacked.to_netcdf(tmp, engine="h5netcdf", encoding=compressed(stacked)))
+        data = netcdf_bytes(stacked)
+        write_durably(Path(series), lambda tmp: tmp.write_bytes(data))
     return rows
 

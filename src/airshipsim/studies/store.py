@@ -4,7 +4,7 @@
 ``DIR/parts/chunk-NNNNN.parquet``, written to a temporary name, flushed to the disk and renamed
 (a part is whole or absent, whatever kills the process); at the end the parts are compacted into
 ``DIR/runs.parquet`` (the same way) and removed.  A folder is resumed only by the same sweep,
-and only one sweep runs into it at a time (``DIR/.sweep.lock``).
+and only one sweep runs into it at a time (``DIR/.sweep.lock``, there while it runs).
 """
 
 import os
@@ -17,7 +17,7 @@ import pyarrow.parquet as pq
 
 from airshipsim.interrupts import finish_first
 from airshipsim.io.errors import InputError, read_toml
-from airshipsim.io.outputs import partial_path
+from airshipsim.io.outputs import partial_path, write_error
 from airshipsim.sim.scenario import dump_toml
 
 FIXED_FIRST = ("run_id", "sample", "controller")
@@ -51,6 +51,14 @@ def _fsync_folder(folder: Path):
         os.close(descriptor)
 
 
+def _still_named(handle, path: Path) -> bool:
+    """Whether the open file ``handle`` is still the file named ``path`` (not removed meanwhile)."""
+    try:
+        return os.fstat(handle.fileno()).st_ino == os.stat(path).st_ino
+    except FileNotFoundError:
+        return False
+
+
 def write_durably(path: Path, write) -> Path:
     """``write(temporary_path)``, then flush it to the disk and rename it over ``path``."""
     tmp = partial_path(path)
@@ -61,6 +69,9 @@ def write_durably(path: Path, write) -> Path:
             with open(tmp, "rb+") as handle:
                 os.fsync(handle.fileno())
             os.replace(tmp, path)
+        except OSError as exc:  # a full disk: the parts written before stay, and the sweep resumes from them
+            tmp.unlink(missing_ok=True)
+            raise write_error(path, exc) from None
         except BaseException:
             tmp.unlink(missing_ok=True)
             raise
@@ -82,28 +93,42 @@ class SweepFolder:
     def locked(self):
         """Hold the folder's lock (``LOCK``, an advisory ``flock`` the system releases when the
         process ends, however it ends) while the sweep runs: a second sweep into the same folder is
-        refused, naming the process that holds it."""
-        import fcntl
-
+        refused, naming the process that holds it.  The lock file is removed on leaving (a lock
+        taken on a file another process removed meanwhile is taken again, on the new one)."""
         path = self.folder / LOCK
+        while True:
+            handle = self._lock_file(path)
+            if _still_named(handle, path):
+                break
+            handle.close()
         try:
-            handle = open(path, "a+")
-        except OSError as exc:
-            raise InputError(f"{path}: cannot open the sweep folder's lock ({exc.strerror or exc}); "
-                             "remove it, or give another --out") from None
-        with handle:
-            try:
-                fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            except BlockingIOError:
-                handle.seek(0)
-                holder = handle.read().strip() or "unknown"
-                raise InputError(f"{self.folder}: another sweep is running into this folder (process {holder}); "
-                                 "wait for it to end, or give another --out") from None
             handle.seek(0)
             handle.truncate()
             handle.write(str(os.getpid()))
             handle.flush()
             yield self
+        finally:
+            path.unlink(missing_ok=True)
+            handle.close()
+
+    def _lock_file(self, path: Path):
+        """``path`` opened and locked, or an ``InputError`` naming who holds it."""
+        import fcntl
+
+        try:
+            handle = open(path, "a+")
+        except OSError as exc:
+            raise InputError(f"{path}: cannot open the sweep folder's lock ({exc.strerror or exc}); "
+                             "remove it, or give another --out") from None
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            handle.seek(0)
+            holder = handle.read().strip() or "unknown"
+            handle.close()
+            raise InputError(f"{self.folder}: another sweep is running into this folder (process {holder}); "
+                             "wait for it to end, or give another --out") from None
+        return handle
 
     def open(self, resolved: dict, resume: bool, force: bool) -> None:
         """Start the sweep ``resolved`` here, or resume it: a folder holding another sweep (or one
