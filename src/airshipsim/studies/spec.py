@@ -27,6 +27,7 @@ from pydantic import Field, field_validator, model_validator
 
 from airshipsim.control.registry import CONTROLLERS
 from airshipsim.io.errors import InputError, read_toml, validate
+from airshipsim.io.tables import integer
 from airshipsim.model.ranges import MAX_RUNS
 from airshipsim.sim.scenario import Scenario, Strict, apply_overrides, bundled_scenarios, load_scenario
 
@@ -141,6 +142,7 @@ def run_count(spec: SweepSpec) -> int:
 def check_run_count(spec: SweepSpec, source, max_runs: int = MAX_RUNS) -> int:
     """``run_count(spec)``, or an ``InputError`` naming the sweep file if it exceeds
     ``max_runs``, before anything is expanded or validated."""
+    max_runs = integer("max_runs", max_runs, low=1)
     count = run_count(spec)
     if count > max_runs:
         sizes = [f"{len(spec.controllers)} controllers", *(f"{len(v)} values of {k}" for k, v in spec.grid.items()),
