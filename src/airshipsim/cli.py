@@ -214,7 +214,7 @@ def _parse_sets(pairs):
 
 def _simulate(args):
     from airshipsim.io.outputs import check_output_file, safe_file_name
-    from airshipsim.jit import COMPILING, is_compiled
+    from airshipsim.jit import COMPILING, compile_progress, is_compiled
     from airshipsim.sim.files import save_result
     from airshipsim.sim.scenario import load_scenario
     from airshipsim.sim.simulate import simulate
@@ -229,7 +229,8 @@ def _simulate(args):
                             inputs=(args.scenario, scenario.airship), suffixes=(".nc",))
     if not is_compiled():
         print(f"airshipsim: {COMPILING}", file=sys.stderr)
-    result = simulate(scenario, controller=args.controller)
+    with compile_progress(lambda line: print(f"airshipsim: {line}", file=sys.stderr)):
+        result = simulate(scenario, controller=args.controller)
     save_result(result, out, dtype=args.precision)
     print(f"{scenario.name} / {args.controller} / {scenario.config}: {result.attrs['message']}")
     for line in _flight_summary(result):

@@ -27,6 +27,9 @@ code; a new key for any change rules that out.
 
 import hashlib
 import os
+import threading
+import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import numba
@@ -66,7 +69,50 @@ def is_compiled() -> bool:
     return CACHE_DIR is not None and any(CACHE_DIR.rglob("*fly_steps*.nbi"))
 
 
-COMPILING = "compiling the simulation core, once, one to three minutes (later runs load it from the cache)"
+COMPILING = ("compiling the simulation core, once: about a minute and a half on a quiet 2-core machine, several "
+             "under load (later runs load it from the cache; progress every 20 s)")
+PROGRESS_EVERY_S = 20.0
+
+
+@contextmanager
+def compile_progress(say, every_s: float = PROGRESS_EVERY_S):
+    """While the body runs, count the functions Numba compiles (its ``numba:compile`` events:
+    a function loaded from the cache raises none) and every ``every_s`` seconds of compiling
+    ``say`` one line: the time so far, the functions done and the one compiling now, with the
+    entry point it compiles for.  At the end, one line of the total if anything was compiled."""
+    from numba.core import event
+
+    compiling, done, started = [], [0], []
+
+    class Counter(event.Listener):
+        def on_start(self, ev):
+            started[:] = started or [time.monotonic()]
+            compiling.append(ev.data["dispatcher"].py_func.__qualname__)
+
+        def on_end(self, ev):
+            compiling.pop()
+            done[0] += 1
+
+    stop = threading.Event()
+
+    def tick():
+        while not stop.wait(every_s):
+            if compiling:
+                within = f" (for {compiling[0]})" if len(compiling) > 1 else ""
+                say(f"compiling: {time.monotonic() - started[0]:.0f} s, {done[0]} functions done, now "
+                    f"{compiling[-1]}{within}")
+
+    ticker = threading.Thread(target=tick, name="airshipsim-compile-progress", daemon=True)
+    ticker.start()
+    try:
+        with event.install_listener("numba:compile", Counter()):
+            yield
+    finally:
+        stop.set()
+        ticker.join()
+    if done[0]:
+        say(f"compiled {done[0]} function{'s' if done[0] != 1 else ''} in {time.monotonic() - started[0]:.0f} s; "
+            "later runs load them from the cache")
 
 
 def kernel(function):
