@@ -130,7 +130,7 @@ def test_result_has_every_documented_variable_with_units(ideal_runs):
                  "N_ref", "E_ref", "D_ref", "psi_ref", "force_cmd", "force", "z1", "z2", "sigma", "lyapunov",
                  "lyapunov_dot", "wind", "wind_est"):
         assert name in ds, name
-        assert ds[name].attrs["units"] and ds[name].attrs["long_name"]
+        assert (ds[name].attrs.get("units") or ds[name].attrs.get("component_units")) and ds[name].attrs["long_name"]
     assert list(ds.force.axis.values) == ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
     assert ds.z1.sizes["eta"] == 7
     for key in ("controller", "config", "seed", "airshipsim_version", "scenario"):

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 
 import airshipsim
-from airshipsim.sim.record import RECORD_FIELDS, RESULT_VARIABLES, Record, make_record, variables_table
+from airshipsim.sim.record import RECORD_FIELDS, RESULT_VARIABLES, Record, make_record, variable_attributes, variables_table
 
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "results.md"
 
@@ -44,7 +44,9 @@ def test_the_result_has_exactly_the_declared_variables_with_their_units():
     assert set(ds.data_vars) == set(expected)
     for name, v in expected.items():
         assert ds[name].dims == ("time", *v.dims), name
-        assert ds[name].attrs == {"units": v.units, "long_name": v.long_name}, name
+        assert ds[name].attrs == variable_attributes(v), name
+        units = ds[name].attrs.get("units") or ds[name].attrs["component_units"]
+        assert units.split() == list(v.component_units()), name
 
 
 def test_actuator_mode_adds_the_actuator_variables_and_diagnostics_off_drops_lyapunov():

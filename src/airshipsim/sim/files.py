@@ -20,11 +20,12 @@ import xarray as xr
 
 from airshipsim.io.errors import InputError, check_input_file
 from airshipsim.io.outputs import atomic_output, write_bytes
-from airshipsim.sim.record import RESULT_VARIABLES
+from airshipsim.sim.record import RESULT_VARIABLES, TIME_ATTRIBUTES, variable_attributes
 
 FORMATS = ("csv", "mat", "parquet")
 COMPRESSION = {"zlib": True, "complevel": 4, "shuffle": True}
 LONG_NAMES = {v.name: v.long_name for v in RESULT_VARIABLES}
+DECLARED = {v.name: v for v in RESULT_VARIABLES}
 
 
 def save_result(ds: xr.Dataset, path, dtype: str | None = None) -> Path:
@@ -48,17 +49,19 @@ def compressed(ds: xr.Dataset, dtype: str | None = None) -> dict:
 
 
 def signals(ds: xr.Dataset, separator: str = ".") -> dict[str, tuple[np.ndarray, str]]:
-    """``{signal name: (values over time, units)}`` of every variable with a time dimension."""
+    """``{signal name: (values over time, units)}`` of every variable with a time dimension;
+    each component of a stacked variable with its own unit (``component_units``)."""
     out = {}
     for name, var in ds.data_vars.items():
         if var.dims[:1] != ("time",) or var.ndim > 2:
             continue
-        units = var.attrs.get("units", "")
         if var.ndim == 1:
-            out[name] = (var.values, units)
-        else:
-            for label in var[var.dims[1]].values:
-                out[f"{name}{separator}{label}"] = (var.sel({var.dims[1]: label}).values, units)
+            out[name] = (var.values, var.attrs.get("units", ""))
+            continue
+        labels = var[var.dims[1]].values
+        units = var.attrs.get("component_units", "").split() or [var.attrs.get("units", "")] * len(labels)
+        for label, unit in zip(labels, units):
+            out[f"{name}{separator}{label}"] = (var.sel({var.dims[1]: label}).values, unit)
     return out
 
 
@@ -81,22 +84,39 @@ def export_result(ds: xr.Dataset, path, fmt: str) -> Path:
         with atomic_output(path) as tmp:
             savemat(tmp, data, do_compression=True, long_field_names=True)
         return path
-    table = pd.DataFrame({"time": ds.time.values, **{n: v for n, (v, _) in signals(ds).items()}})
-    units = {"time": "s", **{n: u for n, (_, u) in signals(ds).items()}}
+    flat = signals(ds)
+    table = pd.DataFrame({n: v for n, (v, _) in flat.items()}, index=pd.Index(ds.time.values, name="time"))
+    units = {"time": "s", **{n: u for n, (_, u) in flat.items()}}
     with atomic_output(path) as tmp:
         if fmt == "csv":
-            table.rename(columns={c: f"{c} [{units[c]}]" for c in table.columns}).to_csv(tmp, index=False)
+            with open(tmp, "w", newline="") as handle:
+                handle.write("".join(f"{CSV_ATTRIBUTE}{key} = {json.dumps(value)}\n"
+                                     for key, value in json.loads(_attrs_json(ds)).items()))
+                table.rename(columns={c: f"{c} [{units[c]}]" for c in table.columns}).rename_axis(
+                    f"time [{units['time']}]").to_csv(handle)
         elif fmt == "parquet":
-            import pyarrow as pa
             import pyarrow.parquet as pq
 
-            arrow = pa.Table.from_pandas(table, preserve_index=False)
-            meta = {**(arrow.schema.metadata or {}), b"airshipsim.units": json.dumps(units).encode(),
-                    b"airshipsim.attributes": _attrs_json(ds).encode()}
-            pq.write_table(arrow.replace_schema_metadata(meta), tmp, compression="zstd")
+            pq.write_table(_arrow_table(table, units, ds), tmp, compression="zstd")
         else:
             raise InputError(f"{path}: unknown export format {fmt!r}; expected one of {', '.join(FORMATS)}")
     return path
+
+
+CSV_ATTRIBUTE = "# "  # a CSV export's first lines: '# KEY = JSON value', one per attribute of the result
+
+
+def _arrow_table(table: pd.DataFrame, units: dict, ds: xr.Dataset):
+    """The Arrow table of an export: each field with its ``units`` in its own metadata, the time
+    as the pandas index (``pandas.read_parquet`` gives it back as the index), and the units and
+    attributes of the result in the schema's metadata too."""
+    import pyarrow as pa
+
+    arrow = pa.Table.from_pandas(table, preserve_index=True)
+    fields = [field.with_metadata({b"units": units[field.name].encode()}) for field in arrow.schema]
+    meta = {**(arrow.schema.metadata or {}), b"airshipsim.units": json.dumps(units).encode(),
+            b"airshipsim.attributes": _attrs_json(ds).encode()}
+    return pa.Table.from_arrays(arrow.columns, schema=pa.schema(fields, metadata=meta))
 
 
 def _split(name: str, separator: str) -> tuple[str, str]:
@@ -118,14 +138,18 @@ def _dataset(columns: dict[str, np.ndarray], units: dict, attrs: dict, separator
     for name, values in columns.items():
         variable, label = _split(name, separator)
         grouped.setdefault(variable, []).append((label, values, units.get(name, "")))
-    dims = {v.name: v.dims for v in RESULT_VARIABLES}
-    data, coords = {}, {"time": ("time", time, {"units": "s", "long_name": "time"})}
+    data, coords = {}, {"time": ("time", time, dict(TIME_ATTRIBUTES))}
     for variable, parts in grouped.items():
-        meta = {"units": parts[0][2], "long_name": LONG_NAMES.get(variable, variable)}
+        if variable in DECLARED:
+            meta = variable_attributes(DECLARED[variable])
+        else:  # a variable this version does not declare: the file's units
+            units = sorted({unit for _, _, unit in parts})
+            meta = {"units": units[0]} if len(units) == 1 else {"component_units": " ".join(u for _, _, u in parts)}
+            meta["long_name"] = variable
         if len(parts) == 1 and parts[0][0] == "":
             data[variable] = (("time",), parts[0][1], meta)
             continue
-        dim = dims.get(variable, (f"{variable}_component",))[0]
+        dim = DECLARED[variable].dims[0] if variable in DECLARED else f"{variable}_component"
         coords.setdefault(dim, [label for label, _, _ in parts])
         data[variable] = (("time", dim), np.column_stack([v for _, v, _ in parts]), meta)
     return xr.Dataset(data, coords=coords, attrs=attrs)
@@ -164,6 +188,18 @@ def _holds_a_result(ds: xr.Dataset, path: Path) -> xr.Dataset:
                      f"variables {', '.join(RESULT_SIGNATURE)} and the attribute airshipsim_version)")
 
 
+def _csv_attributes(path: Path) -> dict:
+    """The attributes a CSV export holds in its first lines (``CSV_ATTRIBUTE``)."""
+    attrs = {}
+    with open(path, encoding="utf-8") as handle:
+        for line in handle:
+            if not line.startswith(CSV_ATTRIBUTE):
+                break
+            key, _, value = line[len(CSV_ATTRIBUTE):].partition(" = ")
+            attrs[key] = json.loads(value)
+    return attrs
+
+
 def _read_result(path: Path) -> xr.Dataset:
     """The dataset in the file ``path``, by its suffix."""
     suffix = path.suffix.lower()
@@ -178,6 +214,7 @@ def _read_result(path: Path) -> xr.Dataset:
             units = json.loads(meta.get(b"airshipsim.units", b"{}"))
             attrs = json.loads(meta.get(b"airshipsim.attributes", b"{}"))
             frame = arrow.to_pandas()
+            frame = frame.reset_index() if frame.index.name == "time" else frame  # the time is the index
             return _dataset({c: frame[c].to_numpy() for c in frame.columns}, units, attrs, ".")
         if suffix == ".mat":
             from scipy.io import loadmat
@@ -187,10 +224,11 @@ def _read_result(path: Path) -> xr.Dataset:
             columns = {k: np.ravel(v).astype(float) for k, v in mat.items() if not k.startswith("__")}
             return _dataset(columns, units, attrs, "_")
         if suffix == ".csv":
-            frame = pd.read_csv(path)
+            attrs = _csv_attributes(path)
+            frame = pd.read_csv(path, skiprows=len(attrs))
             names = {c: c.rsplit(" [", 1)[0] for c in frame.columns}
             units = {names[c]: c.rsplit(" [", 1)[1].rstrip("]") for c in frame.columns if " [" in c}
-            return _dataset({names[c]: frame[c].to_numpy() for c in frame.columns}, units, {}, ".")
+            return _dataset({names[c]: frame[c].to_numpy() for c in frame.columns}, units, attrs, ".")
     except Exception as exc:  # noqa: BLE001 - whatever a reader raises on a file it cannot read
         reason = " ".join(str(exc).split())[:200]  # one line
         raise InputError(f"{path}: not a readable result file ({type(exc).__name__}: {reason})") from None

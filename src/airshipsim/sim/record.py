@@ -119,13 +119,25 @@ def record_bytes_per_step() -> int:
 class Variable(NamedTuple):
     name: str
     dims: tuple  # after "time"
-    units: str
+    units: str | tuple  # UDUNITS-2; a tuple gives each component of its second dimension its own
     long_name: str
     source: str  # key of the values computed by sim/result.py::result_values
     kept: str = "always"  # as RecordField.kept
 
+    def component_units(self) -> tuple:
+        """The unit of each component of the second dimension (or the one unit, once)."""
+        return self.units if isinstance(self.units, tuple) else (self.units,)
+
 
 T, AX, ETA, NED, BODY, ACT = (), ("axis",), ("eta",), ("ned",), ("body",), ("actuators",)
+# the units of the stacked variables, per component: forces and moments (Fx..Mz); position and
+# attitude quaternion (N, E, D, q0..q3) and their rates; air velocity and body rates; the ten
+# actuators (the two tail surfaces' and four tilt angles, the four thrusts)
+WRENCH_UNITS = ("N", "N", "N", "N.m", "N.m", "N.m")  # UDUNITS' product: "." (a list attribute is space-separated)
+POSE_UNITS = ("m", "m", "m", "1", "1", "1", "1")
+POSE_RATE_UNITS = ("m/s", "m/s", "m/s", "1/s", "1/s", "1/s", "1/s")
+BODY_UNITS = ("m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s")
+ACTUATOR_UNITS = ("rad", "rad", "N", "N", "N", "N", "rad", "rad", "rad", "rad")
 
 RESULT_VARIABLES = (
     Variable("N", T, "m", "North position", "N"),
@@ -150,16 +162,16 @@ RESULT_VARIABLES = (
              "arc between them)", "psi_ref"),
     Variable("v_ref", NED, "m/s", "reference ground velocity (NED; zero for positioning)", "v_ref"),
     Variable("v_ground", NED, "m/s", "ground velocity (NED)", "v_ground"),
-    Variable("force_cmd", AX, "N or N m", "control wrench commanded by the law", "f_cmd"),
-    Variable("force", AX, "N or N m", "wrench acting on the airship (after saturation and lag)", "f"),
-    Variable("force_demand", AX, "N or N m", "wrench entering the saturation: the law's, its moments corrected by "
+    Variable("force_cmd", AX, WRENCH_UNITS, "control wrench commanded by the law", "f_cmd"),
+    Variable("force", AX, WRENCH_UNITS, "wrench acting on the airship (after saturation and lag)", "f"),
+    Variable("force_demand", AX, WRENCH_UNITS, "wrench entering the saturation: the law's, its moments corrected by "
              "the attitude priority (the law's in actuator mode and in continuous control)", "f_demand"),
-    Variable("z1", ETA, "m or 1", "backstepping error z1 = eta - eta_d", "z1"),
-    Variable("z2", ETA, "m/s or 1/s", "backstepping error z2 = z1_dot + K1 z1", "z2"),
-    Variable("sigma", ETA, "m/s or 1/s", "sliding variable of the controller", "sigma"),
-    Variable("x_hat", BODY, "m/s or rad/s",
+    Variable("z1", ETA, POSE_UNITS, "backstepping error z1 = eta - eta_d", "z1"),
+    Variable("z2", ETA, POSE_RATE_UNITS, "backstepping error z2 = z1_dot + K1 z1", "z2"),
+    Variable("sigma", ETA, POSE_RATE_UNITS, "sliding variable of the controller", "sigma"),
+    Variable("x_hat", BODY, BODY_UNITS,
              "what the law saw: air-relative velocity u_a, v_a, w_a and rates p, q, r (body axes)", "x_hat"),
-    Variable("eta_hat", ETA, "m or 1", "what the law saw: position N, E, D and attitude q0..q3", "eta_hat"),
+    Variable("eta_hat", ETA, POSE_UNITS, "what the law saw: position N, E, D and attitude q0..q3", "eta_hat"),
     Variable("wind", NED, "m/s", "wind velocity (NED: mean, shift and turbulence)", "wind"),
     Variable("wind_est", NED, "m/s", "wind used by the controller (Kalman estimate or true)", "wind_est"),
     Variable("wind_est_var", NED, "m2/s2", "Kalman covariance diagonal of the wind estimate", "P_diag"),
@@ -169,12 +181,32 @@ RESULT_VARIABLES = (
     Variable("lyapunov", T, "1", "Lyapunov function of Table 1 (true state)", "V", "diagnostics"),
     Variable("lyapunov_dot", T, "1/s", "time derivative of the Lyapunov function along the flight", "V_dot",
              "diagnostics"),
-    Variable("actuator_cmd", ACT, "rad or N", "actuator commands from the allocation", "u_cmd", "actuator"),
-    Variable("actuator", ACT, "rad or N", "actuators after saturation and lag", "u", "actuator"),
-    Variable("allocation_error", AX, "N or N m", "desired minus allocated wrench", "alloc_error", "actuator"),
+    Variable("actuator_cmd", ACT, ACTUATOR_UNITS, "actuator commands from the allocation", "u_cmd", "actuator"),
+    Variable("actuator", ACT, ACTUATOR_UNITS, "actuators after saturation and lag", "u", "actuator"),
+    Variable("allocation_error", AX, WRENCH_UNITS, "desired minus allocated wrench", "alloc_error", "actuator"),
     Variable("baro_altitude", T, "m", "the barometer's altitude reading (its bias and noise in it; NaN between "
              "samples)", "baro_altitude", "barometer"),
 )
+
+# CF standard names of the variables that have one (CF standard name table; the platform's
+# angles follow the aircraft convention, as the ZYX Euler angles of NED and FRD do)
+STANDARD_NAMES = {"phi": "platform_roll", "theta": "platform_pitch", "psi": "platform_yaw",
+                  "airspeed": "platform_speed_wrt_air"}
+CONVENTIONS = "CF-1.10"  # the result file's Conventions attribute
+# time from the flight's start: no CF standard_name "time", whose units need a reference date
+# ("s since ..."), which would make every reader turn the seconds into dates
+TIME_ATTRIBUTES = {"units": "s", "long_name": "time", "axis": "T"}
+
+
+def variable_attributes(v: Variable) -> dict:
+    """A result variable's attributes: its UDUNITS ``units`` or, stacking quantities of several
+    units (forces and moments), ``component_units`` along its second dimension, space-separated
+    as CF's lists are (``"N N N N.m N.m N.m"``; CF gives a variable one unit), its ``long_name``
+    and CF ``standard_name``."""
+    units = {"units": v.units} if isinstance(v.units, str) else {"component_units": " ".join(v.units)}
+    standard = {"standard_name": STANDARD_NAMES[v.name]} if v.name in STANDARD_NAMES else {}
+    return {**units, "long_name": v.long_name, **standard}
+
 
 KEPT_NOTE = {"always": "", "diagnostics": "with `simulation.diagnostics = true`", "actuator": "actuator mode",
              "barometer": "with `[sensors.barometer]`"}
@@ -185,5 +217,6 @@ def variables_table() -> str:
     lines = ["| variable | dims | units | meaning | kept |", "| --- | --- | --- | --- | --- |"]
     for v in RESULT_VARIABLES:
         dims = ", ".join(("time", *v.dims))
-        lines.append(f"| `{v.name}` | {dims} | {v.units} | {v.long_name} | {KEPT_NOTE[v.kept] or 'always'} |")
+        units = ", ".join(v.component_units())
+        lines.append(f"| `{v.name}` | {dims} | {units} | {v.long_name} | {KEPT_NOTE[v.kept] or 'always'} |")
     return "\n".join(lines)

@@ -11,7 +11,7 @@ from airshipsim.memory import arrays_in_one_block
 from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
 from airshipsim.model.inputs import MODES
-from airshipsim.sim.record import RESULT_VARIABLES
+from airshipsim.sim.record import CONVENTIONS, RESULT_VARIABLES, TIME_ATTRIBUTES, variable_attributes
 from airshipsim.sim.scenario import scenario_toml
 from airshipsim.version import __version__
 
@@ -84,8 +84,7 @@ def result_variables(values: dict, rec, mode: int, leading: tuple) -> dict:
     kept = {"always": True, "diagnostics": len(rec.V) > 0, "actuator": mode == MODES["actuator"],
             "barometer": len(rec.baro_altitude) > 0}
     dims = ("member",) if leading else ()
-    return {v.name: xr.Variable((*dims, "time", *v.dims), _rows(values[v.source], leading),
-                                {"units": v.units, "long_name": v.long_name})
+    return {v.name: xr.Variable((*dims, "time", *v.dims), _rows(values[v.source], leading), variable_attributes(v))
             for v in RESULT_VARIABLES if kept[v.kept]}
 
 
@@ -95,14 +94,15 @@ def _rows(values: np.ndarray, leading: tuple) -> np.ndarray:
 
 def result_coords(t) -> dict:
     """The result's coordinates over the times ``t`` (s)."""
-    return {"time": ("time", t, {"units": "s", "long_name": "time"}), "axis": list(WRENCH_NAMES),
+    return {"time": ("time", t, TIME_ATTRIBUTES), "axis": list(WRENCH_NAMES),
             "eta": list(ETA_NAMES), "ned": ["N", "E", "D"],
             "body": ["u_a", "v_a", "w_a", "p", "q", "r"], "actuators": list(ACTUATOR_NAMES)}
 
 
 def run_attributes(scenario, controller, airship) -> dict:
     """The result's attributes that no seed changes (``reader_attributes`` among them)."""
-    return {"controller": controller, "config": scenario.config, "airshipsim_version": __version__,
+    return {"Conventions": CONVENTIONS, "controller": controller, "config": scenario.config,
+            "airshipsim_version": __version__,
             "scenario_name": scenario.name, "airship": airship.name,
             "wrench_limits": [float(v) for v in airship.params.wrench_max],
             "limits_flown": limits_flown(scenario), **reader_attributes(scenario)}
