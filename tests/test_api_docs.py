@@ -63,3 +63,22 @@ def test_no_docstring_carries_a_sphinx_role():
     found = [f"{path.relative_to(PACKAGE)}:{i}" for path in sorted(PACKAGE.rglob("*.py"))
              for i, line in enumerate(path.read_text().splitlines(), 1) if ROLE.search(line)]
     assert not found, found
+
+
+def test_every_public_function_is_annotated():
+    """Each parameter (but ``**overrides``) and the return of every function ``airshipsim``
+    exports carries a type hint, which editors and the API page show."""
+    import inspect
+
+    import airshipsim
+
+    bare = []
+    for name in airshipsim.__all__:
+        obj = getattr(airshipsim, name)
+        if not inspect.isfunction(obj):
+            continue
+        signature = inspect.signature(obj)
+        bare += [f"{name}({p})" for p, v in signature.parameters.items()
+                 if v.annotation is inspect.Parameter.empty and v.kind not in (v.VAR_KEYWORD, v.VAR_POSITIONAL)]
+        bare += [f"{name} -> ?"] if signature.return_annotation is inspect.Signature.empty else []
+    assert not bare, bare

@@ -11,7 +11,7 @@ import control
 import numpy as np
 
 from airshipsim.analysis.trim import TrimPoint, trim
-from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES
+from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES, Airship
 from airshipsim.model.dynamics import make_workspace
 from airshipsim.model.frames import cross
 from airshipsim.model.inputs import MODES, held_input_derivative
@@ -105,7 +105,7 @@ def jacobians(point: TrimPoint, step: float = 1e-6):
 
 
 def linearize(airspeed: float | None = 5.0, wind_speed: float = 0.0, wind_from_deg: float = 0.0,
-              mode: str = "wrench", altitude: float | None = None, airship=None,
+              mode: str = "wrench", altitude: float | None = None, airship: Airship | None = None,
               grouping: str = "independent", wind: float | None = None) -> control.StateSpace:
     """Linear model at the trim point of ``airshipsim.trim``.
 

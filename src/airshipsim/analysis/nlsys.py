@@ -19,11 +19,12 @@ velocity and the rates steady (docs/model.md, "python-control").  The 12-state l
 """
 
 import warnings
+from collections.abc import Sequence
 
 import control
 import numpy as np
 
-from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES, load_airship
+from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES, Airship, load_airship
 from airshipsim.model.dynamics import STATE_NAMES, make_workspace
 from airshipsim.model.inputs import MODES, held_input_derivative
 
@@ -35,7 +36,7 @@ FIXED_TILTS = [6, 7, 8, 9]  # actuator mode: the tilts held at trim (ten inputs,
 
 
 def operating_point(airspeed: float | None = None, wind_speed: float = 0.0, wind_from_deg: float = 0.0,
-                    altitude: float | None = None, mode: str = "wrench", airship=None,
+                    altitude: float | None = None, mode: str = "wrench", airship: Airship | None = None,
                     grouping: str = "independent") -> control.OperatingPoint:
     """python-control's ``OperatingPoint`` of the trimmed flight.
 
@@ -69,7 +70,8 @@ def operating_point(airspeed: float | None = None, wind_speed: float = 0.0, wind
     return op
 
 
-def to_nlsys(airship=None, mode: str = "wrench", wind_ned=(0.0, 0.0, 0.0), name: str | None = None):
+def to_nlsys(airship: Airship | None = None, mode: str = "wrench", wind_ned: Sequence[float] = (0.0, 0.0, 0.0),
+             name: str | None = None) -> control.NonlinearIOSystem:
     """The plant as a python-control nonlinear system (see the module).
 
     Parameters

@@ -11,6 +11,7 @@ callback (``airshipsim.control.law_callback``).  Which laws exist by name is
 
 import copy
 import weakref
+from collections.abc import Callable
 from typing import NamedTuple
 
 import numba
@@ -67,6 +68,9 @@ class CompiledLaw(NamedTuple):
     params: tuple  # a named tuple of numbers, arrays and tuples of them
     name: str  # the result's controller attribute
     callback: object = None  # a LawCallback of its own (a baseline's, cached on disk); else one is compiled
+
+
+ControllerLike = str | Callable | CompiledLaw  # what simulate and batch fly: a name, law(t, m) or a CompiledLaw
 
 
 class LawCallback(NamedTuple):

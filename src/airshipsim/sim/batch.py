@@ -2,23 +2,26 @@
 threads (the compiled code releases the GIL) into one stacked record."""
 
 import os
+from collections.abc import Iterable
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import xarray as xr
 
+from airshipsim.control.law_contract import ControllerLike
 from airshipsim.control.registry import is_framework_law, law_of
 from airshipsim.io.tables import integer
 from airshipsim.sim.build import check_size, draw, prepare
 from airshipsim.sim.ending import flight_message
 from airshipsim.sim.record import make_record_stack, member_record
 from airshipsim.sim.result import stacked_result
-from airshipsim.sim.scenario import resolve_scenario
+from airshipsim.sim.scenario import ScenarioLike, resolve_scenario
 from airshipsim.sim.simulate import sampled
 from airshipsim.sim.stepper import fly_drawn, law_name
 
 
-def batch(scenario, controller="bsmc", seeds=range(1, 11), config: str | None = None,
+def batch(scenario: ScenarioLike, controller: ControllerLike = "bsmc", seeds: Iterable[int] = range(1, 11),
+          config: str | None = None,
           workers: int | None = None, **overrides) -> xr.Dataset:
     """Fly the scenario once per seed, the members stacked.
 

@@ -12,6 +12,7 @@ Parquet (``force.Fx``) and ``VARIABLE_LABEL`` in MATLAB (``force_Fx``), whose na
 """
 
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -155,7 +156,7 @@ def _dataset(columns: dict[str, np.ndarray], units: dict, attrs: dict, separator
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
-def open_result(path) -> xr.Dataset:
+def open_result(path: str | os.PathLike) -> xr.Dataset:
     """A result file as the labelled dataset.
 
     Parameters

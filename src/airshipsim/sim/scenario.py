@@ -371,6 +371,9 @@ class Scenario(Strict):
                              f"{exc.errors()[0]['msg'].removeprefix('Value error, ')}") from None
 
 
+ScenarioLike = str | os.PathLike | Scenario  # a bundled scenario's name, a TOML file or a Scenario
+
+
 def bundled_scenarios() -> dict[str, Path]:
     folder = resources.files("airshipsim") / "scenarios"
     return {Path(str(p)).stem: Path(str(p)) for p in folder.iterdir() if str(p).endswith(".toml")}
@@ -430,7 +433,7 @@ def _entry(items: list, part: str, key: str, value, source):
     return items[int(part)]
 
 
-def load_scenario(name_or_path, overrides: dict | None = None) -> Scenario:
+def load_scenario(name_or_path: str | os.PathLike, overrides: dict | None = None) -> Scenario:
     """The validated scenario of a bundled name or a TOML file.
 
     Parameters

@@ -7,16 +7,17 @@ called back from inside the same loop when it is compiled.
 
 import xarray as xr
 
+from airshipsim.control.law_contract import ControllerLike
 from airshipsim.control.registry import is_framework_law, law_of
 from airshipsim.sim.build import Loop, build_loop
 from airshipsim.sim.ending import flight_message
 from airshipsim.sim.result import labelled_result
-from airshipsim.sim.scenario import Scenario, resolve_scenario
+from airshipsim.sim.scenario import Scenario, ScenarioLike, resolve_scenario
 from airshipsim.sim.stepper import fly_law
 
 
-def simulate(scenario, controller="bsmc", config: str | None = None, seed: int | None = None,
-             **overrides) -> xr.Dataset:
+def simulate(scenario: ScenarioLike, controller: ControllerLike = "bsmc", config: str | None = None,
+             seed: int | None = None, **overrides) -> xr.Dataset:
     """Fly a scenario with a controller and return the labelled result.
 
     Parameters

@@ -36,9 +36,9 @@ def resolved_sweep(spec: SweepSpec, base) -> dict:
     return tomllib.loads(dump_toml(data))
 
 
-def sweep(spec, out, workers: int | None = None, scheduler: str | None = None, resume: bool = False,
-          force: bool = False, keep_series: bool = False, progress: bool = True, report: bool = True,
-          max_runs: int = MAX_RUNS) -> pd.DataFrame:
+def sweep(spec: str | os.PathLike | dict | SweepSpec, out: str | os.PathLike, workers: int | None = None,
+          scheduler: str | None = None, resume: bool = False, force: bool = False, keep_series: bool = False,
+          progress: bool = True, report: bool = True, max_runs: int = MAX_RUNS) -> pd.DataFrame:
     """Run a sweep (a Monte Carlo study or a parameter sweep) into a folder.
 
     Parameters

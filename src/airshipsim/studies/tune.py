@@ -23,6 +23,7 @@ import math
 import os
 import time
 from collections import deque
+from collections.abc import Callable
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -222,9 +223,11 @@ def probe_cost(base, controller, seed, cost_reference):
         raise InputError(f"--cost {cost_reference}: {row['message']}")
 
 
-def tune(scenario, controller: str, trials: int, seeds, out, validate_seeds=None, workers: int | None = None,
+def tune(scenario: str | os.PathLike, controller: str, trials: int, seeds: list[int] | str, out: str | os.PathLike,
+         validate_seeds: list[int] | str | None = None, workers: int | None = None,
          scheduler: str | None = None, resume: bool = False, cost: str | None = None, sampler_seed: int = 0,
-         overrides: dict | None = None, ranges: dict | None = None, progress: bool = True, say=print) -> dict:
+         overrides: dict | None = None, ranges: dict | None = None, progress: bool = True,
+         say: Callable[[str], object] = print) -> dict:
     """Tune a controller's gains (Optuna TPE) on training seeds, validated on others.
 
     Parameters
