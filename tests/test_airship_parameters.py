@@ -153,3 +153,14 @@ def test_airship_changes_survive_the_scenario_record():
     changes = {"mass.component.2.position": [0.6, 0.0, 0.69]}
     ds = airshipsim.simulate("positioning-actual", airship_changes=changes, simulation__duration=1.0)
     assert Scenario.model_validate(tomllib.loads(ds.attrs["scenario"])).airship_changes == changes
+
+
+def test_every_physical_range_names_an_entry_of_the_airship_file_and_noamay_is_within():
+    """A range whose key matched no entry would check nothing (model/schema.py::RANGES)."""
+    from airshipsim.io.errors import read_toml
+    from airshipsim.model.airship import default_airship_path
+    from airshipsim.model.schema import RANGES, AirshipFile, _entries, range_errors, relation_errors
+
+    spec = AirshipFile.model_validate(read_toml(default_airship_path()))
+    assert set(RANGES) <= {key for key, _ in _entries(spec)}
+    assert range_errors(spec) == [] and relation_errors(spec) == []

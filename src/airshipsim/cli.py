@@ -522,11 +522,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    """Run a command: 0 done, 1 a flight diverged, runs failed or an output could not be written, 2 bad input, 130 Ctrl-C, 141 the
-    reader of its output went away, 143 SIGTERM.  A signal stops the command at a safe point
-    (``airshipsim.interrupts``) and outputs are written whole or not at all, so an interrupt
-    leaves every finished file and no partial one.  ``argv`` None: the process's own command
-    line, whose process keeps the signal handlers."""
+    """Run a command: 0 done, 1 a flight diverged, runs failed or an output could not be written,
+    2 bad input, 130 Ctrl-C, 141 the reader of its output went away, 143 SIGTERM.  A signal stops
+    the command at a safe point (``airshipsim.interrupts``) and outputs are written whole or not
+    at all, so an interrupt leaves every finished file and no partial one.  ``argv`` None: the
+    process's own command line, whose process keeps the signal handlers."""
     try:
         args = build_parser().parse_args(argv)
     except SystemExit as exc:  # argparse: --help, --version (0) or a bad argument (2, its message printed)

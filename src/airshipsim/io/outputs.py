@@ -19,11 +19,14 @@ def partial_path(target: Path) -> Path:
 
 
 @contextmanager
-def atomic_output(target):
+def atomic_output(target, durable: bool = False):
     """Yield a temporary path beside ``target``; on success it is renamed over ``target`` (an
     atomic replace: a reader sees the old file or the new one, never a part), on any failure it is
-    removed.  A Ctrl-C or SIGTERM meanwhile stops the command once the file is in place
-    (``airshipsim.interrupts.finish_first``).  A temporary left by a killed process is removed first."""
+    removed, and an ``OSError`` (a full disk) becomes a one-line ``WriteError``.  ``durable``:
+    the file is flushed to the disk before the rename and the folder after it, so that a power
+    loss too leaves the old file or the new one (a sweep's parts).  A Ctrl-C or SIGTERM meanwhile
+    stops the command once the file is in place (``airshipsim.interrupts.finish_first``).  A
+    temporary left by a killed process is removed first."""
     target = Path(target)
     refuse_non_regular(target, "output")
     tmp = partial_path(target)
@@ -31,13 +34,26 @@ def atomic_output(target):
     with finish_first():
         try:
             yield tmp
+            if durable:
+                _fsync(tmp)
             os.replace(tmp, target)
+            if durable:
+                _fsync(target.parent)
         except OSError as exc:
             tmp.unlink(missing_ok=True)
             raise write_error(target, exc) from None
         except BaseException:
             tmp.unlink(missing_ok=True)
             raise
+
+
+def _fsync(path: Path) -> None:
+    """Flush the file or folder ``path`` to the disk."""
+    descriptor = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(descriptor)
+    finally:
+        os.close(descriptor)
 
 
 def write_error(target: Path, exc: OSError) -> WriteError:
@@ -93,11 +109,17 @@ def check_output_file(path, what: str = "output file", inputs=(), suffixes=None)
         if source is not None and _same_file(path, Path(source)):
             raise InputError(f"{path}: is this command's input {source}; writing the {what} there would destroy "
                              "it (give another --out)")
-    if suffixes is not None and path.suffix.lower() not in suffixes:
-        raise InputError(f"{path}: expected the name of the {what} ending in {_one_of(suffixes)}, got "
-                         f"{path.suffix or 'no suffix'} (the format is the suffix's)")
+    if suffixes is not None:
+        check_suffix(path, what, suffixes)
     check_output_folder(path.parent, what, named=path)
     return path
+
+
+def check_suffix(path: Path, what: str, suffixes) -> None:
+    """Refuse a ``path`` whose suffix (any case) is none of ``suffixes``: the format follows it."""
+    if path.suffix.lower() not in suffixes:
+        raise InputError(f"{path}: expected the name of the {what} ending in {_one_of(suffixes)}, got "
+                         f"{path.suffix or 'no suffix'} (the format is the suffix's)")
 
 
 def _one_of(suffixes) -> str:
@@ -173,9 +195,7 @@ def save_figure(fig, path, **kw) -> Path:
     import io
 
     path = Path(path)
-    if path.suffix.lower() not in FIGURE_FORMATS:
-        raise InputError(f"{path}: expected a figure ending in {_one_of(FIGURE_FORMATS)}, got "
-                         f"{path.suffix or 'no suffix'}")
+    check_suffix(path, "figure", FIGURE_FORMATS)
     buffer = io.BytesIO()
     fig.savefig(buffer, format=path.suffix[1:].lower(), **kw)
     return write_bytes(path, buffer.getvalue())

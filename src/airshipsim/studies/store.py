@@ -15,9 +15,8 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from airshipsim.interrupts import finish_first
 from airshipsim.io.errors import InputError, read_toml
-from airshipsim.io.outputs import partial_path, write_error
+from airshipsim.io.outputs import atomic_output
 from airshipsim.sim.scenario import dump_toml
 
 FIXED_FIRST = ("run_id", "sample", "controller")
@@ -43,14 +42,6 @@ def differences(old: dict, new: dict) -> list[str]:
             for key in sorted(set(a) | set(b)) if a.get(key) != b.get(key)]
 
 
-def _fsync_folder(folder: Path):
-    descriptor = os.open(folder, os.O_RDONLY)
-    try:
-        os.fsync(descriptor)
-    finally:
-        os.close(descriptor)
-
-
 def _still_named(handle, path: Path) -> bool:
     """Whether the open file ``handle`` is still the file named ``path`` (not removed meanwhile)."""
     try:
@@ -60,22 +51,11 @@ def _still_named(handle, path: Path) -> bool:
 
 
 def write_durably(path: Path, write) -> Path:
-    """``write(temporary_path)``, then flush it to the disk and rename it over ``path``."""
-    tmp = partial_path(path)
-    tmp.unlink(missing_ok=True)
-    with finish_first():  # an interrupt meanwhile stops the sweep once the file is in place
-        try:
-            write(tmp)
-            with open(tmp, "rb+") as handle:
-                os.fsync(handle.fileno())
-            os.replace(tmp, path)
-        except OSError as exc:  # a full disk: the parts written before stay, and the sweep resumes from them
-            tmp.unlink(missing_ok=True)
-            raise write_error(path, exc) from None
-        except BaseException:
-            tmp.unlink(missing_ok=True)
-            raise
-        _fsync_folder(path.parent)
+    """``write(temporary_path)``, then flush it to the disk and rename it over ``path``
+    (``atomic_output(durable=True)``: a full disk is one line, and the parts written before stay
+    for the sweep to resume from)."""
+    with atomic_output(path, durable=True) as tmp:
+        write(tmp)
     return path
 
 
