@@ -113,7 +113,7 @@ def test_each_block_records_exactly_its_declared_fields():
     assert _written(estimator.record_estimator, 1, bus, EW) == set(fields_of("estimator"))
     assert _written(reference.record_reference, 1, bus) == set(fields_of("reference"))
     assert _written(record_law, 1, bus) == set(fields_of("law"))
-    assert _written(actuation.record_actuation, Ap, 1, bus, AWk) == set(fields_of("actuation"))
+    assert _written(actuation.record_actuation, Ap.mode, 1, bus, AWk) == set(fields_of("actuation"))
 
 
 def test_each_blocks_registry_names_exactly_the_scenarios_choices():

@@ -66,7 +66,8 @@ def test_every_output_is_written(quick):
     counts = {v: sum(r["verdict"] == v for r in claims) for v in VERDICTS}
     assert (f"{counts['holds']} of 24 claims hold, {counts['no effect']} no effect, {counts['indeterminate']} "
             f"indeterminate, {counts['contradicted']} contradicted (over {QUICK_SEEDS} seeds;") in stdout
-    assert "compiling the simulation core" in stdout or "loading the compiled simulation core" in stdout
+    if "compiling the simulation loop" in stdout:  # a cold cache: the total follows the announcement
+        assert re.search(r"compiled (the \d kinds of flight|\d+ functions) in \d+ s", stdout)
 
 
 def test_claims_follow_the_data(quick):

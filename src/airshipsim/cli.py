@@ -214,7 +214,7 @@ def _parse_sets(pairs):
 
 def _simulate(args):
     from airshipsim.io.outputs import check_output_file, safe_file_name
-    from airshipsim.jit import COMPILING, compile_progress, is_compiled
+    from airshipsim.jit import compile_progress
     from airshipsim.sim.files import save_result
     from airshipsim.sim.scenario import load_scenario
     from airshipsim.sim.simulate import simulate
@@ -227,8 +227,6 @@ def _simulate(args):
     scenario = load_scenario(args.scenario, overrides)
     out = check_output_file(args.out or f"{safe_file_name(scenario.name)}-{args.controller}.nc", "NetCDF result",
                             inputs=(args.scenario, scenario.airship), suffixes=(".nc",))
-    if not is_compiled():
-        print(f"airshipsim: {COMPILING}", file=sys.stderr)
     with compile_progress(lambda line: print(f"airshipsim: {line}", file=sys.stderr)):
         result = simulate(scenario, controller=args.controller)
     save_result(result, out, dtype=args.precision)

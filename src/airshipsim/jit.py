@@ -7,7 +7,7 @@ allocates nothing, and it does not pay the atomic reference-count updates that N
 emits for every array held in a NamedTuple such as ``PlantParams``
 (per array member and call).  ``entry`` compiles the functions called
 from Python that allocate or return NumPy arrays, which needs the runtime.  A kernel that returns
-only numbers is called from Python as it is (the loop's ``fly_steps``),
+only numbers is called from Python as it is (the loop's, ``closed_loop.loop_kernel``),
 with C-contiguous arrays: a wrapper would compile everything it calls once more (Numba compiles
 a caller together with the code of its callees), seconds of the first compile each.  Division follows IEEE
 (``error_model="numpy"``): a division by zero gives an infinity or a NaN, which the loop's
@@ -64,29 +64,34 @@ def _use_cache_dir() -> Path | None:
 CACHE_DIR = _use_cache_dir()
 
 
-def is_compiled() -> bool:
-    """Whether the closed loop's compiled code is already in the cache (no minute of compiling)."""
-    return CACHE_DIR is not None and any(CACHE_DIR.rglob("*fly_steps*.nbi"))
+def is_compiled(name: str) -> bool:
+    """Whether the compiled code of the function ``name`` is already in the cache (no minute of
+    compiling)."""
+    return CACHE_DIR is not None and any(CACHE_DIR.rglob(f"*.{name}-*.nbi"))
 
 
-COMPILING = ("compiling the simulation core, once: about a minute and a half on a quiet 2-core machine, several "
-             "under load (later runs load it from the cache; progress every 20 s)")
+COMPILING = ("compiling the simulation loop of this kind of flight, once: about a minute on a quiet 2-core "
+             "machine, several under load (later runs load it from the cache; progress every 20 s)")
 PROGRESS_EVERY_S = 20.0
 
 
 @contextmanager
-def compile_progress(say, every_s: float = PROGRESS_EVERY_S):
+def compile_progress(say, every_s: float = PROGRESS_EVERY_S, announce: str | None = COMPILING):
     """While the body runs, count the functions Numba compiles (its ``numba:compile`` events:
-    a function loaded from the cache raises none) and every ``every_s`` seconds of compiling
-    ``say`` one line: the time so far, the functions done and the one compiling now, with the
-    entry point it compiles for.  At the end, one line of the total if anything was compiled."""
+    a function loaded from the cache raises none): ``say`` ``announce`` when the first one starts,
+    then every ``every_s`` seconds of compiling one line: the time so far, the functions done and
+    the one compiling now, with the entry point it compiles for.  At the end, one line of the
+    total if anything was compiled."""
     from numba.core import event
 
     compiling, done, started = [], [0], []
 
     class Counter(event.Listener):
         def on_start(self, ev):
-            started[:] = started or [time.monotonic()]
+            if not started:
+                started.append(time.monotonic())
+                if announce:
+                    say(announce)
             compiling.append(ev.data["dispatcher"].py_func.__qualname__)
 
         def on_end(self, ev):

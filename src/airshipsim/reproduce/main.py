@@ -16,7 +16,6 @@ import numpy as np
 from airshipsim.guidance.mission import MissionGeometry
 from airshipsim.io.errors import InputError
 from airshipsim.io.outputs import atomic_output, check_output_folder, write_csv
-from airshipsim.jit import COMPILING, compile_progress, is_compiled
 from airshipsim.parallel import check_not_in_worker_start
 from airshipsim.plots.interactive import trajectory_3d
 from airshipsim.reproduce.cases import CONTROLLERS, DETERMINISTIC, Draw, all_cases, draw_cases, turbulent_groups
@@ -239,11 +238,9 @@ def reproduce(out: Path, quick: bool = False, workers: int | None = None, progre
     out = check_output_folder(out, "reproduction")
     runs_dir = check_output_folder(out / "runs", "reproduction's run files")
     _clear_earlier(out, say)
-    say(COMPILING if not is_compiled() else "loading the compiled simulation core from the cache")
-    with compile_progress(say):
-        compile_s = compile_once()
-    seed_list = list(range(1, (seeds or (QUICK_SEEDS if quick else DEFAULT_SEEDS)) + 1))
     cases = all_cases(quick)
+    compile_s = compile_once(cases, workers, say)
+    seed_list = list(range(1, (seeds or (QUICK_SEEDS if quick else DEFAULT_SEEDS)) + 1))
     groups = turbulent_groups(cases)
     start = time.perf_counter()
     jobs = draw_jobs(cases, seed_list, str(runs_dir))

@@ -7,15 +7,17 @@ worker unless the draw is kept for the figures, whose runs go to ``DIR/runs``.
 
 import os
 import time
-from concurrent.futures import as_completed
+from concurrent.futures import as_completed, wait
 from pathlib import Path
 
 import xarray as xr
 from tqdm import tqdm
 
 from airshipsim.io.outputs import PARTIAL
+from airshipsim.jit import PROGRESS_EVERY_S, compile_progress, is_compiled
 from airshipsim.parallel import WorkerPool, stop_pool
 from airshipsim.reproduce.cases import Case, Draw
+from airshipsim.sim.closed_loop import Shape
 from airshipsim.sim.files import save_result
 
 FIGURE_PRECISION = "float32"  # run files: every figure and metric is reported to far fewer digits
@@ -71,18 +73,67 @@ def fly_draw(draw: Draw, cases: list[Case], runs_dir: str | None) -> dict:
     return {"metrics": metrics, "claims": evaluate_group(draw.group, runs, metrics), "series": series}
 
 
-def compile_once() -> float:
-    """Compile (or load from the disk cache) every kernel with a short flight; returns seconds.
-    The baselines' flights compile the step API's step, which they share with a user's law, here
-    once rather than in every worker."""
+def warm_ups(cases: list[Case]) -> dict[Shape, list[Case]]:
+    """One case of each controller the reproduction flies in each shape of loop (``closed_loop.Shape``),
+    by shape: their short flights compile everything the cases fly.  A baseline's flight also
+    compiles its callback and the step API's step, which it shares with a user's law."""
+    from airshipsim.sim.build import shape_of_scenario
+    from airshipsim.sim.scenario import load_scenario
+
+    by_shape = {}
+    for case in cases:
+        flights = by_shape.setdefault(shape_of_scenario(load_scenario(case.scenario, case.overrides)), {})
+        flights.setdefault(case.controller, case)
+    return {shape: list(flights.values()) for shape, flights in by_shape.items()}
+
+
+def warm_up(cases: list[Case]):
+    """Fly each of ``cases`` for 0.05 s: what it flies is compiled, or loaded from the disk cache."""
     from airshipsim.sim.scenario import load_scenario
     from airshipsim.sim.simulate import simulate
 
+    for case in cases:
+        simulate(load_scenario(case.scenario, {**case.overrides, "simulation.duration": 0.05}), case.controller)
+
+
+def compile_once(cases: list[Case], workers: int | None = None, say=print) -> float:
+    """Compile (or load from the disk cache) every kernel the ``cases`` fly, once rather than in
+    every worker; returns seconds.  Each shape of loop not in the cache yet is about a minute of
+    compiling by itself: they compile side by side, one process each, on up to ``workers`` cores
+    (default every core), saying every ``PROGRESS_EVERY_S`` how many are done; on one core, in
+    this process with ``compile_progress``."""
     start = time.perf_counter()
-    for name, controller, overrides in (("positioning-ideal", "bsmc", {}), ("positioning-actual", "bsmc", {}),
-                                        ("velocity-tracking", "bsmc", {"actuation.mode": "actuator"}),
-                                        ("positioning-actual", "pid", {}), ("positioning-actual", "lqr", {})):
-        simulate(load_scenario(name, {**overrides, "simulation.duration": 0.05}), controller)
+    flights = warm_ups(cases)
+    missing = [shape for shape in flights if not is_compiled(shape.kernel_name)]
+    workers = min(workers or os.cpu_count() or 1, len(missing))
+    kinds = ", ".join(shape.name for shape in missing)
+    announce = (f"compiling the simulation loop of each kind of flight the reproduction flies ({kinds}), once, "
+                f"{workers or 1} at a time: about a minute each on a quiet machine, several under load (later runs load "
+                "them from the cache)")
+    if workers <= 1:
+        with compile_progress(say, announce=announce):
+            for cases_of_shape in flights.values():
+                warm_up(cases_of_shape)
+        return time.perf_counter() - start
+    say(announce)
+    pool = WorkerPool(workers)
+    try:
+        pending = {pool.submit(warm_up, flights[shape]): shape for shape in missing}
+        while pending:
+            done, _ = wait(pending, timeout=PROGRESS_EVERY_S)
+            for future in done:
+                pool.result(future)
+                pending.pop(future)
+            if pending:
+                now = [shape.name for future, shape in pending.items() if future.running()]
+                say(f"compiling: {time.perf_counter() - start:.0f} s, {len(missing) - len(pending)} of {len(missing)} done, "
+                    f"now {', '.join(now)}")
+    except BaseException:
+        stop_pool(pool)
+        raise
+    pool.shutdown()
+    say(f"compiled the {len(missing)} kinds of flight in {time.perf_counter() - start:.0f} s; later runs load them from "
+        "the cache")
     return time.perf_counter() - start
 
 

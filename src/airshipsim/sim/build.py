@@ -92,6 +92,11 @@ class Prepared:
         return self.scenario.simulation.diagnostics, self.act.mode == MODES["actuator"], barometer
 
 
+def shape_of_scenario(scenario: Scenario) -> cl.Shape:
+    """The shape of the loop ``scenario`` flies (``closed_loop.Shape``), as ``make_actuation`` makes it."""
+    return cl.Shape(scenario.resolved_configuration().control == "continuous", MODES[scenario.actuation.mode])
+
+
 def prepare(scenario: Scenario, controller: str) -> Prepared:
     """Build, once, everything of the scenario that no seed changes (see ``draw``)."""
     airship = load_airship(scenario.airship, scenario.airship_changes)

@@ -17,7 +17,7 @@ Every compiled function takes the run's ``LoopSpec`` whole (one argument: its bl
 parameters and work), the state ``X`` and the step ``k``.
 """
 
-import math
+from functools import cache
 from typing import NamedTuple
 
 import numpy as np
@@ -28,7 +28,7 @@ from airshipsim.jit import block, kernel
 from airshipsim.model.atmosphere import isa_density_anchored
 from airshipsim.model.dynamics import air_density, plant_derivative
 from airshipsim.model.frames import quaternion_rate
-from airshipsim.model.inputs import held_input_derivative
+from airshipsim.model.inputs import ACTUATOR_MODE, MODES, held_input_derivative
 from airshipsim.model.kinodynamics import D_Omega7_C_x
 from airshipsim.model.propulsion import actuator_wrench
 from airshipsim.sim.blocks.actuation import actuate, held_input, record_actuation
@@ -39,6 +39,7 @@ from airshipsim.sim.blocks.own_law import PAPER_LAW, errors_for_record, own_law
 from airshipsim.sim.blocks.reference import follow_wind, record_reference, reference_at
 from airshipsim.sim.blocks.sensors import record_sensors, sense
 from airshipsim.sim.integrate import (
+    all_finite,
     copy_into,
     is_diverged,
     rk4_combine,
@@ -155,14 +156,15 @@ def true_lyapunov(G, X, Xdot, wind, wind_rate, S, bus):
 
 
 @block
-def observe(s, X, k, heading):
+def observe(s, X, k, heading, continuous):
     """Start of step ``k``: record the state, the sensors, the estimator and the reference;
-    returns the reference heading."""
+    returns the reference heading.  A ``continuous`` flight's law sees the true state and wind
+    (``ResolvedConfiguration``): its kernel holds no measurement, navigation or wind filter."""
     bus, wind_true = s.bus, s.wind[k]
     copy_into(X, s.rec.X[k])
-    sense(s.sensors, X, k, wind_true, bus, s.SW)
-    navigate(s.navigation, s.sensors, k, s.dt, bus, s.SW, s.NW)
-    estimate(s.estimator, s.sensors, k, s.dt, wind_true, bus, s.SW, s.EW)
+    sense(s.sensors, continuous, X, k, wind_true, bus, s.SW)
+    navigate(s.navigation, s.sensors, continuous, k, s.dt, bus, s.SW, s.NW)
+    estimate(s.estimator, s.sensors, continuous, k, s.dt, wind_true, bus, s.SW, s.EW)
     follow_wind(s.reference, bus, s.RW)
     return reference_at(s.reference, 2 * k, bus.eta_hat, heading, bus, s.RW)
 
@@ -187,22 +189,22 @@ def record_law(k, bus, rec):
 
 
 @block
-def advance(s, X, k, heading, final):
+def advance(s, X, k, heading, final, continuous, mode):
     """End of step ``k``: record what the blocks saw and asked, actuate, and integrate the plant
     over the step (none from the ``final`` sample: the last step, or the contact with the
-    ground).  Returns ``RUNNING``, or ``DIVERGED`` or ``GROUNDED`` (the state after
-    the step recorded)."""
+    ground).  ``continuous`` and ``mode`` are the flight's ``Shape``, constants of its kernel.
+    Returns ``RUNNING``, or ``DIVERGED`` or ``GROUNDED`` (the state after the step recorded)."""
     W, bus, rec, n = s.W, s.bus, s.rec, s.n
     record_sensors(k, bus, s.SW, rec)
     record_estimator(k, bus, s.EW, rec)
     record_reference(k, bus, rec)
     record_law(k, bus, rec)
-    if s.act.continuous:
+    if continuous:
         copy_into(bus.f_cmd, bus.f_acting)
     else:
-        actuate(s.act, s.P, X, k, bus, s.AWk)
-    record_actuation(s.act, k, bus, s.AWk, rec)
-    if s.act.continuous:
+        actuate(s.act, mode, s.P, X, k, bus, s.AWk)
+    record_actuation(mode, k, bus, s.AWk, rec)
+    if continuous:
         # what acts over the step is the RK4 mean of the stages' wrenches; the last sample records
         # the same mean over a step from it, which is not kept: one stage's wrench alone, with sign
         # switching, is a spike of the switching gain's size
@@ -214,9 +216,9 @@ def advance(s, X, k, heading, final):
         if final:
             copy_into(rec.X[k], X)
     elif final:  # no step left: the derivative for V_dot is computed on its own
-        last_derivative(s.P, X, held_input(s.act, bus, s.AWk), s.act.mode, s.wind[k], s.dt, W)
+        last_derivative(s.P, X, held_input(mode, bus, s.AWk), mode, s.wind[k], s.dt, W)
     else:
-        rk4_step(s.P, X, held_input(s.act, bus, s.AWk), s.act.mode, s.wind[k], s.wind[k + 1], s.dt, W)
+        rk4_step(s.P, X, held_input(mode, bus, s.AWk), mode, s.wind[k], s.wind[k + 1], s.dt, W)
     if rec.V.shape[0] > 0:  # W.k1 is the plant derivative at the step's start: V_dot along the true trajectory
         stage_wind(s.wind[k], s.wind[min(k + 1, n)], 0.0, s.dt, W)
         V, V_dot = true_lyapunov(s.G, rec.X[k], W.k1, W.wind, W.wind_rate, s.SW.S_true, bus)
@@ -232,69 +234,113 @@ def advance(s, X, k, heading, final):
 
 
 @block
-def outside_command(s, X):
-    """The command a law outside the loop put in ``bus.f_cmd`` (or, with ``AWk.direct``, the ten
-    actuator commands in ``AWk.u_cmd``, whose wrench on the true state ``X`` is recorded as the
-    command), and the paper's errors of the measurement for the record; returns whether it is finite
-    (if not, nothing is done)."""
+def outside_command(s, X, mode):
+    """The command a law outside the loop put in ``bus.f_cmd`` (or, with ``AWk.direct`` in
+    actuator mode, the ten actuator commands in ``AWk.u_cmd``, whose wrench on the true state ``X``
+    is recorded as the command); returns whether it is finite (if not, nothing is done)."""
     AWk, bus = s.AWk, s.bus
-    command = AWk.u_cmd if AWk.direct[0] != 0.0 else bus.f_cmd
-    for i in range(command.shape[0]):
-        if not math.isfinite(command[i]):
+    if mode == ACTUATOR_MODE and AWk.direct[0] != 0.0:
+        if not all_finite(AWk.u_cmd):
             return False
-    if AWk.direct[0] != 0.0:
         actuator_wrench(s.P, X[0:6], air_density(s.P, X), AWk.u_cmd, AWk.B_true, AWk.nu, bus.f_cmd)
-    errors_for_record(s)
-    return True
+        return True
+    return all_finite(bus.f_cmd)
 
 
 @block
-def law_at(s, X, k, law, params):
+def law_at(s, X, k, law, params, continuous, mode):
     """The law of step ``k`` on what the loop measured, its wrench into ``bus.f_cmd``: the paper's
-    (``law = PAPER_LAW``), a law outside the loop that gave its command before the step
-    (``OUTSIDE``), or the compiled law whose C callback is at the address ``law``, with its
-    parameters at the address ``params`` (``own_law``).  Returns whether
+    (``law = PAPER_LAW``, the only one a ``continuous`` flight has), a law outside the loop that
+    gave its command before the step (``OUTSIDE``), or the compiled law whose C callback is at the
+    address ``law``, with its parameters at the address ``params`` (``own_law``).  Returns whether
     its command is finite."""
-    if law == PAPER_LAW:
+    if continuous or law == PAPER_LAW:
         unified_law(s)
         return True
     if law == OUTSIDE:
-        return outside_command(s, X)
-    return own_law(s, law, params, k * s.dt)
+        finite = outside_command(s, X, mode)
+    else:
+        finite = own_law(s, law, params, k * s.dt)
+    if finite:  # the paper's errors of the measurement, for the record
+        errors_for_record(s)
+    return finite
 
 
-@kernel
+class Shape(NamedTuple):
+    """The choices a flight keeps from its first step to its last: how the law is sampled and
+    what it commands.  Each shape is a kernel of its own (``loop_kernel``) in which these are
+    constants, so that Numba prunes the branches of the other shapes before it types them, and a
+    command compiles only the shapes it flies (the continuous law's RK4 step is not in a sampled
+    flight's kernel, nor the allocation in a wrench-mode one)."""
+
+    continuous: bool  # the law at each RK4 stage on the true state (``ActuationParams.continuous``)
+    mode: int  # WRENCH_MODE or ACTUATOR_MODE (``ActuationParams.mode``)
+
+    @property
+    def name(self) -> str:
+        """``continuous``, ``sampled-wrench`` or ``sampled-actuator``."""
+        return "continuous" if self.continuous else f"sampled-{MODE_NAMES[self.mode]}"
+
+    @property
+    def kernel_name(self) -> str:
+        """The name of its kernel (``loop_kernel``), and of the kernel's file in the disk cache."""
+        return "fly_steps_" + self.name.replace("-", "_")
+
+
+MODE_NAMES = {number: name for name, number in MODES.items()}
+
+
+def shape_of(s) -> Shape:
+    """The ``Shape`` of the loop ``s`` (a ``LoopSpec``)."""
+    return Shape(bool(s.act.continuous), int(s.act.mode))
+
+
 def fly_steps(s, X, law, params, first, last, heading):
-    """Steps ``first`` to ``last`` of the loop from ``X`` (in place), every block inlined into one
-    kernel; fills ``s.rec``.  Step ``k`` is the law (``law_at``: ``law`` and ``params`` the
+    """Steps ``first`` to ``last`` of the loop ``s`` from ``X``, by the kernel of its shape
+    (``loop_kernel``, whose arguments and returns these are)."""
+    return loop_kernel(shape_of(s))(s, X, law, params, first, last, heading)
+
+
+@cache
+def loop_kernel(shape: Shape):
+    """The kernel that flies loops of ``shape``: compiled, or loaded from the disk cache, at its first call.
+
+    It flies steps ``first`` to ``last`` of the loop ``s`` from ``X`` (in place), every block inlined
+    into it; fills ``s.rec``.  Step ``k`` is the law (``law_at``: ``law`` and ``params`` the
     addresses of a compiled law's callback and parameters, 0 for none), ``advance``, and the
     observation of step ``k + 1``; step -1 is the observation of step 0 alone.  The paper's flight
     is steps -1 to ``s.n`` in one call, and so is a compiled law's; the step API calls it for step
-    -1, then once per step, with ``law = OUTSIDE``.  Returns the last step flown, ``RUNNING`` (all of them),
-    ``DIVERGED`` or ``GROUNDED`` (the state after it is recorded) or ``NOT_FINITE`` (the
+    -1, then once per step, with ``law = OUTSIDE``.  Returns the last step flown, ``RUNNING`` (all of
+    them), ``DIVERGED`` or ``GROUNDED`` (the state after it is recorded) or ``NOT_FINITE`` (the
     law's command at that step: nothing done), and the reference heading.  A flight that comes down
-    to the ground ends at the step of the contact (``GROUNDED``, ``ground``),
-    which is recorded whole as the last sample (a law outside the loop holds its last command).
+    to the ground ends at the step of the contact (``GROUNDED``, ``ground``), which is recorded
+    whole as the last sample (a law outside the loop holds its last command).
 
     A step called as a function of its own copied the loop's tuples every step and cost 20 % more;
     called from Python, this kernel needs no wrapper counting references (it returns no array).
     ``s.P`` is the plant, ``s.Pc`` the model the law believes (the same, or with model errors)."""
-    if first < 0:  # a flight starts
-        start_flight(s.ground, X, s.GWk)
-    final, end, ended = s.n, last, RUNNING  # the flight's last sample; the contact's, once grounded
-    k = first
-    while k <= end:  # one call site per block: a second copy of the inlined step cost half the speed
-        if k >= 0:
-            if not law_at(s, X, k, law, params):
-                return k, NOT_FINITE, heading
-            code = advance(s, X, k, heading, k == final)
-            if code == DIVERGED:
-                return k, code, heading
-            if k == final and ended == GROUNDED:
-                return k, GROUNDED, heading
-            if code == GROUNDED:  # the contact is the flight's last sample, flown as a completed flight's
-                final, end, ended = k + 1, k + 1, GROUNDED
-        if k < s.n:
-            heading = observe(s, X, k + 1, heading)
-        k += 1
-    return last, RUNNING, heading
+    continuous, mode = shape.continuous, shape.mode  # constants of the kernel (its closure's cells)
+
+    def fly_steps(s, X, law, params, first, last, heading):
+        if first < 0:  # a flight starts
+            start_flight(s.ground, X, s.GWk)
+        final, end, ended = s.n, last, RUNNING  # the flight's last sample; the contact's, once grounded
+        k = first
+        while k <= end:  # one call site per block: a second copy of the inlined step cost half the speed
+            if k >= 0:
+                if not law_at(s, X, k, law, params, continuous, mode):
+                    return k, NOT_FINITE, heading
+                code = advance(s, X, k, heading, k == final, continuous, mode)
+                if code == DIVERGED:
+                    return k, code, heading
+                if k == final and ended == GROUNDED:
+                    return k, GROUNDED, heading
+                if code == GROUNDED:  # the contact is the flight's last sample, flown as a completed flight's
+                    final, end, ended = k + 1, k + 1, GROUNDED
+            if k < s.n:
+                heading = observe(s, X, k + 1, heading, continuous)
+            k += 1
+        return last, RUNNING, heading
+
+    fly_steps.__name__ = fly_steps.__qualname__ = shape.kernel_name
+    return kernel(fly_steps)

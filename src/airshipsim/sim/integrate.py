@@ -124,6 +124,15 @@ def copy_into(source, target):
 
 
 @kernel
+def all_finite(values):
+    """Whether every entry of ``values`` is finite."""
+    for i in range(values.shape[0]):
+        if not math.isfinite(values[i]):
+            return False
+    return True
+
+
+@kernel
 def saturate(command, low, high, out):
     """``out = clip(command, low, high)``."""
     for i in range(command.shape[0]):

@@ -126,7 +126,7 @@ class Simulator:
         else:
             spec.bus.f_cmd[:], spec.AWk.direct[0] = values, 0.0
         if self._step is None:
-            self._step = _compiled(cl.fly_steps, (spec, self.X, cl.OUTSIDE, 0, self.k, self.k, self.heading))
+            self._step = _compiled(cl.loop_kernel(cl.shape_of(spec)), (spec, self.X, cl.OUTSIDE, 0, self.k, self.k, self.heading))
         _, code, self.heading = self._step(spec, self.X, cl.OUTSIDE, 0, self.k, self.k, self.heading)
         if code == cl.NOT_FINITE:
             raise ValueError(f"a law must return finite values; got {command!r}")

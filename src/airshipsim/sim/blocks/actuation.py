@@ -192,11 +192,12 @@ def wrench_command(Ap, P, X, bus, AWk):
 
 
 @block
-def actuate(Ap, P, X, k, bus, AWk):
+def actuate(Ap, mode, P, X, k, bus, AWk):
     """Saturation and lag (after allocation in actuator mode) of ``bus.f_cmd`` into
     ``AWk.lagged`` and the wrench acting on the true state ``X`` into ``bus.f_acting``; the lag
-    starts at the first saturated command (a steady start)."""
-    if Ap.mode == ACTUATOR_MODE:
+    starts at the first saturated command (a steady start).  ``mode`` is ``Ap.mode`` as a
+    constant of the flight's kernel (``closed_loop.Shape``): the other mode's code is not compiled."""
+    if mode == ACTUATOR_MODE:
         allocated_command(Ap, P, X, k, bus, AWk)
         low, high = Ap.low, Ap.high
     else:
@@ -204,31 +205,31 @@ def actuate(Ap, P, X, k, bus, AWk):
     if k == 0:
         saturate(AWk.command, low, high, AWk.lagged)
     lag_step(AWk.lagged, AWk.command, low, high, Ap.decay, Ap.periodic, Ap.max_step)
-    acting_wrench(Ap, P, X, bus, AWk)
+    acting_wrench(mode, P, X, bus, AWk)
 
 
 @block
-def acting_wrench(Ap, P, X, bus, AWk):
+def acting_wrench(mode, P, X, bus, AWk):
     """``bus.f_acting``: the lagged wrench, or the lagged actuators' wrench on the state ``X``."""
-    if Ap.mode == ACTUATOR_MODE:
+    if mode == ACTUATOR_MODE:
         actuator_wrench(P, X[0:6], air_density(P, X), AWk.lagged, AWk.B_true, AWk.nu, bus.f_acting)
     else:
         copy_into(AWk.lagged, bus.f_acting)
 
 
 @block
-def held_input(Ap, bus, AWk):
+def held_input(mode, bus, AWk):
     """The input the plant holds over the step: the actuators in actuator mode, else the wrench."""
-    return AWk.lagged if Ap.mode == ACTUATOR_MODE else bus.f_acting
+    return AWk.lagged if mode == ACTUATOR_MODE else bus.f_acting
 
 
 @block
-def record_actuation(Ap, k, bus, AWk, rec):
+def record_actuation(mode, k, bus, AWk, rec):
     """The actuation's record fields at step ``k`` (the actuators' if kept): the wrench acting,
     and the wrench entering the saturation (what saturates is this beyond its limits)."""
     copy_into(bus.f_acting, rec.f[k])
-    copy_into(AWk.command if Ap.mode == WRENCH_MODE else AWk.demand, rec.f_demand[k])
-    if Ap.mode == ACTUATOR_MODE and rec.u.shape[0] > 0:
+    copy_into(AWk.command if mode == WRENCH_MODE else AWk.demand, rec.f_demand[k])
+    if mode == ACTUATOR_MODE and rec.u.shape[0] > 0:
         copy_into(AWk.u_cmd, rec.u_cmd[k])
         copy_into(AWk.lagged, rec.u[k])
         copy_into(AWk.alloc_error, rec.alloc_error[k])

@@ -69,10 +69,15 @@ def make_estimator(scenario, on: bool, sensing_kind: int, dt: float, gusts: Dryd
 
 
 @block
-def estimate(Ep, Sp, k, dt, wind_true, bus, SW, EW):
+def estimate(Ep, Sp, truth, k, dt, wind_true, bus, SW, EW):
     """The wind estimate ``bus.wind_hat`` and the law's air velocity ``bus.x_hat[0:3]`` at step
-    ``k`` from the sensors' measurements (``Sp.air_data``: theirs is the law's air velocity)."""
-    if Ep.kind == KALMAN:
+    ``k`` from the sensors' measurements (``Sp.air_data``: theirs is the law's air velocity).
+    ``truth``, a constant of the loop's kernel (``closed_loop.Shape``), says that ``Ep.kind`` is
+    ``TRUE_WIND``."""
+    if truth or Ep.kind == TRUE_WIND:
+        for i in range(3):
+            bus.wind_hat[i] = wind_true[i]
+    elif Ep.kind == KALMAN:
         wind_predict(EW.P_cov, Ep.wind_filter, k, dt)
         if k % Ep.update_every == 0:
             wind_update(EW.w_est, EW.P_cov, Ep.wind_filter, SW.S, SW.gps[3:6], SW.air, EW.innovation, EW.FW)
@@ -80,9 +85,6 @@ def estimate(Ep, Sp, k, dt, wind_true, bus, SW, EW):
             EW.innovation[0] = EW.innovation[1] = np.nan
         for i in range(3):
             bus.wind_hat[i] = EW.w_est[i]
-    elif Ep.kind == TRUE_WIND:
-        for i in range(3):
-            bus.wind_hat[i] = wind_true[i]
     S, gps = SW.S, SW.gps
     for i in range(3):
         if Sp.air_data:  # the paper's x: measured air velocity

@@ -81,9 +81,10 @@ def gps_barometer(Np, Sp, k, dt, bus, SW, NW):
 
 
 @block
-def navigate(Np, Sp, k, dt, bus, SW, NW):
-    """``eta_hat`` and ``x_hat[3:6]`` at step ``k`` from the measurements in ``SW``."""
-    if Sp.kind == TRUE_STATE:
+def navigate(Np, Sp, truth, k, dt, bus, SW, NW):
+    """``eta_hat`` and ``x_hat[3:6]`` at step ``k`` from the measurements in ``SW`` (none if the
+    sensors are the true state: ``Sp.kind``, or ``truth``, a constant of the loop's kernel)."""
+    if truth or Sp.kind == TRUE_STATE:
         return
     dead_reckoning(Sp, k, dt, bus, SW)
     if Np.kind == GPS_BAROMETER:

@@ -137,11 +137,12 @@ def measured(Sp, X, k, wind_true, SW):
 
 
 @block
-def sense(Sp, X, k, wind_true, bus, SW):
+def sense(Sp, truth, X, k, wind_true, bus, SW):
     """The measurements at step ``k`` of the state ``X`` in the true wind ``wind_true`` (NED, m/s);
-    also the true rotation ``SW.S_true`` (the diagnostics' and the GPS's)."""
+    also the true rotation ``SW.S_true`` (the diagnostics' and the GPS's).  ``truth``, a constant
+    of the loop's kernel (``closed_loop.Shape``), says that ``Sp.kind`` is ``TRUE_STATE``."""
     earth_to_body(X[9:13], SW.S_true)
-    if Sp.kind == TRUE_STATE:
+    if truth or Sp.kind == TRUE_STATE:
         true_state(X, bus, SW)
     elif Sp.kind == NAVIGATION:
         measured(Sp, X, k, wind_true, SW)
