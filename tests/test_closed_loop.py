@@ -242,7 +242,7 @@ def test_ideal_record_holds_the_wrench_that_acts_over_each_step():
 
     loop = build_loop(airshipsim.load_scenario("positioning-ideal"), "smc")
     n = loop.fly()
-    X, f, P = loop.record.X, loop.record.f, loop.spec.P
+    X, f, P = loop.record.X, loop.record.f, loop.spec.plant
     dt = loop.scenario.simulation.dt
     W, Xdot = make_workspace(), np.empty(13)
     residual = []

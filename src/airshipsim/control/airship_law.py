@@ -64,19 +64,19 @@ def tracking_errors(G, x, eta, wind, eta_d, eta_d_dot, S, z1, z1_dot, z2, sigma)
 
 
 @block
-def airship_law(P, G, x, eta, wind, eta_d, eta_d_dot, eta_d_ddot, rho, f, z1, z1_dot, z2, sigma, LW):
+def airship_law(P, G, x, eta, wind, eta_d, eta_d_dot, eta_d_ddot, rho, f, z1, z1_dot, z2, sigma, law_work):
     """Control wrench ``f`` (6,) of Table 2 for the (estimated) state ``x, eta`` and wind."""
-    S = LW.S
+    S = law_work.S
     earth_to_body(eta[3:7], S)
     s = tracking_errors(G, x, eta, wind, eta_d, eta_d_dot, S, z1, z1_dot, z2, sigma)
-    a, d = LW.a, LW.d
+    a, d = law_work.a, law_work.d
     for i in range(7):
         d[i] = eta_d_ddot[i] * (s if i >= 3 else 1.0)  # d holds the signed reference first
     unified_acceleration(G, z1, z1_dot, sigma, d, a)
     D_Omega7_C_x(eta[3:7], S, x, d)
     for i in range(7):
         a[i] -= d[i]
-    xdot = LW.six
+    xdot = law_work.six
     T_pinv_times(eta[3:7], S, a, xdot)
     x0, x1, x2, x3, x4, x5 = xdot[0], xdot[1], xdot[2], xdot[3], xdot[4], xdot[5]
     c = omega6_M_x(P.M, x)  # f = M x_dot_cmd + Omega6 M x - E_g S g - F_a1 - F_c

@@ -134,11 +134,16 @@ def draw(prep: Prepared, seed: int, record: Record | None = None) -> Loop:
     rec = record if record is not None else make_record(n, *prep.record_kind())
     sensors = make_sensors(scenario, cfg.sensing, dt, n, streams[1], seed)
     navigation, navigation_work = make_navigation(scenario, sensors)
-    estimator, EW = make_estimator(scenario, cfg.estimator, sensors.kind, dt, prep.wind.dryden, prep.wind.convection)
-    RW = ReferenceWork(EW.w_est.copy() if cfg.estimator else wind[0, 0:3].copy())
-    spec = cl.LoopSpec(P, prep.Pc, prep.G, reference, sensors, estimator, act, wind, dt, n, rec, make_signals(),
-                       make_workspace(), make_sensor_work(), EW, RW, make_actuation_work(act.mode), make_law_work(),
-                       MAX_AIRSPEED, MAX_RATE, prep.ground, make_ground_work(), navigation, navigation_work)
+    estimator, estimator_work = make_estimator(scenario, cfg.estimator, sensors.kind, dt, prep.wind.dryden,
+                                               prep.wind.convection)
+    reference_work = ReferenceWork(estimator_work.w_est.copy() if cfg.estimator else wind[0, 0:3].copy())
+    spec = cl.LoopSpec(
+        plant=P, law_plant=prep.Pc, gains=prep.G, reference=reference, sensors=sensors, estimator=estimator,
+        actuation=act, wind=wind, dt=dt, n=n, record=rec, bus=make_signals(), plant_work=make_workspace(),
+        sensor_work=make_sensor_work(), estimator_work=estimator_work, reference_work=reference_work,
+        actuation_work=make_actuation_work(act.mode), law_work=make_law_work(), max_airspeed=MAX_AIRSPEED,
+        max_rate=MAX_RATE, ground=prep.ground, ground_work=make_ground_work(), navigation=navigation,
+        navigation_work=navigation_work)
     return Loop(scenario, prep.controller, cfg, airship, t, wind, spec, X0, rec, act.mode)
 
 

@@ -18,7 +18,7 @@ parameters and work), the state ``X`` and the step ``k``.
 """
 
 from functools import cache
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
@@ -50,54 +50,69 @@ from airshipsim.sim.integrate import (
     wind_rates,
 )
 
+if TYPE_CHECKING:  # the blocks' contracts, for the reader and the type checker (the loop types itself by value)
+    from airshipsim.control.airship_law import LawWork
+    from airshipsim.control.framework import LawGains
+    from airshipsim.model.airship import PlantParams
+    from airshipsim.model.dynamics import Workspace
+    from airshipsim.sim.blocks.actuation import ActuationParams, ActuationWork
+    from airshipsim.sim.blocks.estimator import EstimatorParams, EstimatorWork
+    from airshipsim.sim.blocks.ground import GroundParams, GroundWork
+    from airshipsim.sim.blocks.navigation import NavigationParams, NavigationWork
+    from airshipsim.sim.blocks.reference import ReferenceParams, ReferenceWork
+    from airshipsim.sim.blocks.sensors import SensorParams, SensorWork
+    from airshipsim.sim.blocks.signals import Signals
+    from airshipsim.sim.record import Record
+
 RUNNING, DIVERGED, NOT_FINITE, GROUNDED = 0, 1, 2, 3  # codes of a step (and of a flight's end)
 OUTSIDE = -1  # the law of fly_steps that is outside the loop (its command given before each step)
 
 
 class LoopSpec(NamedTuple):
-    """Everything the compiled loop reads and works in besides the state, by block."""
+    """Everything the compiled loop reads and works in besides the state, by block: each block's
+    parameters (fixed for the flight) and its work (what it keeps from one step to the next)."""
 
-    P: object  # PlantParams: the plant
-    Pc: object  # PlantParams: the plant as the law believes it (controller.model_error)
-    G: object  # LawGains
-    reference: object  # ReferenceParams (sim/blocks/reference.py)
-    sensors: object  # SensorParams (sim/blocks/sensors.py)
-    estimator: object  # EstimatorParams (sim/blocks/estimator.py)
-    act: object  # ActuationParams (sim/blocks/actuation.py)
+    plant: "PlantParams"  # the plant
+    law_plant: "PlantParams"  # the plant as the law believes it (controller.model_error)
+    gains: "LawGains"  # the unified law's gains and variant
+    reference: "ReferenceParams"
+    sensors: "SensorParams"
+    estimator: "EstimatorParams"  # the wind estimator
+    actuation: "ActuationParams"
     wind: np.ndarray  # (n+1, 6) wind table: wind and air-mass velocity at each step boundary
-    dt: float
-    n: int
-    rec: object  # Record
-    bus: object  # Signals between the blocks (sim/blocks/signals.py)
-    W: object  # Workspace of the plant
-    SW: object  # SensorWork
-    EW: object  # EstimatorWork
-    RW: object  # ReferenceWork
-    AWk: object  # ActuationWork
-    LW: object  # LawWork
-    max_airspeed: float
-    max_rate: float
-    ground: object  # GroundParams (sim/blocks/ground.py)
-    GWk: object  # GroundWork
-    navigation: object  # NavigationParams (sim/blocks/navigation.py)
-    NW: object  # NavigationWork
+    dt: float  # the step (s)
+    n: int  # the steps of the flight
+    record: "Record"  # what the flight records, a row per step (sim/record.py)
+    bus: "Signals"  # the signals between the blocks
+    plant_work: "Workspace"  # the plant's scratch arrays and RK4 stages
+    sensor_work: "SensorWork"
+    estimator_work: "EstimatorWork"
+    reference_work: "ReferenceWork"
+    actuation_work: "ActuationWork"
+    law_work: "LawWork"
+    max_airspeed: float  # beyond it (m/s), the flight diverged
+    max_rate: float  # beyond it (rad/s), the flight diverged
+    ground: "GroundParams"
+    ground_work: "GroundWork"
+    navigation: "NavigationParams"
+    navigation_work: "NavigationWork"
 
 
 @block
-def law_on_true_state(Pc, G, X, wind, bus, LW):
+def law_on_true_state(Pc, G, X, wind, bus, law_work):
     """The law evaluated on the true state and wind (ideal sensing); wrench into ``bus.f_cmd``."""
     airship_law(Pc, G, X[0:6], X[6:13], wind, bus.eta_d, bus.eta_d_dot, bus.eta_d_ddot, air_density(Pc, X),
-                bus.f_cmd, bus.z1, bus.z1_dot, bus.z2, bus.sigma, LW)
+                bus.f_cmd, bus.z1, bus.z1_dot, bus.z2, bus.sigma, law_work)
 
 
 @block
 def _continuous_stage(s, X, k, frac, weight, heading, Xdot):
     """One RK4 stage of continuous control; adds ``weight`` times the stage's wrench to ``bus.f_acting``."""
-    W, bus = s.W, s.bus
+    W, bus = s.plant_work, s.bus
     wind_at(s.wind[k], s.wind[min(k + 1, s.n)], frac, W)
-    reference_at(s.reference, min(2 * k + int(2 * frac), 2 * s.n), X[6:13], heading, bus, s.RW)
-    law_on_true_state(s.Pc, s.G, X, W.wind, bus, s.LW)
-    plant_derivative(s.P, X, bus.f_cmd, W.wind, W.wind_rate, W.air_mass_rate, Xdot, W)
+    reference_at(s.reference, min(2 * k + int(2 * frac), 2 * s.n), X[6:13], heading, bus, s.reference_work)
+    law_on_true_state(s.law_plant, s.gains, X, W.wind, bus, s.law_work)
+    plant_derivative(s.plant, X, bus.f_cmd, W.wind, W.wind_rate, W.air_mass_rate, Xdot, W)
     for i in range(6):
         bus.f_acting[i] += weight * bus.f_cmd[i]
 
@@ -110,7 +125,7 @@ def rk4_step_continuous(s, X, k, heading):
     ``(f1 + 2 f2 + 2 f3 + f4) / 6`` of the stages' wrenches (the state advances by exactly the
     same weights), not the first stage's, which with sign switching chatters between stages.
     From the last sample (``k = s.n``) the wind and the reference are held at their last rows."""
-    W, dt = s.W, s.dt
+    W, dt = s.plant_work, s.dt
     for i in range(6):
         s.bus.f_acting[i] = 0.0
     wind_rates(s.wind[k], s.wind[min(k + 1, s.n)], dt, W)
@@ -161,21 +176,21 @@ def observe(s, X, k, heading, continuous):
     returns the reference heading.  A ``continuous`` flight's law sees the true state and wind
     (``ResolvedConfiguration``): its kernel holds no measurement, navigation or wind filter."""
     bus, wind_true = s.bus, s.wind[k]
-    copy_into(X, s.rec.X[k])
-    sense(s.sensors, continuous, X, k, wind_true, bus, s.SW)
-    navigate(s.navigation, s.sensors, continuous, k, s.dt, bus, s.SW, s.NW)
-    estimate(s.estimator, s.sensors, continuous, k, s.dt, wind_true, bus, s.SW, s.EW)
-    follow_wind(s.reference, bus, s.RW)
-    return reference_at(s.reference, 2 * k, bus.eta_hat, heading, bus, s.RW)
+    copy_into(X, s.record.X[k])
+    sense(s.sensors, continuous, X, k, wind_true, bus, s.sensor_work)
+    navigate(s.navigation, s.sensors, continuous, k, s.dt, bus, s.sensor_work, s.navigation_work)
+    estimate(s.estimator, s.sensors, continuous, k, s.dt, wind_true, bus, s.sensor_work, s.estimator_work)
+    follow_wind(s.reference, bus, s.reference_work)
+    return reference_at(s.reference, 2 * k, bus.eta_hat, heading, bus, s.reference_work)
 
 
 @block
 def unified_law(s):
     """The paper's law (Table 2) on what the loop measured: the wrench into ``bus.f_cmd``."""
     bus = s.bus
-    airship_law(s.Pc, s.G, bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot, bus.eta_d_ddot,
-                isa_density_anchored(-bus.eta_hat[2], s.Pc.temperature_offset, s.LW.anchor), bus.f_cmd, bus.z1, bus.z1_dot,
-                bus.z2, bus.sigma, s.LW)
+    rho = isa_density_anchored(-bus.eta_hat[2], s.law_plant.temperature_offset, s.law_work.anchor)
+    airship_law(s.law_plant, s.gains, bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot, bus.eta_d_ddot,
+                rho, bus.f_cmd, bus.z1, bus.z1_dot, bus.z2, bus.sigma, s.law_work)
 
 
 @block
@@ -194,16 +209,16 @@ def advance(s, X, k, heading, final, continuous, mode):
     over the step (none from the ``final`` sample: the last step, or the contact with the
     ground).  ``continuous`` and ``mode`` are the flight's ``Shape``, constants of its kernel.
     Returns ``RUNNING``, or ``DIVERGED`` or ``GROUNDED`` (the state after the step recorded)."""
-    W, bus, rec, n = s.W, s.bus, s.rec, s.n
-    record_sensors(k, bus, s.SW, rec)
-    record_estimator(k, bus, s.EW, rec)
+    W, bus, rec, n = s.plant_work, s.bus, s.record, s.n
+    record_sensors(k, bus, s.sensor_work, rec)
+    record_estimator(k, bus, s.estimator_work, rec)
     record_reference(k, bus, rec)
     record_law(k, bus, rec)
     if continuous:
         copy_into(bus.f_cmd, bus.f_acting)
     else:
-        actuate(s.act, mode, s.P, X, k, bus, s.AWk)
-    record_actuation(mode, k, bus, s.AWk, rec)
+        actuate(s.actuation, mode, s.plant, X, k, bus, s.actuation_work)
+    record_actuation(mode, k, bus, s.actuation_work, rec)
     if continuous:
         # what acts over the step is the RK4 mean of the stages' wrenches; the last sample records
         # the same mean over a step from it, which is not kept: one stage's wrench alone, with sign
@@ -212,22 +227,22 @@ def advance(s, X, k, heading, final, continuous, mode):
         copy_into(bus.f_acting, rec.f_cmd[k])
         copy_into(bus.f_acting, rec.f[k])
         copy_into(bus.f_acting, rec.f_demand[k])
-        reference_at(s.reference, 2 * k, rec.X[k, 6:13], heading, bus, s.RW)  # the stages moved it
+        reference_at(s.reference, 2 * k, rec.X[k, 6:13], heading, bus, s.reference_work)  # the stages moved it
         if final:
             copy_into(rec.X[k], X)
     elif final:  # no step left: the derivative for V_dot is computed on its own
-        last_derivative(s.P, X, held_input(mode, bus, s.AWk), mode, s.wind[k], s.dt, W)
+        last_derivative(s.plant, X, held_input(mode, bus, s.actuation_work), mode, s.wind[k], s.dt, W)
     else:
-        rk4_step(s.P, X, held_input(mode, bus, s.AWk), mode, s.wind[k], s.wind[k + 1], s.dt, W)
+        rk4_step(s.plant, X, held_input(mode, bus, s.actuation_work), mode, s.wind[k], s.wind[k + 1], s.dt, W)
     if rec.V.shape[0] > 0:  # W.k1 is the plant derivative at the step's start: V_dot along the true trajectory
         stage_wind(s.wind[k], s.wind[min(k + 1, n)], 0.0, s.dt, W)
-        V, V_dot = true_lyapunov(s.G, rec.X[k], W.k1, W.wind, W.wind_rate, s.SW.S_true, bus)
+        V, V_dot = true_lyapunov(s.gains, rec.X[k], W.k1, W.wind, W.wind_rate, s.sensor_work.S_true, bus)
         rec.V[k] = V
         rec.V_dot[k] = V_dot
     if final:
         return RUNNING
     code = (DIVERGED if is_diverged(X, s.max_airspeed, s.max_rate) else
-            GROUNDED if on_the_ground(s.ground, X, s.GWk) else RUNNING)
+            GROUNDED if on_the_ground(s.ground, X, s.ground_work) else RUNNING)
     if code != RUNNING:
         copy_into(X, rec.X[k + 1])
     return code
@@ -235,14 +250,15 @@ def advance(s, X, k, heading, final, continuous, mode):
 
 @block
 def outside_command(s, X, mode):
-    """The command a law outside the loop put in ``bus.f_cmd`` (or, with ``AWk.direct`` in
-    actuator mode, the ten actuator commands in ``AWk.u_cmd``, whose wrench on the true state ``X``
+    """The command a law outside the loop put in ``bus.f_cmd`` (or, with ``actuation_work.direct`` in
+    actuator mode, the ten actuator commands in ``actuation_work.u_cmd``, whose wrench on the true state ``X``
     is recorded as the command); returns whether it is finite (if not, nothing is done)."""
-    AWk, bus = s.AWk, s.bus
-    if mode == ACTUATOR_MODE and AWk.direct[0] != 0.0:
-        if not all_finite(AWk.u_cmd):
+    actuation_work, bus = s.actuation_work, s.bus
+    if mode == ACTUATOR_MODE and actuation_work.direct[0] != 0.0:
+        if not all_finite(actuation_work.u_cmd):
             return False
-        actuator_wrench(s.P, X[0:6], air_density(s.P, X), AWk.u_cmd, AWk.B_true, AWk.nu, bus.f_cmd)
+        actuator_wrench(s.plant, X[0:6], air_density(s.plant, X), actuation_work.u_cmd, actuation_work.B_true,
+                        actuation_work.nu, bus.f_cmd)
         return True
     return all_finite(bus.f_cmd)
 
@@ -292,7 +308,7 @@ MODE_NAMES = {number: name for name, number in MODES.items()}
 
 def shape_of(s) -> Shape:
     """The ``Shape`` of the loop ``s`` (a ``LoopSpec``)."""
-    return Shape(bool(s.act.continuous), int(s.act.mode))
+    return Shape(bool(s.actuation.continuous), int(s.actuation.mode))
 
 
 def fly_steps(s, X, law, params, first, last, heading):
@@ -306,7 +322,7 @@ def loop_kernel(shape: Shape):
     """The kernel that flies loops of ``shape``: compiled, or loaded from the disk cache, at its first call.
 
     It flies steps ``first`` to ``last`` of the loop ``s`` from ``X`` (in place), every block inlined
-    into it; fills ``s.rec``.  Step ``k`` is the law (``law_at``: ``law`` and ``params`` the
+    into it; fills ``s.record``.  Step ``k`` is the law (``law_at``: ``law`` and ``params`` the
     addresses of a compiled law's callback and parameters, 0 for none), ``advance``, and the
     observation of step ``k + 1``; step -1 is the observation of step 0 alone.  The paper's flight
     is steps -1 to ``s.n`` in one call, and so is a compiled law's; the step API calls it for step
@@ -318,12 +334,12 @@ def loop_kernel(shape: Shape):
 
     A step called as a function of its own copied the loop's tuples every step and cost 20 % more;
     called from Python, this kernel needs no wrapper counting references (it returns no array).
-    ``s.P`` is the plant, ``s.Pc`` the model the law believes (the same, or with model errors)."""
+    ``s.plant`` is the plant, ``s.law_plant`` the model the law believes (the same, or with model errors)."""
     continuous, mode = shape.continuous, shape.mode  # constants of the kernel (its closure's cells)
 
     def fly_steps(s, X, law, params, first, last, heading):
         if first < 0:  # a flight starts
-            start_flight(s.ground, X, s.GWk)
+            start_flight(s.ground, X, s.ground_work)
         final, end, ended = s.n, last, RUNNING  # the flight's last sample; the contact's, once grounded
         k = first
         while k <= end:  # one call site per block: a second copy of the inlined step cost half the speed

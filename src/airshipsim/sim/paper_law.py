@@ -27,13 +27,13 @@ class PaperLaw:
     def __init__(self, scenario, controller: str = "bsmc"):
         prep = prepare(scenario, controller)
         self.__name__ = controller
-        self.Pc, self.G = prep.Pc, prep.G
+        self.law_plant, self.gains = prep.Pc, prep.G
         self.f = np.zeros(6)
         self.errors = [np.zeros(7) for _ in range(4)]  # z1, z1_dot, z2, sigma
-        self.LW = make_law_work()
+        self.law_work = make_law_work()
 
     def __call__(self, t, m) -> np.ndarray:
-        rho = isa_density_anchored(-m.eta_hat[2], self.Pc.temperature_offset, self.LW.anchor)
-        airship_law(self.Pc, self.G, m.x_hat, m.eta_hat, m.wind_hat, m.eta_d, m.eta_d_dot, m.eta_d_ddot, rho, self.f,
-                    *self.errors, self.LW)
+        rho = isa_density_anchored(-m.eta_hat[2], self.law_plant.temperature_offset, self.law_work.anchor)
+        airship_law(self.law_plant, self.gains, m.x_hat, m.eta_hat, m.wind_hat, m.eta_d, m.eta_d_dot, m.eta_d_ddot, rho, self.f,
+                    *self.errors, self.law_work)
         return self.f

@@ -14,7 +14,7 @@ Kinds (``actuation.mode``, ``airshipsim.model.inputs.MODES``):
   acting is the actuators' on the true state.
 
 Contract: ``actuate`` reads ``f_cmd`` (and ``x_hat`` for the allocation) of the
-``Signals`` and writes the lagged input ``AWk.lagged`` and
+``Signals`` and writes the lagged input ``actuation_work.lagged`` and
 ``f_acting``; ``held_input`` is what the plant integrates.  Records ``f`` and ``f_demand``, and in actuator
 mode ``u_cmd``, ``u`` and ``alloc_error`` (``record_actuation``).  The ideal configuration's continuous law bypasses it
 (no saturation, no lag).
@@ -145,91 +145,95 @@ def attitude_priority(priority, low, high, f):
 
 
 @kernel
-def reach_limits(Ap, P, X, bus, AWk):
-    """``AWk.reach_low/high``: what the actuators can give each wrench axis at the measured state
-    ``bus.x_hat`` (``axis_reach``, ``AWk.AW.Bg`` formed).  A
+def reach_limits(actuation_params, P, X, bus, actuation_work):
+    """``actuation_work.reach_low/high``: what the actuators can give each wrench axis at the measured state
+    ``bus.x_hat`` (``axis_reach``, ``actuation_work.AW.Bg`` formed).  A
     kernel, called only on the actuators' limits; the paper's limits (the hot path) do without it."""
-    grouped_effectiveness(P, bus.x_hat, air_density(P, X), Ap.grouping, AWk.B, AWk.AW)
-    axis_reach(Ap.grouping, Ap.nu_high, AWk.AW, AWk.reach_high)
+    grouped_effectiveness(P, bus.x_hat, air_density(P, X), actuation_params.grouping, actuation_work.B, actuation_work.AW)
+    axis_reach(actuation_params.grouping, actuation_params.nu_high, actuation_work.AW, actuation_work.reach_high)
     for i in range(6):
-        AWk.reach_low[i] = -AWk.reach_high[i]
+        actuation_work.reach_low[i] = -actuation_work.reach_high[i]
 
 
 @kernel
-def allocated_command(Ap, P, X, k, bus, AWk):
-    """``ACTUATOR_MODE``: the ten actuator commands into ``AWk.command``.  The law's wrench is
+def allocated_command(actuation_params, P, X, k, bus, actuation_work):
+    """``ACTUATOR_MODE``: the ten actuator commands into ``actuation_work.command``.  The law's wrench is
     first bounded by the reach with the attitude priority (``attitude_priority``): a force the
     actuators cannot give (Fy at low airspeed, where only the rudders give it) does not take with
     it the moment the mass matrix couples to it, and the allocation is not asked for more than
     the actuators have."""
-    if AWk.direct[0] == 0.0:
-        reach_limits(Ap, P, X, bus, AWk)
-        copy_into(bus.f_cmd, AWk.demand)
-        attitude_priority(Ap.priority, AWk.reach_low, AWk.reach_high, AWk.demand)
-        saturate(AWk.demand, AWk.reach_low, AWk.reach_high, AWk.bounded)
-        allocate_grouped(AWk.bounded, Ap.grouping, Ap.weights, Ap.gamma, Ap.nu_low, Ap.nu_high, AWk.B, AWk.u_cmd,
-                         AWk.alloc_error, AWk.AW)
+    if actuation_work.direct[0] == 0.0:
+        reach_limits(actuation_params, P, X, bus, actuation_work)
+        copy_into(bus.f_cmd, actuation_work.demand)
+        attitude_priority(actuation_params.priority, actuation_work.reach_low, actuation_work.reach_high, actuation_work.demand)
+        saturate(actuation_work.demand, actuation_work.reach_low, actuation_work.reach_high, actuation_work.bounded)
+        allocate_grouped(actuation_work.bounded, actuation_params.grouping, actuation_params.weights,
+                         actuation_params.gamma, actuation_params.nu_low, actuation_params.nu_high, actuation_work.B,
+                         actuation_work.u_cmd,
+                         actuation_work.alloc_error, actuation_work.AW)
         if k > 0:
-            hold_idle_tilts(P, AWk.u_cmd, AWk.lagged)
+            hold_idle_tilts(P, actuation_work.u_cmd, actuation_work.lagged)
     else:  # the ten actuators commanded from outside: nothing to allocate
-        copy_into(bus.f_cmd, AWk.demand)
+        copy_into(bus.f_cmd, actuation_work.demand)
         for i in range(6):
-            AWk.alloc_error[i] = 0.0
-    copy_into(AWk.u_cmd, AWk.command)
+            actuation_work.alloc_error[i] = 0.0
+    copy_into(actuation_work.u_cmd, actuation_work.command)
 
 
 @block
-def wrench_command(Ap, P, X, bus, AWk):
-    """``WRENCH_MODE``: the law's wrench with the attitude priority into ``AWk.command``;
-    returns the step's limits (the fixed ones, or the actuators' reach in ``AWk.reach_low/high``)."""
-    low, high = Ap.low, Ap.high
-    if Ap.actuator_limits:
-        reach_limits(Ap, P, X, bus, AWk)
-        low, high = AWk.reach_low, AWk.reach_high
-    copy_into(bus.f_cmd, AWk.command)
-    attitude_priority(Ap.priority, low, high, AWk.command)
+def wrench_command(actuation_params, P, X, bus, actuation_work):
+    """``WRENCH_MODE``: the law's wrench with the attitude priority into ``actuation_work.command``;
+    returns the step's limits (the fixed ones, or the actuators' reach in ``actuation_work.reach_low/high``)."""
+    low, high = actuation_params.low, actuation_params.high
+    if actuation_params.actuator_limits:
+        reach_limits(actuation_params, P, X, bus, actuation_work)
+        low, high = actuation_work.reach_low, actuation_work.reach_high
+    copy_into(bus.f_cmd, actuation_work.command)
+    attitude_priority(actuation_params.priority, low, high, actuation_work.command)
     return low, high
 
 
 @block
-def actuate(Ap, mode, P, X, k, bus, AWk):
+def actuate(actuation_params, mode, P, X, k, bus, actuation_work):
     """Saturation and lag (after allocation in actuator mode) of ``bus.f_cmd`` into
-    ``AWk.lagged`` and the wrench acting on the true state ``X`` into ``bus.f_acting``; the lag
-    starts at the first saturated command (a steady start).  ``mode`` is ``Ap.mode`` as a
+    ``actuation_work.lagged`` and the wrench acting on the true state ``X`` into ``bus.f_acting``; the lag
+    starts at the first saturated command (a steady start).  ``mode`` is ``actuation_params.mode`` as a
     constant of the flight's kernel (``closed_loop.Shape``): the other mode's code is not compiled."""
     if mode == ACTUATOR_MODE:
-        allocated_command(Ap, P, X, k, bus, AWk)
-        low, high = Ap.low, Ap.high
+        allocated_command(actuation_params, P, X, k, bus, actuation_work)
+        low, high = actuation_params.low, actuation_params.high
     else:
-        low, high = wrench_command(Ap, P, X, bus, AWk)
+        low, high = wrench_command(actuation_params, P, X, bus, actuation_work)
     if k == 0:
-        saturate(AWk.command, low, high, AWk.lagged)
-    lag_step(AWk.lagged, AWk.command, low, high, Ap.decay, Ap.periodic, Ap.max_step)
-    acting_wrench(mode, P, X, bus, AWk)
+        saturate(actuation_work.command, low, high, actuation_work.lagged)
+    lag_step(actuation_work.lagged, actuation_work.command, low, high, actuation_params.decay, actuation_params.periodic,
+             actuation_params.max_step)
+    acting_wrench(mode, P, X, bus, actuation_work)
 
 
 @block
-def acting_wrench(mode, P, X, bus, AWk):
+def acting_wrench(mode, P, X, bus, actuation_work):
     """``bus.f_acting``: the lagged wrench, or the lagged actuators' wrench on the state ``X``."""
     if mode == ACTUATOR_MODE:
-        actuator_wrench(P, X[0:6], air_density(P, X), AWk.lagged, AWk.B_true, AWk.nu, bus.f_acting)
+        actuator_wrench(P, X[0:6], air_density(P, X), actuation_work.lagged, actuation_work.B_true, actuation_work.nu,
+                        bus.f_acting)
     else:
-        copy_into(AWk.lagged, bus.f_acting)
+        copy_into(actuation_work.lagged, bus.f_acting)
 
 
 @block
-def held_input(mode, bus, AWk):
+def held_input(mode, bus, actuation_work):
     """The input the plant holds over the step: the actuators in actuator mode, else the wrench."""
-    return AWk.lagged if mode == ACTUATOR_MODE else bus.f_acting
+    return actuation_work.lagged if mode == ACTUATOR_MODE else bus.f_acting
 
 
 @block
-def record_actuation(mode, k, bus, AWk, rec):
+def record_actuation(mode, k, bus, actuation_work, rec):
     """The actuation's record fields at step ``k`` (the actuators' if kept): the wrench acting,
     and the wrench entering the saturation (what saturates is this beyond its limits)."""
     copy_into(bus.f_acting, rec.f[k])
-    copy_into(AWk.command if mode == WRENCH_MODE else AWk.demand, rec.f_demand[k])
+    copy_into(actuation_work.command if mode == WRENCH_MODE else actuation_work.demand, rec.f_demand[k])
     if mode == ACTUATOR_MODE and rec.u.shape[0] > 0:
-        copy_into(AWk.u_cmd, rec.u_cmd[k])
-        copy_into(AWk.lagged, rec.u[k])
-        copy_into(AWk.alloc_error, rec.alloc_error[k])
+        copy_into(actuation_work.u_cmd, rec.u_cmd[k])
+        copy_into(actuation_work.lagged, rec.u[k])
+        copy_into(actuation_work.alloc_error, rec.alloc_error[k])

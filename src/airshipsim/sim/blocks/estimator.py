@@ -69,36 +69,37 @@ def make_estimator(scenario, on: bool, sensing_kind: int, dt: float, gusts: Dryd
 
 
 @block
-def estimate(Ep, Sp, truth, k, dt, wind_true, bus, SW, EW):
+def estimate(estimator_params, sensor_params, truth, k, dt, wind_true, bus, sensor_work, estimator_work):
     """The wind estimate ``bus.wind_hat`` and the law's air velocity ``bus.x_hat[0:3]`` at step
-    ``k`` from the sensors' measurements (``Sp.air_data``: theirs is the law's air velocity).
-    ``truth``, a constant of the loop's kernel (``closed_loop.Shape``), says that ``Ep.kind`` is
+    ``k`` from the sensors' measurements (``sensor_params.air_data``: theirs is the law's air velocity).
+    ``truth``, a constant of the loop's kernel (``closed_loop.Shape``), says that ``estimator_params.kind`` is
     ``TRUE_WIND``."""
-    if truth or Ep.kind == TRUE_WIND:
+    if truth or estimator_params.kind == TRUE_WIND:
         for i in range(3):
             bus.wind_hat[i] = wind_true[i]
-    elif Ep.kind == KALMAN:
-        wind_predict(EW.P_cov, Ep.wind_filter, k, dt)
-        if k % Ep.update_every == 0:
-            wind_update(EW.w_est, EW.P_cov, Ep.wind_filter, SW.S, SW.gps[3:6], SW.air, EW.innovation, EW.FW)
+    elif estimator_params.kind == KALMAN:
+        wind_predict(estimator_work.P_cov, estimator_params.wind_filter, k, dt)
+        if k % estimator_params.update_every == 0:
+            wind_update(estimator_work.w_est, estimator_work.P_cov, estimator_params.wind_filter, sensor_work.S,
+                        sensor_work.gps[3:6], sensor_work.air, estimator_work.innovation, estimator_work.FW)
         else:
-            EW.innovation[0] = EW.innovation[1] = np.nan
+            estimator_work.innovation[0] = estimator_work.innovation[1] = np.nan
         for i in range(3):
-            bus.wind_hat[i] = EW.w_est[i]
-    S, gps = SW.S, SW.gps
+            bus.wind_hat[i] = estimator_work.w_est[i]
+    S, gps = sensor_work.S, sensor_work.gps
     for i in range(3):
-        if Sp.air_data:  # the paper's x: measured air velocity
-            bus.x_hat[i] = SW.air[i]
+        if sensor_params.air_data:  # the paper's x: measured air velocity
+            bus.x_hat[i] = sensor_work.air[i]
         else:  # v_a = S (v_g - w_hat)
             bus.x_hat[i] = (S[i, 0] * (gps[3] - bus.wind_hat[0]) + S[i, 1] * (gps[4] - bus.wind_hat[1])
                             + S[i, 2] * (gps[5] - bus.wind_hat[2]))
 
 
 @block
-def record_estimator(k, bus, EW, rec):
+def record_estimator(k, bus, estimator_work, rec):
     """The estimator's record fields at step ``k``, if kept."""
     if rec.wind_est.shape[0] > 0:
         copy_into(bus.wind_hat, rec.wind_est[k])
-        copy_into(EW.innovation, rec.innovation[k])
+        copy_into(estimator_work.innovation, rec.innovation[k])
         for i in range(3):
-            rec.P_diag[k, i] = EW.P_cov[i, i]
+            rec.P_diag[k, i] = estimator_work.P_cov[i, i]

@@ -43,19 +43,19 @@ def make_ground_work() -> GroundWork:
 
 
 @block
-def start_flight(Gp, X0, GWk):
+def start_flight(ground_params, X0, ground_work):
     """At a flight's start from ``X0``: airborne if it starts ``LIFT_OFF_HEIGHT`` above the
     ground (a loop flown again starts afresh, not airborne from its last flight)."""
-    GWk.airborne[0] = 1.0 if Gp.down - X0[8] > LIFT_OFF_HEIGHT else 0.0
+    ground_work.airborne[0] = 1.0 if ground_params.down - X0[8] > LIFT_OFF_HEIGHT else 0.0
 
 
 @block
-def on_the_ground(Gp, X, GWk):
+def on_the_ground(ground_params, X, ground_work):
     """Whether the state ``X`` after a step ends the flight on the ground (module docstring)."""
-    height = Gp.down - X[8]
+    height = ground_params.down - X[8]
     if height > LIFT_OFF_HEIGHT:
-        GWk.airborne[0] = 1.0
-    return (GWk.airborne[0] != 0.0 and height <= 0.0) or height < -MAX_PENETRATION
+        ground_work.airborne[0] = 1.0
+    return (ground_work.airborne[0] != 0.0 and height <= 0.0) or height < -MAX_PENETRATION
 
 
 def ground_message(t: float, X: np.ndarray, X_before: np.ndarray, dt: float, ground: GroundParams) -> str:

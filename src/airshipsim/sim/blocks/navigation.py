@@ -51,41 +51,41 @@ def make_navigation(scenario, sensors) -> tuple[NavigationParams, NavigationWork
 
 
 @block
-def dead_reckoning(Sp, k, dt, bus, SW):
+def dead_reckoning(sensor_params, k, dt, bus, sensor_work):
     """``DEAD_RECKONING``: the last fix's position advanced at its velocity over the time since
     it, the measured attitude and the gyros."""
-    gps = SW.gps
-    since_fix = (k % Sp.gps_every) * dt
+    gps = sensor_work.gps
+    since_fix = (k % sensor_params.gps_every) * dt
     for i in range(3):
         bus.eta_hat[i] = gps[i] + gps[3 + i] * since_fix
     for i in range(4):
-        bus.eta_hat[3 + i] = SW.q[i]
+        bus.eta_hat[3 + i] = sensor_work.q[i]
     for i in range(3):
-        bus.x_hat[3 + i] = SW.rates[i]
+        bus.x_hat[3 + i] = sensor_work.rates[i]
 
 
 @block
-def gps_barometer(Np, Sp, k, dt, bus, SW, NW):
+def gps_barometer(navigation_params, sensor_params, k, dt, bus, sensor_work, navigation_work):
     """``GPS_BAROMETER``: the dead reckoning with the altitude filter's Down: started at the
     first fix, updated at each fix and each barometer sample, predicted over the step."""
-    AW, Af, baro = NW.altitude, Np.altitude, Sp.barometer
-    if k % Sp.gps_every == 0:
+    AW, Af, baro = navigation_work.altitude, navigation_params.altitude, sensor_params.barometer
+    if k % sensor_params.gps_every == 0:
         if AW.started[0] == 0.0:
-            altitude_start(Af, AW, SW.gps[2])
+            altitude_start(Af, AW, sensor_work.gps[2])
         else:
-            altitude_update(AW, SW.gps[2], 1.0, 0.0, Af.gps_variance)
+            altitude_update(AW, sensor_work.gps[2], 1.0, 0.0, Af.gps_variance)
     if k % baro.every == 0:
-        altitude_update(AW, SW.baro[0], -1.0, 1.0, Af.baro_variance)
+        altitude_update(AW, sensor_work.baro[0], -1.0, 1.0, Af.baro_variance)
     bus.eta_hat[2] = AW.x[0]
-    altitude_predict(Af, AW, SW.gps[5], dt)
+    altitude_predict(Af, AW, sensor_work.gps[5], dt)
 
 
 @block
-def navigate(Np, Sp, truth, k, dt, bus, SW, NW):
-    """``eta_hat`` and ``x_hat[3:6]`` at step ``k`` from the measurements in ``SW`` (none if the
-    sensors are the true state: ``Sp.kind``, or ``truth``, a constant of the loop's kernel)."""
-    if truth or Sp.kind == TRUE_STATE:
+def navigate(navigation_params, sensor_params, truth, k, dt, bus, sensor_work, navigation_work):
+    """``eta_hat`` and ``x_hat[3:6]`` at step ``k`` from the measurements in ``sensor_work`` (none if the
+    sensors are the true state: ``sensor_params.kind``, or ``truth``, a constant of the loop's kernel)."""
+    if truth or sensor_params.kind == TRUE_STATE:
         return
-    dead_reckoning(Sp, k, dt, bus, SW)
-    if Np.kind == GPS_BAROMETER:
-        gps_barometer(Np, Sp, k, dt, bus, SW, NW)
+    dead_reckoning(sensor_params, k, dt, bus, sensor_work)
+    if navigation_params.kind == GPS_BAROMETER:
+        gps_barometer(navigation_params, sensor_params, k, dt, bus, sensor_work, navigation_work)

@@ -130,45 +130,46 @@ def make_reference(scenario, dt: float, n: int, airship) -> ReferenceParams:
                            np.ascontiguousarray(ref.eta_dot), np.ascontiguousarray(ref.eta_ddot), *crab)
 
 
-def reference_velocity(Rp: ReferenceParams, m: int) -> np.ndarray:
+def reference_velocity(reference_params: ReferenceParams, m: int) -> np.ndarray:
     """Reference ground velocity ``v_d`` (m/s, NED) at the ``m`` step boundaries (0 for positioning)."""
-    if Rp.kind == CIRCLE:
+    if reference_params.kind == CIRCLE:
         return np.zeros((m, 3))
-    return Rp.eta_dot[::2, 0:3][:m]
+    return reference_params.eta_dot[::2, 0:3][:m]
 
 
 @block
-def reference_at(Rp, half_index, eta, heading, bus, RW):
+def reference_at(reference_params, half_index, eta, heading, bus, reference_work):
     """Fill the reference at half-step ``half_index`` for the pose ``eta``; returns the heading
     (rad: the circle's, held near the target)."""
-    if Rp.kind == CIRCLE:
+    if reference_params.kind == CIRCLE:
         for i in range(7):
             bus.eta_d_dot[i] = 0.0
             bus.eta_d_ddot[i] = 0.0
-        return circle_reference(Rp.target, Rp.radius, eta, heading, bus.eta_d)
-    elif Rp.kind == SAMPLED_PATH:
+        return circle_reference(reference_params.target, reference_params.radius, eta, heading, bus.eta_d)
+    elif reference_params.kind == SAMPLED_PATH:
         for i in range(7):
-            bus.eta_d[i] = Rp.eta[half_index, i]
-            bus.eta_d_dot[i] = Rp.eta_dot[half_index, i]
-            bus.eta_d_ddot[i] = Rp.eta_ddot[half_index, i]
-        if Rp.crab:
-            crab_heading(Rp, bus, RW)
+            bus.eta_d[i] = reference_params.eta[half_index, i]
+            bus.eta_d_dot[i] = reference_params.eta_dot[half_index, i]
+            bus.eta_d_ddot[i] = reference_params.eta_ddot[half_index, i]
+        if reference_params.crab:
+            crab_heading(reference_params, bus, reference_work)
     return heading
 
 
 @block
-def follow_wind(Rp, bus, RW):
-    """Low-pass the wind estimate into ``RW.crab_wind`` (time constant
+def follow_wind(reference_params, bus, reference_work):
+    """Low-pass the wind estimate into ``reference_work.crab_wind`` (time constant
     ``CRAB_WIND_TIME_CONSTANT``), for the crab headings."""
-    if Rp.crab:
+    if reference_params.crab:
         for i in range(3):
-            RW.crab_wind[i] = bus.wind_hat[i] + Rp.crab_decay * (RW.crab_wind[i] - bus.wind_hat[i])
+            lagging = reference_work.crab_wind[i] - bus.wind_hat[i]
+            reference_work.crab_wind[i] = bus.wind_hat[i] + reference_params.crab_decay * lagging
 
 
 @block
-def crab_heading(Rp, bus, RW):
+def crab_heading(reference_params, bus, reference_work):
     """Crab: a level attitude whose nose points along the reference air velocity ``v_a = v_d -
-    w_hat`` (horizontal; ``w_hat`` the wind estimate low-passed in ``RW.crab_wind``), so that the
+    w_hat`` (horizontal; ``w_hat`` the wind estimate low-passed in ``reference_work.crab_wind``), so that the
     wind met, mean and slow gusts, needs no side force, turned into the turn by the sideslip
     ``delta = turn_gain a_lat / |v_a|^2`` whose hull and fin side force gives the reference's
     lateral acceleration ``a_lat`` (a coordinated turn; clipped at ``MAX_TURN_SIDESLIP``).
@@ -181,21 +182,21 @@ def crab_heading(Rp, bus, RW):
 
     Off the path heading the reference attitude is a slowly moving set point (its rates are left
     at 0).  Below 1 m/s of reference air velocity the sampled heading is kept."""
-    va_n = bus.eta_d_dot[0] - RW.crab_wind[0]
-    va_e = bus.eta_d_dot[1] - RW.crab_wind[1]
+    va_n = bus.eta_d_dot[0] - reference_work.crab_wind[0]
+    va_e = bus.eta_d_dot[1] - reference_work.crab_wind[1]
     speed2 = va_n * va_n + va_e * va_e
     if speed2 < 1.0:
         return
     psi_a = math.atan2(va_e, va_n)
-    if Rp.crab == HEADING_LEAST_CRAB:
+    if reference_params.crab == HEADING_LEAST_CRAB:
         beta = wrap_angle(2.0 * math.atan2(bus.eta_d[6], bus.eta_d[3]) - psi_a)
-        beta_max = Rp.sideslip_gain / speed2 + Rp.sideslip_floor
+        beta_max = reference_params.sideslip_gain / speed2 + reference_params.sideslip_floor
         if abs(beta) <= beta_max:
             return
         psi = psi_a + math.copysign(beta_max, beta)
     else:
         a_lat = -math.sin(psi_a) * bus.eta_d_ddot[0] + math.cos(psi_a) * bus.eta_d_ddot[1]
-        psi = psi_a + min(max(Rp.turn_gain * a_lat / speed2, -MAX_TURN_SIDESLIP), MAX_TURN_SIDESLIP)
+        psi = psi_a + min(max(reference_params.turn_gain * a_lat / speed2, -MAX_TURN_SIDESLIP), MAX_TURN_SIDESLIP)
     bus.eta_d[3] = math.cos(0.5 * psi)
     bus.eta_d[4] = 0.0
     bus.eta_d[5] = 0.0

@@ -100,59 +100,59 @@ def _scale_columns(noise, scale):
 
 
 @block
-def true_state(X, bus, SW):
+def true_state(X, bus, sensor_work):
     """``TRUE_STATE``: the law sees the state itself."""
     for i in range(3):
-        SW.air[i] = X[i]
+        sensor_work.air[i] = X[i]
         bus.x_hat[3 + i] = X[3 + i]
     for i in range(7):
         bus.eta_hat[i] = X[6 + i]
 
 
 @block
-def measured(Sp, X, k, wind_true, SW):
+def measured(sensor_params, X, k, wind_true, sensor_work):
     """``NAVIGATION``: the GPS fix (at a fix), the noisy attitude, gyros, air data and the
-    optional sensors into ``SW``."""
-    S_true, gps = SW.S_true, SW.gps
-    if k % Sp.gps_every == 0:
-        fix = k // Sp.gps_every
+    optional sensors into ``sensor_work``."""
+    S_true, gps = sensor_work.S_true, sensor_work.gps
+    if k % sensor_params.gps_every == 0:
+        fix = k // sensor_params.gps_every
         for i in range(3):
-            gps[i] = X[6 + i] + Sp.gps_noise[fix, i]
+            gps[i] = X[6 + i] + sensor_params.gps_noise[fix, i]
             gps[3 + i] = (S_true[0, i] * X[0] + S_true[1, i] * X[1] + S_true[2, i] * X[2] + wind_true[i]
-                          + Sp.gps_noise[fix, 3 + i])
-    q_hat = SW.q
-    dphi = Sp.attitude_noise[k]
+                          + sensor_params.gps_noise[fix, 3 + i])
+    q_hat = sensor_work.q
+    dphi = sensor_params.attitude_noise[k]
     q = X[9:13]
     q_hat[0] = q[0] - 0.5 * (q[1] * dphi[0] + q[2] * dphi[1] + q[3] * dphi[2])
     q_hat[1] = q[1] + 0.5 * (q[0] * dphi[0] + q[2] * dphi[2] - q[3] * dphi[1])
     q_hat[2] = q[2] + 0.5 * (q[0] * dphi[1] - q[1] * dphi[2] + q[3] * dphi[0])
     q_hat[3] = q[3] + 0.5 * (q[0] * dphi[2] + q[1] * dphi[1] - q[2] * dphi[0])
     normalize_quaternion(q_hat)
-    earth_to_body(q_hat, SW.S)
+    earth_to_body(q_hat, sensor_work.S)
     for i in range(3):
-        SW.air[i] = X[i] + Sp.air_noise[k, i]
-        SW.rates[i] = X[3 + i] + Sp.gyro_noise[k, i]
-    baro = Sp.barometer
-    SW.baro[0] = barometer_altitude(baro, X, k) if baro.every > 0 and k % baro.every == 0 else np.nan
+        sensor_work.air[i] = X[i] + sensor_params.air_noise[k, i]
+        sensor_work.rates[i] = X[3 + i] + sensor_params.gyro_noise[k, i]
+    baro = sensor_params.barometer
+    sensor_work.baro[0] = barometer_altitude(baro, X, k) if baro.every > 0 and k % baro.every == 0 else np.nan
 
 
 @block
-def sense(Sp, truth, X, k, wind_true, bus, SW):
+def sense(sensor_params, truth, X, k, wind_true, bus, sensor_work):
     """The measurements at step ``k`` of the state ``X`` in the true wind ``wind_true`` (NED, m/s);
-    also the true rotation ``SW.S_true`` (the diagnostics' and the GPS's).  ``truth``, a constant
-    of the loop's kernel (``closed_loop.Shape``), says that ``Sp.kind`` is ``TRUE_STATE``."""
-    earth_to_body(X[9:13], SW.S_true)
-    if truth or Sp.kind == TRUE_STATE:
-        true_state(X, bus, SW)
-    elif Sp.kind == NAVIGATION:
-        measured(Sp, X, k, wind_true, SW)
+    also the true rotation ``sensor_work.S_true`` (the diagnostics' and the GPS's).  ``truth``, a constant
+    of the loop's kernel (``closed_loop.Shape``), says that ``sensor_params.kind`` is ``TRUE_STATE``."""
+    earth_to_body(X[9:13], sensor_work.S_true)
+    if truth or sensor_params.kind == TRUE_STATE:
+        true_state(X, bus, sensor_work)
+    elif sensor_params.kind == NAVIGATION:
+        measured(sensor_params, X, k, wind_true, sensor_work)
 
 
 @block
-def record_sensors(k, bus, SW, rec):
+def record_sensors(k, bus, sensor_work, rec):
     """The sensors' record fields at step ``k`` (``x_hat`` once the estimator completed it), if kept."""
     if rec.x_hat.shape[0] > 0:
         copy_into(bus.x_hat, rec.x_hat[k])
         copy_into(bus.eta_hat, rec.eta_hat[k])
     if rec.baro_altitude.shape[0] > 0:
-        rec.baro_altitude[k] = SW.baro[0]
+        rec.baro_altitude[k] = sensor_work.baro[0]
