@@ -216,3 +216,24 @@ def test_the_tutorials_random_search_improves_the_return():
     _, curve = train(log=lambda line: None)
     assert len(curve) == 21 and curve[0] < -400.0  # the zero policy drifts off
     assert curve[-1] > 0.8 * curve[0]
+
+
+def test_the_rl_extra_and_the_core_install_what_the_rl_tutorial_imports():
+    """Every module the RL tutorial's code imports comes with airshipsim's core dependencies or
+    its ``[rl]`` extra (pyproject.toml), so that ``pip install "airshipsim[rl]"`` runs the page."""
+    import re
+    import tomllib
+    from importlib.metadata import packages_distributions
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    project = tomllib.loads((root / "pyproject.toml").read_text())["project"]
+    requirement = re.compile(r"[A-Za-z0-9_.-]+")
+    installed = {requirement.match(r).group().lower() for r in project["dependencies"] + project["optional-dependencies"]["rl"]}
+    page = (root / "docs" / "tutorials" / "rl-agent.md").read_text()
+    code = "\n".join(re.findall(r"```python\n(.*?)```", page, flags=re.S))
+    modules = set(re.findall(r"^\s*(?:import|from) ([A-Za-z_]\w*)", code, flags=re.M)) - {"airshipsim"}
+    assert "gymnasium" in modules  # the page's own imports are read
+    distributions = packages_distributions()
+    for module in modules:
+        assert {d.lower() for d in distributions[module]} & installed, module
