@@ -13,6 +13,7 @@ from airshipsim.control.registry import CONTROLLERS
 from airshipsim.io.errors import InputError, WriteError
 from airshipsim.memory import keep_freed_memory
 from airshipsim.model.ranges import MAX_AIRSPEED, MAX_ANGLE_DEG, MAX_RUNS, MAX_WIND
+from airshipsim.model.state import DOWN, Q2
 from airshipsim.version import __version__
 
 
@@ -109,12 +110,12 @@ def _trim(args):
 
     point = trim(airspeed=args.airspeed, wind_speed=args.wind, wind_from_deg=args.wind_from,
                  mode=args.mode, airship=load_airship(args.airship), grouping=args.grouping)
-    theta = np.degrees(2 * np.arcsin(point.X[11]))
+    theta = np.degrees(2 * np.arcsin(point.X[Q2]))
     ground = point.airspeed - args.wind  # nose into the wind
     flight = "hover" if args.airspeed is None else "level flight"
     print(f"{point.airship.name} trim, {flight} into the wind ({args.wind:g} m/s from {args.wind_from:g} deg): airspeed "
           f"{point.airspeed:.2f} m/s, ground speed {abs(ground):.2f} m/s, pitch {theta:.2f} deg, altitude "
-          f"{-point.X[8]:.0f} m; residual {point.residual:.1e} (N, N m)")
+          f"{-point.X[DOWN]:.0f} m; residual {point.residual:.1e} (N, N m)")
     print("wrench:    " + "  ".join(f"{n} {v:8.3f} {'N' if i < 3 else 'N m'}"
                                     for i, (n, v) in enumerate(zip(WRENCH_NAMES, point.wrench))))
     if point.actuators is not None:

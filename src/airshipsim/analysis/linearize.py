@@ -16,6 +16,7 @@ from airshipsim.model.dynamics import make_workspace
 from airshipsim.model.frames import cross
 from airshipsim.model.inputs import MODES, held_input_derivative
 from airshipsim.model.kinodynamics import tangent_block
+from airshipsim.model.state import QUATERNION
 
 # the 12 states of the linear model (Euler angles for the quaternion)
 EULER_STATE_NAMES = ("u_a", "v_a", "w_a", "p", "q", "r", "N", "E", "D", "phi", "theta", "psi")
@@ -41,7 +42,7 @@ def chart_to_state(point: TrimPoint, z: np.ndarray) -> np.ndarray:
     X[0:9] += z[0:9]
     dq = np.concatenate([[1.0], 0.5 * z[9:12]])
     dq /= np.linalg.norm(dq)
-    X[9:13] = _quat_mul(point.X[9:13], dq)
+    X[QUATERNION] = _quat_mul(point.X[QUATERNION], dq)
     return X
 
 
@@ -79,8 +80,8 @@ def reduced_derivative(point: TrimPoint, z: np.ndarray, v: np.ndarray) -> np.nda
     W = make_workspace()
     W.wind[:] = point.wind_ned
     held_input_derivative(point.airship.plant(), X, held, mode, W, Xdot)
-    q_delta = _quat_mul(_conjugate(point.X[9:13]), X[9:13])
-    q_delta_dot = _quat_mul(_conjugate(point.X[9:13]), Xdot[9:13])
+    q_delta = _quat_mul(_conjugate(point.X[QUATERNION]), X[QUATERNION])
+    q_delta_dot = _quat_mul(_conjugate(point.X[QUATERNION]), Xdot[QUATERNION])
     # chart: z_rot = 2 vec(q_delta) / q_delta0  (exact inverse of chart_to_state)
     s0, sv = q_delta[0], q_delta[1:]
     rot_dot = 2.0 * (q_delta_dot[1:] * s0 - sv * q_delta_dot[0]) / s0**2

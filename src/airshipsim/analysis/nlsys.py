@@ -25,8 +25,9 @@ import control
 import numpy as np
 
 from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES, Airship, load_airship
-from airshipsim.model.dynamics import STATE_NAMES, make_workspace
+from airshipsim.model.dynamics import make_workspace
 from airshipsim.model.inputs import MODES, held_input_derivative
+from airshipsim.model.state import STATE_NAMES
 
 WIND_PARAMETERS = ("wind_N", "wind_E", "wind_D")
 

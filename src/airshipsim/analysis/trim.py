@@ -24,6 +24,7 @@ from airshipsim.model.dynamics import air_density, make_workspace, plant_derivat
 from airshipsim.model.frames import quaternion_from_euler
 from airshipsim.model.propulsion import actuator_wrench
 from airshipsim.model.ranges import MAX_AIRSPEED, MAX_ALTITUDE, MAX_ANGLE_DEG, MAX_WIND
+from airshipsim.model.state import AIR_VELOCITY, DOWN, QUATERNION, VELOCITY
 from airshipsim.wind.mean import wind_vector
 
 
@@ -41,13 +42,13 @@ class TrimPoint:
 
     @property
     def airspeed(self) -> float:
-        return float(np.linalg.norm(self.X[0:3]))
+        return float(np.linalg.norm(self.X[AIR_VELOCITY]))
 
     def __repr__(self) -> str:
         """The condition in one line (the airship by its name: its repr is every parameter)."""
         actuators = "" if self.actuators is None else f", actuators={np.round(self.actuators, 4).tolist()}"
         return (f"TrimPoint({self.airship.name}, {self.mode}, airspeed={self.airspeed:.4g} m/s, altitude="
-                f"{-self.X[8]:.4g} m, wrench={np.round(self.wrench, 3).tolist()} N and N m{actuators}, "
+                f"{-self.X[DOWN]:.4g} m, wrench={np.round(self.wrench, 3).tolist()} N and N m{actuators}, "
                 f"residual={self.residual:.2g})")
 
 
@@ -55,8 +56,8 @@ def _state(airspeed, theta, psi, altitude):
     X = np.zeros(13)
     X[0] = airspeed * math.cos(theta)
     X[2] = airspeed * math.sin(theta)  # level flight path: alpha = theta
-    X[8] = -altitude
-    X[9:13] = quaternion_from_euler(0.0, theta, psi)
+    X[DOWN] = -altitude
+    X[QUATERNION] = quaternion_from_euler(0.0, theta, psi)
     return X
 
 
@@ -65,13 +66,13 @@ def required_wrench(P, X, wind_ned):
     W = make_workspace()
     Xdot = np.empty(13)
     plant_derivative(P, X, np.zeros(6), wind_ned, np.zeros(3), np.zeros(3), Xdot, W)
-    return -(P.M @ Xdot[0:6])
+    return -(P.M @ Xdot[VELOCITY])
 
 
 def _residual(P, X, f, wind_ned):
     Xdot = np.empty(13)
     plant_derivative(P, X, f, wind_ned, np.zeros(3), np.zeros(3), Xdot, make_workspace())
-    return float(np.abs(Xdot[0:6]).max())
+    return float(np.abs(Xdot[VELOCITY]).max())
 
 
 def trim(airspeed: float | None = None, wind_speed: float = 0.0, wind_from_deg: float = 0.0,
@@ -121,7 +122,7 @@ def trim(airspeed: float | None = None, wind_speed: float = 0.0, wind_from_deg: 
 
     def allocated(theta):
         X = _state(V, theta, psi, altitude)
-        u, error = allocate_wrench(P, X[0:6], air_density(P, X), required_wrench(P, X, wind), grouping,
+        u, error = allocate_wrench(P, X[VELOCITY], air_density(P, X), required_wrench(P, X, wind), grouping,
                                    ALLOCATION_GAMMA)
         return X, u, error
 
@@ -133,7 +134,7 @@ def trim(airspeed: float | None = None, wind_speed: float = 0.0, wind_from_deg: 
     theta = minimize_scalar(cost, bounds=(-0.3, 0.3), method="bounded", options={"xatol": 1e-10}).x
     X, u, _ = allocated(theta)
     f = np.empty(6)
-    actuator_wrench(P, X[0:6], air_density(P, X), u, np.zeros((6, 10)), np.zeros(10), f)
+    actuator_wrench(P, X[VELOCITY], air_density(P, X), u, np.zeros((6, 10)), np.zeros(10), f)
     return _finite(TrimPoint(airship, mode, X, f, u, wind, _residual(P, X, f, wind)))
 
 

@@ -50,6 +50,7 @@ import numpy as np
 
 from airshipsim.envs.tasks import DEFAULT_FRAME_SKIP
 from airshipsim.io.tables import integer
+from airshipsim.model.state import POSITION
 from airshipsim.sim.open_loop import MAX_AIRSPEED, MAX_RATE
 from airshipsim.sim.scenario import resolve_scenario
 from airshipsim.sim.stepper import CRASHED, DIVERGED, RUNNING, TOUCHED_DOWN, Simulator
@@ -145,7 +146,7 @@ class AirshipEnv(gym.Env):
         self.scenario, conditions = self._scenario()
         self.sim = Simulator(self.scenario, label=f"gymnasium-{self.action_kind}")
         self.m = self.sim.reset()
-        self.track = [self.sim.X[6:9].copy()]
+        self.track = [self.sim.X[POSITION].copy()]
         if self.render_mode == "human":
             self.render()
         return self._observation(), {"t": self.m.t, **conditions}
@@ -166,7 +167,7 @@ class AirshipEnv(gym.Env):
             cost, frames = cost + self._error_cost(), frames + 1
             if status != RUNNING:
                 break
-        self.track.append(self.sim.X[6:9].copy())
+        self.track.append(self.sim.X[POSITION].copy())
         reward = -cost / frames - effort
         error = self.m.eta_hat[0:3] - self.m.eta_d[0:3]
         left = np.linalg.norm(error) > self.max_distance

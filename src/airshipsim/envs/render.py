@@ -14,6 +14,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from airshipsim.model.frames import euler_from_quaternion
+from airshipsim.model.state import POSITION, QUATERNION
 from airshipsim.sim.blocks.reference import CIRCLE
 
 FRAME_INCHES, FRAME_DPI = 4.0, 100  # 400 x 400 pixels
@@ -40,8 +41,8 @@ def draw_frame(sim, m, track: np.ndarray) -> np.ndarray:
     axes = figure.add_axes((0.18, 0.11, 0.78, 0.8))
     axes.plot(reference[:, 1], reference[:, 0], color="0.6", lw=1.5)
     axes.plot(track[:, 1], track[:, 0], color="tab:blue", lw=1.2)
-    north, east, down = sim.X[6:9]
-    _, _, psi = euler_from_quaternion(sim.X[9:13])
+    north, east, down = sim.X[POSITION]
+    _, _, psi = euler_from_quaternion(sim.X[QUATERNION])
     arrow = 0.12 * half
     axes.annotate("", xy=(east + arrow * math.sin(psi), north + arrow * math.cos(psi)), xytext=(east, north),
                   arrowprops=dict(arrowstyle="-|>", color="tab:red", lw=2))
@@ -50,7 +51,7 @@ def draw_frame(sim, m, track: np.ndarray) -> np.ndarray:
     axes.set_aspect("equal")
     axes.set_xlabel("East (m)")
     axes.set_ylabel("North (m)")
-    distance = float(np.linalg.norm(sim.X[6:9] - m.eta_d[0:3]))
+    distance = float(np.linalg.norm(sim.X[POSITION] - m.eta_d[0:3]))
     axes.set_title(f"t = {m.t:.1f} s   altitude {-down:.1f} m   {distance:.1f} m off", fontsize=9)
     canvas.draw()
     return np.asarray(canvas.buffer_rgba())[:, :, 0:3].copy()

@@ -32,9 +32,7 @@ from airshipsim.model.aerodynamics import aerodynamic_wrench
 from airshipsim.model.atmosphere import isa_density
 from airshipsim.model.frames import earth_to_body, quaternion_rate
 from airshipsim.model.kinodynamics import coupling_correction, gravity_wrench, mat6_vec, omega6_M_x, position_rate
-
-STATE_NAMES = ("u_a", "v_a", "w_a", "p", "q", "r", "N", "E", "D", "q0", "q1", "q2", "q3")
-N_STATE = 13
+from airshipsim.model.state import DOWN, N_STATE, POSITION, QUATERNION, RATES, VELOCITY
 
 
 class Workspace(NamedTuple):
@@ -64,7 +62,7 @@ def make_workspace() -> Workspace:
 @block
 def air_density(P, X):
     """ISA density (kg/m^3) at the altitude ``-D`` of state ``X``."""
-    return isa_density(-X[8], P.temperature_offset)
+    return isa_density(-X[DOWN], P.temperature_offset)
 
 
 @block
@@ -81,8 +79,8 @@ def derivative_at_density(P, X, rho, f, wind_ned, wind_rate_ned, air_mass_rate_n
 
     The right-hand side's terms are summed as numbers, in the order written above, and only
     ``M^-1`` of their sum is stored (``omega6_M_x`` says why)."""
-    x = X[0:6]
-    q = X[9:13]
+    x = X[VELOCITY]
+    q = X[QUATERNION]
     S = W.S
     earth_to_body(q, S)
     g_eff = (-air_mass_rate_ned[0], -air_mass_rate_ned[1], P.gravity - air_mass_rate_ned[2])
@@ -92,8 +90,8 @@ def derivative_at_density(P, X, rho, f, wind_ned, wind_rate_ned, air_mass_rate_n
     t0, t1, t2, t3, t4, t5 = _right_hand_side(f, *terms)
     for i in range(6):
         Xdot[i] = mat6_vec(P.M_inv, t0, t1, t2, t3, t4, t5, i)
-    position_rate(S, x, wind_ned, Xdot[6:9])
-    quaternion_rate(q, X[3:6], Xdot[9:13])
+    position_rate(S, x, wind_ned, Xdot[POSITION])
+    quaternion_rate(q, X[RATES], Xdot[QUATERNION])
 
 
 @kernel

@@ -4,6 +4,7 @@ actuators on the current state (actuator mode), for the integrators, the loop an
 from airshipsim.jit import block
 from airshipsim.model.dynamics import air_density, derivative_at_density
 from airshipsim.model.propulsion import virtual_inputs, virtual_wrench
+from airshipsim.model.state import VELOCITY
 
 WRENCH_MODE, ACTUATOR_MODE = 0, 1
 MODES = {"wrench": WRENCH_MODE, "actuator": ACTUATOR_MODE}
@@ -33,6 +34,6 @@ def held_virtual_derivative(P, X, rho, held, mode, W, Xdot):
     ``airshipsim.model.atmosphere.isa_density_anchored``)."""
     f = held
     if mode == ACTUATOR_MODE:
-        virtual_wrench(P, X[0:6], rho, W.nu, W.B, W.f_stage)
+        virtual_wrench(P, X[VELOCITY], rho, W.nu, W.B, W.f_stage)
         f = W.f_stage
     derivative_at_density(P, X, rho, f, W.wind, W.wind_rate, W.air_mass_rate, Xdot, W)

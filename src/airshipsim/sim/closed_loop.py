@@ -31,6 +31,7 @@ from airshipsim.model.frames import quaternion_rate
 from airshipsim.model.inputs import ACTUATOR_MODE, MODES, held_input_derivative
 from airshipsim.model.kinodynamics import D_Omega7_C_x
 from airshipsim.model.propulsion import actuator_wrench
+from airshipsim.model.state import POSE, QUATERNION, RATES, VELOCITY
 from airshipsim.sim.blocks.actuation import actuate, held_input, record_actuation
 from airshipsim.sim.blocks.estimator import estimate, record_estimator
 from airshipsim.sim.blocks.ground import on_the_ground, start_flight
@@ -101,7 +102,7 @@ class LoopSpec(NamedTuple):
 @block
 def law_on_true_state(Pc, G, X, wind, bus, law_work):
     """The law evaluated on the true state and wind (ideal sensing); wrench into ``bus.f_cmd``."""
-    airship_law(Pc, G, X[0:6], X[6:13], wind, bus.eta_d, bus.eta_d_dot, bus.eta_d_ddot, air_density(Pc, X),
+    airship_law(Pc, G, X[VELOCITY], X[POSE], wind, bus.eta_d, bus.eta_d_dot, bus.eta_d_ddot, air_density(Pc, X),
                 bus.f_cmd, bus.z1, bus.z1_dot, bus.z2, bus.sigma, law_work)
 
 
@@ -110,7 +111,7 @@ def _continuous_stage(s, X, k, frac, weight, heading, Xdot):
     """One RK4 stage of continuous control; adds ``weight`` times the stage's wrench to ``bus.f_acting``."""
     W, bus = s.plant_work, s.bus
     wind_at(s.wind[k], s.wind[min(k + 1, s.n)], frac, W)
-    reference_at(s.reference, min(2 * k + int(2 * frac), 2 * s.n), X[6:13], heading, bus, s.reference_work)
+    reference_at(s.reference, min(2 * k + int(2 * frac), 2 * s.n), X[POSE], heading, bus, s.reference_work)
     law_on_true_state(s.law_plant, s.gains, X, W.wind, bus, s.law_work)
     plant_derivative(s.plant, X, bus.f_cmd, W.wind, W.wind_rate, W.air_mass_rate, Xdot, W)
     for i in range(6):
@@ -157,13 +158,13 @@ def last_derivative(P, X, held, mode, wind_row, dt, W):
 def true_lyapunov(G, X, Xdot, wind, wind_rate, S, bus):
     """Table 1's ``V`` and ``V_dot`` on the true state ``X`` (rotation ``S``), with
     ``eta_ddot = T x_dot + D Omega7 C x + B w_dot``."""
-    s = tracking_errors(G, X[0:6], X[6:13], wind, bus.eta_d, bus.eta_d_dot, S, bus.z1, bus.z1_dot, bus.z2,
+    s = tracking_errors(G, X[VELOCITY], X[POSE], wind, bus.eta_d, bus.eta_d_dot, S, bus.z1, bus.z1_dot, bus.z2,
                         bus.sigma)
     acc = bus.acc
     for i in range(3):
         acc[i] = S[0, i] * Xdot[0] + S[1, i] * Xdot[1] + S[2, i] * Xdot[2] + wind_rate[i]
-    quaternion_rate(X[9:13], Xdot[3:6], acc[3:7])
-    D_Omega7_C_x(X[9:13], S, X[0:6], bus.tmp)
+    quaternion_rate(X[QUATERNION], Xdot[RATES], acc[3:7])
+    D_Omega7_C_x(X[QUATERNION], S, X[VELOCITY], bus.tmp)
     for i in range(7):  # z2_dot = eta_ddot - alpha1_dot, alpha1_dot = eta_d_ddot - K1 z1_dot
         ref = bus.eta_d_ddot[i] * (s if i >= 3 else 1.0)
         bus.z2_dot[i] = acc[i] + bus.tmp[i] - ref + G.K1[i] * bus.z1_dot[i]
@@ -257,7 +258,7 @@ def outside_command(s, X, mode):
     if mode == ACTUATOR_MODE and actuation_work.direct[0] != 0.0:
         if not all_finite(actuation_work.u_cmd):
             return False
-        actuator_wrench(s.plant, X[0:6], air_density(s.plant, X), actuation_work.u_cmd, actuation_work.B_true,
+        actuator_wrench(s.plant, X[VELOCITY], air_density(s.plant, X), actuation_work.u_cmd, actuation_work.B_true,
                         actuation_work.nu, bus.f_cmd)
         return True
     return all_finite(bus.f_cmd)

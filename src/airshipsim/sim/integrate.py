@@ -17,9 +17,10 @@ import numpy as np
 
 from airshipsim.jit import block, entry, kernel
 from airshipsim.model.atmosphere import isa_density_anchored
-from airshipsim.model.dynamics import N_STATE, make_workspace
+from airshipsim.model.dynamics import make_workspace
 from airshipsim.model.frames import normalize_quaternion
 from airshipsim.model.inputs import ACTUATOR_MODE, held_input_derivative, held_virtual_derivative, held_virtual_inputs
+from airshipsim.model.state import DOWN, N_STATE, QUATERNION
 
 GUST_FORMS = ("frozen", "air-mass")
 
@@ -75,7 +76,7 @@ def rk4_combine(X, dt, W):
     """``X += dt/6 (k1 + 2 k2 + 2 k3 + k4)``, then renormalise the quaternion."""
     for i in range(N_STATE):
         X[i] += dt / 6.0 * (W.k1[i] + 2.0 * W.k2[i] + 2.0 * W.k3[i] + W.k4[i])
-    normalize_quaternion(X[9:13])
+    normalize_quaternion(X[QUATERNION])
 
 
 @block
@@ -101,7 +102,7 @@ def rk4_step(P, X, held, mode, wind0, wind1, dt, W):
         else:
             stage_state(X, W.k3, dt, W.X_stage)
             at, k, frac = W.X_stage, W.k4, 1.0
-        _stage(P, at, held, mode, wind0, wind1, frac, isa_density_anchored(-at[8], P.temperature_offset, W.anchor), k, W)
+        _stage(P, at, held, mode, wind0, wind1, frac, isa_density_anchored(-at[DOWN], P.temperature_offset, W.anchor), k, W)
     rk4_combine(X, dt, W)
 
 

@@ -6,9 +6,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from airshipsim.model.airship import Airship, load_airship
-from airshipsim.model.dynamics import STATE_NAMES, make_workspace
+from airshipsim.model.dynamics import make_workspace
 from airshipsim.model.frames import earth_to_body, quaternion_from_euler
 from airshipsim.model.inputs import MODES
+from airshipsim.model.state import AIR_VELOCITY, POSITION, QUATERNION, RATES, STATE_NAMES
 from airshipsim.sim.integrate import GUST_FORMS, fly_open_loop, lag_decay, max_steps, periodic_channels, wind_table
 
 MAX_AIRSPEED = 100.0  # m/s: beyond this the state is declared diverged
@@ -25,10 +26,10 @@ def initial_state(N=0.0, E=0.0, altitude=50.0, phi=0.0, theta=0.0, psi=0.0,
     q = quaternion_from_euler(phi, theta, psi)
     S = np.empty((3, 3))
     earth_to_body(q, S)
-    X[0:3] = S @ (np.asarray(ground_velocity_ned, float) - np.asarray(wind_ned, float))
-    X[3:6] = omega
-    X[6:9] = (N, E, -altitude)
-    X[9:13] = q
+    X[AIR_VELOCITY] = S @ (np.asarray(ground_velocity_ned, float) - np.asarray(wind_ned, float))
+    X[RATES] = omega
+    X[POSITION] = (N, E, -altitude)
+    X[QUATERNION] = q
     return X
 
 
@@ -51,7 +52,7 @@ def divergence_cause(X: np.ndarray) -> str:
     for name, value in zip(STATE_NAMES, X):
         if not np.isfinite(value):
             return f"{name} = {value}"
-    airspeed, rate = float(np.linalg.norm(X[0:3])), float(np.linalg.norm(X[3:6]))
+    airspeed, rate = float(np.linalg.norm(X[AIR_VELOCITY])), float(np.linalg.norm(X[RATES]))
     if airspeed > MAX_AIRSPEED:
         return f"air-relative speed |(u, v, w)| = {airspeed:.4g} m/s above {MAX_AIRSPEED:g} m/s"
     return f"body rate |(p, q, r)| = {rate:.4g} rad/s above {MAX_RATE:g} rad/s"

@@ -39,6 +39,7 @@ from airshipsim.model.allocation import (
 from airshipsim.model.dynamics import air_density
 from airshipsim.model.inputs import ACTUATOR_MODE, MODES, WRENCH_MODE
 from airshipsim.model.propulsion import actuator_wrench
+from airshipsim.model.state import VELOCITY
 from airshipsim.sim.integrate import copy_into, lag_decay, lag_step, max_steps, periodic_channels, saturate
 
 
@@ -215,7 +216,7 @@ def actuate(actuation_params, mode, P, X, k, bus, actuation_work):
 def acting_wrench(mode, P, X, bus, actuation_work):
     """``bus.f_acting``: the lagged wrench, or the lagged actuators' wrench on the state ``X``."""
     if mode == ACTUATOR_MODE:
-        actuator_wrench(P, X[0:6], air_density(P, X), actuation_work.lagged, actuation_work.B_true, actuation_work.nu,
+        actuator_wrench(P, X[VELOCITY], air_density(P, X), actuation_work.lagged, actuation_work.B_true, actuation_work.nu,
                         bus.f_acting)
     else:
         copy_into(actuation_work.lagged, bus.f_acting)

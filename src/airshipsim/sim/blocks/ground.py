@@ -18,6 +18,7 @@ from typing import NamedTuple
 import numpy as np
 
 from airshipsim.jit import block
+from airshipsim.model.state import DOWN, EAST, NORTH
 from airshipsim.sim.result import ExitStatus
 
 LIFT_OFF_HEIGHT = 0.5  # m above the ground: clear of it (assumption: ten times the sink at the missions' start)
@@ -46,13 +47,13 @@ def make_ground_work() -> GroundWork:
 def start_flight(ground_params, X0, ground_work):
     """At a flight's start from ``X0``: airborne if it starts ``LIFT_OFF_HEIGHT`` above the
     ground (a loop flown again starts afresh, not airborne from its last flight)."""
-    ground_work.airborne[0] = 1.0 if ground_params.down - X0[8] > LIFT_OFF_HEIGHT else 0.0
+    ground_work.airborne[0] = 1.0 if ground_params.down - X0[DOWN] > LIFT_OFF_HEIGHT else 0.0
 
 
 @block
 def on_the_ground(ground_params, X, ground_work):
     """Whether the state ``X`` after a step ends the flight on the ground (module docstring)."""
-    height = ground_params.down - X[8]
+    height = ground_params.down - X[DOWN]
     if height > LIFT_OFF_HEIGHT:
         ground_work.airborne[0] = 1.0
     return (ground_work.airborne[0] != 0.0 and height <= 0.0) or height < -MAX_PENETRATION
@@ -61,10 +62,10 @@ def on_the_ground(ground_params, X, ground_work):
 def ground_message(t: float, X: np.ndarray, X_before: np.ndarray, dt: float, ground: GroundParams) -> str:
     """``touched down ...`` or ``crashed ...`` at time ``t`` (s), the speeds over the last step from
     ``X_before`` to ``X`` (the state rows of the record)."""
-    descent = (X[8] - X_before[8]) / dt
-    horizontal = math.hypot(X[6] - X_before[6], X[7] - X_before[7]) / dt
+    descent = (X[DOWN] - X_before[DOWN]) / dt
+    horizontal = math.hypot(X[NORTH] - X_before[NORTH], X[EAST] - X_before[EAST]) / dt
     touched = descent <= ground.landing_speed
     how, into = (ExitStatus.TOUCHED_DOWN, "on") if touched else (ExitStatus.CRASHED, "into")
     return (f"{how.value} {into} the ground at t = {t:.2f} s, descending at {descent:.2f} m/s (landing limit "
             f"{ground.landing_speed:g} m/s) and moving at {horizontal:.2f} m/s over the ground; position "
-            f"N={X[6]:.2f} m, E={X[7]:.2f} m")
+            f"N={X[NORTH]:.2f} m, E={X[EAST]:.2f} m")

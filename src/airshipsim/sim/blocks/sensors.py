@@ -27,6 +27,7 @@ import numpy as np
 from airshipsim.jit import block, kernel
 from airshipsim.memory import arrays_in_one_block
 from airshipsim.model.frames import earth_to_body, normalize_quaternion
+from airshipsim.model.state import QUATERNION
 from airshipsim.normals import standard_normals
 from airshipsim.sensors.barometer import NO_BAROMETER, BarometerParams, barometer_altitude, make_barometer
 from airshipsim.sensors.sampling import every
@@ -122,7 +123,7 @@ def measured(sensor_params, X, k, wind_true, sensor_work):
                           + sensor_params.gps_noise[fix, 3 + i])
     q_hat = sensor_work.q
     dphi = sensor_params.attitude_noise[k]
-    q = X[9:13]
+    q = X[QUATERNION]
     q_hat[0] = q[0] - 0.5 * (q[1] * dphi[0] + q[2] * dphi[1] + q[3] * dphi[2])
     q_hat[1] = q[1] + 0.5 * (q[0] * dphi[0] + q[2] * dphi[2] - q[3] * dphi[1])
     q_hat[2] = q[2] + 0.5 * (q[0] * dphi[1] - q[1] * dphi[2] + q[3] * dphi[0])
@@ -141,7 +142,7 @@ def sense(sensor_params, truth, X, k, wind_true, bus, sensor_work):
     """The measurements at step ``k`` of the state ``X`` in the true wind ``wind_true`` (NED, m/s);
     also the true rotation ``sensor_work.S_true`` (the diagnostics' and the GPS's).  ``truth``, a constant
     of the loop's kernel (``closed_loop.Shape``), says that ``sensor_params.kind`` is ``TRUE_STATE``."""
-    earth_to_body(X[9:13], sensor_work.S_true)
+    earth_to_body(X[QUATERNION], sensor_work.S_true)
     if truth or sensor_params.kind == TRUE_STATE:
         true_state(X, bus, sensor_work)
     elif sensor_params.kind == NAVIGATION:
