@@ -4,6 +4,8 @@ import re
 from pathlib import Path
 
 import numpy as np
+import pytest
+from pydantic import ValidationError
 
 import airshipsim
 from airshipsim.sim.record import RECORD_FIELDS, RESULT_VARIABLES, Record, make_record, variable_attributes, variables_table
@@ -132,7 +134,10 @@ def test_each_blocks_registry_names_exactly_the_scenarios_choices():
     assert set(sensors.KINDS) == choices(ResolvedConfiguration, "sensing")
     assert {*reference.HEADINGS, "auto"} == choices(Mission, "heading")  # auto resolves to one of them
     assert set(MODES) == choices(Actuation, "mode")
-    assert {"positioning", *reference.SAMPLED_MISSIONS} == choices(Mission, "kind")
+    for kind in ("positioning", *reference.SAMPLED_MISSIONS):  # the schema takes its kinds from the registry
+        assert Mission(kind=kind).kind == kind
+    with pytest.raises(ValidationError, match="expected one of 'positioning'"):
+        Mission(kind="loop")
 
 
 def test_a_record_without_series_holds_the_metrics_fields_as_the_full_one():

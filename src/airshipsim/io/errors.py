@@ -75,7 +75,8 @@ def validate(model: type[pydantic.BaseModel], data: dict, path: Path | str, over
             loc = err["loc"]
             entry = loc[-1] if loc and isinstance(loc[-1], int) else None
             key = ".".join(str(part) for part in (loc[:-1] if entry is not None else loc)) or "(top level)"
-            msg = err["msg"] + (_did_you_mean(model, loc) if err["type"] == "extra_forbidden" else "")
+            msg = err["msg"].removeprefix("Value error, ") + (_did_you_mean(model, loc) if err["type"] == "extra_forbidden"
+                                                              else "")
             grouped.setdefault((key, msg), []).append((entry, err.get("input")))
         lines = []
         for (key, msg), entries in grouped.items():

@@ -39,6 +39,7 @@ from airshipsim.model.ranges import (
     MIN_RATE,
 )
 from airshipsim.sensors.barometer import Barometer
+from airshipsim.sim.blocks.reference import mission_kinds
 
 CONFIG_PRESETS = {
     "ideal": dict(control="continuous", sensing="ideal", saturation=False, lag=False, switching="sign",
@@ -182,8 +183,8 @@ class Ground(Strict):
 
 
 class Mission(Strict):
-    kind: Literal["positioning", "mission-3d", "velocity", "hold"] = key(
-        ..., "", "positioning on a virtual circle, the paper's 3-D mission, velocity tracking, or hold a point")
+    kind: str = key(..., "", "`positioning` on a virtual circle, the paper's 3-D mission (`mission-3d`), `velocity` "
+                    "tracking, `hold` a point, or a kind added with sim/blocks/reference.py::register_mission")
     target: list[within(-MAX_DISTANCE, MAX_DISTANCE)] = key(
         [0.0, 0.0, 50.0], "m", "north, east, altitude of the target (positioning, hold) or the start (velocity); "
         "within 100 km, the altitude within the troposphere", min_length=3, max_length=3)
@@ -205,6 +206,13 @@ class Mission(Strict):
     sideslip_force_share: float = key(
         0.5, "1", "least-crab: the share of the Fy limit the steady sideslip may take (assumption: the other "
         "half is left to the gusts and the turns)", gt=0, le=1)
+
+    @field_validator("kind")
+    @classmethod
+    def _a_known_kind(cls, kind):
+        if kind not in mission_kinds():
+            raise ValueError(f"expected one of {', '.join(repr(k) for k in mission_kinds())}")
+        return kind
 
 
 class Shift(Strict):

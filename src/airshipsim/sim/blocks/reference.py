@@ -104,6 +104,30 @@ def _hold(scenario, target, dt, duration):
 SAMPLED_MISSIONS = {"mission-3d": _mission_3d, "velocity": _velocity, "hold": _hold}
 
 
+def mission_kinds() -> tuple[str, ...]:
+    """Every ``mission.kind`` a scenario may name: ``positioning`` (computed in flight) and the
+    sampled missions (``SAMPLED_MISSIONS``, with those ``register_mission`` added)."""
+    return ("positioning", *SAMPLED_MISSIONS)
+
+
+def register_mission(kind: str, sample):
+    """Add the mission ``kind`` (a scenario's ``mission.kind``) from outside the package.
+
+    Parameters
+    ----------
+    kind : str
+        Its name, not yet taken.
+    sample : callable
+        ``sample(scenario, target, dt, duration)`` returning its reference sampled at half steps
+        from 0 to ``duration`` s (a ``guidance.paths.SampledReference``: ``half_step_times`` and
+        ``assemble`` build one), ``target`` the NED point of ``mission.target`` (m).  It is flown
+        like the bundled paths, with the heading law of ``mission.heading``.
+    """
+    if kind in mission_kinds():
+        raise ValueError(f"a mission kind named {kind!r} is already registered")
+    SAMPLED_MISSIONS[kind] = sample
+
+
 def resolved_heading(heading: str, on_actuators: bool) -> str:
     """``mission.heading``, with ``"auto"`` resolved: the least crab under the paper's fixed
     limits (its 30 N of Fy at every speed holds the nose on the path), the crab on the
