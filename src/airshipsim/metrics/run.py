@@ -9,6 +9,7 @@ from typing import NamedTuple
 import numpy as np
 
 from airshipsim.metrics.elements import metric_elements
+from airshipsim.model.state import NORTH
 from airshipsim.sim.result import airspeed, ground_velocities, reader_attributes
 
 AXES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
@@ -59,7 +60,7 @@ def flown_from_record(scenario, airship, t, wind, rec, k) -> Flown:
     ``wind`` (k, 3, NED) at times ``t`` (s): the values ``flown`` reads of its labelled result."""
     X = rec.X[:k]
     attrs = reader_attributes(scenario)
-    return Flown(t[:k], tuple(X[:, 6 + i] for i in range(3)), tuple(rec.eta_ref[:k, i] for i in range(3)),
+    return Flown(t[:k], tuple(X[:, NORTH + i] for i in range(3)), tuple(rec.eta_ref[:k, i] for i in range(3)),
                  ground_velocities(X, wind[:k])[1], rec.v_ref[:k], rec.f[:k], rec.f_cmd[:k], rec.f_demand[:k],
                  rec.sigma[:k, 0],
                  rec.z1[:k, 0], airspeed(X), attrs["mission_kind"],

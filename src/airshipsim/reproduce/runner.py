@@ -105,6 +105,8 @@ def compile_once(cases: list[Case], workers: int | None = None, say=print) -> fl
     start = time.perf_counter()
     flights = warm_ups(cases)
     missing = [shape for shape in flights if not is_compiled(shape.kernel_name)]
+    if not missing:  # each flight loads what it flies from the cache, in the process that flies it
+        return time.perf_counter() - start
     workers = min(workers or os.cpu_count() or 1, len(missing))
     kinds = ", ".join(shape.name for shape in missing)
     announce = (f"compiling the simulation loop of each kind of flight the reproduction flies ({kinds}), once, "

@@ -228,7 +228,7 @@ def advance(s, X, k, heading, final, continuous, mode):
         copy_into(bus.f_acting, rec.f_cmd[k])
         copy_into(bus.f_acting, rec.f[k])
         copy_into(bus.f_acting, rec.f_demand[k])
-        reference_at(s.reference, 2 * k, rec.X[k, 6:13], heading, bus, s.reference_work)  # the stages moved it
+        reference_at(s.reference, 2 * k, rec.X[k, POSE], heading, bus, s.reference_work)  # the stages moved it
         if final:
             copy_into(rec.X[k], X)
     elif final:  # no step left: the derivative for V_dot is computed on its own

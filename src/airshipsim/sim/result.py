@@ -11,6 +11,7 @@ from airshipsim.memory import arrays_in_one_block
 from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
 from airshipsim.model.inputs import MODES
+from airshipsim.model.state import QUATERNION
 from airshipsim.sim.record import CONVENTIONS, RESULT_VARIABLES, TIME_ATTRIBUTES, variable_attributes
 from airshipsim.sim.scenario import scenario_toml
 from airshipsim.version import __version__
@@ -143,7 +144,7 @@ def _derived_quantities(X, eta_ref, wind, S, body, derived, ned):
     (``_ground_velocity``), true airspeed ``V_t``, ``alpha = atan2(w_a, u_a)`` and
     ``beta = asin(v_a / V_t)`` (0 at rest), and the reference yaw (``S``, ``body``: work)."""
     for k in range(X.shape[0]):
-        derived[0, k], derived[1, k], derived[2, k] = euler_from_quaternion(X[k, 9:13])
+        derived[0, k], derived[1, k], derived[2, k] = euler_from_quaternion(X[k, QUATERNION])
         _ground_velocity(X[k], wind[k], S, body, ned[k])
         for i in range(3):
             derived[3 + i, k] = body[i]

@@ -27,7 +27,7 @@ import numpy as np
 from airshipsim.jit import block, kernel
 from airshipsim.memory import arrays_in_one_block
 from airshipsim.model.frames import earth_to_body, normalize_quaternion
-from airshipsim.model.state import QUATERNION
+from airshipsim.model.state import AIR_VELOCITY, POSE, POSITION, QUATERNION, RATES
 from airshipsim.normals import standard_normals
 from airshipsim.sensors.barometer import NO_BAROMETER, BarometerParams, barometer_altitude, make_barometer
 from airshipsim.sensors.sampling import every
@@ -103,11 +103,12 @@ def _scale_columns(noise, scale):
 @block
 def true_state(X, bus, sensor_work):
     """``TRUE_STATE``: the law sees the state itself."""
+    air, rates, pose = X[AIR_VELOCITY], X[RATES], X[POSE]
     for i in range(3):
-        sensor_work.air[i] = X[i]
-        bus.x_hat[3 + i] = X[3 + i]
+        sensor_work.air[i] = air[i]
+        bus.x_hat[3 + i] = rates[i]
     for i in range(7):
-        bus.eta_hat[i] = X[6 + i]
+        bus.eta_hat[i] = pose[i]
 
 
 @block
@@ -115,11 +116,12 @@ def measured(sensor_params, X, k, wind_true, sensor_work):
     """``NAVIGATION``: the GPS fix (at a fix), the noisy attitude, gyros, air data and the
     optional sensors into ``sensor_work``."""
     S_true, gps = sensor_work.S_true, sensor_work.gps
+    air, rates, position = X[AIR_VELOCITY], X[RATES], X[POSITION]
     if k % sensor_params.gps_every == 0:
         fix = k // sensor_params.gps_every
         for i in range(3):
-            gps[i] = X[6 + i] + sensor_params.gps_noise[fix, i]
-            gps[3 + i] = (S_true[0, i] * X[0] + S_true[1, i] * X[1] + S_true[2, i] * X[2] + wind_true[i]
+            gps[i] = position[i] + sensor_params.gps_noise[fix, i]
+            gps[3 + i] = (S_true[0, i] * air[0] + S_true[1, i] * air[1] + S_true[2, i] * air[2] + wind_true[i]
                           + sensor_params.gps_noise[fix, 3 + i])
     q_hat = sensor_work.q
     dphi = sensor_params.attitude_noise[k]
@@ -131,8 +133,8 @@ def measured(sensor_params, X, k, wind_true, sensor_work):
     normalize_quaternion(q_hat)
     earth_to_body(q_hat, sensor_work.S)
     for i in range(3):
-        sensor_work.air[i] = X[i] + sensor_params.air_noise[k, i]
-        sensor_work.rates[i] = X[3 + i] + sensor_params.gyro_noise[k, i]
+        sensor_work.air[i] = air[i] + sensor_params.air_noise[k, i]
+        sensor_work.rates[i] = rates[i] + sensor_params.gyro_noise[k, i]
     baro = sensor_params.barometer
     sensor_work.baro[0] = barometer_altitude(baro, X, k) if baro.every > 0 and k % baro.every == 0 else np.nan
 
