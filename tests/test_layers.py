@@ -11,7 +11,7 @@ from pathlib import Path
 PACKAGE = Path(__file__).resolve().parents[1] / "src" / "airshipsim"
 
 FLOORS = [  # lowest first
-    {"io", "jit", "memory", "normals", "version", "parallel", "plugin", "interrupts"},
+    {"io", "jit", "memory", "normals", "version", "parallel", "plugin", "interrupts", "callbacks"},
     {"model", "wind", "guidance"},
     {"control", "sensors", "estimators"},
     {"sim"},

@@ -25,7 +25,8 @@ def test_the_record_arrays_follow_the_fields():
     assert Record._fields == tuple(f.name for f in RECORD_FIELDS)
     for field, array in zip(RECORD_FIELDS, rec):
         rows = 0 if field.kept != "always" else 5
-        assert array.shape == ((rows, field.width) if field.width else (rows,)), field.name
+        width = 0 if field.kept == "added" else field.width  # no sensor added: no columns, two dimensions
+        assert array.shape == ((rows, width) if width or field.kept == "added" else (rows,)), field.name
         assert np.isnan(array).all()
 
 
@@ -86,7 +87,7 @@ def test_the_architecture_table_names_each_blocks_record_fields():
 
 def _written(record_function, *args):
     """The record fields a block's ``record_*`` function fills at step 1 (signals and work all 1)."""
-    rec = make_record(3, barometer=True)
+    rec = make_record(3, barometer=True, readings=2)
     record_function(*args, rec)
     return {name for name, array in zip(Record._fields, rec) if not np.isnan(array[1]).all()}
 
@@ -109,8 +110,9 @@ def test_each_block_records_exactly_its_declared_fields():
     scenario = airshipsim.load_scenario("positioning-actual", {"actuation.mode": "actuator"})
     P = airshipsim.load_airship().plant()
     Ap = actuation.make_actuation(P, scenario, scenario.resolved_configuration(), 0.1)
-    SW = sensors.make_sensor_work()
+    SW = sensors.make_sensor_work(2)
     SW.baro[0] = 1.0
+    SW.readings[:] = 1.0
     assert _written(sensors.record_sensors, 1, bus, SW) == set(fields_of("sensors"))
     assert _written(estimator.record_estimator, 1, bus, EW) == set(fields_of("estimator"))
     assert _written(reference.record_reference, 1, bus) == set(fields_of("reference"))
@@ -158,5 +160,6 @@ def test_a_record_without_series_holds_the_metrics_fields_as_the_full_one():
     for field, values, reference in zip(RECORD_FIELDS, slim.record, full.record):
         if field.name in kept:
             np.testing.assert_array_equal(values, reference, err_msg=field.name)
-        else:  # no barometer flies: its field is kept in neither
-            assert len(values) == 0 and len(reference) == (0 if field.kept == "barometer" else prep.n + 1), field.name
+        else:  # no barometer and no added sensor fly: their fields are kept in neither
+            assert len(values) == 0, field.name
+            assert len(reference) == (0 if field.kept in ("barometer", "added") else prep.n + 1), field.name

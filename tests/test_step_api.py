@@ -263,7 +263,7 @@ def test_a_laws_parameters_reach_its_callback_as_they_are():
     name."""
     from collections import namedtuple
 
-    from airshipsim.control.law_callback import pack_params, unpack_params
+    from airshipsim.callbacks import pack_params, unpack_params
 
     Inner = namedtuple("Inner", "scale flag")
     Params = namedtuple("Params", "gain count on cube column inner pair")

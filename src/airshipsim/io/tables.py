@@ -7,10 +7,12 @@ string (``"0.3"``) or a boolean (``true``); a boolean is ``true`` or ``false``, 
 ``"no"``; an integer never a float or a boolean; a string holds no NUL and nothing UTF-8 cannot
 encode (it goes into the result's attributes).  The message names the key and the type asked."""
 
-from typing import Annotated
+import difflib
+from typing import Annotated, ClassVar
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic_core import PydanticCustomError
 
 
 class Strict(BaseModel):
@@ -29,6 +31,58 @@ class Strict(BaseModel):
             if "\x00" in value:
                 raise ValueError("expected text without a NUL character")
         return value
+
+
+class WithAdded(Strict):
+    """A table that may also hold the tables of blocks added from outside the package, each under
+    its registered name (``[sensors.NAME]``, ``[wind.NAME]``): ``added_tables`` gives each name's
+    table, by which its keys are checked; any other key is refused, as a ``Strict`` table's are.
+    ``added`` holds them, validated, in the order of their names."""
+
+    model_config = ConfigDict(extra="allow", allow_inf_nan=False, strict=True)
+    added_what: ClassVar[str] = "block"  # what the added tables are, for the message of an unknown key
+    registered_by: ClassVar[str] = ""  # the function that registers one
+
+    @classmethod
+    def added_tables(cls) -> dict[str, type[BaseModel]]:
+        """The table of each name registered for this table (none here)."""
+        return {}
+
+    @model_validator(mode="after")
+    def _added_are_registered(self):
+        tables = self.added_tables()
+        for name, value in list((self.__pydantic_extra__ or {}).items()):
+            if name not in tables:
+                raise _located(name, value, PydanticCustomError("unknown_key", self._unknown(name, tables)))
+            try:
+                self.__pydantic_extra__[name] = tables[name].model_validate(value)
+            except ValidationError as exc:
+                raise ValidationError.from_exception_data(exc.title, [
+                    {"type": PydanticCustomError(e["type"], e["msg"]), "loc": (name, *e["loc"]),
+                     "input": e.get("input")} for e in exc.errors()]) from None
+        return self
+
+    @classmethod
+    def _unknown(cls, name: str, tables: dict) -> str:
+        """Why the key ``name`` is refused: it was removed (``removed_keys``: what replaced it),
+        or it names neither a key nor a registered block (the closest of them, if any is close)."""
+        removed = getattr(cls, "removed_keys", {}).get(name)
+        if removed:
+            return f"not a key of this table (removed: {removed})"
+        close = difflib.get_close_matches(name, [*cls.model_fields, *tables], n=1)
+        hint = f" (did you mean '{close[0]}'?)" if close else ""
+        names = ", ".join(repr(t) for t in tables) or "none yet"
+        return f"not a key of this table, nor a {cls.added_what} added with {cls.registered_by} (registered: {names}){hint}"
+
+    @property
+    def added(self) -> dict[str, BaseModel]:
+        """The added blocks' tables, by name, in the order of the names."""
+        return dict(sorted((self.__pydantic_extra__ or {}).items()))
+
+
+def _located(name: str, value, error: PydanticCustomError) -> ValidationError:
+    """``error`` at the key ``name`` of the table being validated."""
+    return ValidationError.from_exception_data("table", [{"type": error, "loc": (name,), "input": value}])
 
 
 def key(default=..., unit: str = "", meaning: str = "", **constraints):

@@ -18,10 +18,10 @@ import numpy as np
 from airshipsim.io.tables import Strict, key
 from airshipsim.jit import block
 from airshipsim.model.ranges import MAX_RATE, MIN_RATE
+from airshipsim.model.state import DOWN
 from airshipsim.sensors.sampling import every, named_stream
 
 STREAM = "barometer"
-DOWN = 8  # the state's index of D (model/dynamics.py::STATE_NAMES)
 
 
 class Barometer(Strict):

@@ -19,6 +19,8 @@ from airshipsim.io.errors import InputError
 from airshipsim.model.airship import load_airship, model_params
 from airshipsim.model.dynamics import make_workspace
 from airshipsim.model.inputs import MODES
+from airshipsim.sensors.registry import SENSORS, added_sensors
+from airshipsim.sensors.sampling import named_stream
 from airshipsim.sim import closed_loop as cl
 from airshipsim.sim.blocks.actuation import make_actuation, make_actuation_work
 from airshipsim.sim.blocks.estimator import make_estimator
@@ -26,13 +28,14 @@ from airshipsim.sim.blocks.ground import make_ground, make_ground_work
 from airshipsim.sim.blocks.navigation import make_navigation
 from airshipsim.sim.blocks.own_law import PAPER_LAW
 from airshipsim.sim.blocks.reference import ReferenceWork, make_reference, reference_velocity
-from airshipsim.sim.blocks.sensors import make_sensor_work, make_sensors
+from airshipsim.sim.blocks.sensors import added_tables, make_sensor_work, make_sensors
 from airshipsim.sim.blocks.signals import make_signals
 from airshipsim.sim.integrate import wind_table
 from airshipsim.sim.open_loop import MAX_AIRSPEED, MAX_RATE, initial_state
 from airshipsim.sim.record import Record, make_record, record_bytes_per_step
 from airshipsim.sim.scenario import ResolvedConfiguration, Scenario
 from airshipsim.wind import DrydenTurbulence, MeanWind, WindShift
+from airshipsim.wind.registry import WIND_MODELS, added_wind
 
 
 @dataclass
@@ -49,6 +52,7 @@ class Loop:
     X0: np.ndarray
     record: Record
     mode: int
+    held: tuple = ()  # what the loop reads at the addresses of added blocks (sensors, an estimator): kept with it
 
     def fly(self) -> int:
         """Run the compiled loop from ``X0`` with the paper's law (fills ``record``); returns the
@@ -85,11 +89,12 @@ class Prepared:
     wind: "WindPlan"
     ground: object  # GroundParams
 
-    def record_kind(self) -> tuple[bool, bool, bool]:
+    def record_kind(self) -> tuple[bool, bool, bool, int]:
         """What the record's arrays depend on besides the steps: ``(diagnostics, actuator mode,
-        a barometer flies)``."""
+        a barometer flies, the added sensors' columns)``."""
         barometer = self.scenario.sensors.barometer is not None and self.cfg.sensing == "measured"
-        return self.scenario.simulation.diagnostics, self.act.mode == MODES["actuator"], barometer
+        readings = sum(len(SENSORS[name].components) for name in added_tables(self.scenario, self.cfg.sensing))
+        return self.scenario.simulation.diagnostics, self.act.mode == MODES["actuator"], barometer, readings
 
 
 def shape_of_scenario(scenario: Scenario) -> cl.Shape:
@@ -127,24 +132,26 @@ def draw(prep: Prepared, seed: int, record: Record | None = None) -> Loop:
     airship, P, cfg, dt, n, t, reference, act = (prep.airship, prep.P, prep.cfg, prep.dt, prep.n, prep.t, prep.reference,
                                                  prep.act)
     streams = np.random.default_rng(seed).spawn(2)
-    wind = prep.wind.table(streams[0])
+    wind = prep.wind.table(streams[0], seed)
     ini = scenario.initial
     X0 = initial_state(ini.north, ini.east, ini.altitude, math.radians(ini.roll_deg), math.radians(ini.pitch_deg),
                        math.radians(ini.yaw_deg), ini.ground_velocity, wind_ned=wind[0, 0:3])
     rec = record if record is not None else make_record(n, *prep.record_kind())
-    sensors = make_sensors(scenario, cfg.sensing, dt, n, streams[1], seed)
-    navigation, navigation_work = make_navigation(scenario, sensors)
+    added = added_sensors(added_tables(scenario, cfg.sensing), dt, n, seed)
+    sensors = make_sensors(scenario, cfg.sensing, dt, n, streams[1], seed, added)
+    navigation, navigation_work, navigation_held = make_navigation(scenario, sensors, dt, n, seed)
     estimator, estimator_work = make_estimator(scenario, cfg.estimator, sensors.kind, dt, prep.wind.dryden,
                                                prep.wind.convection)
     reference_work = ReferenceWork(estimator_work.w_est.copy() if cfg.estimator else wind[0, 0:3].copy())
     spec = cl.LoopSpec(
         plant=P, law_plant=prep.Pc, gains=prep.G, reference=reference, sensors=sensors, estimator=estimator,
         actuation=act, wind=wind, dt=dt, n=n, record=rec, bus=make_signals(), plant_work=make_workspace(),
-        sensor_work=make_sensor_work(), estimator_work=estimator_work, reference_work=reference_work,
+        sensor_work=make_sensor_work(added.width), estimator_work=estimator_work, reference_work=reference_work,
         actuation_work=make_actuation_work(act.mode), law_work=make_law_work(), max_airspeed=MAX_AIRSPEED,
         max_rate=MAX_RATE, ground=prep.ground, ground_work=make_ground_work(), navigation=navigation,
         navigation_work=navigation_work)
-    return Loop(scenario, prep.controller, cfg, airship, t, wind, spec, X0, rec, act.mode)
+    return Loop(scenario, prep.controller, cfg, airship, t, wind, spec, X0, rec, act.mode, (*added.held,
+                                                                                         *navigation_held))
 
 
 MAX_MEMORY_BYTES = 2 * 1024**3  # the arrays of one run (records, wind, noise, references)
@@ -190,14 +197,22 @@ class WindPlan:
     convection: np.ndarray  # (n + 1,) the gusts' convection speed per step, m/s (zeros(1): no gusts)
     from_deg: float
     dt: float
+    added: dict  # name: [wind.NAME] table of each wind model added with wind/registry.py, in the order of the names
 
-    def table(self, rng) -> np.ndarray:
-        """The wind table (``airshipsim.sim.integrate.wind_table``) with the gusts of ``rng``."""
-        wind = self.mean
+    def table(self, rng, seed: int) -> np.ndarray:
+        """The wind table (``airshipsim.sim.integrate.wind_table``) with the gusts of ``rng`` and
+        the added models' winds, each drawn from its own stream of ``seed``."""
+        wind, air_mass = self.mean, self.air_mass
         if self.dryden is not None:
             wind = self.mean + self.dryden.sample(len(self.mean), self.dt, rng, mean_from_deg=self.from_deg,
                                                   filters=self.filters)
-        return wind_table(wind, self.air_mass)
+        t = self.dt * np.arange(len(self.mean))
+        for name, table in self.added.items():
+            added = added_wind(name, table, t, named_stream(seed, f"wind.{name}"))
+            wind = wind + added
+            if WIND_MODELS[name].air_mass:
+                air_mass = added if air_mass is None else air_mass + added
+        return wind_table(wind, air_mass)
 
 
 def wind_plan(scenario, reference, t, dt) -> WindPlan:
@@ -207,12 +222,12 @@ def wind_plan(scenario, reference, t, dt) -> WindPlan:
     mean = MeanWind(w.speed, w.from_deg, shift).sample(t)
     air_mass = None if w.shift is not None and w.shift.form == "frozen" else mean
     if w.turbulence is None or not w.turbulence.sigma > 0:
-        return WindPlan(mean, air_mass, None, (), np.zeros(1), w.from_deg, dt)
+        return WindPlan(mean, air_mass, None, (), np.zeros(1), w.from_deg, dt, w.added)
     tb = w.turbulence
     dryden = DrydenTurbulence.at_altitude(tb.altitude, sigma=tb.sigma, convection_speed=tb.convection_speed)
     airspeed = np.linalg.norm(reference_velocity(reference, len(t)) - mean, axis=1)
     return WindPlan(mean, air_mass, dryden, _forming_filters(dryden, len(t), dt, airspeed.tobytes()),
-                    dryden.speeds(len(t), airspeed), w.from_deg, dt)
+                    dryden.speeds(len(t), airspeed), w.from_deg, dt, w.added)
 
 
 @lru_cache(maxsize=2)

@@ -19,8 +19,9 @@ from airshipsim.memory import arrays_in_one_block
 
 class RecordField(NamedTuple):
     name: str
-    width: int  # columns per step (0: one value per step)
-    kept: str  # "always", "diagnostics" (simulation.diagnostics), "actuator" (actuator mode), "barometer" (one flies)
+    width: int  # columns per step (0: one value per step; kept "added": the added sensors' columns)
+    kept: str  # "always", "diagnostics" (simulation.diagnostics), "actuator" (actuator mode), "barometer" (one
+    # flies), "added" (sensors added with sensors/registry.py fly)
     block: str  # the block of the loop that records it (sim/blocks, docs/architecture.md)
     meaning: str
     metrics: bool = False  # read by the run's metrics: kept also in a run that keeps no series (a sweep's)
@@ -47,6 +48,7 @@ RECORD_FIELDS = (
     RecordField("x_hat", 6, "always", "sensors", "what the law saw: air-relative velocity and rates"),
     RecordField("eta_hat", 7, "always", "sensors", "what the law saw: position and attitude"),
     RecordField("baro_altitude", 0, "barometer", "sensors", "the barometer's altitude reading at each sample"),
+    RecordField("readings", 0, "added", "sensors", "the added sensors' readings, in the order of their names"),
 )
 
 Record = namedtuple("Record", [f.name for f in RECORD_FIELDS])
@@ -58,33 +60,39 @@ def fields_of(block: str) -> tuple[str, ...]:
     return tuple(f.name for f in RECORD_FIELDS if f.block == block)
 
 
-def record_shapes(n: int, diagnostics: bool = True, actuator: bool = True, barometer: bool = False, *,
-                  series: bool = True) -> list[tuple]:
-    """Shapes of the record arrays of ``n`` steps; a field not kept has no rows (without ``series``,
-    only the fields the metrics read are kept; the loop writes no others)."""
-    kept = {"always": True, "diagnostics": diagnostics, "actuator": actuator, "barometer": barometer}
+def record_shapes(n: int, diagnostics: bool = True, actuator: bool = True, barometer: bool = False,
+                  readings: int = 0, *, series: bool = True) -> list[tuple]:
+    """Shapes of the record arrays of ``n`` steps, with ``readings`` columns of added sensors; a
+    field not kept has no rows (without ``series``, only the fields the metrics read are kept; the
+    loop writes no others)."""
+    kept = {"always": True, "diagnostics": diagnostics, "actuator": actuator, "barometer": barometer,
+            "added": readings > 0}
     shapes = []
     for f in RECORD_FIELDS:
         rows = n + 1 if kept[f.kept] and (series or f.metrics) else 0
-        shapes.append((rows, f.width) if f.width else (rows,))
+        if f.kept == "added":  # two dimensions whatever the columns: the loop's type is the same
+            shapes.append((rows, readings))
+        else:
+            shapes.append((rows, f.width) if f.width else (rows,))
     return shapes
 
 
-def make_record(n: int, diagnostics: bool = True, actuator: bool = True, barometer: bool = False, *,
-                series: bool = True) -> Record:
+def make_record(n: int, diagnostics: bool = True, actuator: bool = True, barometer: bool = False, readings: int = 0,
+                *, series: bool = True) -> Record:
     """The record of ``n`` steps, filled with NaN (``record_shapes``), in one allocation:
     in huge pages (``airshipsim.memory``).  Where the kernel compacts memory to find them the
     first writes could stall, which is why a batch's stack declines them (``small_pages_zeros``),
     but a single run's record no more than its state and references, which NumPy gives huge pages
     anyway."""
-    return Record(*arrays_in_one_block(record_shapes(n, diagnostics, actuator, barometer, series=series), np.nan))
+    return Record(*arrays_in_one_block(record_shapes(n, diagnostics, actuator, barometer, readings, series=series),
+                                       np.nan))
 
 
 def make_record_stack(members: int, n: int, diagnostics: bool = True, actuator: bool = True,
-                      barometer: bool = False) -> Record:
+                      barometer: bool = False, readings: int = 0) -> Record:
     """The records of ``members`` flights of ``n`` steps, stacked: arrays ``(members, *shape)``,
     zeros until each member's flight writes its rows (``member_record``)."""
-    shapes = record_shapes(n, diagnostics, actuator, barometer)
+    shapes = record_shapes(n, diagnostics, actuator, barometer, readings)
     return Record(*[small_pages_zeros((members, *shape)) for shape in shapes])
 
 

@@ -12,7 +12,8 @@ from airshipsim.model.airship import ACTUATOR_NAMES, WRENCH_NAMES
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
 from airshipsim.model.inputs import MODES
 from airshipsim.model.state import QUATERNION
-from airshipsim.sim.record import CONVENTIONS, RESULT_VARIABLES, TIME_ATTRIBUTES, variable_attributes
+from airshipsim.sensors.registry import SENSORS, reading_columns
+from airshipsim.sim.record import CONVENTIONS, RESULT_VARIABLES, TIME_ATTRIBUTES, Variable, variable_attributes
 from airshipsim.sim.scenario import scenario_toml
 from airshipsim.version import __version__
 
@@ -53,10 +54,11 @@ def labelled_result(scenario, controller, airship, t, wind, rec, done, mode, mes
                     status: ExitStatus | None = None) -> xr.Dataset:
     """The record of a flight as an ``xarray.Dataset`` with units, names and attributes
     (``airshipsim.sim.record.RESULT_VARIABLES``, docs/results.md)."""
-    data = result_variables(result_values(rec, done + 1, wind), rec, mode, ())
+    added = sensor_variables(scenario, rec)
+    data = result_variables(result_values(rec, done + 1, wind, added), rec, mode, (), added)
     attrs = {**run_attributes(scenario, controller, airship), "scenario": scenario_toml(scenario),
              "seed": scenario.simulation.seed, "status": (status or exit_status(message)).value, "message": message}
-    return xr.Dataset(data, coords=result_coords(t), attrs=attrs)
+    return xr.Dataset(data, coords={**result_coords(t), **sensor_coords(added)}, attrs=attrs)
 
 
 def stacked_result(scenario, controller, airship, t, winds, records, mode, label: str, labels: list,
@@ -68,25 +70,45 @@ def stacked_result(scenario, controller, airship, t, winds, records, mode, label
     scenario's text).  Its variables are those ``labelled_result`` gives each member, computed
     once for them all, and NaN after a member's end."""
     leading = records.X.shape[:2]
-    flat = type(records)(*[values.reshape(-1, *values.shape[2:]) for values in records])
-    data = result_variables(result_values(flat, len(flat.X), winds.reshape(-1, 3)), flat, mode, leading)
+    flat = type(records)(*[values.reshape(values.shape[0] * values.shape[1], *values.shape[2:]) for values in records])
+    added = sensor_variables(scenario, flat)
+    data = result_variables(result_values(flat, len(flat.X), winds.reshape(-1, 3), added), flat, mode, leading, added)
     for i, end in enumerate(ends):
         for variable in data.values():
             variable.values[i, end:] = np.nan
-    coords = {**result_coords(t), label: ("member", labels)}
+    coords = {**result_coords(t), **sensor_coords(added), label: ("member", labels)}
     stacked = xr.Dataset(data, coords=coords, attrs=run_attributes(scenario, controller, airship))
     return stacked.assign(status=("member", [exit_status(m).value for m in messages]), message=("member", messages))
 
 
-def result_variables(values: dict, rec, mode: int, leading: tuple) -> dict:
-    """The result's variables kept for the record ``rec`` in the actuation ``mode``, from the
-    ``values`` of ``result_values``; with ``leading = (members, rows)`` the rows of the members
-    one after another, given a ``member`` dimension."""
+def result_variables(values: dict, rec, mode: int, leading: tuple, added: dict) -> dict:
+    """The result's variables kept for the record ``rec`` in the actuation ``mode``, and those of
+    the ``added`` sensors (``sensor_variables``), from the ``values`` of ``result_values``; with
+    ``leading = (members, rows)`` the rows of the members one after another, given a ``member``
+    dimension."""
     kept = {"always": True, "diagnostics": len(rec.V) > 0, "actuator": mode == MODES["actuator"],
             "barometer": len(rec.baro_altitude) > 0}
     dims = ("member",) if leading else ()
     return {v.name: xr.Variable((*dims, "time", *v.dims), _rows(values[v.source], leading), variable_attributes(v))
-            for v in RESULT_VARIABLES if kept[v.kept]}
+            for v in (*(v for v in RESULT_VARIABLES if kept[v.kept]), *added)}
+
+
+def sensor_variables(scenario, rec) -> dict[Variable, slice]:
+    """The result variable of each sensor added with ``sensors/registry.py`` that flew (its
+    readings are in ``rec.readings``), named after it, and its columns of the readings."""
+    if len(rec.readings) == 0:
+        return {}
+    added = {}
+    for name, where in reading_columns(scenario.sensors.added).items():  # names new to the result (Sensors)
+        model = SENSORS[name]
+        dims = (f"{name}_component",) if len(model.components) > 1 else ()
+        added[Variable(name, dims, model.units, model.meaning, name, "added")] = where
+    return added
+
+
+def sensor_coords(added: dict) -> dict:
+    """The coordinates of the added sensors' components (``sensor_variables``)."""
+    return {v.dims[0]: list(SENSORS[v.name].components) for v in added if v.dims}
 
 
 def _rows(values: np.ndarray, leading: tuple) -> np.ndarray:
@@ -119,11 +141,14 @@ def limits_flown(scenario) -> str:
 DERIVED = ("phi", "theta", "psi", "u_ground", "v_ground_body", "w_ground", "airspeed", "alpha", "beta", "psi_ref")
 
 
-def result_values(rec, k, wind) -> dict:
+def result_values(rec, k, wind, added: dict) -> dict:
     """The values of every result variable's ``source`` for the first ``k`` rows of ``rec``:
-    the record's own fields (by their names) and the quantities derived from them (angles, ground
-    velocity, air data; named apart from the record's fields, ``DERIVED``)."""
+    the record's own fields (by their names), the quantities derived from them (angles, ground
+    velocity, air data; named apart from the record's fields, ``DERIVED``) and the readings of
+    each ``added`` sensor (``sensor_variables``)."""
     values = {name: getattr(rec, name)[:k] for name in rec._fields}
+    for v, where in added.items():
+        values[v.source] = values["readings"][:, where] if v.dims else values["readings"][:, where.start]
     X = np.ascontiguousarray(values["X"])
     derived, values["v_ground"] = arrays_in_one_block([(len(DERIVED), len(X)), (len(X), 3)])  # in huge pages
     _derived_quantities(X, np.ascontiguousarray(values["eta_ref"]), np.ascontiguousarray(wind), np.empty((3, 3)),

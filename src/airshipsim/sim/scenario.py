@@ -24,8 +24,9 @@ from typing import ClassVar, Literal
 from pydantic import BaseModel, Field, ValidationError, field_validator, model_validator
 
 from airshipsim.control.framework import PAPER_GAINS
+from airshipsim.estimators.registry import NAVIGATORS, navigation_kinds
 from airshipsim.io.errors import InputError, read_toml, validate
-from airshipsim.io.tables import Strict, integer, key, plain, within
+from airshipsim.io.tables import Strict, WithAdded, integer, key, plain, within
 from airshipsim.model.ranges import (
     MAX_AIRSPEED,
     MAX_ALTITUDE,
@@ -39,7 +40,10 @@ from airshipsim.model.ranges import (
     MIN_RATE,
 )
 from airshipsim.sensors.barometer import Barometer
+from airshipsim.sensors.registry import SENSORS
 from airshipsim.sim.blocks.reference import mission_kinds
+from airshipsim.sim.record import RESULT_VARIABLES
+from airshipsim.wind.registry import WIND_MODELS
 
 CONFIG_PRESETS = {
     "ideal": dict(control="continuous", sensing="ideal", saturation=False, lag=False, switching="sign",
@@ -238,14 +242,26 @@ class Turbulence(Strict):
                                   ge=0, le=2 * MAX_WIND)
 
 
-class Wind(Strict):
+class Wind(WithAdded):
+    """``[wind]``; a wind model added with ``wind/registry.py::register_wind_model`` flies with its
+    ``[wind.NAME]`` table."""
+
+    added_what, registered_by = "wind model", "airshipsim.wind.registry.register_wind_model"
     speed: float = key(0.0, "m/s", "mean wind speed", ge=0, le=MAX_WIND)
     from_deg: float = key(0.0, "deg", "direction the mean wind blows from", ge=-MAX_ANGLE_DEG, le=MAX_ANGLE_DEG)
     shift: Shift | None = None
     turbulence: Turbulence | None = None
 
+    @classmethod
+    def added_tables(cls):
+        return {name: model.table for name, model in WIND_MODELS.items()}
 
-class Sensors(Strict):
+
+class Sensors(WithAdded):
+    """``[sensors]``; a sensor added with ``sensors/registry.py::register_sensor`` flies with its
+    ``[sensors.NAME]`` table (measured sensing)."""
+
+    added_what, registered_by = "sensor", "airshipsim.sensors.registry.register_sensor"
     removed_keys: ClassVar[dict[str, str]] = {
         "pitot_rate": "the air data is sampled every step and the wind filter updates at each GPS fix "
                       "(sensors.gps_rate)"}
@@ -264,8 +280,25 @@ class Sensors(Strict):
     gyro_noise: float = key(0.005, "rad/s", "gyro noise, standard deviation per axis (at most 1 rad/s)", ge=0, le=1)
     barometer: Barometer | None = None
 
+    @classmethod
+    def added_tables(cls):
+        return {name: model.table for name, model in SENSORS.items()}
 
-class Estimator(Strict):
+    @model_validator(mode="after")
+    def _added_sensors_name_new_variables(self):
+        taken = {v.name for v in RESULT_VARIABLES}
+        for name in self.added:
+            if name in taken:
+                raise ValueError(f"sensor {name!r} would be a result variable the result already has: register "
+                                 f"it by another name")
+        return self
+
+
+class Estimator(WithAdded):
+    """``[estimator]``; a navigation estimator added with ``estimators/registry.py::register_navigation``
+    may have its ``[estimator.NAME]`` table."""
+
+    added_what, registered_by = "navigation estimator", "airshipsim.estimators.registry.register_navigation"
     removed_keys: ClassVar[dict[str, str]] = {
         "q_air_data": "the wind filter takes the gusts' rates from [wind.turbulence]; estimator.q_horizontal "
                       "and q_vertical add the mean wind's drift"}
@@ -280,9 +313,22 @@ class Estimator(Strict):
                                "from the mean wind adds their variances; at most 20 m/s)", gt=0, le=MAX_WIND)
     initial: Literal["mean-wind", "zero"] = key(
         "mean-wind", "", "start from the mean wind (converged during a pre-flight hover) or from 0")
-    navigation: Literal["dead-reckoning", "gps-barometer"] = key(
-        "dead-reckoning", "", "the position the law sees: the last GPS fix advanced at its velocity, or with its "
-        "Down fused with a barometer's in a Kalman filter (needs [sensors.barometer]; sim/blocks/navigation.py)")
+    navigation: str = key(
+        "dead-reckoning", "", "the position the law sees: the last GPS fix advanced at its velocity "
+        "('dead-reckoning'), or with its Down fused with a barometer's in a Kalman filter ('gps-barometer', needs "
+        "[sensors.barometer]; sim/blocks/navigation.py), or an estimator added with "
+        "estimators/registry.py::register_navigation")
+
+    @field_validator("navigation")
+    @classmethod
+    def _a_known_navigation(cls, name):
+        if name not in navigation_kinds():
+            raise ValueError(f"expected one of {', '.join(repr(k) for k in navigation_kinds())}")
+        return name
+
+    @classmethod
+    def added_tables(cls):
+        return {name: estimator.table for name, estimator in NAVIGATORS.items()}
 
 
 class Actuation(Strict):
@@ -578,7 +624,10 @@ def scenario_keys_markdown() -> str:
              "file equal to it. `airshipsim scenarios --show NAME` prints a bundled scenario fully resolved, a "
              "template to copy; any key can be set on the command line with `--set KEY=VALUE` (an integer part "
              "indexes a list: `controller.model_error.cg_offset.2`).", "",
-             "Optional tables (`wind.shift`, `wind.turbulence`) exist only when the scenario gives them. The "
+             "Optional tables (`wind.shift`, `wind.turbulence`, `sensors.barometer`) exist only when the scenario "
+             "gives them. A block added from outside the package has its table under its registered name, "
+             "`[sensors.NAME]`, `[estimator.NAME]` or `[wind.NAME]`, with the keys of its own table "
+             "(docs/architecture.md, blocks added from outside). The "
              "`[configuration]` keys default to the preset of `config`: " + "; ".join(
                  f"`{name}`: " + ", ".join(f"{k} = {v}" for k, v in preset.items())
                  for name, preset in CONFIG_PRESETS.items()) + ".", "",

@@ -19,7 +19,8 @@ import numba
 import numpy as np
 import xarray as xr
 
-from airshipsim.control.law_callback import law_callback, pack_params
+from airshipsim.callbacks import pack_params
+from airshipsim.control.law_callback import law_callback
 from airshipsim.control.law_contract import CompiledLaw, Measurement, as_compiled, law_name, with_own_state
 from airshipsim.io.errors import InputError
 from airshipsim.io.tables import integer

@@ -7,7 +7,9 @@ true state and this block does nothing):
 * ``dead-reckoning`` (``DEAD_RECKONING``): the position of the last GPS fix advanced at its
   velocity, the measured attitude, the gyros' rates;
 * ``gps-barometer`` (``GPS_BAROMETER``): the same, its Down position the altitude filter's
-  (``airshipsim.estimators.altitude``: the GPS and the barometer fused).
+  (``airshipsim.estimators.altitude``: the GPS and the barometer fused);
+* an estimator added from outside the package (``ADDED``, ``airshipsim.estimators.registry``):
+  the dead reckoning, then the estimator's update, called back at its C address.
 
 Contract: ``navigate`` reads the ``SensorWork`` and writes
 ``eta_hat`` and ``x_hat[3:6]`` of the ``Signals``; its state
@@ -16,6 +18,7 @@ is its ``NavigationWork``.  It records nothing of its own (``eta_hat`` is the se
 
 from typing import NamedTuple
 
+from airshipsim.callbacks import call_at
 from airshipsim.estimators.altitude import (
     AltitudeFilter,
     AltitudeWork,
@@ -24,30 +27,42 @@ from airshipsim.estimators.altitude import (
     altitude_update,
     make_altitude_work,
 )
+from airshipsim.estimators.registry import NavigationContext, added_navigation
 from airshipsim.jit import block
+from airshipsim.sensors.registry import reading_columns
 from airshipsim.sim.blocks.sensors import TRUE_STATE
 
-DEAD_RECKONING, GPS_BAROMETER = 0, 1
+DEAD_RECKONING, GPS_BAROMETER, ADDED = 0, 1, 2
 KINDS = {"dead-reckoning": DEAD_RECKONING, "gps-barometer": GPS_BAROMETER}  # estimator.navigation -> kind
 
 
 class NavigationParams(NamedTuple):
-    kind: int  # DEAD_RECKONING or GPS_BAROMETER
+    kind: int  # DEAD_RECKONING, GPS_BAROMETER or ADDED
     altitude: AltitudeFilter
+    address: int  # ADDED: the estimator's C callback (estimators/registry.py; 0: none)
+    params: int  # ADDED: the address of its parameters' words
 
 
 class NavigationWork(NamedTuple):
     altitude: AltitudeWork
 
 
-def make_navigation(scenario, sensors) -> tuple[NavigationParams, NavigationWork]:
-    """The navigation of ``scenario`` on its drawn ``sensors`` (SensorParams), and its state."""
-    s, kind, baro = scenario.sensors, KINDS[scenario.estimator.navigation], sensors.barometer
+def make_navigation(scenario, sensors, dt: float, n: int, seed: int) -> tuple[NavigationParams, NavigationWork,
+                                                                             tuple]:
+    """The navigation of ``scenario`` on its drawn ``sensors`` (SensorParams), its state, and what
+    the loop reads at the addresses of an added estimator (keep it while the loop flies)."""
+    s, name, baro = scenario.sensors, scenario.estimator.navigation, sensors.barometer
     gps_period = 1.0 / s.gps_rate
     altitude = AltitudeFilter(s.gps_position_noise**2, baro.noise_variance, s.gps_velocity_noise**2 * gps_period,
                               baro.bias_walk_variance, baro.initial_bias_variance)
-    kind = DEAD_RECKONING if sensors.kind == TRUE_STATE else kind  # the true state needs no estimate
-    return NavigationParams(kind, altitude), NavigationWork(make_altitude_work())
+    work = NavigationWork(make_altitude_work())
+    if sensors.kind == TRUE_STATE:  # the true state needs no estimate
+        return NavigationParams(DEAD_RECKONING, altitude, 0, 0), work, ()
+    if name in KINDS:
+        return NavigationParams(KINDS[name], altitude, 0, 0), work, ()
+    context = NavigationContext(dt, n, seed, sensors.gps_every, s, reading_columns(s.added))
+    address, params, held = added_navigation(name, scenario.estimator.added.get(name), context)
+    return NavigationParams(ADDED, altitude, address, params), work, held
 
 
 @block
@@ -89,3 +104,8 @@ def navigate(navigation_params, sensor_params, truth, k, dt, bus, sensor_work, n
     dead_reckoning(sensor_params, k, dt, bus, sensor_work)
     if navigation_params.kind == GPS_BAROMETER:
         gps_barometer(navigation_params, sensor_params, k, dt, bus, sensor_work, navigation_work)
+    elif navigation_params.kind == ADDED:
+        sw = sensor_work
+        call_at(navigation_params.address, navigation_params.params,
+                (k * dt, int(k % sensor_params.gps_every == 0), sw.gps, sw.q, sw.rates, sw.air, sw.baro, sw.readings,
+                 bus.eta_hat, bus.x_hat))

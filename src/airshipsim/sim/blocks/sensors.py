@@ -13,10 +13,10 @@ Kinds (``configuration.sensing``):
 Contract: with the true state, ``sense`` fills ``eta_hat`` and the body rates ``x_hat[3:6]``
 of the ``Signals`` itself; measured, it leaves the raw
 measurements in ``SensorWork`` (the fix, the measured attitude and rotation, the gyros, the
-air velocity, the barometer's reading) for the navigation block
+air velocity, the barometer's reading, the added sensors' readings) for the navigation block
 (``airshipsim.sim.blocks.navigation``: ``eta_hat``, ``x_hat[3:6]``) and the estimator (the
 wind, the law's air velocity ``x_hat[0:3]``).  Records ``x_hat`` and ``eta_hat`` and, with a
-barometer, ``baro_altitude`` (``record_sensors``).
+barometer, ``baro_altitude``, and with added sensors their ``readings`` (``record_sensors``).
 """
 
 import math
@@ -24,12 +24,14 @@ from typing import NamedTuple
 
 import numpy as np
 
+from airshipsim.callbacks import call_at
 from airshipsim.jit import block, kernel
 from airshipsim.memory import arrays_in_one_block
 from airshipsim.model.frames import earth_to_body, normalize_quaternion
 from airshipsim.model.state import AIR_VELOCITY, POSE, POSITION, QUATERNION, RATES
 from airshipsim.normals import standard_normals
 from airshipsim.sensors.barometer import NO_BAROMETER, BarometerParams, barometer_altitude, make_barometer
+from airshipsim.sensors.registry import ADDRESS, NO_SENSORS, PARAMS, START, WIDTH, AddedSensors
 from airshipsim.sensors.sampling import every
 from airshipsim.sim.integrate import copy_into
 
@@ -46,6 +48,8 @@ class SensorParams(NamedTuple):
     attitude_noise: np.ndarray  # (n + 1, 3) small rotations, rad
     gyro_noise: np.ndarray  # (n + 1, 3) rad/s
     barometer: BarometerParams  # sensors/barometer.py (every = 0: none)
+    added: np.ndarray  # (sensors, 4) int64: the added sensors' callbacks (sensors/registry.py::AddedSensors)
+    dt: float  # the step (s): an added sensor's reading is given the time
 
 
 class SensorWork(NamedTuple):
@@ -56,23 +60,32 @@ class SensorWork(NamedTuple):
     q: np.ndarray  # (4,) measured attitude quaternion
     rates: np.ndarray  # (3,) the gyros' body rates (rad/s)
     baro: np.ndarray  # (1,) the barometer's altitude reading at this step (m; NaN: no sample)
+    readings: np.ndarray  # (width,) the added sensors' readings at this step, in the order of their names
 
 
-def make_sensor_work() -> SensorWork:
+def make_sensor_work(readings: int = 0) -> SensorWork:
+    """The sensors' work, with ``readings`` columns for the added sensors."""
     return SensorWork(np.zeros(6), np.zeros((3, 3)), np.zeros((3, 3)), np.zeros(3), np.zeros(4), np.zeros(3),
-                      np.full(1, np.nan))
+                      np.full(1, np.nan), np.full(readings, np.nan))
 
 
-def make_sensors(scenario, kind: str, dt: float, n: int, rng, seed: int) -> SensorParams:
+def added_tables(scenario, kind: str) -> dict:
+    """The tables of the added sensors ``scenario`` flies with the sensing ``kind`` (none with the
+    true state), in the order of their names."""
+    return scenario.sensors.added if KINDS[kind] == NAVIGATION else {}
+
+
+def make_sensors(scenario, kind: str, dt: float, n: int, rng, seed: int,
+                 added: AddedSensors = NO_SENSORS) -> SensorParams:
     """The sensors of ``scenario`` (``kind`` its resolved ``configuration.sensing``): ``measured``
     draws from ``rng`` the noise tables of the GPS fixes (every ``gps_every`` step boundaries) and
     of the ``n + 1`` step boundaries for the attitude, the gyros and the air data (drawing a step's
     values only at a fix would change every seeded result), and each optional sensor its own from
-    its own stream of ``seed``."""
+    its own stream of ``seed``; the ``added`` sensors' are drawn already."""
     s = scenario.sensors
     if KINDS[kind] == TRUE_STATE:
         z3, z6 = np.zeros((1, 3)), np.zeros((1, 6))
-        return SensorParams(TRUE_STATE, 1, 1, z6, z3, z3, z3, NO_BAROMETER)
+        return SensorParams(TRUE_STATE, 1, 1, z6, z3, z3, z3, NO_BAROMETER, NO_SENSORS.table, dt)
     scales = (np.array([s.gps_position_noise] * 3 + [s.gps_velocity_noise] * 3), np.full(3, s.pitot_noise),
               np.full(3, math.radians(s.attitude_noise_deg)), np.full(3, s.gyro_noise))
     gps_every = every(s.gps_rate, dt)
@@ -80,7 +93,7 @@ def make_sensors(scenario, kind: str, dt: float, n: int, rng, seed: int) -> Sens
     tables = arrays_in_one_block([(m, len(scale)) for m, scale in zip(rows, scales)])  # one block: in huge pages
     return SensorParams(NAVIGATION, int(s.air_data), gps_every,
                         *[noise_table(rng, scale, table) for scale, table in zip(scales, tables)],
-                        make_barometer(s.barometer, dt, n, seed))
+                        make_barometer(s.barometer, dt, n, seed), added.table, dt)
 
 
 def noise_table(rng, scale, out):
@@ -137,6 +150,10 @@ def measured(sensor_params, X, k, wind_true, sensor_work):
         sensor_work.rates[i] = rates[i] + sensor_params.gyro_noise[k, i]
     baro = sensor_params.barometer
     sensor_work.baro[0] = barometer_altitude(baro, X, k) if baro.every > 0 and k % baro.every == 0 else np.nan
+    added, readings = sensor_params.added, sensor_work.readings
+    for j in range(added.shape[0]):  # an added sensor's reading: its C callback (sensors/registry.py)
+        start = added[j, START]
+        call_at(added[j, ADDRESS], added[j, PARAMS], (k * sensor_params.dt, k, X, readings[start:start + added[j, WIDTH]]))
 
 
 @block
@@ -159,3 +176,5 @@ def record_sensors(k, bus, sensor_work, rec):
         copy_into(bus.eta_hat, rec.eta_hat[k])
     if rec.baro_altitude.shape[0] > 0:
         rec.baro_altitude[k] = sensor_work.baro[0]
+    if rec.readings.shape[0] > 0:
+        copy_into(sensor_work.readings, rec.readings[k])
