@@ -8,6 +8,7 @@ import numba
 import numpy as np
 
 from airshipsim.control.law_contract import CompiledLaw
+from airshipsim.io.tables import Strict, key
 
 KILL_MARKER = "AIRSHIPSIM_TEST_KILL_MARKER"
 
@@ -62,3 +63,25 @@ integrating = CompiledLaw(_integrating, IntegralParams(np.zeros(3), np.zeros(6))
 def pd_law(scenario):
     """A registered controller's factory (tests/test_registry.py): :func:`hold` for any scenario."""
     return hold
+
+
+class PDGains(Strict):
+    """``[controller.pdg]``: the gains of a registered controller's own table (tests/test_registry.py)."""
+
+    kp: float = key(20.0, "N/m", "position error to force", ge=0)
+    kd: float = key(40.0, "N s/m", "air velocity to force", ge=0)
+
+
+def pd_gains_law(scenario):
+    """A registered controller's factory whose gains are its ``[controller.pdg]`` table: :func:`hold`
+    with those gains."""
+    gains = scenario.controller.gains_of("pdg")
+
+    def law(t, m):
+        e = m.eta_d[:3] - m.eta_hat[:3]
+        f = np.zeros(6)
+        f[0:3] = gains.kp * e - gains.kd * m.x_hat[0:3]
+        f[3:6] = -200.0 * m.x_hat[3:6]
+        return f
+
+    return law

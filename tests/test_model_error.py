@@ -5,8 +5,8 @@ import pytest
 
 import airshipsim
 from airshipsim.io.errors import InputError
-from airshipsim.model.airship import load_airship, model_params
-from airshipsim.sim.build import law_model, prepare
+from airshipsim.model.airship import law_model, load_airship, model_params
+from airshipsim.sim.build import prepare
 from airshipsim.sim.scenario import load_scenario
 
 SHORT = {"simulation.duration": 5.0}

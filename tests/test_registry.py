@@ -11,9 +11,10 @@ from airshipsim.cli import build_parser
 from airshipsim.control.framework import VARIANTS
 from airshipsim.control.law_contract import CompiledLaw
 from airshipsim.control.registry import CONTROLLERS, Controller, is_framework_law, law_of, register
+from airshipsim.io.errors import InputError
 from airshipsim.plots.style import OTHER_COLOUR, controller_colour, controller_label
 from airshipsim.sim.scenario import Controller as ControllerTable
-from airshipsim.sim.scenario import load_scenario
+from airshipsim.sim.scenario import load_scenario, scenario_key_rows
 from airshipsim.studies.spec import SweepSpec
 
 PD = Controller("PD", "#17becf", "a PD on the position error (tests/sweep_laws.py)", "sweep_laws:pd_law")
@@ -43,7 +44,7 @@ def test_each_baselines_factory_gives_a_law_of_the_contract_with_its_gains_table
     scenario = load_scenario("positioning-actual")
     law = law_of(name, scenario)
     assert isinstance(law, CompiledLaw) and law.name == name and law.callback is not None
-    assert name in ControllerTable.model_fields  # its scenario table: [controller.NAME]
+    assert ControllerTable.added_tables()[name] is type(scenario.controller.gains_of(name))  # [controller.NAME]
 
 
 def test_the_command_line_offers_exactly_the_registered_controllers():
@@ -83,3 +84,29 @@ def test_a_controller_registered_from_a_test_file_flies_as_a_built_in_one(pd_reg
     assert list(stacked.status.values) == ["completed", "completed"]
     assert SweepSpec(name="registry", scenario="positioning-actual", controllers=["pd", "bsmc"]).controllers[0] == "pd"
     assert controller_colour("pd") == PD.colour and controller_label("pd") == "PD"
+
+
+def test_a_registered_controllers_gains_table_is_a_scenario_table(pd_registered):
+    """Its ``table`` in the registry makes ``[controller.NAME]`` a scenario table, checked by its
+    keys, listed among the scenario's keys, and read by the factory."""
+    register("pdg", PD._replace(factory="sweep_laws:pd_gains_law", table="sweep_laws:PDGains"))
+    try:
+        options = dict(config="actual", simulation__duration=5.0)
+        default = airshipsim.simulate("positioning-actual", controller="pdg", **options)
+        from sweep_laws import hold
+
+        same = airshipsim.simulate("positioning-actual", controller=hold, **options)
+        np.testing.assert_array_equal(default.N.values, same.N.values)  # its table's defaults are hold's gains
+        soft = airshipsim.simulate(load_scenario("positioning-actual", {"controller.pdg.kp": 5.0,
+                                                                        "simulation.duration": 5.0}), "pdg")
+        assert not np.array_equal(soft.N.values, default.N.values)
+        assert "controller.pdg.kd" in {row["key"] for row in scenario_key_rows()}
+        with pytest.raises(InputError, match=r"controller.pdg.kpp': Extra inputs .*did you mean 'kp'"):
+            load_scenario("positioning-actual", {"controller.pdg.kpp": 1.0})
+    finally:
+        CONTROLLERS.pop("pdg")
+    with pytest.raises(InputError, match=r"controller.pdg': not a key of this table, nor a "
+                                                    r"controller's gains table"):
+        load_scenario("positioning-actual", {"controller.pdg.kp": 1.0})
+    with pytest.raises(ValueError, match="module:Class"):
+        register("pd3", PD._replace(table="PDGains"))

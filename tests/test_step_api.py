@@ -320,7 +320,7 @@ def test_each_baseline_flies_every_bundled_scenario_with_its_default_gains(basel
 def test_the_pid_velocity_loop_and_its_anti_windup():
     from airshipsim.baselines.pid import pid_params, pid_wrench, velocity_command
     from airshipsim.control.law_contract import Measurement
-    from airshipsim.sim.scenario import PIDGains
+    from airshipsim.baselines.tables import PIDGains
 
     g = PIDGains()
     p = pid_params(g, 0.01)
@@ -342,7 +342,7 @@ def test_the_lqr_schedule_stabilises_the_linearised_airship_at_every_airspeed(ai
     """Each gain of the schedule makes ``A - B K`` of its own linearisation stable."""
     from airshipsim.analysis.linearize import linearize
     from airshipsim.baselines.lqr import schedule
-    from airshipsim.sim.scenario import LQRWeights
+    from airshipsim.baselines.tables import LQRWeights
 
     weights = LQRWeights()
     speeds, K, f_trim = schedule(airship, weights)

@@ -25,6 +25,7 @@ from airshipsim.analysis.trim import trim
 from airshipsim.control.law_callback import SIGNATURE, baseline_step
 from airshipsim.control.law_contract import CompiledLaw, baseline_law
 from airshipsim.jit import block, callback, entry, kernel
+from airshipsim.model.airship import law_model, load_airship
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
 
 
@@ -107,10 +108,8 @@ def lqr_callback(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cm
 def law(scenario) -> CompiledLaw:
     """The registry's factory: an LQR scheduled for the scenario's airship as the law's model
     believes it (``controller.model_error``) and ``[controller.lqr]``."""
-    from airshipsim.model.airship import load_airship
-    from airshipsim.sim.build import law_model
-
     airship = load_airship(scenario.airship, scenario.airship_changes)
-    airspeeds, K, f_trim = schedule(airship.with_params(law_model(airship, scenario)), scenario.controller.lqr)
+    weights = scenario.controller.gains_of("lqr")
+    airspeeds, K, f_trim = schedule(airship.with_params(law_model(airship, scenario)), weights)
     return baseline_law("lqr", lqr_wrench, LQRParams(airspeeds, np.ascontiguousarray(K), np.ascontiguousarray(f_trim),
                                                      np.empty((3, 3)), np.empty(12), np.empty(6)), lqr_callback)

@@ -17,11 +17,11 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
+from airshipsim.baselines.tables import PIDGains
 from airshipsim.control.law_callback import SIGNATURE, baseline_step
 from airshipsim.control.law_contract import CompiledLaw, baseline_law
 from airshipsim.jit import block, callback, entry
 from airshipsim.model.frames import earth_to_body, euler_from_quaternion
-from airshipsim.sim.scenario import PIDGains
 
 
 class PIDParams(NamedTuple):
@@ -101,4 +101,4 @@ def pid_callback(t, x_hat, eta_hat, wind_hat, eta_d, eta_d_dot, eta_d_ddot, f_cm
 
 def law(scenario) -> CompiledLaw:
     """The registry's factory: a PID with the scenario's ``[controller.pid]`` gains."""
-    return baseline_law("pid", pid_wrench, pid_params(scenario.controller.pid, scenario.simulation.dt), pid_callback)
+    return baseline_law("pid", pid_wrench, pid_params(scenario.controller.gains_of("pid"), scenario.simulation.dt), pid_callback)

@@ -1,6 +1,7 @@
 """Every controller by name: the paper's laws and the baselines, one line each.
 
-The command line's choices, the plots' colours and labels, the sweep specification's names and
+The command line's choices, the plots' colours and labels, the sweep specification's names, the
+scenario's gains tables (``[controller.NAME]``, a controller's ``table``) and
 ``airshipsim.simulate``'s dispatch are all read from ``CONTROLLERS``.  A law of the
 unified framework (``factory`` None) is flown by the compiled loop itself; any other is a
 ``module:function`` factory ``law(scenario)`` returning a law of the contract
@@ -21,6 +22,7 @@ class Controller(NamedTuple):
     colour: str  # its colour in every figure (matplotlib's tab10)
     description: str  # one line for the command line's help and the docs
     factory: str | None = None  # "module:function" of law(scenario); None: a law of the unified framework
+    table: str | None = None  # "module:Class" of its gains table, a scenario's [controller.NAME] (None: none)
 
 
 CONTROLLERS: dict[str, Controller] = {
@@ -29,18 +31,22 @@ CONTROLLERS: dict[str, Controller] = {
     "bsmc": Controller("BSMC", "#2ca02c", "backstepping sliding mode, type 2 (Table 2, the paper's)"),
     "bsmc1": Controller("BSMC-1", "#9467bd", "backstepping sliding mode, type 1 (sigma = K1 z1 + z2)"),
     "pid": Controller("PID", "#7f7f7f", "cascaded PID baseline (position, velocity, attitude)",
-                      "airshipsim.baselines.pid:law"),
-    "lqr": Controller("LQR", "#ff7f0e", "LQR baseline, gain-scheduled on the airspeed", "airshipsim.baselines.lqr:law"),
+                      "airshipsim.baselines.pid:law", "airshipsim.baselines.tables:PIDGains"),
+    "lqr": Controller("LQR", "#ff7f0e", "LQR baseline, gain-scheduled on the airspeed", "airshipsim.baselines.lqr:law",
+                      "airshipsim.baselines.tables:LQRWeights"),
 }
 
 
 def register(name: str, controller: Controller):
     """Add ``controller`` (with a ``factory``) under ``name``: flown by ``airshipsim.simulate``,
-    drawn in its colour, accepted by a sweep (the command line offers the built-in ones)."""
+    drawn in its colour, accepted by a sweep (the command line offers the built-in ones), its
+    ``table`` (if any) a scenario's ``[controller.NAME]`` (read with ``Controller.gains_of``)."""
     if name in CONTROLLERS:
         raise ValueError(f"a controller named {name!r} is already registered")
     if controller.factory is None or ":" not in controller.factory:
         raise ValueError(f"controller {name!r}: factory must be 'module:function', got {controller.factory!r}")
+    if controller.table is not None and ":" not in controller.table:
+        raise ValueError(f"controller {name!r}: table must be 'module:Class', got {controller.table!r}")
     CONTROLLERS[name] = controller
 
 

@@ -80,7 +80,8 @@ def validate(model: type[pydantic.BaseModel], data: dict, path: Path | str, over
             grouped.setdefault((key, msg), []).append((entry, err.get("input")))
         lines = []
         for (key, msg), entries in grouped.items():
-            given = next((k for k in (overrides or {}) if key == k or key.startswith(k + ".")), None)
+            given = next((k for k in (overrides or {}) if key == k or key.startswith(k + ".") or k.startswith(key + ".")),
+                         None)
             source = f"--set {given}={overrides[given]!r} (over {path})" if given else str(path)
             where = f" (entries {', '.join(str(e) for e, _ in entries)})" if entries[0][0] is not None else ""
             lines.append(f"{source}: key '{key}'{where}: {msg} (got {entries[0][1]!r})")
@@ -93,6 +94,10 @@ def _did_you_mean(model: type[pydantic.BaseModel], loc: tuple) -> str:
     table = model
     for part in loc[:-1]:
         field = table.model_fields.get(part) if isinstance(part, str) else None
+        added = getattr(table, "added_tables", dict)()  # a block added from outside: its own table
+        if field is None and part in added:
+            table = added[part]
+            continue
         if field is None:
             return ""
         nested = [t for t in (field.annotation, *typing.get_args(field.annotation))

@@ -58,8 +58,8 @@ class WithAdded(Strict):
                 self.__pydantic_extra__[name] = tables[name].model_validate(value)
             except ValidationError as exc:
                 raise ValidationError.from_exception_data(exc.title, [
-                    {"type": PydanticCustomError(e["type"], e["msg"]), "loc": (name, *e["loc"]),
-                     "input": e.get("input")} for e in exc.errors()]) from None
+                    {"type": e["type"], "loc": (name, *e["loc"]), "input": e.get("input"),
+                     **({"ctx": e["ctx"]} if "ctx" in e else {})} for e in exc.errors()]) from None
         return self
 
     @classmethod

@@ -177,6 +177,15 @@ def model_params(airship: Airship, mass_scale=1.0, inertia_scale=1.0, added_mass
                       fin_added_volume=k * P.fin_added_volume)
 
 
+def law_model(airship: Airship, scenario) -> PlantParams:
+    """The plant parameters as the law of ``scenario`` believes them: its ``controller.model_error``
+    table's errors (``model_params``), an ``InputError`` naming that key if they are not an airship's."""
+    try:
+        return model_params(airship, **scenario.controller.model_error.model_dump())
+    except ValueError as exc:
+        raise InputError(f"scenario {scenario.name}: key 'controller.model_error': {exc}") from None
+
+
 def derived_table(airship: Airship) -> str:
     """Markdown table of the quantities derived from the parameter file (docs/model.md)."""
     P, v = airship.params, airship.virtual

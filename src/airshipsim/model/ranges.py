@@ -14,6 +14,8 @@ MIN_RATE = 0.01  # Hz: a sensor that samples less than once in 100 s is none
 MAX_RATE = 1000.0  # Hz: above this a sensor samples faster than any step of the loop (simulation.dt >= 1e-4 s)
 MIN_DT = 1.0e-4  # s: the finest step; the 0.5 s lag and the sensors' rates need nothing finer
 MAX_SEED = 2**63 - 1  # the largest seed every writer (NetCDF's int64 attribute) and NumPy take
+MAX_GAIN = 1.0e4  # a controller's gain: 20 000 times the paper's largest (the tuning's search spaces end at 5), a
+# typing error beyond
 MAX_RUNS = 100_000  # a sweep's runs: hours of flights on a workstation, seconds to validate and about 1 kB each
 # to list; a larger sweep is a typo more often than not (``--max-runs``, ``sweep(max_runs=...)`` raise it)
 

@@ -16,7 +16,7 @@ import airshipsim.interrupts as interrupts
 from airshipsim.control.airship_law import make_law_work
 from airshipsim.control.framework import Gains, SwitchingLaw, law_gains
 from airshipsim.io.errors import InputError
-from airshipsim.model.airship import load_airship, model_params
+from airshipsim.model.airship import law_model, load_airship
 from airshipsim.model.dynamics import make_workspace
 from airshipsim.model.inputs import MODES
 from airshipsim.sensors.registry import SENSORS, added_sensors
@@ -173,15 +173,6 @@ def check_size(scenario, n, runs: int = 1):
                          f"of records; at most {MAX_BATCH_BYTES // ((n + 1) * record_bytes_per_step())} members "
                          f"({MAX_BATCH_BYTES / 1e9:.1f} GB) fit: fewer seeds, or airshipsim.sweep, which keeps "
                          f"each run's metrics and not its series")
-
-
-def law_model(airship, scenario):
-    """The plant parameters as the law believes them (``controller.model_error``,
-    ``airshipsim.model.airship.model_params``)."""
-    try:
-        return model_params(airship, **scenario.controller.model_error.model_dump())
-    except ValueError as exc:
-        raise InputError(f"scenario {scenario.name}: key 'controller.model_error': {exc}") from None
 
 
 @dataclass

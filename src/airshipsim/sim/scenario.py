@@ -24,6 +24,7 @@ from typing import ClassVar, Literal
 from pydantic import BaseModel, Field, ValidationError, field_validator, model_validator
 
 from airshipsim.control.framework import PAPER_GAINS
+from airshipsim.control.registry import CONTROLLERS
 from airshipsim.estimators.registry import NAVIGATORS, navigation_kinds
 from airshipsim.io.errors import InputError, read_toml, validate
 from airshipsim.io.tables import Strict, WithAdded, integer, key, plain, within
@@ -33,12 +34,14 @@ from airshipsim.model.ranges import (
     MAX_ANGLE_DEG,
     MAX_DISTANCE,
     MAX_DURATION,
+    MAX_GAIN,
     MAX_RATE,
     MAX_SEED,
     MAX_WIND,
     MIN_DT,
     MIN_RATE,
 )
+from airshipsim.plugin import import_named
 from airshipsim.sensors.barometer import Barometer
 from airshipsim.sensors.registry import SENSORS
 from airshipsim.sim.blocks.reference import mission_kinds
@@ -52,7 +55,6 @@ CONFIG_PRESETS = {
                    estimator=True),
 }
 
-MAX_GAIN = 1.0e4  # 20 000 times the paper's largest gains (the tuning's search spaces end at 5): a typing error
 
 def _seven(value):
     """A scalar gain becomes seven equal diagonal entries."""
@@ -84,41 +86,16 @@ class ModelError(Strict):
         return value
 
 
-class PIDGains(Strict):
-    """The cascaded PID baseline's gains (baselines/pid.py); the defaults fly every bundled scenario."""
-
-    position_gain: float = key(0.2, "1/s", "position error to velocity command", ge=0, le=MAX_GAIN)
-    max_speed: float = key(5.0, "m/s", "horizontal velocity command limit", gt=0, le=MAX_AIRSPEED)
-    max_climb: float = key(1.0, "m/s", "vertical velocity command limit", gt=0, le=10)
-    velocity_gain: float = key(40.0, "N s/m", "velocity error to force (at most 100 times the default)", ge=0, le=4000)
-    velocity_integral: float = key(4.0, "N/m", "integral of the velocity error to force (at most 100 times the "
-                                   "default)", ge=0, le=400)
-    integral_limit: float = key(30.0, "N", "the integral term's bound (anti-windup; at most ten times the 150 N "
-                                "limit)", ge=0, le=1500)
-    attitude_gain: list[within(0, 2e4)] = key([20.0, 200.0, 60.0], "N m/rad", "on the roll, pitch, yaw errors "
-                                              "(each at most 100 times the largest default)", min_length=3,
-                                              max_length=3)
-    rate_gain: list[within(0, 4e4)] = key([40.0, 400.0, 200.0], "N m s/rad", "on the rates p, q, r (each at most "
-                                          "100 times the largest default)", min_length=3, max_length=3)
-
-
-class LQRWeights(Strict):
-    """The LQR baseline's schedule and Bryson weights (baselines/lqr.py)."""
-
-    airspeeds: list[within(0, MAX_AIRSPEED)] = key([0.0, 2.0, 4.0, 6.0, 8.0], "m/s", "the trim airspeeds of the "
-                                                    "gain schedule (each within the model's airspeeds)",
-                                                    min_length=1, max_length=100)
-    max_velocity_error: float = key(1.0, "m/s", "Bryson's largest velocity error", gt=0, le=MAX_AIRSPEED)
-    max_rate_error: float = key(0.2, "rad/s", "Bryson's largest rate error", gt=0, le=10)
-    max_position_error: float = key(5.0, "m", "Bryson's largest position error", gt=0, le=1000)
-    max_angle_error: float = key(0.2, "rad", "Bryson's largest attitude error", gt=0, le=3.2)
-
-
 SEVEN = "diagonal over N, E, D, q0..q3 (a number: all seven; each from 0 to 1e4)"
 GAINS = list[within(0, MAX_GAIN)]
 
 
-class Controller(Strict):
+class Controller(WithAdded):
+    """``[controller]``: the unified law's gains and the law's model; a registered controller's
+    gains table (``control/registry.py``: ``Controller.table``) sits under its name,
+    ``[controller.pid]``, ``[controller.lqr]``."""
+
+    added_what, registered_by = "controller's gains table", "airshipsim.control.registry.register"
     K1: GAINS = key(PAPER_GAINS["K1"], "1/s", f"K1 of eq. ganha:padrao, {SEVEN}", min_length=7, max_length=7)
     Lambda1: GAINS = key(PAPER_GAINS["Lambda1"], "1/s^2", f"Lambda1, {SEVEN}", min_length=7, max_length=7)
     Lambda2: GAINS = key(PAPER_GAINS["Lambda2"], "1/s", f"Lambda2, {SEVEN}", min_length=7, max_length=7)
@@ -130,10 +107,18 @@ class Controller(Strict):
     rho0: float = key(PAPER_GAINS["rho0"], "m/s^2", "rho0 of the variable switching gain", ge=0, le=MAX_GAIN)
     reference_acceleration: bool = key(True, "", "feed the reference acceleration eta_d'' forward")
     model_error: ModelError = ModelError()
-    pid: PIDGains = PIDGains()
-    lqr: LQRWeights = LQRWeights()
 
     _broadcast = field_validator("K1", "Lambda1", "Lambda2", "Lambda_s", mode="before")(_seven)
+
+    @classmethod
+    def added_tables(cls):
+        return {name: import_named(c.table) for name, c in CONTROLLERS.items() if c.table is not None}
+
+    def gains_of(self, name: str):
+        """The ``[controller.NAME]`` table of the registered controller ``name``: the scenario's, or
+        its table's defaults."""
+        given = self.added.get(name)
+        return given if given is not None else import_named(CONTROLLERS[name].table)()
 
 
 
@@ -602,9 +587,11 @@ def _nested_model(annotation):
 
 
 def scenario_key_rows(model=None, prefix: str = "") -> list[dict]:
-    """Every scenario key (dotted) with its type, unit, default, range and meaning."""
+    """Every scenario key (dotted) with its type, unit, default, range and meaning, the tables of
+    the blocks registered now among them (``WithAdded``: the baselines' gains tables)."""
     rows = []
-    for name, info in (model or Scenario).model_fields.items():
+    model = model or Scenario
+    for name, info in model.model_fields.items():
         nested = _nested_model(info.annotation)
         if nested is not None:
             rows.extend(scenario_key_rows(nested, f"{prefix}{name}."))
@@ -613,6 +600,8 @@ def scenario_key_rows(model=None, prefix: str = "") -> list[dict]:
         extra = info.json_schema_extra or {}
         rows.append({"key": f"{prefix}{name}", "type": _type_name(info.annotation), "unit": extra.get("unit", ""),
                      "default": default, "range": _range(info), "meaning": info.description or ""})
+    for name, table in (model.added_tables() if issubclass(model, WithAdded) else {}).items():
+        rows.extend(scenario_key_rows(table, f"{prefix}{name}."))
     return rows
 
 

@@ -127,11 +127,13 @@ def current(controller: str, scenario) -> dict:
     """The values of the searched gains in ``scenario`` (the paper's, or the scenario's own)."""
     c = scenario.controller
     if controller == "pid":
-        return {"position_gain": c.pid.position_gain, "velocity_gain": c.pid.velocity_gain,
-                "velocity_integral": c.pid.velocity_integral,
-                "attitude_scale": c.pid.attitude_gain[0] / PID_ATTITUDE[0], "rate_scale": c.pid.rate_gain[0] / PID_RATE[0]}
+        pid = c.gains_of("pid")
+        return {"position_gain": pid.position_gain, "velocity_gain": pid.velocity_gain,
+                "velocity_integral": pid.velocity_integral,
+                "attitude_scale": pid.attitude_gain[0] / PID_ATTITUDE[0], "rate_scale": pid.rate_gain[0] / PID_RATE[0]}
     if controller == "lqr":
-        return {g.name: getattr(c.lqr, g.name) for g in SPACES["lqr"]}
+        lqr = c.gains_of("lqr")
+        return {g.name: getattr(lqr, g.name) for g in SPACES["lqr"]}
     values = {}
     for g in SPACES[controller]:
         symbol, _, block = g.name.rpartition("_")
