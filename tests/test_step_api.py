@@ -319,8 +319,8 @@ def test_each_baseline_flies_every_bundled_scenario_with_its_default_gains(basel
 
 def test_the_pid_velocity_loop_and_its_anti_windup():
     from airshipsim.baselines.pid import pid_params, pid_wrench, velocity_command
-    from airshipsim.control.law_contract import Measurement
     from airshipsim.baselines.tables import PIDGains
+    from airshipsim.control.law_contract import Measurement
 
     g = PIDGains()
     p = pid_params(g, 0.01)
