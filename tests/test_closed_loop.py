@@ -8,7 +8,8 @@ from scipy.linalg import expm
 import airshipsim
 from airshipsim.model.airship import load_airship
 
-HOLD = dict(mission__kind="hold", controller__model_error__weighting_mass=0.0, simulation__duration=40.0)
+HOLD = dict(mission={"kind": "hold", "target": [0.0, 0.0, 50.0]}, controller__model_error__weighting_mass=0.0,
+            simulation__duration=40.0)
 
 
 @pytest.fixture(scope="module")

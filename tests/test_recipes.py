@@ -44,7 +44,7 @@ def climb_mission():
 def test_a_mission_from_a_test_file_is_one_function_and_one_registry_line(climb_mission):
     with pytest.raises(ValueError, match="already registered"):
         reference.register_mission("climb", climb)
-    scenario = load_scenario("positioning-ideal", {"mission.kind": climb_mission, "simulation.duration": 60.0,
+    scenario = load_scenario("positioning-ideal", {"mission": {"kind": climb_mission}, "simulation.duration": 60.0,
                                                     "initial.north": 0.0})
     result = airshipsim.simulate(scenario, controller="bsmc")
     assert result.attrs["status"] == "completed"

@@ -127,19 +127,21 @@ def test_each_blocks_registry_names_exactly_the_scenarios_choices():
 
     from airshipsim.model.inputs import MODES
     from airshipsim.sim.blocks import reference, sensors
-    from airshipsim.sim.scenario import Actuation, Mission, ResolvedConfiguration
+    from airshipsim.sim.scenario import MISSION_TABLES, Actuation, ResolvedConfiguration, SampledMission, mission_table
 
     def choices(model, key):
         annotation = model.model_fields[key].annotation
         return set(typing.get_args(annotation))
 
     assert set(sensors.KINDS) == choices(ResolvedConfiguration, "sensing")
-    assert {*reference.HEADINGS, "auto"} == choices(Mission, "heading")  # auto resolves to one of them
+    assert {*reference.HEADINGS, "auto"} == choices(SampledMission, "heading")  # auto resolves to one of them
     assert set(MODES) == choices(Actuation, "mode")
     for kind in ("positioning", *reference.SAMPLED_MISSIONS):  # the schema takes its kinds from the registry
-        assert Mission(kind=kind).kind == kind
+        assert mission_table({"kind": kind}).kind == kind
+    for kind, table in MISSION_TABLES.items():  # each built-in kind has its own table
+        assert choices(table, "kind") == {kind} and type(mission_table({"kind": kind})) is table
     with pytest.raises(ValidationError, match="expected one of 'positioning'"):
-        Mission(kind="loop")
+        mission_table({"kind": "loop"})
 
 
 def test_a_record_without_series_holds_the_metrics_fields_as_the_full_one():

@@ -45,8 +45,8 @@ SENSITIVITIES = {
     "turns-150m": ("3-D mission turns of 150 m instead of 100 m",
                    {"mission-3d": {"mission.turn_radius": 150.0,
                                    "simulation.duration": MissionGeometry(radius=150.0).duration}}),
-    "heading-path": ("3-D mission nose on the path (the paper's reference)", {"*": {"mission.heading": "path"}}),
-    "heading-crab": ("3-D mission full crab heading", {"*": {"mission.heading": "crab"}}),
+    "heading-path": ("3-D mission nose on the path (the paper's reference)", {"mission-3d": {"mission.heading": "path"}}),
+    "heading-crab": ("3-D mission full crab heading", {"mission-3d": {"mission.heading": "crab"}}),
     "per-axis": ("the paper's per-axis clipping instead of the attitude priority",
                  {"*": {"actuation.saturation": "per-axis"}}),
 }

@@ -206,12 +206,13 @@ def _ground_velocity(x, wind, S, body, ned):
 
 def reader_attributes(scenario) -> dict:
     """What the result's readers need without parsing the scenario: the mission's kind, target
-    (NED, m) and virtual circle's radius (m), the mean wind (m/s, deg from) and its shift (time s,
-    speed, from; NaN without one), and the law's gains (diagonals)."""
+    (NED, m) and virtual circle's radius (m; NaN but for positioning), the mean wind (m/s, deg
+    from) and its shift (time s, speed, from; NaN without one), and the law's gains (diagonals)."""
     m, c, w = scenario.mission, scenario.controller, scenario.wind
     shift = (w.shift.time, w.shift.speed, w.shift.from_deg) if w.shift is not None else (math.nan,) * 3
+    radius = float(m.radius) if m.kind == "positioning" else math.nan
     return {"mission_kind": m.kind, "wind_speed": float(w.speed), "wind_from_deg": float(w.from_deg),
             "shift_time": float(shift[0]), "shift_speed": float(shift[1]), "shift_from_deg": float(shift[2]),
             "target_ned": [float(m.target[0]), float(m.target[1]), -float(m.target[2])],
-            "radius": float(m.radius), "K1": list(c.K1), "Lambda1": list(c.Lambda1), "Lambda2": list(c.Lambda2),
+            "radius": radius, "K1": list(c.K1), "Lambda1": list(c.Lambda1), "Lambda2": list(c.Lambda2),
             "Lambda_s": list(c.Lambda_s), "epsilon": float(c.epsilon)}

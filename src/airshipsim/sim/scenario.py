@@ -19,9 +19,10 @@ import types
 import typing
 from importlib import resources
 from pathlib import Path
-from typing import ClassVar, Literal
+from typing import Annotated, ClassVar, Literal
 
-from pydantic import BaseModel, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, BeforeValidator, Field, SerializeAsAny, ValidationError, field_validator, model_validator
+from pydantic_core import PydanticCustomError
 
 from airshipsim.control.framework import PAPER_GAINS
 from airshipsim.control.registry import CONTROLLERS
@@ -171,37 +172,96 @@ class Ground(Strict):
         "own 1 m/s landing speed, results.tex IV.C)", gt=0, le=5)
 
 
-class Mission(Strict):
+class MissionBase(Strict):
+    """What every ``[mission]`` has: its kind, which selects its table (``MISSION_TABLES``), and its
+    target."""
+
     kind: str = key(..., "", "`positioning` on a virtual circle, the paper's 3-D mission (`mission-3d`), `velocity` "
-                    "tracking, `hold` a point, or a kind added with sim/blocks/reference.py::register_mission")
+                    "tracking, `hold` a point, or a kind added with sim/blocks/reference.py::register_mission; "
+                    "each kind has its own keys")
     target: list[within(-MAX_DISTANCE, MAX_DISTANCE)] = key(
         [0.0, 0.0, 50.0], "m", "north, east, altitude of the target (positioning, hold) or the start (velocity); "
         "within 100 km, the altitude within the troposphere", min_length=3, max_length=3)
+
+
+class Positioning(MissionBase):
+    """``kind = "positioning"``: the virtual circle around the target, computed in flight (results.tex IV.A)."""
+
+    kind: Literal["positioning"] = key(..., "", "positioning")
     radius: float = key(2.5, "m", "positioning: radius of the virtual circle", ge=0, le=1000)
-    velocity: list[within(-MAX_WIND, MAX_WIND)] = key(
-        [5.0, 0.0, 0.0], "m/s", "velocity tracking: the reference ground velocity (NED; each within 20 m/s)",
-        min_length=3, max_length=3)
-    heading_deg: float = key(0.0, "deg", "hold: the reference heading", ge=-MAX_ANGLE_DEG, le=MAX_ANGLE_DEG)
-    turn_radius: float = key(100.0, "m", "the 3-D mission's turns (the paper's figure: about 100 m)", gt=0, le=10000)
+
+
+class SampledMission(MissionBase):
+    """A reference sampled before the flight and flown with a heading law (``sim/blocks/reference.py``):
+    the 3-D mission, velocity tracking, a hold, a registered kind (``kind`` any of
+    ``register_mission``'s)."""
+
     heading: Literal["path", "crab", "least-crab", "auto"] = key(
-        "path", "", "3-D mission heading in cruise: 'path', the nose on the path (the paper's); "
+        "path", "", "sampled missions' heading law in cruise: 'path', the nose on the path (the paper's); "
         "'crab', the nose along the reference air velocity in the mean wind (zero sideslip in a steady wind); "
         "'least-crab', the nose on the path unless the sideslip's side force would pass sideslip_force_share "
         "of the Fy limit, then turned into the wind just enough; 'auto', least-crab under the paper's fixed "
         "limits and crab on the actuators' own reach (actuator mode, or actuation.limits = 'actuators'), whose "
         "Fy comes from the rudders alone and vanishes at low airspeed")
-    partial: bool = key(False, "", "3-D mission: allow a duration shorter than the mission (the run is its "
-                        "beginning; by default a shorter duration is refused)")
     sideslip_force_share: float = key(
         0.5, "1", "least-crab: the share of the Fy limit the steady sideslip may take (assumption: the other "
         "half is left to the gusts and the turns)", gt=0, le=1)
 
-    @field_validator("kind")
-    @classmethod
-    def _a_known_kind(cls, kind):
-        if kind not in mission_kinds():
-            raise ValueError(f"expected one of {', '.join(repr(k) for k in mission_kinds())}")
-        return kind
+
+class Mission3D(SampledMission):
+    """``kind = "mission-3d"``: the paper's take-off, climb, ovals and landing (results.tex IV.C)."""
+
+    kind: Literal["mission-3d"] = key(..., "", "mission-3d")
+    turn_radius: float = key(100.0, "m", "the 3-D mission's turns (the paper's figure: about 100 m)", gt=0, le=10000)
+    partial: bool = key(False, "", "3-D mission: allow a duration shorter than the mission (the run is its "
+                        "beginning; by default a shorter duration is refused)")
+
+
+class VelocityTracking(SampledMission):
+    """``kind = "velocity"``: a straight line from the target at a constant ground velocity."""
+
+    kind: Literal["velocity"] = key(..., "", "velocity")
+    velocity: list[within(-MAX_WIND, MAX_WIND)] = key(
+        [5.0, 0.0, 0.0], "m/s", "velocity tracking: the reference ground velocity (NED; each within 20 m/s)",
+        min_length=3, max_length=3)
+
+
+class Hold(SampledMission):
+    """``kind = "hold"``: the target held at a heading."""
+
+    kind: Literal["hold"] = key(..., "", "hold")
+    heading_deg: float = key(0.0, "deg", "hold: the reference heading", ge=-MAX_ANGLE_DEG, le=MAX_ANGLE_DEG)
+
+
+MISSION_TABLES = {"positioning": Positioning, "mission-3d": Mission3D, "velocity": VelocityTracking, "hold": Hold}
+# mission.kind -> its table; a kind added with register_mission has the keys of SampledMission
+
+
+def mission_table(value):
+    """The ``[mission]`` table ``value`` validated by its kind's table (``MISSION_TABLES``;
+    ``SampledMission`` for a registered kind): a key of another kind is refused by name."""
+    if not isinstance(value, dict):
+        return value
+    kind = value.get("kind")
+    if kind not in mission_kinds():
+        raise _at_key("kind", kind, f"expected one of {', '.join(repr(k) for k in mission_kinds())}")
+    table = MISSION_TABLES.get(kind, SampledMission)
+    for name in value:
+        if name not in table.model_fields:
+            owners = [k for k, t in MISSION_TABLES.items() if name in t.model_fields]
+            if owners:
+                raise _at_key(name, value[name], f"not a key of a {kind!r} mission (a key of {', '.join(owners)}); "
+                              "to change a scenario's kind, give its whole table: --set 'mission={kind=...}'")
+    return table.model_validate(value)
+
+
+def _at_key(name: str, value, message: str) -> ValidationError:
+    """A validation error of the key ``name`` of the table being validated."""
+    return ValidationError.from_exception_data("mission", [
+        {"type": PydanticCustomError("mission_key", message), "loc": (name,), "input": value}])
+
+
+Mission = SerializeAsAny[Annotated[MissionBase, BeforeValidator(mission_table)]]  # dumped with its kind's keys
 
 
 class Shift(Strict):
@@ -593,6 +653,13 @@ def scenario_key_rows(model=None, prefix: str = "") -> list[dict]:
     model = model or Scenario
     for name, info in model.model_fields.items():
         nested = _nested_model(info.annotation)
+        if nested is MissionBase:  # one table per kind: their keys, each once
+            kinds = [scenario_key_rows(table, f"{prefix}{name}.") for table in (MissionBase, *MISSION_TABLES.values())]
+            keys = {}
+            for row in (row for table_rows in kinds for row in table_rows):
+                keys.setdefault(row["key"], row)
+            rows.extend(keys.values())
+            continue
         if nested is not None:
             rows.extend(scenario_key_rows(nested, f"{prefix}{name}."))
             continue
@@ -616,7 +683,12 @@ def scenario_keys_markdown() -> str:
              "Optional tables (`wind.shift`, `wind.turbulence`, `sensors.barometer`) exist only when the scenario "
              "gives them. A block added from outside the package has its table under its registered name, "
              "`[sensors.NAME]`, `[estimator.NAME]` or `[wind.NAME]`, with the keys of its own table "
-             "(docs/architecture.md, blocks added from outside). The "
+             "(docs/architecture.md, blocks added from outside). The `[mission]` keys are those of its kind: "
+             + "; ".join(f"`{kind}`: " + ", ".join(k for k in table.model_fields if k != "kind")
+                         for kind, table in MISSION_TABLES.items())
+             + "; a kind added with `register_mission`: " + ", ".join(k for k in SampledMission.model_fields if k != "kind")
+             + "; a key of another kind is refused, so a scenario's kind is changed with its whole table: "
+             "`--set 'mission={kind=\"hold\", target=[0, 0, 50]}'` (`mission={...}` from Python). The "
              "`[configuration]` keys default to the preset of `config`: " + "; ".join(
                  f"`{name}`: " + ", ".join(f"{k} = {v}" for k, v in preset.items())
                  for name, preset in CONFIG_PRESETS.items()) + ".", "",

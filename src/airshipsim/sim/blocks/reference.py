@@ -144,13 +144,14 @@ def make_reference(scenario, dt: float, n: int, airship) -> ReferenceParams:
     m = scenario.mission
     target = np.array([m.target[0], m.target[1], -m.target[2]])
     on_actuators = scenario.actuation.on_actuators
-    crab = (HEADINGS[resolved_heading(m.heading, on_actuators)], math.exp(-dt / CRAB_WIND_TIME_CONSTANT),
-            turn_gain(airship), *sideslip_limits(airship, m.sideslip_force_share, on_actuators))
-    if m.kind == "positioning":
+    heading, share = (m.heading, m.sideslip_force_share) if m.kind != "positioning" else ("path", 0.5)
+    crab = (HEADINGS[resolved_heading(heading, on_actuators)], math.exp(-dt / CRAB_WIND_TIME_CONSTANT),
+            turn_gain(airship), *sideslip_limits(airship, share, on_actuators))
+    if m.kind == "positioning":  # the circle has no heading law (the crab's numbers are unused)
         empty = np.zeros((1, 7))
         return ReferenceParams(CIRCLE, target, m.radius, empty, empty, empty, 0, *crab[1:])
     ref = SAMPLED_MISSIONS[m.kind](scenario, target, dt, n * dt)
-    return ReferenceParams(SAMPLED_PATH, target, m.radius, np.ascontiguousarray(ref.eta),
+    return ReferenceParams(SAMPLED_PATH, target, 0.0, np.ascontiguousarray(ref.eta),  # no virtual circle
                            np.ascontiguousarray(ref.eta_dot), np.ascontiguousarray(ref.eta_ddot), *crab)
 
 
