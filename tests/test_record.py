@@ -127,7 +127,9 @@ def test_each_blocks_registry_names_exactly_the_scenarios_choices():
 
     from airshipsim.model.inputs import MODES
     from airshipsim.sim.blocks import reference, sensors
-    from airshipsim.sim.scenario import MISSION_TABLES, Actuation, ResolvedConfiguration, SampledMission, mission_table
+    from airshipsim.sim.blocks.actuation import Actuation
+    from airshipsim.sim.blocks.reference import MISSION_TABLES, SampledMission, mission_table
+    from airshipsim.sim.scenario import ResolvedConfiguration
 
     def choices(model, key):
         annotation = model.model_fields[key].annotation

@@ -11,9 +11,9 @@ from airshipsim.cli import build_parser
 from airshipsim.control.framework import VARIANTS
 from airshipsim.control.law_contract import CompiledLaw
 from airshipsim.control.registry import CONTROLLERS, Controller, is_framework_law, law_of, register
+from airshipsim.control.tables import Controller as ControllerTable
 from airshipsim.io.errors import InputError
 from airshipsim.plots.style import OTHER_COLOUR, controller_colour, controller_label
-from airshipsim.sim.scenario import Controller as ControllerTable
 from airshipsim.sim.scenario import load_scenario, scenario_key_rows
 from airshipsim.studies.spec import SweepSpec
 

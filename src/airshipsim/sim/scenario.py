@@ -10,6 +10,12 @@ configurations of the paper are presets of the ``[configuration]`` table:
   estimator, the law sampled at the step rate.
 
 Keys given in the scenario's own ``[configuration]`` table win over the preset.
+
+This module composes the tables: each block owns its own, in its module (``[mission]`` in
+``sim/blocks/reference.py``, ``[sensors]`` in ``sim/blocks/sensors.py``, ``[estimator]`` in
+``sim/blocks/estimator.py``, ``[actuation]`` in ``sim/blocks/actuation.py``, ``[wind]`` in
+``wind/tables.py``, ``[controller]`` in ``control/tables.py``); the flight's own tables
+(``[simulation]``, ``[initial]``, ``[ground]``, ``[configuration]``) are here.
 """
 
 import json
@@ -19,14 +25,11 @@ import types
 import typing
 from importlib import resources
 from pathlib import Path
-from typing import Annotated, ClassVar, Literal
+from typing import Literal
 
-from pydantic import BaseModel, BeforeValidator, Field, SerializeAsAny, ValidationError, field_validator, model_validator
-from pydantic_core import PydanticCustomError
+from pydantic import BaseModel, Field, ValidationError, model_validator
 
-from airshipsim.control.framework import PAPER_GAINS
-from airshipsim.control.registry import CONTROLLERS
-from airshipsim.estimators.registry import NAVIGATORS, navigation_kinds
+from airshipsim.control.tables import Controller
 from airshipsim.io.errors import InputError, read_toml, validate
 from airshipsim.io.tables import Strict, WithAdded, integer, key, plain, within
 from airshipsim.model.ranges import (
@@ -35,19 +38,14 @@ from airshipsim.model.ranges import (
     MAX_ANGLE_DEG,
     MAX_DISTANCE,
     MAX_DURATION,
-    MAX_GAIN,
-    MAX_RATE,
     MAX_SEED,
-    MAX_WIND,
     MIN_DT,
-    MIN_RATE,
 )
-from airshipsim.plugin import import_named
-from airshipsim.sensors.barometer import Barometer
-from airshipsim.sensors.registry import SENSORS
-from airshipsim.sim.blocks.reference import mission_kinds
-from airshipsim.sim.record import RESULT_VARIABLES
-from airshipsim.wind.registry import WIND_MODELS
+from airshipsim.sim.blocks.actuation import Actuation
+from airshipsim.sim.blocks.estimator import Estimator
+from airshipsim.sim.blocks.reference import MISSION_TABLES, Mission, MissionBase, SampledMission
+from airshipsim.sim.blocks.sensors import Sensors
+from airshipsim.wind.tables import Wind
 
 CONFIG_PRESETS = {
     "ideal": dict(control="continuous", sensing="ideal", saturation=False, lag=False, switching="sign",
@@ -55,72 +53,6 @@ CONFIG_PRESETS = {
     "actual": dict(control="sampled", sensing="measured", saturation=True, lag=True, switching="sat",
                    estimator=True),
 }
-
-
-def _seven(value):
-    """A scalar gain becomes seven equal diagonal entries."""
-    if isinstance(value, (int, float)):
-        return [float(value)] * 7
-    return value
-
-
-class ModelError(Strict):
-    """What the law's model gets wrong (0 and 1: the exact model); see
-    ``airshipsim.model.airship.model_params``.  The framework's laws use this model; the LQR
-    baseline is designed on it; the PID has none."""
-
-    weighting_mass: float = key(0.0, "kg", "added to the law's weighting mass m_w (buoyancy error; within 100 kg, "
-                                "twice the airship's displaced air)", ge=-100, le=100)
-    aerodynamics_scale: float = key(1.0, "1", "factor on the law's F_a1 coefficients", gt=0, le=10)
-    mass_scale: float = key(1.0, "1", "factor on the law's rigid-body mass (an inertia error: the static "
-                            "balance keeps weighting_mass)", gt=0, le=10)
-    inertia_scale: float = key(1.0, "1", "factor on the law's inertia J_CV", gt=0, le=10)
-    added_mass_scale: float = key(1.0, "1", "factor on the law's added masses (hull and fins)", ge=0, le=10)
-    cg_offset: list[float] = key([0.0, 0.0, 0.0], "m", "added to the law's centre of gravity (body x, y, z)",
-                                 min_length=3, max_length=3)
-
-    @field_validator("cg_offset")
-    @classmethod
-    def _within_the_hull(cls, value):
-        if any(abs(v) > 5.0 for v in value):
-            raise ValueError("a CG offset beyond 5 m is outside any airship of this kind")
-        return value
-
-
-SEVEN = "diagonal over N, E, D, q0..q3 (a number: all seven; each from 0 to 1e4)"
-GAINS = list[within(0, MAX_GAIN)]
-
-
-class Controller(WithAdded):
-    """``[controller]``: the unified law's gains and the law's model; a registered controller's
-    gains table (``control/registry.py``: ``Controller.table``) sits under its name,
-    ``[controller.pid]``, ``[controller.lqr]``."""
-
-    added_what, registered_by = "controller's gains table", "airshipsim.control.registry.register"
-    K1: GAINS = key(PAPER_GAINS["K1"], "1/s", f"K1 of eq. ganha:padrao, {SEVEN}", min_length=7, max_length=7)
-    Lambda1: GAINS = key(PAPER_GAINS["Lambda1"], "1/s^2", f"Lambda1, {SEVEN}", min_length=7, max_length=7)
-    Lambda2: GAINS = key(PAPER_GAINS["Lambda2"], "1/s", f"Lambda2, {SEVEN}", min_length=7, max_length=7)
-    Lambda_s: GAINS = key(PAPER_GAINS["Lambda_s"], "m/s^2 or 1/s^2", f"switching gain Lambda_s, {SEVEN}",
-                          min_length=7, max_length=7)
-    epsilon: float = key(PAPER_GAINS["epsilon"], "m/s or 1/s", "boundary layer of the sat smoothing (eq. suavizacao)",
-                         gt=0, le=10)
-    variable_gain: bool = key(False, "", "the variable switching gain rho(z) = max|Lambda1 z1| + rho0")
-    rho0: float = key(PAPER_GAINS["rho0"], "m/s^2", "rho0 of the variable switching gain", ge=0, le=MAX_GAIN)
-    reference_acceleration: bool = key(True, "", "feed the reference acceleration eta_d'' forward")
-    model_error: ModelError = ModelError()
-
-    _broadcast = field_validator("K1", "Lambda1", "Lambda2", "Lambda_s", mode="before")(_seven)
-
-    @classmethod
-    def added_tables(cls):
-        return {name: import_named(c.table) for name, c in CONTROLLERS.items() if c.table is not None}
-
-    def gains_of(self, name: str):
-        """The ``[controller.NAME]`` table of the registered controller ``name``: the scenario's, or
-        its table's defaults."""
-        given = self.added.get(name)
-        return given if given is not None else import_named(CONTROLLERS[name].table)()
-
 
 
 class Configuration(Strict):
@@ -170,240 +102,6 @@ class Ground(Strict):
     landing_speed: float = key(
         1.0, "m/s", "the fastest descent a touchdown may have; faster is a crash (assumption: the 3-D mission's "
         "own 1 m/s landing speed, results.tex IV.C)", gt=0, le=5)
-
-
-class MissionBase(Strict):
-    """What every ``[mission]`` has: its kind, which selects its table (``MISSION_TABLES``), and its
-    target."""
-
-    kind: str = key(..., "", "`positioning` on a virtual circle, the paper's 3-D mission (`mission-3d`), `velocity` "
-                    "tracking, `hold` a point, or a kind added with sim/blocks/reference.py::register_mission; "
-                    "each kind has its own keys")
-    target: list[within(-MAX_DISTANCE, MAX_DISTANCE)] = key(
-        [0.0, 0.0, 50.0], "m", "north, east, altitude of the target (positioning, hold) or the start (velocity); "
-        "within 100 km, the altitude within the troposphere", min_length=3, max_length=3)
-
-
-class Positioning(MissionBase):
-    """``kind = "positioning"``: the virtual circle around the target, computed in flight (results.tex IV.A)."""
-
-    kind: Literal["positioning"] = key(..., "", "positioning")
-    radius: float = key(2.5, "m", "positioning: radius of the virtual circle", ge=0, le=1000)
-
-
-class SampledMission(MissionBase):
-    """A reference sampled before the flight and flown with a heading law (``sim/blocks/reference.py``):
-    the 3-D mission, velocity tracking, a hold, a registered kind (``kind`` any of
-    ``register_mission``'s)."""
-
-    heading: Literal["path", "crab", "least-crab", "auto"] = key(
-        "path", "", "sampled missions' heading law in cruise: 'path', the nose on the path (the paper's); "
-        "'crab', the nose along the reference air velocity in the mean wind (zero sideslip in a steady wind); "
-        "'least-crab', the nose on the path unless the sideslip's side force would pass sideslip_force_share "
-        "of the Fy limit, then turned into the wind just enough; 'auto', least-crab under the paper's fixed "
-        "limits and crab on the actuators' own reach (actuator mode, or actuation.limits = 'actuators'), whose "
-        "Fy comes from the rudders alone and vanishes at low airspeed")
-    sideslip_force_share: float = key(
-        0.5, "1", "least-crab: the share of the Fy limit the steady sideslip may take (assumption: the other "
-        "half is left to the gusts and the turns)", gt=0, le=1)
-
-
-class Mission3D(SampledMission):
-    """``kind = "mission-3d"``: the paper's take-off, climb, ovals and landing (results.tex IV.C)."""
-
-    kind: Literal["mission-3d"] = key(..., "", "mission-3d")
-    turn_radius: float = key(100.0, "m", "the 3-D mission's turns (the paper's figure: about 100 m)", gt=0, le=10000)
-    partial: bool = key(False, "", "3-D mission: allow a duration shorter than the mission (the run is its "
-                        "beginning; by default a shorter duration is refused)")
-
-
-class VelocityTracking(SampledMission):
-    """``kind = "velocity"``: a straight line from the target at a constant ground velocity."""
-
-    kind: Literal["velocity"] = key(..., "", "velocity")
-    velocity: list[within(-MAX_WIND, MAX_WIND)] = key(
-        [5.0, 0.0, 0.0], "m/s", "velocity tracking: the reference ground velocity (NED; each within 20 m/s)",
-        min_length=3, max_length=3)
-
-
-class Hold(SampledMission):
-    """``kind = "hold"``: the target held at a heading."""
-
-    kind: Literal["hold"] = key(..., "", "hold")
-    heading_deg: float = key(0.0, "deg", "hold: the reference heading", ge=-MAX_ANGLE_DEG, le=MAX_ANGLE_DEG)
-
-
-MISSION_TABLES = {"positioning": Positioning, "mission-3d": Mission3D, "velocity": VelocityTracking, "hold": Hold}
-# mission.kind -> its table; a kind added with register_mission has the keys of SampledMission
-
-
-def mission_table(value):
-    """The ``[mission]`` table ``value`` validated by its kind's table (``MISSION_TABLES``;
-    ``SampledMission`` for a registered kind): a key of another kind is refused by name."""
-    if not isinstance(value, dict):
-        return value
-    kind = value.get("kind")
-    if kind not in mission_kinds():
-        raise _at_key("kind", kind, f"expected one of {', '.join(repr(k) for k in mission_kinds())}")
-    table = MISSION_TABLES.get(kind, SampledMission)
-    for name in value:
-        if name not in table.model_fields:
-            owners = [k for k, t in MISSION_TABLES.items() if name in t.model_fields]
-            if owners:
-                raise _at_key(name, value[name], f"not a key of a {kind!r} mission (a key of {', '.join(owners)}); "
-                              "to change a scenario's kind, give its whole table: --set 'mission={kind=...}'")
-    return table.model_validate(value)
-
-
-def _at_key(name: str, value, message: str) -> ValidationError:
-    """A validation error of the key ``name`` of the table being validated."""
-    return ValidationError.from_exception_data("mission", [
-        {"type": PydanticCustomError("mission_key", message), "loc": (name,), "input": value}])
-
-
-Mission = SerializeAsAny[Annotated[MissionBase, BeforeValidator(mission_table)]]  # dumped with its kind's keys
-
-
-class Shift(Strict):
-    time: float = key(..., "s", "when the wind shift starts", ge=0, le=MAX_DURATION)
-    speed: float = key(..., "m/s", "the mean wind after the shift", ge=0, le=MAX_WIND)
-    from_deg: float = key(..., "deg", "direction the wind blows from after the shift", ge=-MAX_ANGLE_DEG,
-                          le=MAX_ANGLE_DEG)
-    duration: float = key(0.0, "s", "the shift's ramp (0: a step)", ge=0, le=MAX_DURATION)
-    form: Literal["air-mass", "frozen"] = key(
-        "air-mass", "", "how the shift acts (docs/model.md, gust forms): 'air-mass', the wind changes in time "
-        "everywhere, so the air mass accelerates as a whole (pressure-gradient push); 'frozen', a wind front the "
-        "airship flies through (its ground momentum is kept)")
-
-
-class Turbulence(Strict):
-    sigma: float = key(..., "m/s", "horizontal intensity (the paper's standard deviation); vertical from the "
-                       "MIL-F-8785C ratio; at most 5 m/s, beyond the standard's severe low-altitude intensities",
-                       ge=0, le=5.0)
-    altitude: float = key(50.0, "m", "for the MIL-F-8785C scale lengths (its low-altitude forms hold below "
-                          "1000 ft)", gt=0, le=304.8)
-    convection_speed: float = key(0.0, "m/s", "0: the gust field is convected at the airspeed of the reference "
-                                  "motion, |v_d - v_w| (MIL-F-8785C, Taylor), floored at 2 m/s for hover",
-                                  ge=0, le=2 * MAX_WIND)
-
-
-class Wind(WithAdded):
-    """``[wind]``; a wind model added with ``wind/registry.py::register_wind_model`` flies with its
-    ``[wind.NAME]`` table."""
-
-    added_what, registered_by = "wind model", "airshipsim.wind.registry.register_wind_model"
-    speed: float = key(0.0, "m/s", "mean wind speed", ge=0, le=MAX_WIND)
-    from_deg: float = key(0.0, "deg", "direction the mean wind blows from", ge=-MAX_ANGLE_DEG, le=MAX_ANGLE_DEG)
-    shift: Shift | None = None
-    turbulence: Turbulence | None = None
-
-    @classmethod
-    def added_tables(cls):
-        return {name: model.table for name, model in WIND_MODELS.items()}
-
-
-class Sensors(WithAdded):
-    """``[sensors]``; a sensor added with ``sensors/registry.py::register_sensor`` flies with its
-    ``[sensors.NAME]`` table (measured sensing)."""
-
-    added_what, registered_by = "sensor", "airshipsim.sensors.registry.register_sensor"
-    removed_keys: ClassVar[dict[str, str]] = {
-        "pitot_rate": "the air data is sampled every step and the wind filter updates at each GPS fix "
-                      "(sensors.gps_rate)"}
-    gps_rate: float = key(4.0, "Hz", "GPS fixes (physics.md 4; from one in 100 s to 1000 a second)", ge=MIN_RATE,
-                          le=MAX_RATE)
-    gps_position_noise: float = key(0.3, "m", "GPS position noise, standard deviation per axis (at most 100 m)",
-                                    ge=0, le=100)
-    gps_velocity_noise: float = key(0.1, "m/s", "GPS velocity noise, standard deviation per axis (at most 10 m/s)",
-                                    ge=0, le=10)
-    pitot_noise: float = key(0.1, "m/s", "Pitot noise (also the air-data probe's, per axis; at most 10 m/s)", ge=0,
-                             le=10)
-    air_data: bool = key(True, "", "a three-axis air-data probe gives the law v_a (the paper's x) and the "
-                         "estimator every wind component; false: Pitot only, v_a = S (v_g - w_hat)")
-    attitude_noise_deg: float = key(0.2, "deg", "attitude noise, standard deviation per axis (at most 30 deg)", ge=0,
-                                    le=30)
-    gyro_noise: float = key(0.005, "rad/s", "gyro noise, standard deviation per axis (at most 1 rad/s)", ge=0, le=1)
-    barometer: Barometer | None = None
-
-    @classmethod
-    def added_tables(cls):
-        return {name: model.table for name, model in SENSORS.items()}
-
-    @model_validator(mode="after")
-    def _added_sensors_name_new_variables(self):
-        taken = {v.name for v in RESULT_VARIABLES}
-        for name in self.added:
-            if name in taken:
-                raise ValueError(f"sensor {name!r} would be a result variable the result already has: register "
-                                 f"it by another name")
-        return self
-
-
-class Estimator(WithAdded):
-    """``[estimator]``; a navigation estimator added with ``estimators/registry.py::register_navigation``
-    may have its ``[estimator.NAME]`` table."""
-
-    added_what, registered_by = "navigation estimator", "airshipsim.estimators.registry.register_navigation"
-    removed_keys: ClassVar[dict[str, str]] = {
-        "q_air_data": "the wind filter takes the gusts' rates from [wind.turbulence]; estimator.q_horizontal "
-                      "and q_vertical add the mean wind's drift"}
-    q_horizontal: float = key(1e-3, "(m/s)^2/s", "random walk of the horizontal mean wind, beyond the turbulence's "
-                              "own rates, which the filter takes from [wind.turbulence] (an assumption: 0.3 m/s of "
-                              "drift in 100 s)", gt=0, le=100)
-    q_vertical: float = key(1e-3, "(m/s)^2/s", "random walk of the vertical mean wind, beyond the turbulence's",
-                            gt=0, le=100)
-    r_vertical: float = key(0.25, "(m/s)^2", "variance of the vertical pseudo-measurement (Pitot only)", gt=0,
-                            le=400)
-    initial_sigma: float = key(0.5, "m/s", "initial standard deviation of the estimate beyond the gusts' (a start "
-                               "from the mean wind adds their variances; at most 20 m/s)", gt=0, le=MAX_WIND)
-    initial: Literal["mean-wind", "zero"] = key(
-        "mean-wind", "", "start from the mean wind (converged during a pre-flight hover) or from 0")
-    navigation: str = key(
-        "dead-reckoning", "", "the position the law sees: the last GPS fix advanced at its velocity "
-        "('dead-reckoning'), or with its Down fused with a barometer's in a Kalman filter ('gps-barometer', needs "
-        "[sensors.barometer]; sim/blocks/navigation.py), or an estimator added with "
-        "estimators/registry.py::register_navigation")
-
-    @field_validator("navigation")
-    @classmethod
-    def _a_known_navigation(cls, name):
-        if name not in navigation_kinds():
-            raise ValueError(f"expected one of {', '.join(repr(k) for k in navigation_kinds())}")
-        return name
-
-    @classmethod
-    def added_tables(cls):
-        return {name: estimator.table for name, estimator in NAVIGATORS.items()}
-
-
-class Actuation(Strict):
-    mode: Literal["wrench", "actuator"] = key("wrench", "", "the law's wrench acts directly (limits, lag), or is "
-                                              "allocated to the ten actuators")
-    thrust_grouping: Literal["collective", "longitudinal", "lateral", "independent"] = key(
-        "independent", "", "actuator mode: how the four thrusters are grouped in the allocation (the thrusters "
-        "of a group are commanded alike)")
-    saturation: Literal["attitude-priority", "per-axis"] = key(
-        "attitude-priority", "", "wrench mode: 'per-axis' clips each axis (the paper); 'attitude-priority' also "
-        "takes off the moments the part the mass matrix couples to the force lost, so that a saturated force "
-        "does not tip the airship (sim/blocks/actuation.py::attitude_priority)")
-    limits: Literal["paper", "actuators"] = key(
-        "paper", "", "wrench mode: the wrench limits are the paper's fixed ones ('paper'), or what the "
-        "actuators can give each axis at the measured airspeed and rates ('actuators': `airshipsim airship "
-        "--envelope`); in actuator mode the law's wrench is always bounded by the actuators' reach")
-
-    @property
-    def on_actuators(self) -> bool:
-        """The wrench is bounded by the actuators' reach (actuator mode, or wrench mode with
-        ``limits = "actuators"``) rather than by the paper's fixed limits."""
-        return self.mode == "actuator" or self.limits == "actuators"
-
-    @model_validator(mode="before")
-    @classmethod
-    def _renamed(cls, data):
-        if isinstance(data, dict) and "thrust_configuration" in data:
-            raise ValueError("'thrust_configuration' is now 'thrust_grouping' (the same values): 'config' names the "
-                             "preset, [configuration] its settings, and the thrusters are grouped")
-        return data
 
 
 class ResolvedConfiguration(Strict):

@@ -20,11 +20,13 @@ mode ``u_cmd``, ``u`` and ``alloc_error`` (``record_actuation``).  The ideal con
 (no saturation, no lag).
 """
 
-from typing import NamedTuple
+from typing import Literal, NamedTuple
 
 import numpy as np
+from pydantic import model_validator
 
 from airshipsim.io.errors import InputError
+from airshipsim.io.tables import Strict, key
 from airshipsim.jit import block, kernel
 from airshipsim.model.allocation import (
     ALLOCATION_GAMMA,
@@ -238,3 +240,33 @@ def record_actuation(mode, k, bus, actuation_work, rec):
         copy_into(actuation_work.u_cmd, rec.u_cmd[k])
         copy_into(actuation_work.lagged, rec.u[k])
         copy_into(actuation_work.alloc_error, rec.alloc_error[k])
+
+
+class Actuation(Strict):
+    mode: Literal["wrench", "actuator"] = key("wrench", "", "the law's wrench acts directly (limits, lag), or is "
+                                              "allocated to the ten actuators")
+    thrust_grouping: Literal["collective", "longitudinal", "lateral", "independent"] = key(
+        "independent", "", "actuator mode: how the four thrusters are grouped in the allocation (the thrusters "
+        "of a group are commanded alike)")
+    saturation: Literal["attitude-priority", "per-axis"] = key(
+        "attitude-priority", "", "wrench mode: 'per-axis' clips each axis (the paper); 'attitude-priority' also "
+        "takes off the moments the part the mass matrix couples to the force lost, so that a saturated force "
+        "does not tip the airship (sim/blocks/actuation.py::attitude_priority)")
+    limits: Literal["paper", "actuators"] = key(
+        "paper", "", "wrench mode: the wrench limits are the paper's fixed ones ('paper'), or what the "
+        "actuators can give each axis at the measured airspeed and rates ('actuators': `airshipsim airship "
+        "--envelope`); in actuator mode the law's wrench is always bounded by the actuators' reach")
+
+    @property
+    def on_actuators(self) -> bool:
+        """The wrench is bounded by the actuators' reach (actuator mode, or wrench mode with
+        ``limits = "actuators"``) rather than by the paper's fixed limits."""
+        return self.mode == "actuator" or self.limits == "actuators"
+
+    @model_validator(mode="before")
+    @classmethod
+    def _renamed(cls, data):
+        if isinstance(data, dict) and "thrust_configuration" in data:
+            raise ValueError("'thrust_configuration' is now 'thrust_grouping' (the same values): 'config' names the "
+                             "preset, [configuration] its settings, and the thrusters are grouped")
+        return data

@@ -14,11 +14,15 @@ true state), else ``S (v_g - w_hat)`` from the fix and the estimate.  Records ``
 ``P_diag`` and ``innovation`` (``record_estimator``).
 """
 
-from typing import NamedTuple
+from typing import ClassVar, Literal, NamedTuple
 
 import numpy as np
+from pydantic import field_validator
 
+from airshipsim.estimators.registry import NAVIGATORS, navigation_kinds
+from airshipsim.io.tables import WithAdded, key
 from airshipsim.jit import block
+from airshipsim.model.ranges import MAX_WIND
 from airshipsim.sensors.sampling import every
 from airshipsim.sim.blocks.sensors import TRUE_STATE
 from airshipsim.sim.integrate import copy_into
@@ -103,3 +107,40 @@ def record_estimator(k, bus, estimator_work, rec):
         copy_into(estimator_work.innovation, rec.innovation[k])
         for i in range(3):
             rec.P_diag[k, i] = estimator_work.P_cov[i, i]
+
+
+class Estimator(WithAdded):
+    """``[estimator]``; a navigation estimator added with ``estimators/registry.py::register_navigation``
+    may have its ``[estimator.NAME]`` table."""
+
+    added_what, registered_by = "navigation estimator", "airshipsim.estimators.registry.register_navigation"
+    removed_keys: ClassVar[dict[str, str]] = {
+        "q_air_data": "the wind filter takes the gusts' rates from [wind.turbulence]; estimator.q_horizontal "
+                      "and q_vertical add the mean wind's drift"}
+    q_horizontal: float = key(1e-3, "(m/s)^2/s", "random walk of the horizontal mean wind, beyond the turbulence's "
+                              "own rates, which the filter takes from [wind.turbulence] (an assumption: 0.3 m/s of "
+                              "drift in 100 s)", gt=0, le=100)
+    q_vertical: float = key(1e-3, "(m/s)^2/s", "random walk of the vertical mean wind, beyond the turbulence's",
+                            gt=0, le=100)
+    r_vertical: float = key(0.25, "(m/s)^2", "variance of the vertical pseudo-measurement (Pitot only)", gt=0,
+                            le=400)
+    initial_sigma: float = key(0.5, "m/s", "initial standard deviation of the estimate beyond the gusts' (a start "
+                               "from the mean wind adds their variances; at most 20 m/s)", gt=0, le=MAX_WIND)
+    initial: Literal["mean-wind", "zero"] = key(
+        "mean-wind", "", "start from the mean wind (converged during a pre-flight hover) or from 0")
+    navigation: str = key(
+        "dead-reckoning", "", "the position the law sees: the last GPS fix advanced at its velocity "
+        "('dead-reckoning'), or with its Down fused with a barometer's in a Kalman filter ('gps-barometer', needs "
+        "[sensors.barometer]; sim/blocks/navigation.py), or an estimator added with "
+        "estimators/registry.py::register_navigation")
+
+    @field_validator("navigation")
+    @classmethod
+    def _a_known_navigation(cls, name):
+        if name not in navigation_kinds():
+            raise ValueError(f"expected one of {', '.join(repr(k) for k in navigation_kinds())}")
+        return name
+
+    @classmethod
+    def added_tables(cls):
+        return {name: estimator.table for name, estimator in NAVIGATORS.items()}

@@ -15,16 +15,20 @@ stages, the true) pose; ``follow_wind`` keeps the crab heading's low-passed wind
 """
 
 import math
-from typing import NamedTuple
+from typing import Annotated, Literal, NamedTuple
 
 import numpy as np
+from pydantic import BeforeValidator, SerializeAsAny, ValidationError
+from pydantic_core import PydanticCustomError
 
 from airshipsim.guidance.mission import MissionGeometry, mission_3d
 from airshipsim.guidance.paths import hold_point, straight_line
 from airshipsim.guidance.positioning import circle_reference
 from airshipsim.io.errors import InputError
+from airshipsim.io.tables import Strict, key, within
 from airshipsim.jit import block
 from airshipsim.model.allocation import wrench_reach
+from airshipsim.model.ranges import MAX_ANGLE_DEG, MAX_DISTANCE, MAX_WIND
 from airshipsim.sim.integrate import copy_into, wrap_angle
 
 CIRCLE, SAMPLED_PATH = 0, 1
@@ -236,3 +240,97 @@ def record_reference(k, bus, rec):
     """The reference's record fields at step ``k``."""
     copy_into(bus.eta_d, rec.eta_ref[k])
     copy_into(bus.eta_d_dot[0:3], rec.v_ref[k])
+
+
+# the [mission] table: one table per kind
+
+class MissionBase(Strict):
+    """What every ``[mission]`` has: its kind, which selects its table (``MISSION_TABLES``), and its
+    target."""
+
+    kind: str = key(..., "", "`positioning` on a virtual circle, the paper's 3-D mission (`mission-3d`), `velocity` "
+                    "tracking, `hold` a point, or a kind added with sim/blocks/reference.py::register_mission; "
+                    "each kind has its own keys")
+    target: list[within(-MAX_DISTANCE, MAX_DISTANCE)] = key(
+        [0.0, 0.0, 50.0], "m", "north, east, altitude of the target (positioning, hold) or the start (velocity); "
+        "within 100 km, the altitude within the troposphere", min_length=3, max_length=3)
+
+
+class Positioning(MissionBase):
+    """``kind = "positioning"``: the virtual circle around the target, computed in flight (results.tex IV.A)."""
+
+    kind: Literal["positioning"] = key(..., "", "positioning")
+    radius: float = key(2.5, "m", "positioning: radius of the virtual circle", ge=0, le=1000)
+
+
+class SampledMission(MissionBase):
+    """A reference sampled before the flight and flown with a heading law (``sim/blocks/reference.py``):
+    the 3-D mission, velocity tracking, a hold, a registered kind (``kind`` any of
+    ``register_mission``'s)."""
+
+    heading: Literal["path", "crab", "least-crab", "auto"] = key(
+        "path", "", "sampled missions' heading law in cruise: 'path', the nose on the path (the paper's); "
+        "'crab', the nose along the reference air velocity in the mean wind (zero sideslip in a steady wind); "
+        "'least-crab', the nose on the path unless the sideslip's side force would pass sideslip_force_share "
+        "of the Fy limit, then turned into the wind just enough; 'auto', least-crab under the paper's fixed "
+        "limits and crab on the actuators' own reach (actuator mode, or actuation.limits = 'actuators'), whose "
+        "Fy comes from the rudders alone and vanishes at low airspeed")
+    sideslip_force_share: float = key(
+        0.5, "1", "least-crab: the share of the Fy limit the steady sideslip may take (assumption: the other "
+        "half is left to the gusts and the turns)", gt=0, le=1)
+
+
+class Mission3D(SampledMission):
+    """``kind = "mission-3d"``: the paper's take-off, climb, ovals and landing (results.tex IV.C)."""
+
+    kind: Literal["mission-3d"] = key(..., "", "mission-3d")
+    turn_radius: float = key(100.0, "m", "the 3-D mission's turns (the paper's figure: about 100 m)", gt=0, le=10000)
+    partial: bool = key(False, "", "3-D mission: allow a duration shorter than the mission (the run is its "
+                        "beginning; by default a shorter duration is refused)")
+
+
+class VelocityTracking(SampledMission):
+    """``kind = "velocity"``: a straight line from the target at a constant ground velocity."""
+
+    kind: Literal["velocity"] = key(..., "", "velocity")
+    velocity: list[within(-MAX_WIND, MAX_WIND)] = key(
+        [5.0, 0.0, 0.0], "m/s", "velocity tracking: the reference ground velocity (NED; each within 20 m/s)",
+        min_length=3, max_length=3)
+
+
+class Hold(SampledMission):
+    """``kind = "hold"``: the target held at a heading."""
+
+    kind: Literal["hold"] = key(..., "", "hold")
+    heading_deg: float = key(0.0, "deg", "hold: the reference heading", ge=-MAX_ANGLE_DEG, le=MAX_ANGLE_DEG)
+
+
+MISSION_TABLES = {"positioning": Positioning, "mission-3d": Mission3D, "velocity": VelocityTracking, "hold": Hold}
+# mission.kind -> its table; a kind added with register_mission has the keys of SampledMission
+
+
+def mission_table(value):
+    """The ``[mission]`` table ``value`` validated by its kind's table (``MISSION_TABLES``;
+    ``SampledMission`` for a registered kind): a key of another kind is refused by name."""
+    if not isinstance(value, dict):
+        return value
+    kind = value.get("kind")
+    if kind not in mission_kinds():
+        raise _at_key("kind", kind, f"expected one of {', '.join(repr(k) for k in mission_kinds())}")
+    table = MISSION_TABLES.get(kind, SampledMission)
+    for name in value:
+        if name not in table.model_fields:
+            owners = [k for k, t in MISSION_TABLES.items() if name in t.model_fields]
+            if owners:
+                raise _at_key(name, value[name], f"not a key of a {kind!r} mission (a key of {', '.join(owners)}); "
+                              "to change a scenario's kind, give its whole table: --set 'mission={kind=...}'")
+    return table.model_validate(value)
+
+
+def _at_key(name: str, value, message: str) -> ValidationError:
+    """A validation error of the key ``name`` of the table being validated."""
+    return ValidationError.from_exception_data("mission", [
+        {"type": PydanticCustomError("mission_key", message), "loc": (name,), "input": value}])
+
+
+Mission = SerializeAsAny[Annotated[MissionBase, BeforeValidator(mission_table)]]  # dumped with its kind's keys

@@ -20,20 +20,24 @@ barometer, ``baro_altitude``, and with added sensors their ``readings`` (``recor
 """
 
 import math
-from typing import NamedTuple
+from typing import ClassVar, NamedTuple
 
 import numpy as np
+from pydantic import model_validator
 
 from airshipsim.callbacks import call_at
+from airshipsim.io.tables import WithAdded, key
 from airshipsim.jit import block, kernel
 from airshipsim.memory import arrays_in_one_block
 from airshipsim.model.frames import earth_to_body, normalize_quaternion
+from airshipsim.model.ranges import MAX_RATE, MIN_RATE
 from airshipsim.model.state import AIR_VELOCITY, POSE, POSITION, QUATERNION, RATES
 from airshipsim.normals import standard_normals
-from airshipsim.sensors.barometer import NO_BAROMETER, BarometerParams, barometer_altitude, make_barometer
-from airshipsim.sensors.registry import ADDRESS, NO_SENSORS, PARAMS, START, WIDTH, AddedSensors
+from airshipsim.sensors.barometer import NO_BAROMETER, Barometer, BarometerParams, barometer_altitude, make_barometer
+from airshipsim.sensors.registry import ADDRESS, NO_SENSORS, PARAMS, SENSORS, START, WIDTH, AddedSensors
 from airshipsim.sensors.sampling import every
 from airshipsim.sim.integrate import copy_into
+from airshipsim.sim.record import RESULT_VARIABLES
 
 TRUE_STATE, NAVIGATION = 0, 1
 KINDS = {"ideal": TRUE_STATE, "measured": NAVIGATION}  # configuration.sensing -> kind (the registry)
@@ -178,3 +182,40 @@ def record_sensors(k, bus, sensor_work, rec):
         rec.baro_altitude[k] = sensor_work.baro[0]
     if rec.readings.shape[0] > 0:
         copy_into(sensor_work.readings, rec.readings[k])
+
+
+class Sensors(WithAdded):
+    """``[sensors]``; a sensor added with ``sensors/registry.py::register_sensor`` flies with its
+    ``[sensors.NAME]`` table (measured sensing)."""
+
+    added_what, registered_by = "sensor", "airshipsim.sensors.registry.register_sensor"
+    removed_keys: ClassVar[dict[str, str]] = {
+        "pitot_rate": "the air data is sampled every step and the wind filter updates at each GPS fix "
+                      "(sensors.gps_rate)"}
+    gps_rate: float = key(4.0, "Hz", "GPS fixes (physics.md 4; from one in 100 s to 1000 a second)", ge=MIN_RATE,
+                          le=MAX_RATE)
+    gps_position_noise: float = key(0.3, "m", "GPS position noise, standard deviation per axis (at most 100 m)",
+                                    ge=0, le=100)
+    gps_velocity_noise: float = key(0.1, "m/s", "GPS velocity noise, standard deviation per axis (at most 10 m/s)",
+                                    ge=0, le=10)
+    pitot_noise: float = key(0.1, "m/s", "Pitot noise (also the air-data probe's, per axis; at most 10 m/s)", ge=0,
+                             le=10)
+    air_data: bool = key(True, "", "a three-axis air-data probe gives the law v_a (the paper's x) and the "
+                         "estimator every wind component; false: Pitot only, v_a = S (v_g - w_hat)")
+    attitude_noise_deg: float = key(0.2, "deg", "attitude noise, standard deviation per axis (at most 30 deg)", ge=0,
+                                    le=30)
+    gyro_noise: float = key(0.005, "rad/s", "gyro noise, standard deviation per axis (at most 1 rad/s)", ge=0, le=1)
+    barometer: Barometer | None = None
+
+    @classmethod
+    def added_tables(cls):
+        return {name: model.table for name, model in SENSORS.items()}
+
+    @model_validator(mode="after")
+    def _added_sensors_name_new_variables(self):
+        taken = {v.name for v in RESULT_VARIABLES}
+        for name in self.added:
+            if name in taken:
+                raise ValueError(f"sensor {name!r} would be a result variable the result already has: register "
+                                 f"it by another name")
+        return self
