@@ -243,7 +243,7 @@ def test_ideal_record_holds_the_wrench_that_acts_over_each_step():
 
     loop = build_loop(airshipsim.load_scenario("positioning-ideal"), "smc")
     n = loop.fly()
-    X, f, P = loop.record.X, loop.record.f, loop.spec.plant
+    X, f, P = loop.record.X, loop.record.f, loop.spec.plant.params
     dt = loop.scenario.simulation.dt
     W, Xdot = make_workspace(), np.empty(13)
     residual = []
@@ -306,7 +306,7 @@ def test_a_gps_fix_reads_its_own_row_of_the_fixes_noise():
     from airshipsim.sim.simulate import label
 
     loop = draw(prepare(load_scenario("positioning-actual", {"simulation.duration": 20.0}), "bsmc"), 4)
-    every, noise = loop.spec.sensors.gps_every, loop.spec.sensors.gps_noise
+    every, noise = loop.spec.sensors.params.gps_every, loop.spec.sensors.params.gps_noise
     assert every > 1 and noise.shape == (loop.spec.n // every + 1, 6)
     ds = label(loop, loop.fly(), "completed")
     seen = ds.eta_hat.sel(eta=["N", "E", "D"]).values[::every] - np.column_stack([ds.N, ds.E, ds.D])[::every]

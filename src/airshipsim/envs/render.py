@@ -32,7 +32,7 @@ def reference_ne(reference) -> np.ndarray:
 def draw_frame(sim, m, track: np.ndarray) -> np.ndarray:
     """The frame (H, W, 3) uint8 of the simulator ``sim`` at its measurement ``m`` after flying
     ``track`` (k, 3) NED, m."""
-    reference = reference_ne(sim.loop.spec.reference)
+    reference = reference_ne(sim.loop.spec.reference.params)
     shown = np.vstack([reference, track[:, 0:2]])
     low, high = shown.min(axis=0) - MARGIN, shown.max(axis=0) + MARGIN
     centre, half = (low + high) / 2.0, (high - low).max() / 2.0

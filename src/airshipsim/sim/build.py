@@ -144,12 +144,11 @@ def draw(prep: Prepared, seed: int, record: Record | None = None) -> Loop:
                                                prep.wind.convection)
     reference_work = ReferenceWork(estimator_work.w_est.copy() if cfg.estimator else wind[0, 0:3].copy())
     spec = cl.LoopSpec(
-        plant=P, law_plant=prep.Pc, gains=prep.G, reference=reference, sensors=sensors, estimator=estimator,
-        actuation=act, wind=wind, dt=dt, n=n, record=rec, bus=make_signals(), plant_work=make_workspace(),
-        sensor_work=make_sensor_work(added.width), estimator_work=estimator_work, reference_work=reference_work,
-        actuation_work=make_actuation_work(act.mode), law_work=make_law_work(), max_airspeed=MAX_AIRSPEED,
-        max_rate=MAX_RATE, ground=prep.ground, ground_work=make_ground_work(), navigation=navigation,
-        navigation_work=navigation_work)
+        plant=cl.Block(P, make_workspace()), sensors=cl.Block(sensors, make_sensor_work(added.width)),
+        navigation=cl.Block(navigation, navigation_work), estimator=cl.Block(estimator, estimator_work),
+        reference=cl.Block(reference, reference_work), law=cl.LawBlock(prep.G, prep.Pc, make_law_work()),
+        actuation=cl.Block(act, make_actuation_work(act.mode)), ground=cl.Block(prep.ground, make_ground_work()),
+        wind=wind, dt=dt, n=n, record=rec, bus=make_signals(), max_airspeed=MAX_AIRSPEED, max_rate=MAX_RATE)
     return Loop(scenario, prep.controller, cfg, airship, t, wind, spec, X0, rec, act.mode, (*added.held,
                                                                                          *navigation_held))
 

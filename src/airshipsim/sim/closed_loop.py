@@ -18,7 +18,7 @@ parameters and work), the state ``X`` and the step ``k``.
 """
 
 from functools import cache
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING, Generic, NamedTuple, TypeVar
 
 import numpy as np
 
@@ -65,38 +65,47 @@ if TYPE_CHECKING:  # the blocks' contracts, for the reader and the type checker 
     from airshipsim.sim.blocks.signals import Signals
     from airshipsim.sim.record import Record
 
+Params, Work = TypeVar("Params"), TypeVar("Work")
 RUNNING, DIVERGED, NOT_FINITE, GROUNDED = 0, 1, 2, 3  # codes of a step (and of a flight's end)
 OUTSIDE = -1  # the law of fly_steps that is outside the loop (its command given before each step)
 
 
-class LoopSpec(NamedTuple):
-    """Everything the compiled loop reads and works in besides the state, by block: each block's
-    parameters (fixed for the flight) and its work (what it keeps from one step to the next)."""
+class Block(NamedTuple, Generic[Params, Work]):
+    """One block of the loop: its parameters, fixed for the flight, and its work (what it keeps
+    from one step to the next, and its scratch)."""
 
-    plant: "PlantParams"  # the plant
-    law_plant: "PlantParams"  # the plant as the law believes it (controller.model_error)
-    gains: "LawGains"  # the unified law's gains and variant
-    reference: "ReferenceParams"
-    sensors: "SensorParams"
-    estimator: "EstimatorParams"  # the wind estimator
-    actuation: "ActuationParams"
+    params: Params
+    work: Work
+
+
+class LawBlock(NamedTuple):
+    """The unified law: its gains and variant, the plant as the law believes it
+    (``controller.model_error``), and its work."""
+
+    gains: "LawGains"
+    plant: "PlantParams"
+    work: "LawWork"
+
+
+class LoopSpec(NamedTuple):
+    """Everything the compiled loop reads and works in besides the state: one entry per block
+    (its parameters and its work), and what the flight shares."""
+
+    plant: "Block[PlantParams, Workspace]"  # the plant, its scratch arrays and RK4 stages
+    sensors: "Block[SensorParams, SensorWork]"
+    navigation: "Block[NavigationParams, NavigationWork]"
+    estimator: "Block[EstimatorParams, EstimatorWork]"  # the wind estimator
+    reference: "Block[ReferenceParams, ReferenceWork]"
+    law: LawBlock
+    actuation: "Block[ActuationParams, ActuationWork]"
+    ground: "Block[GroundParams, GroundWork]"
     wind: np.ndarray  # (n+1, 6) wind table: wind and air-mass velocity at each step boundary
     dt: float  # the step (s)
     n: int  # the steps of the flight
     record: "Record"  # what the flight records, a row per step (sim/record.py)
     bus: "Signals"  # the signals between the blocks
-    plant_work: "Workspace"  # the plant's scratch arrays and RK4 stages
-    sensor_work: "SensorWork"
-    estimator_work: "EstimatorWork"
-    reference_work: "ReferenceWork"
-    actuation_work: "ActuationWork"
-    law_work: "LawWork"
     max_airspeed: float  # beyond it (m/s), the flight diverged
     max_rate: float  # beyond it (rad/s), the flight diverged
-    ground: "GroundParams"
-    ground_work: "GroundWork"
-    navigation: "NavigationParams"
-    navigation_work: "NavigationWork"
 
 
 @block
@@ -109,11 +118,11 @@ def law_on_true_state(Pc, G, X, wind, bus, law_work):
 @block
 def _continuous_stage(s, X, k, frac, weight, heading, Xdot):
     """One RK4 stage of continuous control; adds ``weight`` times the stage's wrench to ``bus.f_acting``."""
-    W, bus = s.plant_work, s.bus
+    W, bus = s.plant.work, s.bus
     wind_at(s.wind[k], s.wind[min(k + 1, s.n)], frac, W)
-    reference_at(s.reference, min(2 * k + int(2 * frac), 2 * s.n), X[POSE], heading, bus, s.reference_work)
-    law_on_true_state(s.law_plant, s.gains, X, W.wind, bus, s.law_work)
-    plant_derivative(s.plant, X, bus.f_cmd, W.wind, W.wind_rate, W.air_mass_rate, Xdot, W)
+    reference_at(s.reference.params, min(2 * k + int(2 * frac), 2 * s.n), X[POSE], heading, bus, s.reference.work)
+    law_on_true_state(s.law.plant, s.law.gains, X, W.wind, bus, s.law.work)
+    plant_derivative(s.plant.params, X, bus.f_cmd, W.wind, W.wind_rate, W.air_mass_rate, Xdot, W)
     for i in range(6):
         bus.f_acting[i] += weight * bus.f_cmd[i]
 
@@ -126,7 +135,7 @@ def rk4_step_continuous(s, X, k, heading):
     ``(f1 + 2 f2 + 2 f3 + f4) / 6`` of the stages' wrenches (the state advances by exactly the
     same weights), not the first stage's, which with sign switching chatters between stages.
     From the last sample (``k = s.n``) the wind and the reference are held at their last rows."""
-    W, dt = s.plant_work, s.dt
+    W, dt = s.plant.work, s.dt
     for i in range(6):
         s.bus.f_acting[i] = 0.0
     wind_rates(s.wind[k], s.wind[min(k + 1, s.n)], dt, W)
@@ -178,20 +187,20 @@ def observe(s, X, k, heading, continuous):
     (``ResolvedConfiguration``): its kernel holds no measurement, navigation or wind filter."""
     bus, wind_true = s.bus, s.wind[k]
     copy_into(X, s.record.X[k])
-    sense(s.sensors, continuous, X, k, wind_true, bus, s.sensor_work)
-    navigate(s.navigation, s.sensors, continuous, k, s.dt, bus, s.sensor_work, s.navigation_work)
-    estimate(s.estimator, s.sensors, continuous, k, s.dt, wind_true, bus, s.sensor_work, s.estimator_work)
-    follow_wind(s.reference, bus, s.reference_work)
-    return reference_at(s.reference, 2 * k, bus.eta_hat, heading, bus, s.reference_work)
+    sense(s.sensors.params, continuous, X, k, wind_true, bus, s.sensors.work)
+    navigate(s.navigation.params, s.sensors.params, continuous, k, s.dt, bus, s.sensors.work, s.navigation.work)
+    estimate(s.estimator.params, s.sensors.params, continuous, k, s.dt, wind_true, bus, s.sensors.work, s.estimator.work)
+    follow_wind(s.reference.params, bus, s.reference.work)
+    return reference_at(s.reference.params, 2 * k, bus.eta_hat, heading, bus, s.reference.work)
 
 
 @block
 def unified_law(s):
     """The paper's law (Table 2) on what the loop measured: the wrench into ``bus.f_cmd``."""
     bus = s.bus
-    rho = isa_density_anchored(-bus.eta_hat[2], s.law_plant.temperature_offset, s.law_work.anchor)
-    airship_law(s.law_plant, s.gains, bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot, bus.eta_d_ddot,
-                rho, bus.f_cmd, bus.z1, bus.z1_dot, bus.z2, bus.sigma, s.law_work)
+    rho = isa_density_anchored(-bus.eta_hat[2], s.law.plant.temperature_offset, s.law.work.anchor)
+    airship_law(s.law.plant, s.law.gains, bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot, bus.eta_d_ddot,
+                rho, bus.f_cmd, bus.z1, bus.z1_dot, bus.z2, bus.sigma, s.law.work)
 
 
 @block
@@ -210,16 +219,16 @@ def advance(s, X, k, heading, final, continuous, mode):
     over the step (none from the ``final`` sample: the last step, or the contact with the
     ground).  ``continuous`` and ``mode`` are the flight's ``Shape``, constants of its kernel.
     Returns ``RUNNING``, or ``DIVERGED`` or ``GROUNDED`` (the state after the step recorded)."""
-    W, bus, rec, n = s.plant_work, s.bus, s.record, s.n
-    record_sensors(k, bus, s.sensor_work, rec)
-    record_estimator(k, bus, s.estimator_work, rec)
+    W, bus, rec, n = s.plant.work, s.bus, s.record, s.n
+    record_sensors(k, bus, s.sensors.work, rec)
+    record_estimator(k, bus, s.estimator.work, rec)
     record_reference(k, bus, rec)
     record_law(k, bus, rec)
     if continuous:
         copy_into(bus.f_cmd, bus.f_acting)
     else:
-        actuate(s.actuation, mode, s.plant, X, k, bus, s.actuation_work)
-    record_actuation(mode, k, bus, s.actuation_work, rec)
+        actuate(s.actuation.params, mode, s.plant.params, X, k, bus, s.actuation.work)
+    record_actuation(mode, k, bus, s.actuation.work, rec)
     if continuous:
         # what acts over the step is the RK4 mean of the stages' wrenches; the last sample records
         # the same mean over a step from it, which is not kept: one stage's wrench alone, with sign
@@ -228,22 +237,22 @@ def advance(s, X, k, heading, final, continuous, mode):
         copy_into(bus.f_acting, rec.f_cmd[k])
         copy_into(bus.f_acting, rec.f[k])
         copy_into(bus.f_acting, rec.f_demand[k])
-        reference_at(s.reference, 2 * k, rec.X[k, POSE], heading, bus, s.reference_work)  # the stages moved it
+        reference_at(s.reference.params, 2 * k, rec.X[k, POSE], heading, bus, s.reference.work)  # the stages moved it
         if final:
             copy_into(rec.X[k], X)
     elif final:  # no step left: the derivative for V_dot is computed on its own
-        last_derivative(s.plant, X, held_input(mode, bus, s.actuation_work), mode, s.wind[k], s.dt, W)
+        last_derivative(s.plant.params, X, held_input(mode, bus, s.actuation.work), mode, s.wind[k], s.dt, W)
     else:
-        rk4_step(s.plant, X, held_input(mode, bus, s.actuation_work), mode, s.wind[k], s.wind[k + 1], s.dt, W)
+        rk4_step(s.plant.params, X, held_input(mode, bus, s.actuation.work), mode, s.wind[k], s.wind[k + 1], s.dt, W)
     if rec.V.shape[0] > 0:  # W.k1 is the plant derivative at the step's start: V_dot along the true trajectory
         stage_wind(s.wind[k], s.wind[min(k + 1, n)], 0.0, s.dt, W)
-        V, V_dot = true_lyapunov(s.gains, rec.X[k], W.k1, W.wind, W.wind_rate, s.sensor_work.S_true, bus)
+        V, V_dot = true_lyapunov(s.law.gains, rec.X[k], W.k1, W.wind, W.wind_rate, s.sensors.work.S_true, bus)
         rec.V[k] = V
         rec.V_dot[k] = V_dot
     if final:
         return RUNNING
     code = (DIVERGED if is_diverged(X, s.max_airspeed, s.max_rate) else
-            GROUNDED if on_the_ground(s.ground, X, s.ground_work) else RUNNING)
+            GROUNDED if on_the_ground(s.ground.params, X, s.ground.work) else RUNNING)
     if code != RUNNING:
         copy_into(X, rec.X[k + 1])
     return code
@@ -254,11 +263,11 @@ def outside_command(s, X, mode):
     """The command a law outside the loop put in ``bus.f_cmd`` (or, with ``actuation_work.direct`` in
     actuator mode, the ten actuator commands in ``actuation_work.u_cmd``, whose wrench on the true state ``X``
     is recorded as the command); returns whether it is finite (if not, nothing is done)."""
-    actuation_work, bus = s.actuation_work, s.bus
+    actuation_work, bus = s.actuation.work, s.bus
     if mode == ACTUATOR_MODE and actuation_work.direct[0] != 0.0:
         if not all_finite(actuation_work.u_cmd):
             return False
-        actuator_wrench(s.plant, X[VELOCITY], air_density(s.plant, X), actuation_work.u_cmd, actuation_work.B_true,
+        actuator_wrench(s.plant.params, X[VELOCITY], air_density(s.plant.params, X), actuation_work.u_cmd, actuation_work.B_true,
                         actuation_work.nu, bus.f_cmd)
         return True
     return all_finite(bus.f_cmd)
@@ -309,7 +318,7 @@ MODE_NAMES = {number: name for name, number in MODES.items()}
 
 def shape_of(s) -> Shape:
     """The ``Shape`` of the loop ``s`` (a ``LoopSpec``)."""
-    return Shape(bool(s.actuation.continuous), int(s.actuation.mode))
+    return Shape(bool(s.actuation.params.continuous), int(s.actuation.params.mode))
 
 
 def fly_steps(s, X, law, params, first, last, heading):
@@ -335,12 +344,12 @@ def loop_kernel(shape: Shape):
 
     A step called as a function of its own copied the loop's tuples every step and cost 20 % more;
     called from Python, this kernel needs no wrapper counting references (it returns no array).
-    ``s.plant`` is the plant, ``s.law_plant`` the model the law believes (the same, or with model errors)."""
+    ``s.plant.params`` is the plant, ``s.law.plant`` the model the law believes (the same, or with model errors)."""
     continuous, mode = shape.continuous, shape.mode  # constants of the kernel (its closure's cells)
 
     def fly_steps(s, X, law, params, first, last, heading):
         if first < 0:  # a flight starts
-            start_flight(s.ground, X, s.ground_work)
+            start_flight(s.ground.params, X, s.ground.work)
         final, end, ended = s.n, last, RUNNING  # the flight's last sample; the contact's, once grounded
         k = first
         while k <= end:  # one call site per block: a second copy of the inlined step cost half the speed

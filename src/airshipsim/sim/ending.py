@@ -16,4 +16,4 @@ def flight_message(loop, done: int) -> str:
     spec, X = loop.spec, loop.record.X[done]
     if is_diverged(X, spec.max_airspeed, spec.max_rate):
         return divergence_message(loop.t[done], X)
-    return ground_message(loop.t[done], X, loop.record.X[done - 1], spec.dt, spec.ground)
+    return ground_message(loop.t[done], X, loop.record.X[done - 1], spec.dt, spec.ground.params)

@@ -89,7 +89,7 @@ class Simulator:
             What the law sees at its first step.
         """
         spec = loop.spec
-        if spec.actuation.continuous:
+        if spec.actuation.params.continuous:
             raise InputError(f"scenario {loop.scenario.name}: key 'configuration.control' = 'continuous': a law "
                              "from outside the loop is sampled; set it to 'sampled' (or use config = 'actual')")
         self.loop = loop
@@ -123,9 +123,9 @@ class Simulator:
         spec = self.loop.spec
         values = self._checked_command(command, self.label)
         if values.size == 10:
-            spec.actuation_work.u_cmd[:], spec.actuation_work.direct[0] = values, 1.0
+            spec.actuation.work.u_cmd[:], spec.actuation.work.direct[0] = values, 1.0
         else:
-            spec.bus.f_cmd[:], spec.actuation_work.direct[0] = values, 0.0
+            spec.bus.f_cmd[:], spec.actuation.work.direct[0] = values, 0.0
         if self._step is None:
             self._step = _compiled(cl.loop_kernel(cl.shape_of(spec)), (spec, self.X, cl.OUTSIDE, 0, self.k, self.k, self.heading))
         _, code, self.heading = self._step(spec, self.X, cl.OUTSIDE, 0, self.k, self.k, self.heading)

@@ -19,9 +19,9 @@ PAPER_LAW = 0  # the address that stands for no callback: the loop flies the pap
 def errors_for_record(s):
     """``z1, z2, sigma`` of what the loop measured, for the record of a law that is not the
     paper's (eq. ``imple:1``-``imple:4``)."""
-    bus, S = s.bus, s.law_work.S
+    bus, S = s.bus, s.law.work.S
     earth_to_body(bus.eta_hat[3:7], S)
-    tracking_errors(s.gains, bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot, S, bus.z1, bus.z1_dot,
+    tracking_errors(s.law.gains, bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot, S, bus.z1, bus.z1_dot,
                     bus.z2, bus.sigma)
 
 
