@@ -126,6 +126,29 @@ def test_a_batch_stacks_an_added_sensors_readings_member_by_member(rangefinder):
         np.testing.assert_array_equal(stacked.rangefinder.values[i], alone.rangefinder.values)
 
 
+def test_a_sensor_that_raises_reads_nan_and_one_whose_parameters_cannot_pass_is_refused(rangefinder):
+    @numba.njit
+    def failing(t, k, X, p, out):
+        if t > 1.0:
+            raise ValueError("no echo")
+        out[0] = -X[DOWN]
+
+    register_sensor("failing", SensorModel(Rangefinder, make_rangefinder, failing, ("height",), "m", "fails"))
+    register_sensor("named", SensorModel(Rangefinder, lambda table, context: (1.0, "a name"), read_rangefinder,
+                                         ("height",), "m", "a string among its parameters"))
+    try:
+        result = airshipsim.simulate(load_scenario("positioning-actual", {**SHORT, "sensors.failing.noise": 0.0}))
+        assert result.attrs["status"] == "completed"  # nothing reads it: the flight is the sensor-free one
+        early = result.time.values <= 1.0
+        np.testing.assert_array_equal(result.failing.values[early], -result.D.values[early])
+        assert np.isnan(result.failing.values[~early]).all()
+        with pytest.raises(TypeError, match=r"sensor 'named': its make's parameters cannot pass to its read: "
+                                            r"params\[1\] is a unicode_type"):
+            airshipsim.simulate(load_scenario("positioning-actual", {**SHORT, "sensors.named.noise": 0.0}))
+    finally:
+        del SENSORS["failing"], SENSORS["named"]
+
+
 def test_an_unregistered_sensor_table_is_refused_naming_the_key_and_the_registered():
     with pytest.raises(InputError, match=r"key 'sensors.sonar': not a key of this table, nor a sensor added with "
                                          r"airshipsim.sensors.registry.register_sensor"):

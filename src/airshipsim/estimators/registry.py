@@ -91,7 +91,11 @@ def added_navigation(name: str, table, context: NavigationContext) -> tuple[int,
     ``table`` (None: its defaults), and what must be kept while the loop reads them."""
     estimator = NAVIGATORS[name]
     params = estimator.make(table if table is not None else estimator.table(), context)
-    words = pack_params(params)
+    try:
+        words = pack_params(params)
+    except TypeError as exc:
+        raise TypeError(f"navigation estimator {name!r}: its make's parameters cannot pass to its update: "
+                        f"{exc}") from None
     width = sum(s.stop - s.start for s in context.readings.values())
     return navigation_callback(estimator.update, numba.typeof(params), width), words.ctypes.data, (params, words)
 

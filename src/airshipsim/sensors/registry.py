@@ -90,7 +90,10 @@ def added_sensors(tables: dict, dt: float, n: int, seed: int) -> AddedSensors:
     for name, table in tables.items():
         model = SENSORS[name]
         params = model.make(table, SensorContext(dt, n, seed, named_stream(seed, name)))
-        words = pack_params(params)
+        try:
+            words = pack_params(params)
+        except TypeError as exc:
+            raise TypeError(f"sensor {name!r}: its make's parameters cannot pass to its read: {exc}") from None
         width = len(model.components)
         rows.append((sensor_callback(model.read, numba.typeof(params), width), words.ctypes.data, start, width))
         held.extend((params, words))
