@@ -15,6 +15,8 @@ from airshipsim.io.tables import Strict, key
 from airshipsim.model.state import DOWN
 from airshipsim.sensors.registry import SENSORS, SensorModel, register_sensor
 from airshipsim.sim.blocks import reference
+from airshipsim.sim.build import build_loop, shape_of_scenario
+from airshipsim.sim.closed_loop import shape_of
 from airshipsim.sim.scenario import load_scenario
 from airshipsim.wind.registry import WIND_MODELS, WindModel, register_wind_model
 
@@ -114,6 +116,17 @@ def test_a_sensor_from_a_test_file_reads_the_state_and_changes_no_other_draw(ran
     assert np.std(error[sampled]) == pytest.approx(0.05, rel=0.2) and abs(np.mean(error[sampled])) < 0.02
     ideal = airshipsim.simulate(load_scenario("positioning-ideal", {**SHORT, "sensors.rangefinder.noise": 0.05}))
     assert "rangefinder" not in ideal.data_vars  # the true state: no sensor flies
+
+
+def test_only_a_flight_with_added_blocks_has_their_callbacks_in_its_kernel(rangefinder):
+    """Their calls are a shape of their own (``closed_loop.Shape.added``): the bundled flights'
+    kernels hold none, and a flight with an added sensor or estimator flies its own kernel."""
+    with_sensor = load_scenario("positioning-actual", {**SHORT, "sensors.rangefinder.noise": 0.05})
+    for scenario, added in ((with_sensor, True), (load_scenario("positioning-actual", SHORT), False),
+                            (load_scenario("positioning-ideal", {**SHORT, "sensors.rangefinder.noise": 0.05}), False)):
+        shape = shape_of(build_loop(scenario, "bsmc").spec)
+        assert shape == shape_of_scenario(scenario) and shape.added == added  # reproduce compiles by the latter
+    assert shape_of_scenario(with_sensor).kernel_name == "fly_steps_sampled_wrench_added"
 
 
 def test_a_batch_stacks_an_added_sensors_readings_member_by_member(rangefinder):

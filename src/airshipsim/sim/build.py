@@ -25,6 +25,7 @@ from airshipsim.sim import closed_loop as cl
 from airshipsim.sim.blocks.actuation import make_actuation, make_actuation_work
 from airshipsim.sim.blocks.estimator import make_estimator
 from airshipsim.sim.blocks.ground import make_ground, make_ground_work
+from airshipsim.sim.blocks.navigation import KINDS as NAVIGATION_KINDS
 from airshipsim.sim.blocks.navigation import make_navigation
 from airshipsim.sim.blocks.own_law import PAPER_LAW
 from airshipsim.sim.blocks.reference import ReferenceWork, make_reference, reference_velocity
@@ -98,8 +99,13 @@ class Prepared:
 
 
 def shape_of_scenario(scenario: Scenario) -> cl.Shape:
-    """The shape of the loop ``scenario`` flies (``closed_loop.Shape``), as ``make_actuation`` makes it."""
-    return cl.Shape(scenario.resolved_configuration().control == "continuous", MODES[scenario.actuation.mode])
+    """The shape of the loop ``scenario`` flies (``closed_loop.Shape``), as ``make_actuation`` and
+    the sensors and navigation blocks make it."""
+    cfg = scenario.resolved_configuration()
+    added = cfg.sensing == "measured" and (bool(scenario.sensors.added)
+                                           or scenario.estimator.navigation not in NAVIGATION_KINDS)
+    continuous = cfg.control == "continuous"
+    return cl.Shape(continuous, MODES[scenario.actuation.mode], added and not continuous)
 
 
 def prepare(scenario: Scenario, controller: str) -> Prepared:

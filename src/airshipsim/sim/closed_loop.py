@@ -35,7 +35,7 @@ from airshipsim.model.state import POSE, QUATERNION, RATES, VELOCITY
 from airshipsim.sim.blocks.actuation import actuate, held_input, record_actuation
 from airshipsim.sim.blocks.estimator import estimate, record_estimator
 from airshipsim.sim.blocks.ground import on_the_ground, start_flight
-from airshipsim.sim.blocks.navigation import navigate
+from airshipsim.sim.blocks.navigation import ADDED, navigate
 from airshipsim.sim.blocks.own_law import PAPER_LAW, errors_for_record, own_law
 from airshipsim.sim.blocks.reference import follow_wind, record_reference, reference_at
 from airshipsim.sim.blocks.sensors import record_sensors, sense
@@ -181,14 +181,15 @@ def true_lyapunov(G, X, Xdot, wind, wind_rate, S, bus):
 
 
 @block
-def observe(s, X, k, heading, continuous):
+def observe(s, X, k, heading, continuous, added):
     """Start of step ``k``: record the state, the sensors, the estimator and the reference;
     returns the reference heading.  A ``continuous`` flight's law sees the true state and wind
-    (``ResolvedConfiguration``): its kernel holds no measurement, navigation or wind filter."""
+    (``ResolvedConfiguration``): its kernel holds no measurement, navigation or wind filter; only
+    a flight with blocks ``added`` from outside holds their callbacks."""
     bus, wind_true = s.bus, s.wind[k]
     copy_into(X, s.record.X[k])
-    sense(s.sensors.params, continuous, X, k, wind_true, bus, s.sensors.work)
-    navigate(s.navigation.params, s.sensors.params, continuous, k, s.dt, bus, s.sensors.work, s.navigation.work)
+    sense(s.sensors.params, continuous, added, X, k, wind_true, bus, s.sensors.work)
+    navigate(s.navigation.params, s.sensors.params, continuous, added, k, s.dt, bus, s.sensors.work, s.navigation.work)
     estimate(s.estimator.params, s.sensors.params, continuous, k, s.dt, wind_true, bus, s.sensors.work, s.estimator.work)
     follow_wind(s.reference.params, bus, s.reference.work)
     return reference_at(s.reference.params, 2 * k, bus.eta_hat, heading, bus, s.reference.work)
@@ -301,11 +302,14 @@ class Shape(NamedTuple):
 
     continuous: bool  # the law at each RK4 stage on the true state (``ActuationParams.continuous``)
     mode: int  # WRENCH_MODE or ACTUATOR_MODE (``ActuationParams.mode``)
+    added: bool = False  # sampled: it calls back sensors or a navigation estimator added from outside
 
     @property
     def name(self) -> str:
-        """``continuous``, ``sampled-wrench`` or ``sampled-actuator``."""
-        return "continuous" if self.continuous else f"sampled-{MODE_NAMES[self.mode]}"
+        """``continuous``, ``sampled-wrench`` or ``sampled-actuator`` (``-added`` with added blocks)."""
+        if self.continuous:
+            return "continuous"
+        return f"sampled-{MODE_NAMES[self.mode]}" + ("-added" if self.added else "")
 
     @property
     def kernel_name(self) -> str:
@@ -318,7 +322,9 @@ MODE_NAMES = {number: name for name, number in MODES.items()}
 
 def shape_of(s) -> Shape:
     """The ``Shape`` of the loop ``s`` (a ``LoopSpec``)."""
-    return Shape(bool(s.actuation.params.continuous), int(s.actuation.params.mode))
+    continuous = bool(s.actuation.params.continuous)
+    added = s.sensors.params.added.shape[0] > 0 or s.navigation.params.kind == ADDED
+    return Shape(continuous, int(s.actuation.params.mode), added and not continuous)
 
 
 def fly_steps(s, X, law, params, first, last, heading):
@@ -345,7 +351,7 @@ def loop_kernel(shape: Shape):
     A step called as a function of its own copied the loop's tuples every step and cost 20 % more;
     called from Python, this kernel needs no wrapper counting references (it returns no array).
     ``s.plant.params`` is the plant, ``s.law.plant`` the model the law believes (the same, or with model errors)."""
-    continuous, mode = shape.continuous, shape.mode  # constants of the kernel (its closure's cells)
+    continuous, mode, added = shape.continuous, shape.mode, shape.added  # constants of the kernel (its closure's cells)
 
     def fly_steps(s, X, law, params, first, last, heading):
         if first < 0:  # a flight starts
@@ -364,7 +370,7 @@ def loop_kernel(shape: Shape):
                 if code == GROUNDED:  # the contact is the flight's last sample, flown as a completed flight's
                     final, end, ended = k + 1, k + 1, GROUNDED
             if k < s.n:
-                heading = observe(s, X, k + 1, heading, continuous)
+                heading = observe(s, X, k + 1, heading, continuous, added)
             k += 1
         return last, RUNNING, heading
 

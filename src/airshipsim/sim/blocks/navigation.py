@@ -96,15 +96,16 @@ def gps_barometer(navigation_params, sensor_params, k, dt, bus, sensor_work, nav
 
 
 @block
-def navigate(navigation_params, sensor_params, truth, k, dt, bus, sensor_work, navigation_work):
+def navigate(navigation_params, sensor_params, truth, added, k, dt, bus, sensor_work, navigation_work):
     """``eta_hat`` and ``x_hat[3:6]`` at step ``k`` from the measurements in ``sensor_work`` (none if the
-    sensors are the true state: ``sensor_params.kind``, or ``truth``, a constant of the loop's kernel)."""
+    sensors are the true state: ``sensor_params.kind``, or ``truth``, a constant of the loop's kernel);
+    an added estimator's update only in a kernel of flights with ``added`` blocks (a constant too)."""
     if truth or sensor_params.kind == TRUE_STATE:
         return
     dead_reckoning(sensor_params, k, dt, bus, sensor_work)
     if navigation_params.kind == GPS_BAROMETER:
         gps_barometer(navigation_params, sensor_params, k, dt, bus, sensor_work, navigation_work)
-    elif navigation_params.kind == ADDED:
+    elif added and navigation_params.kind == ADDED:
         sw = sensor_work
         call_at(navigation_params.address, navigation_params.params,
                 (k * dt, int(k % sensor_params.gps_every == 0), sw.gps, sw.q, sw.rates, sw.air, sw.baro, sw.readings,

@@ -129,9 +129,10 @@ def true_state(X, bus, sensor_work):
 
 
 @block
-def measured(sensor_params, X, k, wind_true, sensor_work):
+def measured(sensor_params, added, X, k, wind_true, sensor_work):
     """``NAVIGATION``: the GPS fix (at a fix), the noisy attitude, gyros, air data and the
-    optional sensors into ``sensor_work``."""
+    optional sensors into ``sensor_work``, and the readings of the sensors added from outside if
+    the flight has them (``added``, a constant of the loop's kernel)."""
     S_true, gps = sensor_work.S_true, sensor_work.gps
     air, rates, position = X[AIR_VELOCITY], X[RATES], X[POSITION]
     if k % sensor_params.gps_every == 0:
@@ -154,22 +155,24 @@ def measured(sensor_params, X, k, wind_true, sensor_work):
         sensor_work.rates[i] = rates[i] + sensor_params.gyro_noise[k, i]
     baro = sensor_params.barometer
     sensor_work.baro[0] = barometer_altitude(baro, X, k) if baro.every > 0 and k % baro.every == 0 else np.nan
-    added, readings = sensor_params.added, sensor_work.readings
-    for j in range(added.shape[0]):  # an added sensor's reading: its C callback (sensors/registry.py)
-        start = added[j, START]
-        call_at(added[j, ADDRESS], added[j, PARAMS], (k * sensor_params.dt, k, X, readings[start:start + added[j, WIDTH]]))
+    if added:
+        callbacks, readings = sensor_params.added, sensor_work.readings
+        for j in range(callbacks.shape[0]):  # an added sensor's reading: its C callback (sensors/registry.py)
+            start, width = callbacks[j, START], callbacks[j, WIDTH]
+            call_at(callbacks[j, ADDRESS], callbacks[j, PARAMS], (k * sensor_params.dt, k, X, readings[start:start + width]))
 
 
 @block
-def sense(sensor_params, truth, X, k, wind_true, bus, sensor_work):
+def sense(sensor_params, truth, added, X, k, wind_true, bus, sensor_work):
     """The measurements at step ``k`` of the state ``X`` in the true wind ``wind_true`` (NED, m/s);
     also the true rotation ``sensor_work.S_true`` (the diagnostics' and the GPS's).  ``truth``, a constant
-    of the loop's kernel (``closed_loop.Shape``), says that ``sensor_params.kind`` is ``TRUE_STATE``."""
+    of the loop's kernel (``closed_loop.Shape``), says that ``sensor_params.kind`` is ``TRUE_STATE``, and
+    ``added`` that sensors added from outside fly."""
     earth_to_body(X[QUATERNION], sensor_work.S_true)
     if truth or sensor_params.kind == TRUE_STATE:
         true_state(X, bus, sensor_work)
     elif sensor_params.kind == NAVIGATION:
-        measured(sensor_params, X, k, wind_true, sensor_work)
+        measured(sensor_params, added, X, k, wind_true, sensor_work)
 
 
 @block
