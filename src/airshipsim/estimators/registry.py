@@ -96,7 +96,7 @@ def added_navigation(name: str, table, context: NavigationContext) -> tuple[int,
     except TypeError as exc:
         raise TypeError(f"navigation estimator {name!r}: its make's parameters cannot pass to its update: "
                         f"{exc}") from None
-    width = sum(s.stop - s.start for s in context.readings.values())
+    width = max((columns.stop for columns in context.readings.values()), default=0)
     return navigation_callback(estimator.update, numba.typeof(params), width), words.ctypes.data, (params, words)
 
 

@@ -53,7 +53,7 @@ class WithAdded(Strict):
         tables = self.added_tables()
         for name, value in list((self.__pydantic_extra__ or {}).items()):
             if name not in tables:
-                raise _located(name, value, PydanticCustomError("unknown_key", self._unknown(name, tables)))
+                raise key_error(name, value, self._unknown(name, tables))
             try:
                 self.__pydantic_extra__[name] = tables[name].model_validate(value)
             except ValidationError as exc:
@@ -80,9 +80,11 @@ class WithAdded(Strict):
         return dict(sorted((self.__pydantic_extra__ or {}).items()))
 
 
-def _located(name: str, value, error: PydanticCustomError) -> ValidationError:
-    """``error`` at the key ``name`` of the table being validated."""
-    return ValidationError.from_exception_data("table", [{"type": error, "loc": (name,), "input": value}])
+def key_error(name: str, value, message: str) -> ValidationError:
+    """A validation error of the key ``name`` (given ``value``) of the table being validated: raised
+    inside a validator, pydantic places it under the table's own key."""
+    return ValidationError.from_exception_data("table", [
+        {"type": PydanticCustomError("key_error", message), "loc": (name,), "input": value}])
 
 
 def key(default=..., unit: str = "", meaning: str = "", **constraints):

@@ -86,19 +86,18 @@ def added_sensors(tables: dict, dt: float, n: int, seed: int) -> AddedSensors:
     steps of ``dt`` seconds, each drawing from its own stream of ``seed``."""
     if not tables:
         return NO_SENSORS
-    rows, held, start = [], [], 0
-    for name, table in tables.items():
+    rows, held = [], []
+    for (name, table), columns in zip(tables.items(), reading_columns(tables).values()):
         model = SENSORS[name]
         params = model.make(table, SensorContext(dt, n, seed, named_stream(seed, name)))
         try:
             words = pack_params(params)
         except TypeError as exc:
             raise TypeError(f"sensor {name!r}: its make's parameters cannot pass to its read: {exc}") from None
-        width = len(model.components)
-        rows.append((sensor_callback(model.read, numba.typeof(params), width), words.ctypes.data, start, width))
+        width = columns.stop - columns.start
+        rows.append((sensor_callback(model.read, numba.typeof(params), width), words.ctypes.data, columns.start, width))
         held.extend((params, words))
-        start += width
-    return AddedSensors(np.array(rows, dtype=np.int64), start, tuple(held))
+    return AddedSensors(np.array(rows, dtype=np.int64), readings_width(tables), tuple(held))
 
 
 def reading_columns(names) -> dict[str, slice]:
@@ -109,6 +108,11 @@ def reading_columns(names) -> dict[str, slice]:
         columns[name] = slice(start, start + width)
         start += width
     return columns
+
+
+def readings_width(names) -> int:
+    """The columns of the readings of the sensors ``names``."""
+    return sum(len(SENSORS[name].components) for name in names)
 
 
 def sensor_callback(read, kind, width: int) -> int:

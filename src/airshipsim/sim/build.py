@@ -19,7 +19,7 @@ from airshipsim.io.errors import InputError
 from airshipsim.model.airship import law_model, load_airship
 from airshipsim.model.dynamics import make_workspace
 from airshipsim.model.inputs import MODES
-from airshipsim.sensors.registry import SENSORS, added_sensors
+from airshipsim.sensors.registry import added_sensors, readings_width
 from airshipsim.sensors.sampling import named_stream
 from airshipsim.sim import closed_loop as cl
 from airshipsim.sim.blocks.actuation import make_actuation, make_actuation_work
@@ -94,7 +94,7 @@ class Prepared:
         """What the record's arrays depend on besides the steps: ``(diagnostics, actuator mode,
         a barometer flies, the added sensors' columns)``."""
         barometer = self.scenario.sensors.barometer is not None and self.cfg.sensing == "measured"
-        readings = sum(len(SENSORS[name].components) for name in added_tables(self.scenario, self.cfg.sensing))
+        readings = readings_width(added_tables(self.scenario, self.cfg.sensing))
         return self.scenario.simulation.diagnostics, self.act.mode == MODES["actuator"], barometer, readings
 
 
@@ -104,8 +104,7 @@ def shape_of_scenario(scenario: Scenario) -> cl.Shape:
     cfg = scenario.resolved_configuration()
     added = cfg.sensing == "measured" and (bool(scenario.sensors.added)
                                            or scenario.estimator.navigation not in NAVIGATION_KINDS)
-    continuous = cfg.control == "continuous"
-    return cl.Shape(continuous, MODES[scenario.actuation.mode], added and not continuous)
+    return cl.Shape(cfg.control == "continuous", MODES[scenario.actuation.mode], added)
 
 
 def prepare(scenario: Scenario, controller: str) -> Prepared:

@@ -322,9 +322,8 @@ MODE_NAMES = {number: name for name, number in MODES.items()}
 
 def shape_of(s) -> Shape:
     """The ``Shape`` of the loop ``s`` (a ``LoopSpec``)."""
-    continuous = bool(s.actuation.params.continuous)
-    added = s.sensors.params.added.shape[0] > 0 or s.navigation.params.kind == ADDED
-    return Shape(continuous, int(s.actuation.params.mode), added and not continuous)
+    added = s.sensors.params.added.shape[0] > 0 or s.navigation.params.kind == ADDED  # none with the true state
+    return Shape(bool(s.actuation.params.continuous), int(s.actuation.params.mode), added)
 
 
 def fly_steps(s, X, law, params, first, last, heading):

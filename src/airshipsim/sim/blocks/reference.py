@@ -18,14 +18,13 @@ import math
 from typing import Annotated, Literal, NamedTuple
 
 import numpy as np
-from pydantic import BeforeValidator, SerializeAsAny, ValidationError
-from pydantic_core import PydanticCustomError
+from pydantic import BeforeValidator, SerializeAsAny
 
 from airshipsim.guidance.mission import MissionGeometry, mission_3d
 from airshipsim.guidance.paths import hold_point, straight_line
 from airshipsim.guidance.positioning import circle_reference
 from airshipsim.io.errors import InputError
-from airshipsim.io.tables import Strict, key, within
+from airshipsim.io.tables import Strict, key, key_error, within
 from airshipsim.jit import block
 from airshipsim.model.allocation import wrench_reach
 from airshipsim.model.ranges import MAX_ANGLE_DEG, MAX_DISTANCE, MAX_WIND
@@ -316,21 +315,15 @@ def mission_table(value):
         return value
     kind = value.get("kind")
     if kind not in mission_kinds():
-        raise _at_key("kind", kind, f"expected one of {', '.join(repr(k) for k in mission_kinds())}")
+        raise key_error("kind", kind, f"expected one of {', '.join(repr(k) for k in mission_kinds())}")
     table = MISSION_TABLES.get(kind, SampledMission)
     for name in value:
         if name not in table.model_fields:
             owners = [k for k, t in MISSION_TABLES.items() if name in t.model_fields]
             if owners:
-                raise _at_key(name, value[name], f"not a key of a {kind!r} mission (a key of {', '.join(owners)}); "
+                raise key_error(name, value[name], f"not a key of a {kind!r} mission (a key of {', '.join(owners)}); "
                               "to change a scenario's kind, give its whole table: --set 'mission={kind=...}'")
     return table.model_validate(value)
-
-
-def _at_key(name: str, value, message: str) -> ValidationError:
-    """A validation error of the key ``name`` of the table being validated."""
-    return ValidationError.from_exception_data("mission", [
-        {"type": PydanticCustomError("mission_key", message), "loc": (name,), "input": value}])
 
 
 Mission = SerializeAsAny[Annotated[MissionBase, BeforeValidator(mission_table)]]  # dumped with its kind's keys
