@@ -57,7 +57,7 @@ def member_pass(scenario) -> tuple:
         winds[i] = loop.wind[:, 0:3]
         messages.append(flight_message(loop, done))
         parts.append((draw_s, fly_s, again_s))
-    _, label_s = timed(lambda: stacked_result(scenario, "bsmc", prep.airship, prep.t, winds, records, prep.act.mode,
+    _, label_s = timed(lambda: stacked_result(scenario, "bsmc", prep.airship, prep.t, winds, records, prep.actuation.params.mode,
                                               "seed", list(SEEDS), messages, [prep.n + 1] * len(SEEDS)))
     hinted = Record(*[np.empty(shape) for shape in record_shapes(prep.n, *prep.record_kind())])
     _, hinted_s = timed(draw(prep, 1, hinted).fly)  # fresh memory as NumPy allocates it: huge pages hinted
@@ -82,7 +82,7 @@ def main():
     (prepare_s, draw_s, fly_s, again_s, label_s, hinted_s), prep = passes[int(np.argmin(overheads))]
     overhead = min(overheads)
     sensors = prep.scenario.sensors
-    gps_fixes = prep.n // every(sensors.gps_rate, prep.dt) + 1
+    gps_fixes = prep.n // every(sensors.gps_rate, prep.context.dt) + 1
     normals = 14 * (prep.n + 1) + 6 * gps_fixes  # 9 sensor noise and 5 gust numbers a step, 6 a GPS fix
     out = np.empty(normals)
     rng = np.random.default_rng(0)

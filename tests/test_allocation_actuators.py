@@ -231,14 +231,16 @@ def test_actuator_mode_bounds_the_law_by_the_reach_with_the_attitude_priority(ai
     """At hover no actuator gives Fy: the law's 100 N of Fy is bounded to 0, and the moment the
     mass matrix couples to it is taken off Mx, so the thrusters are not set against each other
     for a roll moment that goes with an acceleration the airship cannot get."""
-    from airshipsim.sim.blocks.actuation import allocated_command, make_actuation, make_actuation_work, priority_matrix
+    from airshipsim.sim.blocks import actuation
+    from airshipsim.sim.blocks.actuation import allocated_command, priority_matrix
     from airshipsim.sim.blocks.signals import make_signals
+    from airshipsim.sim.build import flight_context
     from airshipsim.sim.scenario import load_scenario
 
     P = airship.plant()
-    scenario = load_scenario("positioning-actual", {"actuation.mode": "actuator"})
-    act = make_actuation(P, scenario, scenario.resolved_configuration(), 0.01)
-    bus, work = make_signals(), make_actuation_work(act.mode)
+    scenario = load_scenario("positioning-actual", {"actuation.mode": "actuator", "simulation.dt": 0.01})
+    act, work = actuation.make(scenario.actuation, flight_context(scenario, "bsmc"))
+    bus = make_signals()
     X = np.zeros(13)
     X[8], X[9] = -50.0, 1.0
     bus.f_cmd[:] = [0.0, 100.0, 0.0, 42.0, 0.0, 0.0]

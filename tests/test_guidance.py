@@ -8,7 +8,6 @@ import pytest
 from airshipsim.guidance.mission import MissionGeometry, mission_3d
 from airshipsim.guidance.paths import straight_line
 from airshipsim.guidance.positioning import circle_reference
-from airshipsim.model.airship import load_airship
 
 
 @pytest.fixture(scope="module")
@@ -80,13 +79,13 @@ def test_every_bundled_reference_turns_slower_than_1_rad_s_and_ends_facing_the_w
     """No heading jump anywhere: every bundled mission's reference rates stay under 1 rad/s, and
     the 3-D mission lands with the nose into the wind (its heading 2 pi from the start: the same
     attitude, a quaternion of opposite sign)."""
-    from airshipsim.sim.blocks.reference import make_reference
+    from airshipsim.sim.blocks import reference
+    from airshipsim.sim.build import flight_context
     from airshipsim.sim.scenario import bundled_scenarios, load_scenario
 
     for name in bundled_scenarios():
         scenario = load_scenario(name)
-        dt = scenario.simulation.dt
-        m = make_reference(scenario, dt, int(round(scenario.simulation.duration / dt)), load_airship())
+        m, _ = reference.make(scenario.mission, flight_context(scenario, "bsmc"))
         assert np.abs(m.eta_dot[:, 3:]).max() * 2 < 1.0, name  # |q_dot| = |psi_dot| / 2 for a level reference
     ref = mission_3d(0.01, wind_from_deg=30.0)
     q_start, q_end = ref.eta[0, 3:], ref.eta[-1, 3:]

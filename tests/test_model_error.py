@@ -42,8 +42,8 @@ def test_each_factor_changes_its_part_of_the_model_and_nothing_else():
 def test_the_plant_flies_unchanged_and_the_law_sees_the_error():
     exact = prepare(load_scenario("positioning-actual", SHORT), "bsmc")
     wrong = prepare(load_scenario("positioning-actual", {**SHORT, "controller.model_error.mass_scale": 1.2}), "bsmc")
-    np.testing.assert_array_equal(exact.P.M, wrong.P.M)
-    assert wrong.Pc.M[0, 0] > exact.Pc.M[0, 0]
+    np.testing.assert_array_equal(exact.plant.params.M, wrong.plant.params.M)
+    assert wrong.law.params.plant.M[0, 0] > exact.law.params.plant.M[0, 0]
 
 
 def test_a_wrong_model_changes_the_flight_and_an_exact_one_does_not():

@@ -95,8 +95,9 @@ def _written(record_function, *args):
 def test_each_block_records_exactly_its_declared_fields():
     from airshipsim.model.inputs import MODES
     from airshipsim.sim.blocks import actuation, estimator, reference, sensors
+    from airshipsim.sim.blocks.law import record_law
     from airshipsim.sim.blocks.signals import make_signals
-    from airshipsim.sim.closed_loop import record_law
+    from airshipsim.sim.build import flight_context
     from airshipsim.sim.record import fields_of
     from airshipsim.wind.estimator import make_filter_work
 
@@ -108,8 +109,7 @@ def test_each_block_records_exactly_its_declared_fields():
     for array in AWk[:-1]:
         array[...] = 1.0
     scenario = airshipsim.load_scenario("positioning-actual", {"actuation.mode": "actuator"})
-    P = airshipsim.load_airship().plant()
-    Ap = actuation.make_actuation(P, scenario, scenario.resolved_configuration(), 0.1)
+    Ap, _ = actuation.make(scenario.actuation, flight_context(scenario, "bsmc"))
     SW = sensors.make_sensor_work(2)
     SW.baro[0] = 1.0
     SW.readings[:] = 1.0

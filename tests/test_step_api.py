@@ -10,14 +10,14 @@ import pytest
 import airshipsim
 from airshipsim.io.errors import InputError
 from airshipsim.model.airship import load_airship
-from airshipsim.sim import closed_loop as cl
+from airshipsim.sim.blocks.law import unified_law
 from airshipsim.sim.scenario import load_scenario
 from airshipsim.sim.stepper import COMPLETED, DIVERGED, Simulator
 
 
 @numba.njit
 def _paper_law(spec):
-    cl.unified_law(spec)
+    unified_law(spec.law.params, spec.bus, spec.law.work)
 
 
 def test_the_paper_law_flown_from_outside_is_the_built_in_flight_bit_for_bit():

@@ -161,7 +161,7 @@ def test_preparations_in_one_wind_share_their_forming_filters():
 
     calm_ish = load_scenario("mission-3d", {"config": "actual", "wind.speed": 1.0})
     bs, bsmc = prepare(calm_ish, "bs"), prepare(calm_ish, "bsmc")
-    assert bs.wind.filters and bs.wind.filters is bsmc.wind.filters
+    assert bs.context.wind.filters and bs.context.wind.filters is bsmc.context.wind.filters
     windy = prepare(load_scenario("mission-3d", {"config": "actual", "wind.speed": 3.0}), "bs")
-    assert windy.wind.filters is not bs.wind.filters
-    assert not np.array_equal(windy.wind.filters[0][0], bs.wind.filters[0][0])  # convected at other airspeeds
+    assert windy.context.wind.filters is not bs.context.wind.filters
+    assert not np.array_equal(windy.context.wind.filters[0][0], bs.context.wind.filters[0][0])  # convected at other airspeeds

@@ -84,7 +84,7 @@ def batch(scenario: ScenarioLike, controller: ControllerLike = "bsmc", seeds: It
         return message, done + 1
 
     messages, ends = zip(*on_threads(fly_member, len(seeds), workers or os.cpu_count() or 1))
-    return stacked_result(prep.scenario, name, prep.airship, prep.t, winds, records, prep.act.mode, "seed",
+    return stacked_result(prep.scenario, name, prep.airship, prep.t, winds, records, prep.actuation.params.mode, "seed",
                           seeds, list(messages), list(ends))
 
 

@@ -7,29 +7,23 @@ independent streams; the loop itself (``sim/closed_loop.py``) allocates nothing.
 """
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
 
 import airshipsim.interrupts as interrupts
-from airshipsim.control.airship_law import make_law_work
-from airshipsim.control.framework import Gains, SwitchingLaw, law_gains
 from airshipsim.io.errors import InputError
-from airshipsim.model.airship import law_model, load_airship
+from airshipsim.model.airship import load_airship
 from airshipsim.model.dynamics import make_workspace
 from airshipsim.model.inputs import MODES
-from airshipsim.sensors.registry import added_sensors, readings_width
+from airshipsim.sensors.registry import readings_width
 from airshipsim.sensors.sampling import named_stream
 from airshipsim.sim import closed_loop as cl
-from airshipsim.sim.blocks.actuation import make_actuation, make_actuation_work
-from airshipsim.sim.blocks.estimator import make_estimator
-from airshipsim.sim.blocks.ground import make_ground, make_ground_work
-from airshipsim.sim.blocks.navigation import KINDS as NAVIGATION_KINDS
-from airshipsim.sim.blocks.navigation import make_navigation
+from airshipsim.sim.blocks import actuation, estimator, ground, law, navigation, reference, sensors
+from airshipsim.sim.blocks.context import Block, BuildContext, fresh
 from airshipsim.sim.blocks.own_law import PAPER_LAW
-from airshipsim.sim.blocks.reference import ReferenceWork, make_reference, reference_velocity
-from airshipsim.sim.blocks.sensors import added_tables, make_sensor_work, make_sensors
+from airshipsim.sim.blocks.reference import reference_velocity
 from airshipsim.sim.blocks.signals import make_signals
 from airshipsim.sim.integrate import wind_table
 from airshipsim.sim.open_loop import MAX_AIRSPEED, MAX_RATE, initial_state
@@ -37,6 +31,7 @@ from airshipsim.sim.record import Record, make_record, record_bytes_per_step
 from airshipsim.sim.scenario import ResolvedConfiguration, Scenario
 from airshipsim.wind import DrydenTurbulence, MeanWind, WindShift
 from airshipsim.wind.registry import WIND_MODELS, added_wind
+from airshipsim.wind.tables import Wind
 
 
 @dataclass
@@ -71,55 +66,70 @@ class Loop:
 
 @dataclass
 class Prepared:
-    """What a scenario flown with a controller needs that does not depend on the seed: the airship,
-    the law's model and gains, the configuration, the sampled reference, the actuation, the wind's
-    mean and forming filters."""
+    """What a scenario flown with a controller needs that does not depend on the seed: the
+    context its blocks are made in, the blocks that draw nothing (their work a template each seed
+    copies, ``blocks/context.py::fresh``) and the wind's plan."""
 
     scenario: Scenario
     controller: str
-    airship: object
-    P: object
-    Pc: object
-    cfg: ResolvedConfiguration
-    dt: float
-    n: int
-    t: np.ndarray
-    reference: object  # ReferenceParams
-    G: object
-    act: object  # ActuationParams
-    wind: "WindPlan"
-    ground: object  # GroundParams
+    context: BuildContext  # the flight's: the configuration, the airship and its plant, dt, n, the wind's plan
+    t: np.ndarray  # the step boundaries (s)
+    plant: Block  # PlantParams, Workspace
+    reference: Block  # ReferenceParams, ReferenceWork
+    estimator: Block  # EstimatorParams, EstimatorWork (the wind estimator)
+    law: Block  # LawParams, LawWork
+    actuation: Block  # ActuationParams, ActuationWork
+    ground: Block  # GroundParams, GroundWork
+
+    @property
+    def n(self) -> int:
+        """The steps of the flight."""
+        return self.context.n
+
+    @property
+    def airship(self):
+        """The airship (``airships.Airship``)."""
+        return self.context.airship
 
     def record_kind(self) -> tuple[bool, bool, bool, int]:
         """What the record's arrays depend on besides the steps: ``(diagnostics, actuator mode,
         a barometer flies, the added sensors' columns)``."""
-        barometer = self.scenario.sensors.barometer is not None and self.cfg.sensing == "measured"
-        readings = readings_width(added_tables(self.scenario, self.cfg.sensing))
-        return self.scenario.simulation.diagnostics, self.act.mode == MODES["actuator"], barometer, readings
+        measured = self.context.configuration.sensing == "measured"
+        readings = readings_width(sensors.added_tables(self.scenario.sensors, self.context.configuration.sensing))
+        return (self.scenario.simulation.diagnostics, self.actuation.params.mode == MODES["actuator"],
+                self.scenario.sensors.barometer is not None and measured, readings)
 
 
 def shape_of_scenario(scenario: Scenario) -> cl.Shape:
-    """The shape of the loop ``scenario`` flies (``closed_loop.Shape``), as ``make_actuation`` and
-    the sensors and navigation blocks make it."""
+    """The shape of the loop ``scenario`` flies (``closed_loop.Shape``), as the actuation, sensors
+    and navigation blocks make it."""
     cfg = scenario.resolved_configuration()
     added = cfg.sensing == "measured" and (bool(scenario.sensors.added)
-                                           or scenario.estimator.navigation not in NAVIGATION_KINDS)
+                                           or scenario.estimator.navigation not in navigation.KINDS)
     return cl.Shape(cfg.control == "continuous", MODES[scenario.actuation.mode], added)
 
 
-def prepare(scenario: Scenario, controller: str) -> Prepared:
-    """Build, once, everything of the scenario that no seed changes (see ``draw``)."""
+def flight_context(scenario: Scenario, controller: str) -> BuildContext:
+    """The context the blocks of ``scenario`` flown with ``controller`` are made in, before any
+    is made: its configuration, its airship and plant, its steps (refused if too many)."""
     airship = load_airship(scenario.airship, scenario.airship_changes)
-    P = airship.plant()
-    cfg = scenario.resolved_configuration()
     dt = scenario.simulation.dt
     n = int(round(scenario.simulation.duration / dt))
     check_size(scenario, n)
-    G = law_gains(_gains(scenario, cfg), controller, scenario.controller.reference_acceleration)
-    t = dt * np.arange(n + 1)
-    reference = make_reference(scenario, dt, n, airship)
-    return Prepared(scenario, controller, airship, P, law_model(airship, scenario), cfg, dt, n, t, reference, G,
-                    make_actuation(P, scenario, cfg, dt), wind_plan(scenario, reference, t, dt), make_ground(scenario))
+    return BuildContext(scenario, controller, scenario.resolved_configuration(), airship, airship.plant(), dt, n)
+
+
+def prepare(scenario: Scenario, controller: str) -> Prepared:
+    """Build, once, everything of the scenario that no seed changes (see ``draw``): the blocks
+    that draw nothing, in the order of what each reads of the others (``blocks/context.py``)."""
+    context = flight_context(scenario, controller)
+    t = context.dt * np.arange(context.n + 1)
+    made_reference = Block(*reference.make(scenario.mission, context))
+    context = replace(context, reference=made_reference.params)
+    context = replace(context, wind=wind_plan(scenario.wind, context, t))
+    return Prepared(scenario, controller, context, t, Block(context.plant, make_workspace()), made_reference,
+                    Block(*estimator.make(scenario.estimator, context)), Block(*law.make(scenario.controller, context)),
+                    Block(*actuation.make(scenario.actuation, context)), Block(*ground.make(scenario.ground, context)))
 
 
 def build_loop(scenario: Scenario, controller: str) -> Loop:
@@ -128,34 +138,29 @@ def build_loop(scenario: Scenario, controller: str) -> Loop:
 
 
 def draw(prep: Prepared, seed: int, record: Record | None = None) -> Loop:
-    """Draw the seed's wind, turbulence and sensor noise and allocate the loop's arrays (the
-    ``record`` of an earlier member of ``prep`` is flown into again if given: the loop writes every
-    row it reaches)."""
+    """Draw the seed's wind, turbulence and sensor noise, make the blocks that draw (the sensors,
+    then the navigation on them) and give every block its own work (the ``record`` of an earlier
+    member of ``prep`` is flown into again if given: the loop writes every row it reaches)."""
     scenario = prep.scenario
     if seed != scenario.simulation.seed:
         scenario = scenario.model_copy(update={"simulation": scenario.simulation.model_copy(update={"seed": seed})})
-    airship, P, cfg, dt, n, t, reference, act = (prep.airship, prep.P, prep.cfg, prep.dt, prep.n, prep.t, prep.reference,
-                                                 prep.act)
-    streams = np.random.default_rng(seed).spawn(2)
-    wind = prep.wind.table(streams[0], seed)
+    gusts, noise = np.random.default_rng(seed).spawn(2)
+    wind = prep.context.wind.table(gusts, seed)
     ini = scenario.initial
     X0 = initial_state(ini.north, ini.east, ini.altitude, math.radians(ini.roll_deg), math.radians(ini.pitch_deg),
                        math.radians(ini.yaw_deg), ini.ground_velocity, wind_ned=wind[0, 0:3])
-    rec = record if record is not None else make_record(n, *prep.record_kind())
-    added = added_sensors(added_tables(scenario, cfg.sensing), dt, n, seed)
-    sensors = make_sensors(scenario, cfg.sensing, dt, n, streams[1], seed, added)
-    navigation, navigation_work, navigation_held = make_navigation(scenario, sensors, dt, n, seed)
-    estimator, estimator_work = make_estimator(scenario, cfg.estimator, sensors.kind, dt, prep.wind.dryden,
-                                               prep.wind.convection)
-    reference_work = ReferenceWork(estimator_work.w_est.copy() if cfg.estimator else wind[0, 0:3].copy())
+    rec = record if record is not None else make_record(prep.n, *prep.record_kind())
+    context = replace(prep.context, scenario=scenario, seed=seed, noise=noise, held=[])
+    made_sensors = Block(*sensors.make(scenario.sensors, context))
+    context = replace(context, sensors=made_sensors.params)
+    made_navigation = Block(*navigation.make(scenario.estimator, context))
     spec = cl.LoopSpec(
-        plant=cl.Block(P, make_workspace()), sensors=cl.Block(sensors, make_sensor_work(added.width)),
-        navigation=cl.Block(navigation, navigation_work), estimator=cl.Block(estimator, estimator_work),
-        reference=cl.Block(reference, reference_work), law=cl.LawBlock(prep.G, prep.Pc, make_law_work()),
-        actuation=cl.Block(act, make_actuation_work(act.mode)), ground=cl.Block(prep.ground, make_ground_work()),
-        wind=wind, dt=dt, n=n, record=rec, bus=make_signals(), max_airspeed=MAX_AIRSPEED, max_rate=MAX_RATE)
-    return Loop(scenario, prep.controller, cfg, airship, t, wind, spec, X0, rec, act.mode, (*added.held,
-                                                                                         *navigation_held))
+        plant=fresh(prep.plant), sensors=made_sensors, navigation=made_navigation, estimator=fresh(prep.estimator),
+        reference=fresh(prep.reference), law=fresh(prep.law), actuation=fresh(prep.actuation),
+        ground=fresh(prep.ground), wind=wind, dt=context.dt, n=context.n, record=rec, bus=make_signals(),
+        max_airspeed=MAX_AIRSPEED, max_rate=MAX_RATE)
+    return Loop(scenario, prep.controller, context.configuration, prep.airship, prep.t, wind, spec, X0, rec,
+                prep.actuation.params.mode, tuple(context.held))
 
 
 MAX_MEMORY_BYTES = 2 * 1024**3  # the arrays of one run (records, wind, noise, references)
@@ -210,9 +215,10 @@ class WindPlan:
         return wind_table(wind, air_mass)
 
 
-def wind_plan(scenario, reference, t, dt) -> WindPlan:
-    """The ``WindPlan`` of ``scenario`` over the times ``t`` (s)."""
-    w = scenario.wind
+def wind_plan(table: Wind, context: BuildContext, t: np.ndarray) -> WindPlan:
+    """The ``WindPlan`` of the ``[wind]`` ``table`` over the times ``t`` (s), its gusts convected
+    at the airspeed of ``context.reference``."""
+    w, dt = table, context.dt
     shift = WindShift(w.shift.time, w.shift.speed, w.shift.from_deg, w.shift.duration) if w.shift else None
     mean = MeanWind(w.speed, w.from_deg, shift).sample(t)
     air_mass = None if w.shift is not None and w.shift.form == "frozen" else mean
@@ -220,7 +226,7 @@ def wind_plan(scenario, reference, t, dt) -> WindPlan:
         return WindPlan(mean, air_mass, None, (), np.zeros(1), w.from_deg, dt, w.added)
     tb = w.turbulence
     dryden = DrydenTurbulence.at_altitude(tb.altitude, sigma=tb.sigma, convection_speed=tb.convection_speed)
-    airspeed = np.linalg.norm(reference_velocity(reference, len(t)) - mean, axis=1)
+    airspeed = np.linalg.norm(reference_velocity(context.reference, len(t)) - mean, axis=1)
     return WindPlan(mean, air_mass, dryden, _forming_filters(dryden, len(t), dt, airspeed.tobytes()),
                     dryden.speeds(len(t), airspeed), w.from_deg, dt, w.added)
 
@@ -231,11 +237,3 @@ def _forming_filters(dryden: DrydenTurbulence, n: int, dt: float, airspeed: byte
     preparation in the same wind: a sweep's controllers of one sample share them (a large share of
     a 3-D mission's preparation).  Nothing writes into them: each draw only reads."""
     return dryden.forming_filters(n, dt, np.frombuffer(airspeed))
-
-
-def _gains(scenario, cfg):
-    c = scenario.controller
-    switching = {"sign": SwitchingLaw.SIGN, "sat": SwitchingLaw.SAT, "none": SwitchingLaw.NONE}[cfg.switching]
-    return Gains(K1=np.array(c.K1), Lambda1=np.array(c.Lambda1), Lambda2=np.array(c.Lambda2),
-                 Lambda_s=np.array(c.Lambda_s), switching=switching, epsilon=c.epsilon,
-                 variable_gain=c.variable_gain, rho0=c.rho0)

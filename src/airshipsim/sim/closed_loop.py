@@ -18,14 +18,13 @@ parameters and work), the state ``X`` and the step ``k``.
 """
 
 from functools import cache
-from typing import TYPE_CHECKING, Generic, NamedTuple, TypeVar
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
-from airshipsim.control.airship_law import airship_law, tracking_errors
+from airshipsim.control.airship_law import tracking_errors
 from airshipsim.control.framework import lyapunov_function
 from airshipsim.jit import block, kernel
-from airshipsim.model.atmosphere import isa_density_anchored
 from airshipsim.model.dynamics import air_density, plant_derivative
 from airshipsim.model.frames import quaternion_rate
 from airshipsim.model.inputs import ACTUATOR_MODE, MODES, held_input_derivative
@@ -33,11 +32,13 @@ from airshipsim.model.kinodynamics import D_Omega7_C_x
 from airshipsim.model.propulsion import actuator_wrench
 from airshipsim.model.state import POSE, QUATERNION, RATES, VELOCITY
 from airshipsim.sim.blocks.actuation import actuate, held_input, record_actuation
-from airshipsim.sim.blocks.estimator import estimate, record_estimator
+from airshipsim.sim.blocks.context import Block
+from airshipsim.sim.blocks.estimator import KALMAN, estimate, record_estimator
 from airshipsim.sim.blocks.ground import on_the_ground, start_flight
+from airshipsim.sim.blocks.law import law_on_true_state, record_law, unified_law
 from airshipsim.sim.blocks.navigation import ADDED, navigate
 from airshipsim.sim.blocks.own_law import PAPER_LAW, errors_for_record, own_law
-from airshipsim.sim.blocks.reference import follow_wind, record_reference, reference_at
+from airshipsim.sim.blocks.reference import follow_wind, record_reference, reference_at, start_crab_wind
 from airshipsim.sim.blocks.sensors import record_sensors, sense
 from airshipsim.sim.integrate import (
     all_finite,
@@ -53,38 +54,20 @@ from airshipsim.sim.integrate import (
 
 if TYPE_CHECKING:  # the blocks' contracts, for the reader and the type checker (the loop types itself by value)
     from airshipsim.control.airship_law import LawWork
-    from airshipsim.control.framework import LawGains
     from airshipsim.model.airship import PlantParams
     from airshipsim.model.dynamics import Workspace
     from airshipsim.sim.blocks.actuation import ActuationParams, ActuationWork
     from airshipsim.sim.blocks.estimator import EstimatorParams, EstimatorWork
     from airshipsim.sim.blocks.ground import GroundParams, GroundWork
+    from airshipsim.sim.blocks.law import LawParams
     from airshipsim.sim.blocks.navigation import NavigationParams, NavigationWork
     from airshipsim.sim.blocks.reference import ReferenceParams, ReferenceWork
     from airshipsim.sim.blocks.sensors import SensorParams, SensorWork
     from airshipsim.sim.blocks.signals import Signals
     from airshipsim.sim.record import Record
 
-Params, Work = TypeVar("Params"), TypeVar("Work")
 RUNNING, DIVERGED, NOT_FINITE, GROUNDED = 0, 1, 2, 3  # codes of a step (and of a flight's end)
 OUTSIDE = -1  # the law of fly_steps that is outside the loop (its command given before each step)
-
-
-class Block(NamedTuple, Generic[Params, Work]):
-    """One block of the loop: its parameters, fixed for the flight, and its work (what it keeps
-    from one step to the next, and its scratch)."""
-
-    params: Params
-    work: Work
-
-
-class LawBlock(NamedTuple):
-    """The unified law: its gains and variant, the plant as the law believes it
-    (``controller.model_error``), and its work."""
-
-    gains: "LawGains"
-    plant: "PlantParams"
-    work: "LawWork"
 
 
 class LoopSpec(NamedTuple):
@@ -96,7 +79,7 @@ class LoopSpec(NamedTuple):
     navigation: "Block[NavigationParams, NavigationWork]"
     estimator: "Block[EstimatorParams, EstimatorWork]"  # the wind estimator
     reference: "Block[ReferenceParams, ReferenceWork]"
-    law: LawBlock
+    law: "Block[LawParams, LawWork]"  # the unified law: its gains, the plant it believes
     actuation: "Block[ActuationParams, ActuationWork]"
     ground: "Block[GroundParams, GroundWork]"
     wind: np.ndarray  # (n+1, 6) wind table: wind and air-mass velocity at each step boundary
@@ -109,19 +92,12 @@ class LoopSpec(NamedTuple):
 
 
 @block
-def law_on_true_state(Pc, G, X, wind, bus, law_work):
-    """The law evaluated on the true state and wind (ideal sensing); wrench into ``bus.f_cmd``."""
-    airship_law(Pc, G, X[VELOCITY], X[POSE], wind, bus.eta_d, bus.eta_d_dot, bus.eta_d_ddot, air_density(Pc, X),
-                bus.f_cmd, bus.z1, bus.z1_dot, bus.z2, bus.sigma, law_work)
-
-
-@block
 def _continuous_stage(s, X, k, frac, weight, heading, Xdot):
     """One RK4 stage of continuous control; adds ``weight`` times the stage's wrench to ``bus.f_acting``."""
     W, bus = s.plant.work, s.bus
     wind_at(s.wind[k], s.wind[min(k + 1, s.n)], frac, W)
     reference_at(s.reference.params, min(2 * k + int(2 * frac), 2 * s.n), X[POSE], heading, bus, s.reference.work)
-    law_on_true_state(s.law.plant, s.law.gains, X, W.wind, bus, s.law.work)
+    law_on_true_state(s.law.params, X, W.wind, bus, s.law.work)
     plant_derivative(s.plant.params, X, bus.f_cmd, W.wind, W.wind_rate, W.air_mass_rate, Xdot, W)
     for i in range(6):
         bus.f_acting[i] += weight * bus.f_cmd[i]
@@ -196,25 +172,6 @@ def observe(s, X, k, heading, continuous, added):
 
 
 @block
-def unified_law(s):
-    """The paper's law (Table 2) on what the loop measured: the wrench into ``bus.f_cmd``."""
-    bus = s.bus
-    rho = isa_density_anchored(-bus.eta_hat[2], s.law.plant.temperature_offset, s.law.work.anchor)
-    airship_law(s.law.plant, s.law.gains, bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot, bus.eta_d_ddot,
-                rho, bus.f_cmd, bus.z1, bus.z1_dot, bus.z2, bus.sigma, s.law.work)
-
-
-@block
-def record_law(k, bus, rec):
-    """The law's record fields at step ``k``: its wrench and the paper's errors (``z2`` if kept)."""
-    copy_into(bus.f_cmd, rec.f_cmd[k])
-    copy_into(bus.z1, rec.z1[k])
-    if rec.z2.shape[0] > 0:
-        copy_into(bus.z2, rec.z2[k])
-    copy_into(bus.sigma, rec.sigma[k])
-
-
-@block
 def advance(s, X, k, heading, final, continuous, mode):
     """End of step ``k``: record what the blocks saw and asked, actuate, and integrate the plant
     over the step (none from the ``final`` sample: the last step, or the contact with the
@@ -247,7 +204,7 @@ def advance(s, X, k, heading, final, continuous, mode):
         rk4_step(s.plant.params, X, held_input(mode, bus, s.actuation.work), mode, s.wind[k], s.wind[k + 1], s.dt, W)
     if rec.V.shape[0] > 0:  # W.k1 is the plant derivative at the step's start: V_dot along the true trajectory
         stage_wind(s.wind[k], s.wind[min(k + 1, n)], 0.0, s.dt, W)
-        V, V_dot = true_lyapunov(s.law.gains, rec.X[k], W.k1, W.wind, W.wind_rate, s.sensors.work.S_true, bus)
+        V, V_dot = true_lyapunov(s.law.params.gains, rec.X[k], W.k1, W.wind, W.wind_rate, s.sensors.work.S_true, bus)
         rec.V[k] = V
         rec.V_dot[k] = V_dot
     if final:
@@ -282,7 +239,7 @@ def law_at(s, X, k, law, params, continuous, mode):
     address ``law``, with its parameters at the address ``params`` (``own_law``).  Returns whether
     its command is finite."""
     if continuous or law == PAPER_LAW:
-        unified_law(s)
+        unified_law(s.law.params, s.bus, s.law.work)
         return True
     if law == OUTSIDE:
         finite = outside_command(s, X, mode)
@@ -349,12 +306,13 @@ def loop_kernel(shape: Shape):
 
     A step called as a function of its own copied the loop's tuples every step and cost 20 % more;
     called from Python, this kernel needs no wrapper counting references (it returns no array).
-    ``s.plant.params`` is the plant, ``s.law.plant`` the model the law believes (the same, or with model errors)."""
+    ``s.plant.params`` is the plant, ``s.law.params.plant`` the model the law believes (the same, or with model errors)."""
     continuous, mode, added = shape.continuous, shape.mode, shape.added  # constants of the kernel (its closure's cells)
 
     def fly_steps(s, X, law, params, first, last, heading):
         if first < 0:  # a flight starts
             start_flight(s.ground.params, X, s.ground.work)
+            start_crab_wind(s.estimator.params.kind == KALMAN, s.estimator.work.w_est, s.wind[0], s.reference.work)
         final, end, ended = s.n, last, RUNNING  # the flight's last sample; the contact's, once grounded
         k = first
         while k <= end:  # one call site per block: a second copy of the inlined step cost half the speed

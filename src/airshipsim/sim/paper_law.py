@@ -8,9 +8,10 @@ built-in loop's flight bit for bit).
 
 import numpy as np
 
-from airshipsim.control.airship_law import airship_law, make_law_work
+from airshipsim.control.airship_law import airship_law
 from airshipsim.model.atmosphere import isa_density_anchored
-from airshipsim.sim.build import prepare
+from airshipsim.sim.blocks import law
+from airshipsim.sim.build import flight_context
 
 
 class PaperLaw:
@@ -25,12 +26,11 @@ class PaperLaw:
     """
 
     def __init__(self, scenario, controller: str = "bsmc"):
-        prep = prepare(scenario, controller)
+        law_params, self.law_work = law.make(scenario.controller, flight_context(scenario, controller))
         self.__name__ = controller
-        self.law_plant, self.gains = prep.Pc, prep.G
+        self.law_plant, self.gains = law_params.plant, law_params.gains
         self.f = np.zeros(6)
         self.errors = [np.zeros(7) for _ in range(4)]  # z1, z1_dot, z2, sigma
-        self.law_work = make_law_work()
 
     def __call__(self, t, m) -> np.ndarray:
         rho = isa_density_anchored(-m.eta_hat[2], self.law_plant.temperature_offset, self.law_work.anchor)

@@ -43,6 +43,7 @@ from airshipsim.model.ranges import (
 )
 from airshipsim.sim.blocks.actuation import Actuation
 from airshipsim.sim.blocks.estimator import Estimator
+from airshipsim.sim.blocks.ground import Ground
 from airshipsim.sim.blocks.reference import MISSION_TABLES, Mission, MissionBase, SampledMission
 from airshipsim.sim.blocks.sensors import Sensors
 from airshipsim.wind.tables import Wind
@@ -94,14 +95,6 @@ class Initial(Strict):
     ground_velocity: list[within(-MAX_AIRSPEED, MAX_AIRSPEED)] = key(
         [0.0, 0.0, 0.0], "m/s", "initial ground velocity, body axes (each within the model's airspeeds)",
         min_length=3, max_length=3)
-
-
-class Ground(Strict):
-    altitude: float = key(0.0, "m", "the ground's altitude: a flight that comes down to it ends there (the "
-                          "missions take off from altitude 0)", ge=0, le=11000)
-    landing_speed: float = key(
-        1.0, "m/s", "the fastest descent a touchdown may have; faster is a crash (assumption: the 3-D mission's "
-        "own 1 m/s landing speed, results.tex IV.C)", gt=0, le=5)
 
 
 class ResolvedConfiguration(Strict):

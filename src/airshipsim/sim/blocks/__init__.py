@@ -2,10 +2,11 @@
 
 Every block has the same contract:
 
-* a ``Params`` named tuple (built once per run by the module's ``make_*`` function from the
-  scenario: what no step changes, the seed's noise tables included) whose ``kind`` field selects
-  the variant;
-* a ``Work`` named tuple of preallocated scratch and state (nothing is allocated per step);
+* a ``Params`` named tuple (what no step changes, the seed's noise tables included) whose
+  ``kind`` field selects the variant, and a ``Work`` named tuple of preallocated scratch and
+  state (nothing is allocated per step), both made by the module's
+  ``make(table, context) -> (Params, Work)`` from its scenario table and the ``BuildContext``
+  (``sim/blocks/context.py``: what it reads of the flight and of the blocks made before it);
 * one compiled function that dispatches on ``kind`` (an ``if`` per variant: the registry line of a
   new variant), reads its inputs from and writes its outputs to the loop's
   ``Signals``;

@@ -42,6 +42,7 @@ from airshipsim.model.dynamics import air_density
 from airshipsim.model.inputs import ACTUATOR_MODE, MODES, WRENCH_MODE
 from airshipsim.model.propulsion import actuator_wrench
 from airshipsim.model.state import VELOCITY
+from airshipsim.sim.blocks.context import BuildContext
 from airshipsim.sim.integrate import copy_into, lag_decay, lag_step, max_steps, periodic_channels, saturate
 
 
@@ -85,9 +86,12 @@ def make_actuation_work(mode: int) -> ActuationWork:
                          z(6), z(6), make_allocation_work())
 
 
-def make_actuation(P, scenario, cfg, dt) -> ActuationParams:
-    """The actuation of ``scenario`` (``cfg`` its resolved configuration: saturation, lag, control)."""
-    mode = MODES[scenario.actuation.mode]
+def make(table: "Actuation", context: BuildContext) -> tuple[ActuationParams, ActuationWork]:
+    """The actuation of the ``[actuation]`` ``table`` on the plant of ``context`` with the
+    saturation, lag and control of ``context.configuration``, and its work (the block's
+    contract, ``sim/blocks/context.py``)."""
+    P, cfg, dt, name = context.plant, context.configuration, context.dt, context.scenario.name
+    mode = MODES[table.mode]
     if mode == WRENCH_MODE:
         low, high, tau = -P.wrench_max, P.wrench_max.copy(), P.wrench_tau.copy()
     else:
@@ -96,21 +100,22 @@ def make_actuation(P, scenario, cfg, dt) -> ActuationParams:
         low, high = np.full(6, -np.inf), np.full(6, np.inf)
     if not cfg.lag:
         tau = np.zeros_like(tau)
-    G = grouping_matrix(scenario.actuation.thrust_grouping)
+    G = grouping_matrix(table.thrust_grouping)
     nu_low, nu_high = grouped_bounds(P, G)
     continuous = int(cfg.control == "continuous")
     if continuous and mode != WRENCH_MODE:
-        raise InputError(f"scenario {scenario.name}: continuous control is only available in wrench mode")
+        raise InputError(f"scenario {name}: continuous control is only available in wrench mode")
     max_step = max_steps(P, mode, dt) if cfg.lag else np.full_like(tau, np.inf)  # no lag: no rate limit either
     periodic = periodic_channels(P, mode)
     if np.any(np.isfinite(max_step) & (periodic == 0)):
-        raise InputError(f"scenario {scenario.name}: the airship's key 'thrusters.tilt_rate' limits tilts that turn "
+        raise InputError(f"scenario {name}: the airship's key 'thrusters.tilt_rate' limits tilts that turn "
                          "through the full circle (tilt_min = -180, tilt_max = 180 deg); expected those, or no "
                          "tilt_rate")
-    return ActuationParams(mode, continuous, np.ascontiguousarray(low), high, lag_decay(tau, dt),
-                           periodic, max_step, G, nu_low, nu_high, np.ones(6), ALLOCATION_GAMMA,
-                           priority_matrix(P.M, scenario.actuation.saturation == "attitude-priority"),
-                           int(mode == WRENCH_MODE and scenario.actuation.limits == "actuators" and cfg.saturation))
+    params = ActuationParams(mode, continuous, np.ascontiguousarray(low), high, lag_decay(tau, dt),
+                             periodic, max_step, G, nu_low, nu_high, np.ones(6), ALLOCATION_GAMMA,
+                             priority_matrix(P.M, table.saturation == "attitude-priority"),
+                             int(mode == WRENCH_MODE and table.limits == "actuators" and cfg.saturation))
+    return params, make_actuation_work(mode)
 
 
 def priority_matrix(M, on):

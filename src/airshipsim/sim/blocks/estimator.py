@@ -24,9 +24,10 @@ from airshipsim.io.tables import WithAdded, key
 from airshipsim.jit import block
 from airshipsim.model.ranges import MAX_WIND
 from airshipsim.sensors.sampling import every
+from airshipsim.sim.blocks.context import BuildContext
+from airshipsim.sim.blocks.sensors import KINDS as SENSING_KINDS
 from airshipsim.sim.blocks.sensors import TRUE_STATE
 from airshipsim.sim.integrate import copy_into
-from airshipsim.wind.dryden import DrydenTurbulence
 from airshipsim.wind.estimator import FilterWork, WindFilter, make_filter_work, wind_predict, wind_update
 from airshipsim.wind.mean import MeanWind
 
@@ -47,29 +48,31 @@ class EstimatorWork(NamedTuple):
     FW: FilterWork
 
 
-def make_estimator(scenario, on: bool, sensing_kind: int, dt: float, gusts: DrydenTurbulence | None,
-                   convection: np.ndarray) -> tuple[EstimatorParams, EstimatorWork]:
-    """The estimator of ``scenario`` (``on``: its resolved ``configuration.estimator``; a law that
-    sees the true state, ``sensing_kind`` 0, is given the true wind) in the turbulence ``gusts``
-    (None: none) convected at ``convection`` (m/s per step), and its initial state.
+def make(table: "Estimator", context: BuildContext) -> tuple[EstimatorParams, EstimatorWork]:
+    """The wind estimator of the ``[estimator]`` ``table`` (on with ``context.configuration
+    .estimator``; a law that sees the true state is given the true wind) in the gusts of
+    ``context.wind`` (the WindPlan), and its initial state (the block's contract,
+    ``sim/blocks/context.py``).
 
-    Its noise levels are the sensors' and the turbulence's own (docs/control.md, "The wind
-    filter's noise levels"): ``R`` the GPS velocity's and the air data's variances, ``Q`` the gusts'
-    random-walk rates plus the mean wind's drift, the start's covariance the gusts' variances
-    (a start from the mean wind) plus ``initial_sigma^2``."""
-    s, e, w = scenario.sensors, scenario.estimator, scenario.wind
+    Its noise levels are the sensors' (the ``[sensors]`` table) and the turbulence's own
+    (docs/control.md, "The wind filter's noise levels"): ``R`` the GPS velocity's and the air
+    data's variances, ``Q`` the gusts' random-walk rates plus the mean wind's drift, the start's
+    covariance the gusts' variances (a start from the mean wind of the ``[wind]`` table) plus
+    ``initial_sigma^2``."""
+    s, w, e, cfg = context.scenario.sensors, context.scenario.wind, table, context.configuration
+    gusts = context.wind.dryden
     gust_rates, covariance = np.zeros((3, 3)), np.eye(3) * e.initial_sigma**2
     if gusts is not None:
         gust_rates = gusts.random_walk_rates(w.from_deg)
         if e.initial == "mean-wind":
             covariance += gusts.covariance(w.from_deg)
-    filt = WindFilter(gust_rates, convection, e.q_horizontal, e.q_vertical,
+    filt = WindFilter(gust_rates, context.wind.convection, e.q_horizontal, e.q_vertical,
                       s.pitot_noise**2 + s.gps_velocity_noise**2, e.r_vertical, int(s.air_data))
-    kind = TRUE_WIND if sensing_kind == TRUE_STATE else KINDS[bool(on)]
+    kind = TRUE_WIND if SENSING_KINDS[cfg.sensing] == TRUE_STATE else KINDS[cfg.estimator]
     work = EstimatorWork(np.zeros(3), covariance, np.zeros(2), make_filter_work())
     if e.initial == "mean-wind":
         work.w_est[:] = MeanWind(w.speed, w.from_deg).sample(np.zeros(1))[0]
-    return EstimatorParams(kind, every(s.gps_rate, dt), filt), work
+    return EstimatorParams(kind, every(s.gps_rate, context.dt), filt), work
 
 
 @block

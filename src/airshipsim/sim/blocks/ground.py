@@ -5,21 +5,21 @@ whose state is at or below it after the airship has once risen ``LIFT_OFF_HEIGHT
 (the missions start on the ground, where the unmodelled ground reaction holds the airship while
 the thrust builds up: a few centimetres of sink then are not a landing), or that is more than
 ``MAX_PENETRATION`` below it at any time (an airship that never lifts off).  The state of
-that step is kept; ``ground_message`` says how it ended: ``touched down`` when it descended no
+that step is kept; ``airshipsim.sim.ending.ground_message`` says how it ended: ``touched down`` when it descended no
 faster than ``ground.landing_speed``, ``crashed`` otherwise, with the time and the speeds.
 
 Contract: ``start_flight`` sets ``GroundWork.airborne`` from the initial state;
 ``on_the_ground`` reads the state after a step and updates it.
 """
 
-import math
 from typing import NamedTuple
 
 import numpy as np
 
+from airshipsim.io.tables import Strict, key
 from airshipsim.jit import block
-from airshipsim.model.state import DOWN, EAST, NORTH
-from airshipsim.sim.result import ExitStatus
+from airshipsim.model.state import DOWN
+from airshipsim.sim.blocks.context import BuildContext
 
 LIFT_OFF_HEIGHT = 0.5  # m above the ground: clear of it (assumption: ten times the sink at the missions' start)
 MAX_PENETRATION = 1.0  # m below the ground: beyond any sink before lift-off, a crash whatever the history
@@ -34,13 +34,10 @@ class GroundWork(NamedTuple):
     airborne: np.ndarray  # (1,) 1 once the airship has been LIFT_OFF_HEIGHT above the ground
 
 
-def make_ground(scenario) -> GroundParams:
-    return GroundParams(-scenario.ground.altitude, scenario.ground.landing_speed)
-
-
-def make_ground_work() -> GroundWork:
-    """The flag, set by ``start_flight`` when a flight starts (``closed_loop.fly_steps``)."""
-    return GroundWork(np.zeros(1))
+def make(table: "Ground", context: BuildContext) -> tuple[GroundParams, GroundWork]:
+    """The ground of the ``[ground]`` ``table``, and its flag, set by ``start_flight`` when a
+    flight starts (``closed_loop.fly_steps``; the block's contract, ``sim/blocks/context.py``)."""
+    return GroundParams(-table.altitude, table.landing_speed), GroundWork(np.zeros(1))
 
 
 @block
@@ -59,13 +56,9 @@ def on_the_ground(ground_params, X, ground_work):
     return (ground_work.airborne[0] != 0.0 and height <= 0.0) or height < -MAX_PENETRATION
 
 
-def ground_message(t: float, X: np.ndarray, X_before: np.ndarray, dt: float, ground: GroundParams) -> str:
-    """``touched down ...`` or ``crashed ...`` at time ``t`` (s), the speeds over the last step from
-    ``X_before`` to ``X`` (the state rows of the record)."""
-    descent = (X[DOWN] - X_before[DOWN]) / dt
-    horizontal = math.hypot(X[NORTH] - X_before[NORTH], X[EAST] - X_before[EAST]) / dt
-    touched = descent <= ground.landing_speed
-    how, into = (ExitStatus.TOUCHED_DOWN, "on") if touched else (ExitStatus.CRASHED, "into")
-    return (f"{how.value} {into} the ground at t = {t:.2f} s, descending at {descent:.2f} m/s (landing limit "
-            f"{ground.landing_speed:g} m/s) and moving at {horizontal:.2f} m/s over the ground; position "
-            f"N={X[NORTH]:.2f} m, E={X[EAST]:.2f} m")
+class Ground(Strict):
+    altitude: float = key(0.0, "m", "the ground's altitude: a flight that comes down to it ends there (the "
+                          "missions take off from altitude 0)", ge=0, le=11000)
+    landing_speed: float = key(
+        1.0, "m/s", "the fastest descent a touchdown may have; faster is a crash (assumption: the 3-D mission's "
+        "own 1 m/s landing speed, results.tex IV.C)", gt=0, le=5)

@@ -30,6 +30,8 @@ from airshipsim.estimators.altitude import (
 from airshipsim.estimators.registry import NavigationContext, added_navigation
 from airshipsim.jit import block
 from airshipsim.sensors.registry import reading_columns
+from airshipsim.sim.blocks.context import BuildContext
+from airshipsim.sim.blocks.estimator import Estimator
 from airshipsim.sim.blocks.sensors import TRUE_STATE
 
 DEAD_RECKONING, GPS_BAROMETER, ADDED = 0, 1, 2
@@ -47,22 +49,27 @@ class NavigationWork(NamedTuple):
     altitude: AltitudeWork
 
 
-def make_navigation(scenario, sensors, dt: float, n: int, seed: int) -> tuple[NavigationParams, NavigationWork,
-                                                                             tuple]:
-    """The navigation of ``scenario`` on its drawn ``sensors`` (SensorParams), its state, and what
-    the loop reads at the addresses of an added estimator (keep it while the loop flies)."""
-    s, name, baro = scenario.sensors, scenario.estimator.navigation, sensors.barometer
+def make(table: Estimator, context: BuildContext) -> tuple[NavigationParams, NavigationWork]:
+    """The navigation ``estimator.navigation`` of the ``[estimator]`` ``table`` names, on the
+    drawn ``context.sensors`` and the ``[sensors]`` table's noise levels, and its state (the
+    block's contract, ``sim/blocks/context.py``).  An added estimator is made with its
+    ``[estimator.NAME]`` table and its own context; what the loop reads at its addresses goes to
+    ``context.held``."""
+    s, name, sensors = context.scenario.sensors, table.navigation, context.sensors
+    baro = sensors.barometer
     gps_period = 1.0 / s.gps_rate
     altitude = AltitudeFilter(s.gps_position_noise**2, baro.noise_variance, s.gps_velocity_noise**2 * gps_period,
                               baro.bias_walk_variance, baro.initial_bias_variance)
     work = NavigationWork(make_altitude_work())
     if sensors.kind == TRUE_STATE:  # the true state needs no estimate
-        return NavigationParams(DEAD_RECKONING, altitude, 0, 0), work, ()
+        return NavigationParams(DEAD_RECKONING, altitude, 0, 0), work
     if name in KINDS:
-        return NavigationParams(KINDS[name], altitude, 0, 0), work, ()
-    context = NavigationContext(dt, n, seed, sensors.gps_every, s, reading_columns(s.added))
-    address, params, held = added_navigation(name, scenario.estimator.added.get(name), context)
-    return NavigationParams(ADDED, altitude, address, params), work, held
+        return NavigationParams(KINDS[name], altitude, 0, 0), work
+    added_context = NavigationContext(context.dt, context.n, context.seed, sensors.gps_every, s,
+                                      reading_columns(s.added))
+    address, params, held = added_navigation(name, table.added.get(name), added_context)
+    context.held.extend(held)
+    return NavigationParams(ADDED, altitude, address, params), work
 
 
 @block

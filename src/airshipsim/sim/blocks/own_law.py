@@ -21,8 +21,8 @@ def errors_for_record(s):
     paper's (eq. ``imple:1``-``imple:4``)."""
     bus, S = s.bus, s.law.work.S
     earth_to_body(bus.eta_hat[3:7], S)
-    tracking_errors(s.law.gains, bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot, S, bus.z1, bus.z1_dot,
-                    bus.z2, bus.sigma)
+    tracking_errors(s.law.params.gains, bus.x_hat, bus.eta_hat, bus.wind_hat, bus.eta_d, bus.eta_d_dot, S, bus.z1,
+                    bus.z1_dot, bus.z2, bus.sigma)
 
 
 @block

@@ -11,7 +11,7 @@ Kinds (``mission.kind``):
 Contract: ``reference_at`` writes ``eta_d``, ``eta_d_dot``, ``eta_d_ddot`` of the
 ``Signals`` from the measured (or, within continuous RK4
 stages, the true) pose; ``follow_wind`` keeps the crab heading's low-passed wind in
-``ReferenceWork``.  Records ``eta_ref`` and ``v_ref`` (``record_reference``).
+``ReferenceWork``, from the start ``start_crab_wind`` gives it.  Records ``eta_ref`` and ``v_ref`` (``record_reference``).
 """
 
 import math
@@ -28,6 +28,7 @@ from airshipsim.io.tables import Strict, key, key_error, within
 from airshipsim.jit import block
 from airshipsim.model.allocation import wrench_reach
 from airshipsim.model.ranges import MAX_ANGLE_DEG, MAX_DISTANCE, MAX_WIND
+from airshipsim.sim.blocks.context import BuildContext
 from airshipsim.sim.integrate import copy_into, wrap_angle
 
 CIRCLE, SAMPLED_PATH = 0, 1
@@ -142,20 +143,24 @@ def resolved_heading(heading: str, on_actuators: bool) -> str:
     return "crab" if on_actuators else "least-crab"
 
 
-def make_reference(scenario, dt: float, n: int, airship) -> ReferenceParams:
-    """The reference of ``scenario``'s mission over ``n`` steps of ``dt`` seconds (sampled once)."""
-    m = scenario.mission
+def make(table: "MissionBase", context: BuildContext) -> tuple[ReferenceParams, ReferenceWork]:
+    """The reference of the ``[mission]`` ``table`` over the ``context.n`` steps of
+    ``context.dt`` seconds (sampled once, for the airship of ``context`` and the heading law of
+    the ``[actuation]`` table's actuators), and its work (the block's contract,
+    ``sim/blocks/context.py``; ``start_crab_wind`` gives it its start)."""
+    m, dt, n, airship = table, context.dt, context.n, context.airship
     target = np.array([m.target[0], m.target[1], -m.target[2]])
-    on_actuators = scenario.actuation.on_actuators
+    on_actuators = context.scenario.actuation.on_actuators
     heading, share = (m.heading, m.sideslip_force_share) if m.kind != "positioning" else ("path", 0.5)
     crab = (HEADINGS[resolved_heading(heading, on_actuators)], math.exp(-dt / CRAB_WIND_TIME_CONSTANT),
             turn_gain(airship), *sideslip_limits(airship, share, on_actuators))
+    work = ReferenceWork(np.zeros(3))
     if m.kind == "positioning":  # the circle has no heading law (the crab's numbers are unused)
         empty = np.zeros((1, 7))
-        return ReferenceParams(CIRCLE, target, m.radius, empty, empty, empty, 0, *crab[1:])
-    ref = SAMPLED_MISSIONS[m.kind](scenario, target, dt, n * dt)
+        return ReferenceParams(CIRCLE, target, m.radius, empty, empty, empty, 0, *crab[1:]), work
+    ref = SAMPLED_MISSIONS[m.kind](context.scenario, target, dt, n * dt)
     return ReferenceParams(SAMPLED_PATH, target, 0.0, np.ascontiguousarray(ref.eta),  # no virtual circle
-                           np.ascontiguousarray(ref.eta_dot), np.ascontiguousarray(ref.eta_ddot), *crab)
+                           np.ascontiguousarray(ref.eta_dot), np.ascontiguousarray(ref.eta_ddot), *crab), work
 
 
 def reference_velocity(reference_params: ReferenceParams, m: int) -> np.ndarray:
@@ -182,6 +187,15 @@ def reference_at(reference_params, half_index, eta, heading, bus, reference_work
         if reference_params.crab:
             crab_heading(reference_params, bus, reference_work)
     return heading
+
+
+@block
+def start_crab_wind(estimated, w_est, wind_true, reference_work):
+    """At a flight's start: the crab heading's low-passed wind starts at the wind the law is
+    given, the estimator's initial estimate ``w_est`` if ``estimated``, else the true wind
+    ``wind_true`` (NED, m/s)."""
+    for i in range(3):
+        reference_work.crab_wind[i] = w_est[i] if estimated else wind_true[i]
 
 
 @block

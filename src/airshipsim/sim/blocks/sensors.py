@@ -34,8 +34,9 @@ from airshipsim.model.ranges import MAX_RATE, MIN_RATE
 from airshipsim.model.state import AIR_VELOCITY, POSE, POSITION, QUATERNION, RATES
 from airshipsim.normals import standard_normals
 from airshipsim.sensors.barometer import NO_BAROMETER, Barometer, BarometerParams, barometer_altitude, make_barometer
-from airshipsim.sensors.registry import ADDRESS, NO_SENSORS, PARAMS, SENSORS, START, WIDTH, AddedSensors
+from airshipsim.sensors.registry import ADDRESS, NO_SENSORS, PARAMS, SENSORS, START, WIDTH, added_sensors
 from airshipsim.sensors.sampling import every
+from airshipsim.sim.blocks.context import BuildContext
 from airshipsim.sim.integrate import copy_into
 from airshipsim.sim.record import RESULT_VARIABLES
 
@@ -73,31 +74,37 @@ def make_sensor_work(readings: int = 0) -> SensorWork:
                       np.full(1, np.nan), np.full(readings, np.nan))
 
 
-def added_tables(scenario, kind: str) -> dict:
-    """The tables of the added sensors ``scenario`` flies with the sensing ``kind`` (none with the
-    true state), in the order of their names."""
-    return scenario.sensors.added if KINDS[kind] == NAVIGATION else {}
+def added_tables(table, kind: str) -> dict:
+    """The tables of the added sensors the ``[sensors]`` ``table`` flies with the sensing ``kind``
+    (none with the true state), in the order of their names."""
+    return table.added if KINDS[kind] == NAVIGATION else {}
 
 
-def make_sensors(scenario, kind: str, dt: float, n: int, rng, seed: int,
-                 added: AddedSensors = NO_SENSORS) -> SensorParams:
-    """The sensors of ``scenario`` (``kind`` its resolved ``configuration.sensing``): ``measured``
-    draws from ``rng`` the noise tables of the GPS fixes (every ``gps_every`` step boundaries) and
-    of the ``n + 1`` step boundaries for the attitude, the gyros and the air data (drawing a step's
-    values only at a fix would change every seeded result), and each optional sensor its own from
-    its own stream of ``seed``; the ``added`` sensors' are drawn already."""
-    s = scenario.sensors
+def make(table: "Sensors", context: BuildContext) -> tuple[SensorParams, SensorWork]:
+    """The sensors of the ``[sensors]`` ``table`` with the sensing of ``context.configuration``,
+    and their work (the block's contract, ``sim/blocks/context.py``).
+
+    ``measured`` draws from ``context.noise`` the noise tables of the GPS fixes (every
+    ``gps_every`` step boundaries) and of the ``n + 1`` step boundaries for the attitude, the
+    gyros and the air data (drawing a step's values only at a fix would change every seeded
+    result); the barometer and each added sensor draw from their own streams of ``context.seed``
+    (the added sensors' callbacks go to ``context.held``)."""
+    dt, n, kind = context.dt, context.n, context.configuration.sensing
+    added = added_sensors(added_tables(table, kind), dt, n, context.seed)
+    context.held.extend(added.held)
+    work = make_sensor_work(added.width)
     if KINDS[kind] == TRUE_STATE:
         z3, z6 = np.zeros((1, 3)), np.zeros((1, 6))
-        return SensorParams(TRUE_STATE, 1, 1, z6, z3, z3, z3, NO_BAROMETER, NO_SENSORS.table, dt)
-    scales = (np.array([s.gps_position_noise] * 3 + [s.gps_velocity_noise] * 3), np.full(3, s.pitot_noise),
-              np.full(3, math.radians(s.attitude_noise_deg)), np.full(3, s.gyro_noise))
-    gps_every = every(s.gps_rate, dt)
+        return SensorParams(TRUE_STATE, 1, 1, z6, z3, z3, z3, NO_BAROMETER, NO_SENSORS.table, dt), work
+    scales = (np.array([table.gps_position_noise] * 3 + [table.gps_velocity_noise] * 3),
+              np.full(3, table.pitot_noise), np.full(3, math.radians(table.attitude_noise_deg)),
+              np.full(3, table.gyro_noise))
+    gps_every = every(table.gps_rate, dt)
     rows = (n // gps_every + 1, n + 1, n + 1, n + 1)
     tables = arrays_in_one_block([(m, len(scale)) for m, scale in zip(rows, scales)])  # one block: in huge pages
-    return SensorParams(NAVIGATION, int(s.air_data), gps_every,
-                        *[noise_table(rng, scale, table) for scale, table in zip(scales, tables)],
-                        make_barometer(s.barometer, dt, n, seed), added.table, dt)
+    return SensorParams(NAVIGATION, int(table.air_data), gps_every,
+                        *[noise_table(context.noise, scale, noise) for scale, noise in zip(scales, tables)],
+                        make_barometer(table.barometer, dt, n, context.seed), added.table, dt), work
 
 
 def noise_table(rng, scale, out):
