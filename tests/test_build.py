@@ -28,7 +28,7 @@ def test_each_seed_flies_its_own_work_and_the_prepared_blocks_stay_as_made():
     from one flight into the next, and the prepared templates are the arrays their ``make`` gave."""
     prep = prepare(load_scenario("mission-3d", MISSION), "bsmc")
     as_made = {name: [a.copy() for a in _arrays(fresh(getattr(prep, name)).work)] for name in PREPARED_ONCE}
-    first = draw(prep, 1)
+    first = draw(prep, 1)  # a seed whose 20 s are flown whole (seed 3 touches down after lift-off)
     assert first.fly() == prep.n
     second = draw(prep, 1)
     assert second.fly() == prep.n

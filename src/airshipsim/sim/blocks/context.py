@@ -13,6 +13,7 @@ an unmet dependency is an ``AttributeError`` on ``None`` at build time, not a wr
   seed, with its number and its sensors' stream.
 """
 
+import copy
 from dataclasses import dataclass, field
 from typing import Generic, NamedTuple, TypeVar
 
@@ -50,10 +51,4 @@ class BuildContext:
 
 def fresh(block: Block) -> Block:
     """``block`` with a copy of its work: the state a flight starts from, the template untouched."""
-    return Block(block.params, _copied(block.work))
-
-
-def _copied(work):
-    if isinstance(work, np.ndarray):
-        return work.copy()
-    return type(work)(*(_copied(part) for part in work))  # a named tuple of arrays and named tuples
+    return Block(block.params, copy.deepcopy(block.work))
